@@ -1,0 +1,35 @@
+# des-auv — two commands: `make demo` and `make test`. Everything else is set up on demand.
+PYTHON ?= python3
+VENV   ?= .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+
+.PHONY: demo test bench lint clean setup
+
+setup: $(STAMP)
+
+$(STAMP): pyproject.toml
+	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info < (3, 10))' || \
+	  { echo "hint: des-auv needs Python >= 3.10 (found $$($(PYTHON) --version 2>&1))"; exit 2; }
+	@test -x $(PY) || $(PYTHON) -m venv $(VENV) || \
+	  { echo "hint: cannot create a virtualenv; on Debian: apt-get install python3-venv"; exit 2; }
+	$(PY) -m pip install -q --disable-pip-version-check -e '.[test,oracles,dev]' || \
+	  { echo "hint: pip could not install the dependencies (is PyPI reachable?)"; exit 2; }
+	@touch $(STAMP)
+
+demo: $(STAMP)
+	@mkdir -p out
+	$(PY) -m des_auv.demo out
+
+test: $(STAMP)
+	$(PY) -m pytest
+
+bench: $(STAMP)
+	$(PY) benchmarks/run.py
+
+lint: $(STAMP)
+	$(VENV)/bin/ruff check des_auv tests benchmarks
+	$(VENV)/bin/mypy
+
+clean:
+	rm -rf out .pytest_cache .hypothesis build *.egg-info

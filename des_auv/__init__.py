@@ -1,0 +1,54 @@
+"""des-auv: a formal discrete-event-systems toolkit for the behaviour-switching logic of
+an under-actuated AUV (Xu & Feng, OCEANS 2009).
+
+Quick tour::
+
+    import des_auv
+    G = des_auv.load("specs/G.yaml")
+    report = des_auv.check(G)
+    report.ok                       # False: G has the livelock (Σ12 Σ24 Σ41)^ω
+    des_auv.trim(G)                 # an Automaton
+"""
+
+from __future__ import annotations
+
+__version__ = "0.1.0"
+
+from .algorithms.cycles import elementary_cycles, livelocks, strongly_connected_components
+from .algorithms.reach import (
+    accessible,
+    blocking_states,
+    coaccessible,
+    deadlock_states,
+    is_trim,
+    trim,
+)
+from .automaton import Automaton, Event, Progress, State
+from .check import CheckReport, check
+from .errors import DesError, SpecError, UsageError, ValidationError
+from .io import load, save
+
+__all__ = [
+    "Automaton",
+    "CheckReport",
+    "DesError",
+    "Event",
+    "Progress",
+    "SpecError",
+    "State",
+    "UsageError",
+    "ValidationError",
+    "__version__",
+    "accessible",
+    "blocking_states",
+    "check",
+    "coaccessible",
+    "deadlock_states",
+    "elementary_cycles",
+    "is_trim",
+    "livelocks",
+    "load",
+    "save",
+    "strongly_connected_components",
+    "trim",
+]

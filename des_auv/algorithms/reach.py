@@ -1,0 +1,277 @@
+"""Reachability: accessible, coaccessible and trim parts, blocking and deadlock states.
+
+Definitions follow Cassandras & Lafortune (2008), §2.2.5: the accessible part Ac(G)
+keeps the states reachable from q0, the coaccessible part CoAc(G) those from which a
+marked state is reachable, Trim(G) = Ac(CoAc(G)); G is blocking when some reachable
+state is not coaccessible.  A deadlock state is a reachable, unmarked state with no
+event enabled.
+
+Searches are breadth-first over the CSR arrays of :class:`~des_auv.Automaton`,
+in scipy.sparse.csgraph's C implementation; the multi-source backward search adds
+one virtual source joined to every start state.  Witness strings are shortest:
+they follow the BFS tree from q0.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+import scipy.sparse as sp
+from scipy.sparse import csgraph
+
+from ..automaton import Automaton, BoolArray, IntArray, Progress
+
+__all__ = [
+    "Witness",
+    "reachable_mask",
+    "coreachable_mask",
+    "accessible",
+    "coaccessible",
+    "trim",
+    "subautomaton",
+    "is_trim",
+    "blocking_states",
+    "deadlock_states",
+    "ShortestPaths",
+    "shortest_paths",
+]
+
+
+@dataclass(frozen=True)
+class Witness:
+    """A state and a shortest event string from the initial state that reaches it."""
+
+    state: str
+    path: tuple[str, ...]
+
+    def to_json(self) -> dict[str, object]:
+        return {"state": self.state, "path": list(self.path)}
+
+
+def _graph(indptr: npt.NDArray[np.int64], targets: IntArray, n: int) -> sp.csr_matrix:
+    data = np.ones(targets.size, dtype=np.int8)
+    return sp.csr_matrix((data, targets, indptr), shape=(n, n))
+
+
+def _forward_graph(aut: Automaton) -> sp.csr_matrix:
+    g = aut._cache.get("forward_graph")
+    if g is None:
+        g = _graph(aut.indptr, aut.dst, aut.n_states)
+        aut._cache["forward_graph"] = g
+    return g
+
+
+def _search_from(graph: sp.csr_matrix, starts: IntArray, n: int) -> BoolArray:
+    """States reachable in ``graph`` from any state in ``starts``."""
+    mask = np.zeros(n, dtype=bool)
+    if starts.size == 0:
+        return mask
+    if starts.size == 1:
+        order = csgraph.breadth_first_order(graph, int(starts[0]), directed=True,
+                                            return_predecessors=False)
+    else:
+        # One virtual source n with an edge to every start state.
+        indptr = np.concatenate([graph.indptr, [graph.indptr[-1] + starts.size]])
+        indices = np.concatenate([graph.indices, starts.astype(graph.indices.dtype)])
+        data = np.ones(indices.size, dtype=np.int8)
+        g2 = sp.csr_matrix((data, indices, indptr), shape=(n + 1, n + 1))
+        order = csgraph.breadth_first_order(g2, n, directed=True, return_predecessors=False)
+        order = order[order < n]
+    mask[order] = True
+    return mask
+
+
+def reachable_mask(aut: Automaton) -> BoolArray:
+    """Boolean mask of the states reachable from the initial state (cached)."""
+    mask = aut._cache.get("reachable")
+    if mask is None:
+        mask = _search_from(_forward_graph(aut), np.array([aut.initial_index], dtype=np.int32),
+                            aut.n_states)
+        mask.setflags(write=False)
+        aut._cache["reachable"] = mask
+    return mask  # type: ignore[no-any-return]
+
+
+def coreachable_mask(aut: Automaton, targets: BoolArray | None = None) -> BoolArray:
+    """Mask of the states from which a state in ``targets`` (default: marked) is reachable."""
+    use_cache = targets is None
+    if use_cache and "coreachable" in aut._cache:
+        return aut._cache["coreachable"]  # type: ignore[no-any-return]
+    tmask = aut.marked_mask if targets is None else targets
+    rptr, order = aut.reverse_csr()
+    back = _graph(rptr, aut.src[order], aut.n_states)
+    mask = _search_from(back, np.flatnonzero(tmask).astype(np.int32), aut.n_states)
+    if use_cache:
+        mask.setflags(write=False)
+        aut._cache["coreachable"] = mask
+    return mask
+
+
+def subautomaton(aut: Automaton, keep: BoolArray, name: str | None = None) -> Automaton:
+    """The automaton restricted to the states in ``keep`` (which must hold q0).
+
+    State indices are renumbered in their old order, so names and order are preserved.
+    """
+    if not keep[aut.initial_index]:
+        raise ValueError("subautomaton must keep the initial state")
+    newidx = np.cumsum(keep, dtype=np.int64) - 1
+    tkeep = keep[aut.src] & keep[aut.dst]
+    names = aut.states
+    kept = np.flatnonzero(keep)
+    if kept.size == aut.n_states:
+        new_names: tuple[str, ...] | list[str] = names
+        labels = aut._state_labels
+    else:
+        new_names = [names[i] for i in kept.tolist()]
+        labels = (None if aut._state_labels is None
+                  else [aut._state_labels[i] for i in kept.tolist()])
+    return Automaton.from_arrays(
+        new_names,
+        aut.event_objects,
+        newidx[aut.src[tkeep]].astype(np.int32),
+        aut.ev[tkeep],
+        newidx[aut.dst[tkeep]].astype(np.int32),
+        int(newidx[aut.initial_index]),
+        aut.marked_mask[keep],
+        name=aut.name if name is None else name,
+        state_labels=labels,
+        progress=_restrict_progress(aut, keep),
+        meta=aut.meta,
+        check_names=False,
+    )
+
+
+def _restrict_progress(aut: Automaton, keep: BoolArray) -> Progress | None:
+    p = aut.progress
+    if p is None or not p.states:
+        return p
+    return Progress(events=p.events,
+                    states=frozenset(s for s in p.states if keep[aut.state_index(s)]))
+
+
+def accessible(aut: Automaton) -> Automaton:
+    """Ac(G): the states reachable from the initial state."""
+    return subautomaton(aut, reachable_mask(aut))
+
+
+def coaccessible(aut: Automaton) -> Automaton:
+    """CoAc(G): the states that can reach a marked state.
+
+    The initial state is always kept (an automaton needs one); if it cannot reach a
+    marked state the result has it alone, with no transitions.
+    """
+    keep = coreachable_mask(aut).copy()
+    keep[aut.initial_index] = True
+    return subautomaton(aut, keep)
+
+
+def trim(aut: Automaton) -> Automaton:
+    """Trim(G): accessible and coaccessible.
+
+    When no marked state is reachable the trim language is empty; the result then holds
+    the initial state alone (an Automaton needs one) with no transitions and no marking.
+    """
+    keep = reachable_mask(aut) & coreachable_mask(aut)
+    if not keep[aut.initial_index]:
+        keep = np.zeros(aut.n_states, dtype=bool)
+        keep[aut.initial_index] = True
+        sub = subautomaton(aut, keep)
+        return Automaton.from_arrays(sub.states, sub.event_objects, [], [], [], 0,
+                                     np.zeros(1, dtype=bool), name=sub.name,
+                                     state_labels=sub._state_labels, progress=sub.progress,
+                                     meta=sub.meta, check_names=False)
+    return subautomaton(aut, keep)
+
+
+def is_trim(aut: Automaton) -> bool:
+    return bool((reachable_mask(aut) & coreachable_mask(aut)).all())
+
+
+# ---------------------------------------------------------------------------- witnesses
+def shortest_paths(aut: Automaton) -> ShortestPaths:
+    """A breadth-first tree from q0 (cached on the automaton)."""
+    cached = aut._cache.get("bfs_tree")
+    if cached is None:
+        order, pred = csgraph.breadth_first_order(_forward_graph(aut), aut.initial_index,
+                                                  directed=True, return_predecessors=True)
+        cached = ShortestPaths(aut, order.astype(np.int64), pred.astype(np.int64))
+        aut._cache["bfs_tree"] = cached
+    return cached  # type: ignore[no-any-return]
+
+
+class ShortestPaths:
+    """Shortest event strings from q0 along a BFS tree."""
+
+    def __init__(self, aut: Automaton, order: npt.NDArray[np.int64],
+                 pred: npt.NDArray[np.int64]) -> None:
+        self.aut = aut
+        self.order = order  # states in BFS order: depth is non-decreasing
+        self.pred = pred  # predecessor state, -9999 at the root and where unreachable
+        rank = np.full(aut.n_states, -1, dtype=np.int64)
+        rank[order] = np.arange(order.size)
+        self.rank = rank
+
+    def reachable(self, state: int) -> bool:
+        return bool(self.rank[state] >= 0)
+
+    def state_path(self, state: int) -> list[int]:
+        """States from q0 to ``state`` inclusive."""
+        if self.rank[state] < 0:
+            raise ValueError(f"state {self.aut.states[state]!r} is unreachable")
+        seq = [state]
+        q = state
+        while q != self.aut.initial_index:
+            q = int(self.pred[q])
+            seq.append(q)
+        seq.reverse()
+        return seq
+
+    def event_path(self, state: int) -> list[int]:
+        """Event indices of a shortest string from q0 to ``state``."""
+        seq = self.state_path(state)
+        return [edge_event(self.aut, a, b) for a, b in zip(seq, seq[1:], strict=False)]
+
+    def names(self, state: int) -> tuple[str, ...]:
+        en = self.aut.events
+        return tuple(en[e] for e in self.event_path(state))
+
+
+def edge_event(aut: Automaton, a: int, b: int) -> int:
+    """The smallest event index on a transition a → b (ValueError if none)."""
+    lo, hi = int(aut.indptr[a]), int(aut.indptr[a + 1])
+    hits = np.flatnonzero(aut.dst[lo:hi] == b)
+    if hits.size == 0:
+        raise ValueError(f"no transition from {a} to {b}")
+    return int(aut.ev[lo + int(hits[0])])
+
+
+def _witnesses(aut: Automaton, states: IntArray, limit: int | None) -> list[Witness]:
+    paths = shortest_paths(aut)
+    # Shortest strings first; ties in BFS order (deterministic).
+    ordered = states[np.argsort(paths.rank[states], kind="stable")]
+    if limit is not None:
+        ordered = ordered[:limit]
+    return [Witness(aut.states[q], paths.names(q)) for q in ordered.tolist()]
+
+
+def blocking_states(aut: Automaton, limit: int | None = None) -> tuple[int, list[Witness]]:
+    """Reachable states from which no marked state is reachable.
+
+    Returns the total count and up to ``limit`` witnesses (shortest strings first).
+    """
+    bad = np.flatnonzero(reachable_mask(aut) & ~coreachable_mask(aut)).astype(np.int32)
+    return int(bad.size), _witnesses(aut, bad, limit)
+
+
+def deadlock_mask(aut: Automaton) -> BoolArray:
+    """Reachable, unmarked states with no outgoing transition."""
+    out = np.diff(aut.indptr) > 0
+    return reachable_mask(aut) & ~out & ~aut.marked_mask
+
+
+def deadlock_states(aut: Automaton, limit: int | None = None) -> tuple[int, list[Witness]]:
+    """Deadlock states (nothing enabled, not marked), with shortest strings to each."""
+    bad = np.flatnonzero(deadlock_mask(aut)).astype(np.int32)
+    return int(bad.size), _witnesses(aut, bad, limit)

@@ -1,0 +1,45 @@
+"""One exception root for des-auv, with subclasses that name the culprit.
+
+Following ESCET's convention the CLI maps these to exit codes: a :class:`DesError`
+raised for user input is exit 2 (bad input or usage); anything else is an internal
+error, exit 3.  Messages are written so that ``f"error: {exc}"`` is a complete,
+one-line diagnostic (``error: specs/G.yaml:14: transition uses unknown event 's99'``).
+"""
+
+from __future__ import annotations
+
+__all__ = ["DesError", "ValidationError", "SpecError", "UsageError"]
+
+
+class DesError(Exception):
+    """Root of every error des-auv raises on purpose."""
+
+
+class ValidationError(DesError):
+    """An automaton's data is inconsistent.
+
+    ``kind`` and ``index`` say where: ``kind`` is one of ``"state"``, ``"event"``,
+    ``"transition"``, ``"initial"``, ``"marked"``, ``"progress"`` and ``index`` the
+    position in the list the caller gave, so a loader can turn it into a line number.
+    """
+
+    def __init__(self, message: str, kind: str = "", index: int | None = None) -> None:
+        super().__init__(message)
+        self.message = message
+        self.kind = kind
+        self.index = index
+
+
+class SpecError(DesError):
+    """A file could not be read as an automaton; carries the file and line."""
+
+    def __init__(self, path: str, line: int | None, message: str) -> None:
+        self.path = path
+        self.line = line
+        self.message = message
+        where = f"{path}:{line}" if line is not None else path
+        super().__init__(f"{where}: {message}")
+
+
+class UsageError(DesError):
+    """The command line or an API call was used wrongly (unknown name, bad option)."""

@@ -1,0 +1,117 @@
+"""Human-readable reports of analysis results (the CLI's default output)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from .automaton import Automaton
+from .check import CheckReport
+
+__all__ = ["format_check", "format_string", "event_text"]
+
+LIST_LIMIT = 10
+
+
+def event_text(aut: Automaton, name: str) -> str:
+    """An event as displayed: its label (Σ12) when it has one, else its id."""
+    return aut.event(name).label or name
+
+
+def format_string(aut: Automaton, names: Sequence[str]) -> str:
+    return " ".join(event_text(aut, n) for n in names) if names else "ε"
+
+
+def _names(items: Sequence[str], limit: int = LIST_LIMIT) -> str:
+    shown = ", ".join(items[:limit])
+    return shown + (f", … ({len(items) - limit} more)" if len(items) > limit else "")
+
+
+def format_check(rep: CheckReport, source: str | None = None) -> str:
+    a = rep.automaton
+    lv = rep.livelock
+    n_ctrl = len(a.controllable)
+    lines = [
+        f"des-auv check: {a.name}" + (f" ({source})" if source else ""),
+        f"  {a.n_states} states, {a.n_events} events ({n_ctrl} controllable, "
+        f"{a.n_events - n_ctrl} uncontrollable), {a.n_transitions} transitions",
+        f"  initial {a.initial}; marked "
+        + (_names(sorted(a.marked)) if a.marked else "none"),
+    ]
+    if rep.progress is None:
+        prog = "visiting a marked state (nothing declared)"
+    else:
+        parts = []
+        if rep.progress.events:
+            parts.append("events " + _names([event_text(a, e) for e in
+                                             sorted(rep.progress.events)]))
+        if rep.progress.states:
+            parts.append("states " + _names(sorted(rep.progress.states)))
+        prog = "; ".join(parts) if parts else "nothing counts as progress"
+        prog += f" ({lv.progress_source})"
+    lines.append(f"  progress: {prog}")
+    lines.append("")
+
+    def row(key: str, verdict: str) -> None:
+        lines.append(f"  {key:<14}{verdict}")
+
+    if rep.unreachable:
+        row("reachable", f"{rep.reachable} of {a.n_states}; unreachable: "
+            + _names(rep.unreachable))
+    else:
+        row("reachable", f"all {a.n_states} states")
+    row("deterministic", "yes")
+    if rep.blocking_count:
+        row("blocking", f"FAIL: {rep.blocking_count} reachable state(s) cannot reach a "
+            "marked state")
+        for w in rep.blocking[:LIST_LIMIT]:
+            lines.append(f"      {w.state}  after {format_string(a, w.path)}")
+        if rep.blocking_count > LIST_LIMIT:
+            lines.append(f"      … {rep.blocking_count - LIST_LIMIT} more (see --json)")
+    else:
+        row("blocking", "none: every reachable state can reach a marked state")
+    if rep.deadlock_count:
+        row("deadlocks", f"FAIL: {rep.deadlock_count} unmarked state(s) with no event enabled")
+        for w in rep.deadlocks[:LIST_LIMIT]:
+            lines.append(f"      {w.state}  after {format_string(a, w.path)}")
+        if rep.deadlock_count > LIST_LIMIT:
+            lines.append(f"      … {rep.deadlock_count - LIST_LIMIT} more (see --json)")
+    else:
+        row("deadlocks", "none")
+    if rep.sccs:
+        row("SCCs", f"{len(rep.sccs)} non-trivial (reachable)")
+        for comp in rep.sccs[:LIST_LIMIT]:
+            lines.append("      {" + _names(comp, 20) + "}")
+    else:
+        row("SCCs", "none non-trivial: the reachable part is acyclic")
+    if lv.found:
+        enum = ("all elementary non-progress cycles listed" if lv.complete
+                else f"enumeration stopped at {lv.bound}")
+        row("livelocks", f"FAIL: {len(lv.livelocks)} cycle(s) can repeat for ever without "
+            f"progress, in {len(lv.regions)} region(s); {enum}")
+        for i, lk in enumerate(lv.livelocks[:LIST_LIMIT * 2], 1):
+            j = lk.to_json(a)
+            cyc = format_string(a, j["cycle"])  # type: ignore[arg-type]
+            pre = format_string(a, j["prefix"])  # type: ignore[arg-type]
+            states = " → ".join(j["states"])  # type: ignore[arg-type]
+            notes = []
+            if lk.through_marked:
+                notes.append("passes a marked state")
+            if lk.uncontrollable:
+                notes.append("all uncontrollable: no disabling supervisor can break it")
+            extra = f"  [{'; '.join(notes)}]" if notes else ""
+            lines.append(f"   {i:>3}. {pre} · ({cyc})^ω   {states}{extra}")
+        if len(lv.livelocks) > LIST_LIMIT * 2:
+            lines.append(f"      … {len(lv.livelocks) - LIST_LIMIT * 2} more (see --json)")
+    else:
+        row("livelocks", "none: every reachable cycle makes progress")
+    if lv.excluded_cycles or not lv.excluded_complete:
+        why = "pass a marked state" if rep.progress is None else "make declared progress"
+        more = "" if lv.excluded_complete else f" at least (enumeration stopped at " \
+                                               f"{lv.excluded_bound})"
+        lines.append(f"  {'':<14}not counted: {lv.excluded_cycles}{more} cycle(s) that {why}")
+    lines.append("")
+    if rep.ok:
+        lines.append("verdict: OK (no blocking, no deadlock, no livelock)")
+    else:
+        lines.append("verdict: FAILS (" + ", ".join(rep.failures) + ")")
+    return "\n".join(lines) + "\n"
