@@ -203,11 +203,14 @@ class Automaton:
         progress: Progress | None = None,
         meta: Mapping[str, Any] | None = None,
         check_names: bool = True,
+        trusted: bool = False,
     ) -> Automaton:
         """Build from integer arrays; ``marked`` is a boolean mask or an index array.
 
         ``check_names=False`` skips the duplicate-name check, for algorithms whose
-        output names are unique by construction.
+        output names are unique by construction.  ``trusted=True`` also skips the
+        transition checks: for algorithms whose output is sorted by (source, event),
+        deterministic and in range by construction, with arrays nobody else holds.
         """
         self = cls.__new__(cls)
         n = len(state_names)
@@ -237,6 +240,7 @@ class Automaton:
             progress=progress,
             meta=meta,
             state_index=sidx,
+            trusted=trusted,
         )
         return self
 
@@ -255,6 +259,7 @@ class Automaton:
         progress: Progress | None,
         meta: Mapping[str, Any] | None,
         state_index: dict[str, int] | None,
+        trusted: bool = False,
     ) -> None:
         n, k = len(state_names), len(events)
         if n == 0:
@@ -266,33 +271,15 @@ class Automaton:
             raise ValidationError("state labels and state names differ in length", "state")
         if not (src.shape == ev.shape == dst.shape and src.ndim == 1):
             raise ValidationError("transition arrays differ in shape", "transition")
-        for arr, bound, what in ((src, n, "source state"), (dst, n, "target state"),
-                                 (ev, k, "event")):
+        for arr, bound, what in (() if trusted else
+                                 ((src, n, "source state"), (dst, n, "target state"),
+                                  (ev, k, "event"))):
             if arr.size and (int(arr.min()) < 0 or int(arr.max()) >= bound):
                 bad = int(np.flatnonzero((arr < 0) | (arr >= bound))[0])
                 raise ValidationError(f"transition {bad + 1} has an out-of-range {what} index",
                                       "transition", bad)
-        # Sort by (src, ev); the key also exposes nondeterminism as equal neighbours.
-        key = src.astype(np.int64) * max(k, 1) + ev
-        order = np.argsort(key, kind="stable")
-        key_sorted = key[order]
-        src, ev, dst = src[order], ev[order], dst[order]
-        if key_sorted.size > 1:
-            same = np.flatnonzero(key_sorted[1:] == key_sorted[:-1])
-            if same.size:
-                j = int(same[0])
-                s, e = state_names[int(src[j])], events[int(ev[j])].name
-                d1, d2 = state_names[int(dst[j])], state_names[int(dst[j + 1])]
-                where = int(order[j + 1])
-                if d1 == d2:
-                    raise ValidationError(f"transition ({s}, {e}, {d1}) is listed twice",
-                                          "transition", where)
-                raise ValidationError(
-                    f"nondeterministic: state {s!r} has two transitions on event {e!r} "
-                    f"(to {d1!r} and to {d2!r})",
-                    "transition",
-                    where,
-                )
+        if not trusted:
+            src, ev, dst = _sort_and_check(src, ev, dst, state_names, events)
         if progress is not None:
             eset = {e.name for e in events}
             sset = state_index if state_index is not None else set(state_names)
@@ -451,9 +438,14 @@ class Automaton:
         """(indptr, transition ids) of the transitions grouped by target state (cached)."""
         cached = self._cache.get("reverse_csr")
         if cached is None:
-            order = np.argsort(self.dst, kind="stable").astype(np.int32)
-            rptr = np.zeros(self.n_states + 1, dtype=np.int64)
-            np.cumsum(np.bincount(self.dst, minlength=self.n_states), out=rptr[1:])
+            # A counting sort by target: scipy's CSR -> CSC conversion, in C and stable.
+            import scipy.sparse as sp
+
+            n, m = self.n_states, self.n_transitions
+            ids = np.arange(1, m + 1, dtype=np.int64)  # +1: explicit zeros would be dropped
+            csc = sp.csr_matrix((ids, self.dst, self.indptr), shape=(n, n)).tocsc()
+            order = (csc.data - 1).astype(np.int32)
+            rptr = csc.indptr.astype(np.int64)
             cached = (_readonly(rptr), _readonly(order))
             self._cache["reverse_csr"] = cached
         return cached  # type: ignore[no-any-return]
@@ -504,6 +496,38 @@ class Automaton:
         nm = f" {self.name!r}" if self.name else ""
         return (f"<Automaton{nm}: {self.n_states} states, {self.n_events} events, "
                 f"{self.n_transitions} transitions>")
+
+
+def _sort_and_check(
+    src: IntArray, ev: IntArray, dst: IntArray, state_names: Sequence[str],
+    events: Sequence[Event],
+) -> tuple[IntArray, IntArray, IntArray]:
+    """Transitions sorted by (source, event), as fresh arrays; duplicates and
+    nondeterminism show up as equal neighbours of the sort key and are rejected."""
+    key = src.astype(np.int64) * max(len(events), 1) + ev
+    if key.size > 1 and not bool((key[1:] >= key[:-1]).all()):
+        order = np.argsort(key, kind="stable")
+        key = key[order]
+        src, ev, dst = src[order], ev[order], dst[order]
+    else:  # already in order (files we and libFAUDES write are); never freeze the caller's
+        order = np.arange(key.size)
+        src, ev, dst = src.copy(), ev.copy(), dst.copy()
+    same = np.flatnonzero(key[1:] == key[:-1]) if key.size > 1 else key[:0]
+    if same.size:
+        j = int(same[0])
+        s, e = state_names[int(src[j])], events[int(ev[j])].name
+        d1, d2 = state_names[int(dst[j])], state_names[int(dst[j + 1])]
+        where = int(order[j + 1])
+        if d1 == d2:
+            raise ValidationError(f"transition ({s}, {e}, {d1}) is listed twice",
+                                  "transition", where)
+        raise ValidationError(
+            f"nondeterministic: state {s!r} has two transitions on event {e!r} "
+            f"(to {d1!r} and to {d2!r})",
+            "transition",
+            where,
+        )
+    return src, ev, dst
 
 
 def _index_names(

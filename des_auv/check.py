@@ -175,7 +175,7 @@ def check(
     comps = nontrivial_sccs(a, within=reach)
     sn = a.states
     sccs = [[sn[q] for q in c.tolist()] for c in comps]
-    lv = livelocks(a, prog, max_cycles=max_cycles, budget=budget)
+    lv = livelocks(a, prog, max_cycles=max_cycles, budget=budget, reachable_sccs=comps)
     return CheckReport(
         automaton=a,
         reachable=int(reach.sum()),

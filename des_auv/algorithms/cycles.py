@@ -19,6 +19,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 
@@ -42,7 +43,7 @@ __all__ = [
 ]
 
 DEFAULT_MAX_CYCLES = 1000
-DEFAULT_BUDGET = 200_000  # edge visits in the cycle search
+DEFAULT_BUDGET = 100_000  # edge visits in the cycle search
 
 
 @dataclass(frozen=True)
@@ -113,16 +114,27 @@ def nontrivial_sccs(
 ) -> list[IntArray]:
     """SCCs that contain a cycle: more than one state, or one state with a self-loop.
 
-    ``within`` keeps only components inside that state mask.
+    ``within`` keeps only components inside that state mask.  Only these components
+    are materialised, so a large automaton with many trivial components stays cheap.
     """
+    g = _edge_graph(aut, edge_mask)
+    _, labels = csgraph.connected_components(g, directed=True, connection="strong")
+    sizes = np.bincount(labels)
+    good = sizes > 1
     loops = _self_loop_states(aut, edge_mask)
-    out = []
-    for c in strongly_connected_components(aut, edge_mask):
-        if within is not None and not within[c[0]]:
-            continue
-        if c.size > 1 or loops[c[0]]:
-            out.append(c)
-    return out
+    good[labels[loops]] = True
+    if within is not None:
+        good[labels[~within]] = False
+    sel = np.flatnonzero(good[labels])
+    if sel.size == 0:
+        return []
+    lab = labels[sel]
+    order = np.argsort(lab, kind="stable")
+    sel, lab = sel[order], lab[order]
+    bounds = np.flatnonzero(np.diff(lab)) + 1
+    comps = [c.astype(np.int32) for c in np.split(sel, bounds)]
+    comps.sort(key=lambda c: int(c[0]))
+    return comps
 
 
 class _Neighbours:
@@ -147,25 +159,39 @@ class _Neighbours:
         return got
 
 
-def _hop_event(aut: Automaton, a: int, b: int, edge_mask: BoolArray | None) -> tuple[int, int]:
-    """(representative event, number of parallel events) for the hop a → b."""
-    lo, hi = int(aut.indptr[a]), int(aut.indptr[a + 1])
-    ok = aut.dst[lo:hi] == b
-    if edge_mask is not None:
-        ok &= edge_mask[lo:hi]
-    evs = aut.ev[lo:hi][ok]
-    unc = evs[~aut.controllable_mask[evs]]
-    rep = int(unc[0]) if unc.size else int(evs[0])
-    return rep, int(evs.size)
+class _Hops:
+    """Transitions sorted by (source, target, controllable, event), for vectorised hops.
 
+    For a cycle's state sequence, one searchsorted finds every hop's first transition —
+    an uncontrollable one where the hop has one (False sorts first) — and the number
+    of parallel transitions (the hop's event-string variants).
+    """
 
-def _make_cycle(aut: Automaton, states: list[int], edge_mask: BoolArray | None) -> Cycle:
-    events, variants = [], 1
-    for i, a in enumerate(states):
-        e, k = _hop_event(aut, a, states[(i + 1) % len(states)], edge_mask)
-        events.append(e)
-        variants *= k
-    return Cycle(tuple(states), tuple(events), variants)
+    def __init__(self, aut: Automaton, edge_mask: BoolArray | None) -> None:
+        ids = np.flatnonzero(edge_mask) if edge_mask is not None else np.arange(aut.n_transitions)
+        n = np.int64(aut.n_states)
+        key = aut.src[ids].astype(np.int64) * n + aut.dst[ids]
+        ev = aut.ev[ids]
+        order = np.lexsort((ev, aut.controllable_mask[ev], key))
+        self.n = n
+        self.key = key[order]
+        self.ev = ev[order]
+
+    def cycle(self, states: list[int]) -> Cycle:
+        a = np.asarray(states, dtype=np.int64)
+        k = a * self.n + np.roll(a, -1)
+        lo = np.searchsorted(self.key, k, "left")
+        hi = np.searchsorted(self.key, k, "right")
+        if not bool((hi > lo).all()):
+            raise ValueError("not a cycle of the graph")
+        return Cycle(tuple(states), tuple(self.ev[lo].tolist()), math.prod((hi - lo).tolist()))
+
+    def has_cycle(self, states: tuple[int, ...]) -> bool:
+        a = np.asarray(states, dtype=np.int64)
+        k = a * self.n + np.roll(a, -1)
+        lo = np.searchsorted(self.key, k, "left")
+        return bool((lo < self.key.size).all() and (self.key[np.minimum(lo, self.key.size - 1)]
+                                                    == k).all())
 
 
 class _Budget:
@@ -226,6 +252,36 @@ def _johnson(
                     bmap.setdefault(w, set()).add(v)
 
 
+def _bounded(
+    start: int, nbrs: Callable[[int], list[int]], allowed: set[int], rank: IntArray,
+    max_length: int, budget: _Budget,
+) -> Iterator[list[int] | None]:
+    """Elementary cycles of at most ``max_length`` states whose lowest-ranked state is
+    ``start``: a depth-bounded DFS that only enters states ranked above ``start``."""
+    r0 = int(rank[start])
+    path = [start]
+    on_path = {start}
+    stack = [iter(nbrs(start))]
+    while stack:
+        advanced = False
+        for w in stack[-1]:
+            if not budget.spend():
+                yield None
+                return
+            if w == start:
+                yield path[:]
+            elif (len(path) < max_length and w in allowed and w not in on_path
+                  and int(rank[w]) > r0):
+                path.append(w)
+                on_path.add(w)
+                stack.append(iter(nbrs(w)))
+                advanced = True
+                break
+        if not advanced:
+            stack.pop()
+            on_path.discard(path.pop())
+
+
 def elementary_cycles(
     aut: Automaton,
     *,
@@ -233,13 +289,19 @@ def elementary_cycles(
     edge_mask: BoolArray | None = None,
     max_cycles: int | None = DEFAULT_MAX_CYCLES,
     budget: int | None = DEFAULT_BUDGET,
+    max_length: int | None = None,
+    rank: IntArray | None = None,
+    components: list[IntArray] | None = None,
 ) -> CycleEnumeration:
-    """Elementary cycles (Johnson 1975) of the automaton's graph.
+    """Elementary cycles of the automaton's graph, each listed once.
 
     ``node_mask``/``edge_mask`` restrict the states and transitions considered;
     ``max_cycles`` and ``budget`` (edge visits) bound the enumeration — the result says
-    whether it is complete and, if not, which bound stopped it.  Each cycle is listed
-    once, beginning at its smallest state.
+    whether it is complete and, if not, which bound stopped it.  With ``max_length``
+    only cycles of at most that many states are enumerated (shortest-first in spirit:
+    a depth-bounded search from each state in ``rank`` order, default index order),
+    which keeps large graphs to short, readable cycles; without it, Johnson (1975).
+    ``components``: the non-trivial SCCs of the restricted graph, when already known.
     """
     n = aut.n_states
     nmask = np.ones(n, dtype=bool) if node_mask is None else node_mask
@@ -247,37 +309,65 @@ def elementary_cycles(
     if edge_mask is not None:
         emask &= edge_mask
     nbrs = _Neighbours(aut, nmask, emask)
+    hops = _Hops(aut, emask)
     bud = _Budget(budget if budget is not None else 1 << 62)
     found: list[Cycle] = []
-    pending = [set(c.tolist()) for c in nontrivial_sccs(aut, emask)]
+
+    def done(complete: bool, bound: str | None) -> CycleEnumeration:
+        found.sort(key=lambda c: (len(c.states), c.key()))
+        return CycleEnumeration(found, complete, bound)
+
+    out_of_budget = f"work budget of {budget} edge visits"
+    comps = nontrivial_sccs(aut, emask) if components is None else components
+    if max_length is not None:
+        order = np.arange(n) if rank is None else rank
+        for ci, comp_arr in enumerate(comps):
+            comp = set(comp_arr.tolist())
+            roots = comp_arr[np.argsort(order[comp_arr], kind="stable")].tolist()
+            for ri, root in enumerate(roots):
+                for cyc in _bounded(root, nbrs, comp, order, max_length, bud):
+                    if cyc is None:
+                        return done(False, out_of_budget)
+                    found.append(hops.cycle(cyc))
+                    if max_cycles is not None and len(found) >= max_cycles:
+                        last = ci == len(comps) - 1 and ri == len(roots) - 1
+                        return done(last, None if last else f"{max_cycles} cycles")
+        return done(True, None) if max_length >= n else done(
+            False, f"cycles of at most {max_length} states")
+    pending = [set(c.tolist()) for c in comps]
     while pending:
         comp = pending.pop()
         start = min(comp)
         for cyc in _johnson(start, nbrs, comp, bud):
             if cyc is None:
-                found.sort(key=lambda c: (len(c.states), c.key()))
-                return CycleEnumeration(found, False, f"work budget of {budget} edge visits")
-            found.append(_make_cycle(aut, cyc, emask))
+                return done(False, out_of_budget)
+            found.append(hops.cycle(cyc))
             if max_cycles is not None and len(found) >= max_cycles:
                 more = _has_more(pending, comp, start, nbrs)
-                found.sort(key=lambda c: (len(c.states), c.key()))
-                return CycleEnumeration(found, not more,
-                                        f"{max_cycles} cycles" if more else None)
+                return done(not more, f"{max_cycles} cycles" if more else None)
         comp.discard(start)
-        pending.extend(_sub_sccs(comp, nbrs))
-    found.sort(key=lambda c: (len(c.states), c.key()))
-    return CycleEnumeration(found, True)
+        subs = _sub_sccs(comp, nbrs, bud)
+        if subs is None:
+            return done(False, out_of_budget)
+        pending.extend(subs)
+    return done(True, None)
 
 
 def _has_more(pending: list[set[int]], comp: set[int], start: int,
               nbrs: Callable[[int], list[int]]) -> bool:
     # Conservative: anything left to search may hold more cycles.
     rest = set(comp) - {start}
-    return bool(pending) or bool(_sub_sccs(rest, nbrs))
+    return bool(pending) or _sub_sccs(rest, nbrs, _Budget(1 << 62)) != []
 
 
-def _sub_sccs(nodes: set[int], nbrs: Callable[[int], list[int]]) -> list[set[int]]:
-    """Non-trivial SCCs of the subgraph induced by ``nodes`` (iterative Tarjan)."""
+def _sub_sccs(nodes: set[int], nbrs: Callable[[int], list[int]],
+              budget: _Budget) -> list[set[int]] | None:
+    """Non-trivial SCCs of the subgraph induced by ``nodes`` (iterative Tarjan).
+
+    The work is charged to ``budget``; None when it runs out.
+    """
+    if not budget.spend(len(nodes)):
+        return None
     index: dict[int, int] = {}
     low: dict[int, int] = {}
     on_stack: set[int] = set()
@@ -296,6 +386,8 @@ def _sub_sccs(nodes: set[int], nbrs: Callable[[int], list[int]]) -> list[set[int
             v, it = work[-1]
             pushed = False
             for w in it:
+                if not budget.spend():
+                    return None
                 if w not in index:
                     index[w] = low[w] = counter
                     counter += 1
@@ -383,21 +475,41 @@ def progress_masks(aut: Automaton, progress: Progress | None) -> tuple[BoolArray
     return pstate, pevent, source
 
 
-def _shortest_cycle_through(aut: Automaton, v: int, comp: IntArray,
-                            emask: BoolArray) -> list[int]:
-    """States of a shortest cycle through ``v`` inside the component ``comp``."""
-    inside = np.zeros(aut.n_states, dtype=bool)
-    inside[comp] = True
-    m = emask & inside[aut.src] & inside[aut.dst]
-    g = _edge_graph(aut, m)
-    dist, pred = csgraph.shortest_path(g, method="D", unweighted=True, indices=v,
+def _shortest_cycle_through(aut: Automaton, v: int, emask: BoolArray,
+                            graph: sp.csr_matrix | None) -> list[int]:
+    """States of a shortest cycle through ``v`` using only transitions in ``emask``.
+
+    A path from v that leaves v's SCC cannot come back, so a search over the whole
+    restricted graph stays correct.  Small searches run in Python over the CSR rows;
+    ``graph`` (the restricted CSR) switches to scipy's breadth-first search in C.
+    """
+    if graph is None:
+        parent = {v: -1}
+        frontier = [v]
+        while frontier:
+            nxt = []
+            for u in frontier:
+                lo, hi = int(aut.indptr[u]), int(aut.indptr[u + 1])
+                for w in aut.dst[lo:hi][emask[lo:hi]].tolist():
+                    if w == v:
+                        seq = [u]
+                        while seq[-1] != v:
+                            seq.append(parent[seq[-1]])
+                        seq.reverse()
+                        return seq
+                    if w not in parent:
+                        parent[w] = u
+                        nxt.append(w)
+            frontier = nxt
+        raise ValueError("no cycle through the state")
+    dist, pred = csgraph.shortest_path(graph, method="D", unweighted=True, indices=v,
                                        return_predecessors=True)
-    depth = np.where(np.isfinite(dist), dist, -1).astype(np.int64)
-    # Closing transitions u -> v with u reached; pick the shallowest u.
-    closers = np.flatnonzero(m & (aut.dst == v))
-    us = aut.src[closers]
-    us = us[depth[us] >= 0]
-    u = int(us[np.argmin(depth[us])])
+    lo_hi = aut.reverse_csr()
+    into = lo_hi[1][lo_hi[0][v]:lo_hi[0][v + 1]]
+    into = into[emask[into]]
+    us = aut.src[into]
+    us = us[np.isfinite(dist[us])]
+    u = int(us[np.argmin(dist[us])])
     seq = [u]
     while seq[-1] != v:
         seq.append(int(pred[seq[-1]]))
@@ -405,18 +517,28 @@ def _shortest_cycle_through(aut: Automaton, v: int, comp: IntArray,
     return seq
 
 
+AUTO_JOHNSON_LIMIT = 2000  # states in livelock regions up to which Johnson lists all cycles
+AUTO_MAX_LENGTH = 16  # beyond that, cycles of at most this many states are listed
+
+
 def livelocks(
     aut: Automaton,
     progress: Progress | None = None,
     *,
+    reachable_sccs: list[IntArray] | None = None,
     max_cycles: int | None = DEFAULT_MAX_CYCLES,
     budget: int | None = DEFAULT_BUDGET,
+    max_length: int | None | str = "auto",
 ) -> LivelockReport:
     """Reachable non-progress cycles (livelocks), each as a lasso with its attributes.
 
     ``progress=None`` uses what the automaton declares; if it declares nothing, visiting
     a marked state counts as progress, and the report counts the reachable cycles that
-    were therefore not flagged.
+    were therefore not flagged.  Existence is exact; the listing is bounded by
+    ``max_cycles``, ``budget`` and ``max_length`` (``"auto"``: every elementary cycle
+    when the livelock regions hold at most 2,000 states, else cycles of at most 16
+    states, nearest to the initial state first).  ``reachable_sccs``: the non-trivial
+    SCCs of the reachable part, when the caller has them.
     """
     pstate, pevent, source = progress_masks(aut, progress)
     reach = reachable_mask(aut)
@@ -425,58 +547,61 @@ def livelocks(
     regions = nontrivial_sccs(aut, emask, within=nodes)
     paths = shortest_paths(aut)
     rank = paths.rank
+    region_states = sum(int(c.size) for c in regions)
+    if max_length == "auto":
+        max_length = None if region_states <= AUTO_JOHNSON_LIMIT else AUTO_MAX_LENGTH
+    assert max_length is None or isinstance(max_length, int)
 
     def lasso(c: Cycle) -> Livelock:
-        entry = min(c.states, key=lambda q: int(rank[q]))
+        st = np.asarray(c.states)
+        entry = int(st[np.argmin(rank[st])])
         rc = c.rotated_to(entry)
-        unc = all(not aut.controllable_mask[e] for e in rc.events)
         return Livelock(
             prefix=tuple(paths.event_path(entry)),
             cycle=rc,
-            through_marked=bool(aut.marked_mask[list(rc.states)].any()),
-            uncontrollable=unc,
+            through_marked=bool(aut.marked_mask[st].any()),
+            uncontrollable=not bool(aut.controllable_mask[list(rc.events)].any()),
         )
 
+    hops = _Hops(aut, emask)
     found: dict[tuple[int, ...], Livelock] = {}
-    for comp in regions:
+    graph = None
+    witness_regions = regions if max_cycles is None else regions[:max_cycles]
+    for comp in witness_regions:
         entry = int(comp[np.argmin(rank[comp])])
-        cyc = _make_cycle(aut, _shortest_cycle_through(aut, entry, comp, emask), emask)
+        if comp.size > 5000 and graph is None:
+            graph = _edge_graph(aut, emask)
+        cyc = hops.cycle(_shortest_cycle_through(aut, entry, emask,
+                                                 graph if comp.size > 5000 else None))
         found.setdefault(cyc.key(), lasso(cyc))
-    enum = elementary_cycles(aut, node_mask=nodes, edge_mask=emask,
-                             max_cycles=max_cycles, budget=budget)
+    enum = elementary_cycles(aut, node_mask=nodes, edge_mask=emask, max_cycles=max_cycles,
+                             budget=budget, max_length=max_length, rank=rank,
+                             components=regions)
     for c in enum.cycles:
         found.setdefault(c.key(), lasso(c))
     ordered = sorted(found.values(),
                      key=lambda lv: (len(lv.cycle.states), len(lv.prefix), lv.cycle.key()))
+    complete = enum.complete and len(witness_regions) == len(regions)
 
     # Cycles that were not flagged because they make progress.
     excluded, excl_complete, excl_bound = 0, True, None
     if pstate.any() or pevent.any():
-        full = elementary_cycles(aut, node_mask=reach, max_cycles=max_cycles, budget=budget)
-        excluded = sum(1 for c in full.cycles if c.key() not in found and
-                       not _is_non_progress(aut, c, nodes, emask))
+        full = elementary_cycles(aut, node_mask=reach, max_cycles=max_cycles, budget=budget,
+                                 max_length=max_length, rank=rank,
+                                 components=reachable_sccs)
+        excluded = sum(1 for c in full.cycles
+                       if not (nodes[list(c.states)].all() and hops.has_cycle(c.states)))
         excl_complete, excl_bound = full.complete, full.bound
     return LivelockReport(
         livelocks=ordered,
         regions=regions,
-        complete=enum.complete,
+        complete=complete,
         bound=enum.bound,
         progress_source=source,
         excluded_cycles=excluded,
         excluded_complete=excl_complete,
         excluded_bound=excl_bound,
     )
-
-
-def _is_non_progress(aut: Automaton, c: Cycle, nodes: BoolArray, emask: BoolArray) -> bool:
-    if not nodes[list(c.states)].all():
-        return False
-    for i, a in enumerate(c.states):
-        b = c.states[(i + 1) % len(c.states)]
-        lo, hi = int(aut.indptr[a]), int(aut.indptr[a + 1])
-        if not (emask[lo:hi] & (aut.dst[lo:hi] == b)).any():
-            return False
-    return True
 
 
 def scc_names(aut: Automaton, comps: list[IntArray]) -> list[list[str]]:

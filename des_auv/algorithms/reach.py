@@ -140,6 +140,7 @@ def subautomaton(aut: Automaton, keep: BoolArray, name: str | None = None) -> Au
         progress=_restrict_progress(aut, keep),
         meta=aut.meta,
         check_names=False,
+        trusted=True,  # a renumbering that keeps order: still sorted and deterministic
     )
 
 

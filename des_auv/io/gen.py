@@ -17,6 +17,7 @@ integers through a dict, which keeps a million-state file to a few seconds.
 from __future__ import annotations
 
 import re
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -29,8 +30,8 @@ __all__ = ["parse_gen", "read_gen", "generate_gen", "write_gen", "faudes_symbol_
 _TOKEN = re.compile(
     r"""(?P<ws>\s+)
       |(?P<comment>%[^\n]*)
-      |"(?P<str>[^"]*)"
-      |(?P<bad_str>"[^"]*\Z)
+      |"(?P<str>[^"\n]*)"
+      |(?P<bad_str>"[^"\n]*)
       |<(?P<close>/)?(?P<tag>[A-Za-z_][\w.]*)(?P<attrs>(?:\s+[\w.]+\s*=\s*"[^"]*")*)\s*(?P<empty>/)?>
       |(?P<word>[^\s"<]+)
       |(?P<other><)
@@ -38,7 +39,6 @@ _TOKEN = re.compile(
     re.VERBOSE,
 )
 _ATTR = re.compile(r'([\w.]+)\s*=\s*"([^"]*)"')
-_PLAIN_SECTION = re.compile(r'["%<+]')
 _SYMBOL_OK = re.compile(r"[!-~]+")  # printable ASCII, no space
 
 
@@ -61,9 +61,13 @@ class _Tok:
 
 
 class _Scanner:
-    def __init__(self, text: str, path: str) -> None:
+    def __init__(self, text: str, path: str, raw: bytes | None = None) -> None:
         self.text = text
         self.path = path
+        # For ASCII text, character and byte offsets agree: sections can be sliced as bytes.
+        if raw is None and text.isascii():
+            raw = text.encode("ascii")
+        self.raw = raw
         self.pos = 0
         self._peeked: _Tok | None = None
 
@@ -117,6 +121,16 @@ class _Scanner:
             raise self.fail(t.pos, f"expected <{name}>, found {t.describe()}")
         return t
 
+    def section_bytes(self, name: str) -> tuple[bytes, int] | None:
+        """Like :meth:`section_text`, as UTF-8 bytes (sliced without a copy of the text)."""
+        got = self.section_text(name)
+        if got is None:
+            return None
+        body, start = got
+        if self.raw is not None:
+            return self.raw[start:start + len(body)], start
+        return body.encode("utf-8"), start
+
     def section_text(self, name: str) -> tuple[str, int] | None:
         """If the open section ``name`` holds plain tokens only, consume it whole."""
         assert self._peeked is None
@@ -124,7 +138,7 @@ class _Scanner:
         if end < 0:
             return None
         body = self.text[self.pos:end]
-        if _PLAIN_SECTION.search(body):
+        if any(ch in body for ch in '"%<+'):
             return None
         start = self.pos
         self.pos = end + len(name) + 3
@@ -139,9 +153,20 @@ def _state_name(t: _Tok, sc: _Scanner) -> str:
     raise sc.fail(t.pos, f"expected a state, found {t.describe()}")
 
 
-def parse_gen(text: str, path: str = "<gen>") -> Automaton:
-    """Parse libFAUDES token-format text into an :class:`Automaton`."""
-    sc = _Scanner(text, path)
+def parse_gen(text: str, path: str = "<gen>", raw: bytes | None = None) -> Automaton:
+    """Parse libFAUDES token-format text into an :class:`Automaton`.
+
+    ``raw``: the same text as ASCII bytes, when the caller has them (saves a copy).
+    """
+    try:
+        return _parse_gen(text, path, raw)
+    finally:
+        _KEY_CACHE.clear()
+        _TABLE_CACHE.clear()
+
+
+def _parse_gen(text: str, path: str, raw: bytes | None) -> Automaton:
+    sc = _Scanner(text, path, raw)
     head = sc.expect_begin("Generator")
     if head.kind == "empty":
         raise sc.fail(head.pos, "empty <Generator/>: no states")
@@ -195,7 +220,9 @@ def parse_gen(text: str, path: str = "<gen>") -> Automaton:
     if st.kind == "begin":
         plain = sc.section_text("States")
         if plain is not None:
-            names = [str(int(w)) if w.isdigit() else w for w in plain[0].split()]
+            names = plain[0].split()
+            if any(map(str.isdigit, names)):
+                names = [str(int(w)) if w.isdigit() else w for w in names]
         else:
             while True:
                 t = sc.next()
@@ -217,27 +244,50 @@ def parse_gen(text: str, path: str = "<gen>") -> Automaton:
                 if t.kind == "opt" or t.kind == "begin":
                     raise sc.fail(t.pos, f"state attributes are not supported ({t.describe()})")
                 names.append(_state_name(t, sc))
-    sidx: dict[str, int] = {}
-    for i, nm in enumerate(names):
-        if nm in sidx:
-            raise sc.fail(st.pos, f"duplicate state name {nm!r} in <States>")
-        sidx[nm] = i
+    if len(set(names)) != len(names):
+        seen: set[str] = set()
+        for nm in names:
+            if nm in seen:
+                raise sc.fail(st.pos, f"duplicate state name {nm!r} in <States>")
+            seen.add(nm)
+    lazy: dict[str, dict[str, int]] = {}
+
+    def state_index() -> dict[str, int]:
+        if "s" not in lazy:
+            lazy["s"] = {nm: i for i, nm in enumerate(names)}
+        return lazy["s"]
 
     # Transitions
     tr = sc.expect_begin("TransRel")
     src = dst = ev = np.empty(0, dtype=np.int32)
     if tr.kind == "begin":
-        fast = _fast_transitions(sc, sidx, eidx)
+        fast = _fast_transitions(sc, names, events)
         if fast is not None:
             src, ev, dst = fast
         else:
-            src, ev, dst = _slow_transitions(sc, sidx, eidx)
+            src, ev, dst = _slow_transitions(sc, state_index(), eidx)
 
     def state_list(section: str) -> list[tuple[int, int]]:
         s = sc.expect_begin(section)
         out: list[tuple[int, int]] = []
         if s.kind == "empty":
             return out
+        plain = sc.section_text(section)
+        if plain is not None:
+            toks = [str(int(w)) if w.isdigit() else w for w in plain[0].split()]
+            if len(toks) <= 16:  # a handful (the initial state): list.index runs in C
+                try:
+                    return [(names.index(t), plain[1]) for t in toks]
+                except ValueError:
+                    pass
+            else:
+                keys, qkeys = _keys_for(names), _keys_for(toks)
+                found = (_table_for(keys).find(qkeys) if keys is not None and qkeys is not None
+                         else None)
+                if found is not None:
+                    return [(i, plain[1]) for i in found.tolist()]
+            sc.pos = plain[1]  # unknown name: read token by token to name it
+        sidx = state_index()
         while True:
             t = sc.next()
             if t.kind == "end":
@@ -295,25 +345,232 @@ def _skip_section(sc: _Scanner, begin: _Tok) -> None:
             depth -= 1
 
 
+_CHUNK = 1 << 22  # 4 MiB: temporaries stay in cache and need no fresh pages
+_WS_BYTE = re.compile(rb"\s")
+
+
+def _iter_token_keys(buf: bytes) -> Iterator[np.ndarray | None]:
+    """The tokens of ``buf``, a few MiB at a time, as rows of uint64 words (see
+    :func:`_chunk_keys`); None for a chunk with stray control characters."""
+    pos, n = 0, len(buf)
+    while pos < n:
+        end = min(pos + _CHUNK, n)
+        if end < n:  # move the cut to white space so no token is split
+            m = _WS_BYTE.search(buf, end)
+            end = m.start() if m else n
+        yield _chunk_keys(np.frombuffer(buf, dtype=np.uint8, count=end - pos, offset=pos))
+        pos = end
+
+
+def _widen(rows: np.ndarray, width: int) -> np.ndarray:
+    if rows.shape[1] >= width:
+        return rows
+    return np.pad(rows, ((0, 0), (0, width - rows.shape[1])))
+
+
+def _token_keys(buf: bytes) -> np.ndarray | None:
+    """Each white-space separated token of ``buf`` as a row of little-endian uint64 words."""
+    parts: list[np.ndarray] = []
+    for part in _iter_token_keys(buf):
+        if part is None:
+            return None
+        parts.append(part)
+    if not parts:
+        return np.empty((0, 1), dtype="<u8")
+    width = max(p.shape[1] for p in parts)
+    return np.concatenate([_widen(p, width) for p in parts])
+
+
+def _chunk_keys(u: np.ndarray) -> np.ndarray | None:
+    ws = u <= 32
+    # Control characters other than white space: (u - 14) wraps below 18 for 14..31.
+    if np.count_nonzero(u < 9) or np.count_nonzero((u - np.uint8(14)) < 18):
+        return None
+    edges = np.flatnonzero(ws[1:] != ws[:-1])
+    starts = edges[ws[edges]] + 1  # white space followed by a token
+    ends = edges[~ws[edges]] + 1  # a token followed by white space
+    if u.size and not ws[0]:
+        starts = np.concatenate(([0], starts))
+    if u.size and not ws[-1]:
+        ends = np.concatenate((ends, [u.size]))
+    if starts.size == 0:
+        return np.empty((0, 1), dtype="<u8")
+    lens = ends - starts
+    width = ((int(lens.max()) + 7) // 8) * 8
+    padded = np.concatenate((u, np.zeros(width, dtype=np.uint8)))
+    rows = np.lib.stride_tricks.sliding_window_view(padded, width)[starts]
+    words = np.ascontiguousarray(rows).view("<u8")
+    # Zero the bytes past each token's end (little-endian: low bytes come first).
+    for k in range(words.shape[1]):
+        words[:, k] &= _BYTE_MASKS[np.clip(lens - 8 * k, 0, 8)]
+    return words
+
+
+_BYTE_MASKS = np.array([(1 << (8 * i)) - 1 for i in range(9)], dtype="<u8")
+
+
+_MIX = np.uint64(0x9E3779B97F4A7C15)
+
+
+def _hash_rows(rows: np.ndarray, bits: int) -> np.ndarray:
+    h = np.zeros(rows.shape[0], dtype=np.uint64)
+    with np.errstate(over="ignore"):
+        for j in range(rows.shape[1]):
+            h = (h ^ rows[:, j]) * _MIX
+            h ^= h >> np.uint64(29)
+        return (h * _MIX) >> np.uint64(64 - bits)
+
+
+_SLOT = np.dtype([("word", "<u8"), ("row", "<i8")])
+
+
+class _KeyTable:
+    """Row index of unique uint64-word keys: a vectorised open-addressing hash table.
+
+    Linear probing, with every pending key placed or probed at once per round, so the
+    cost is a few long gathers rather than a Python loop over keys.  Each slot holds
+    the key's first word beside its row, so a probe costs one cache line.
+    """
+
+    def __init__(self, keys: np.ndarray) -> None:
+        self.keys = keys
+        n = keys.shape[0]
+        self.bits = max(4, int(n).bit_length() + 1)
+        self.mask = np.int64((1 << self.bits) - 1)
+        slots = np.zeros(1 << self.bits, dtype=_SLOT)
+        slots["row"] = -1
+        rows = slots["row"]
+        pos = _hash_rows(keys, self.bits).astype(np.int64)
+        pending = np.arange(n)
+        while pending.size:
+            p = pos[pending]
+            free = rows[p] < 0
+            cand, cpos = pending[free], p[free]
+            rows[cpos] = cand  # where several claim one slot, one of them wins ...
+            won = np.zeros(n, dtype=bool)
+            won[cand[rows[cpos] == cand]] = True  # ... and the others see it
+            pending = pending[~won[pending]]
+            pos[pending] = (pos[pending] + 1) & self.mask
+        used = rows >= 0
+        slots["word"][used] = keys[rows[used], 0]
+        self.slots = slots
+
+    def find(self, query: np.ndarray) -> np.ndarray | None:
+        """Index of each query row, or None if one is not in the table."""
+        w = self.keys.shape[1]
+        if query.shape[1] > w:
+            if query[:, w:].any():
+                return None  # longer than every key
+            query = query[:, :w]
+        query = _widen(query, w)
+        m = query.shape[0]
+        out = np.empty(m, dtype=np.int32)
+        if self.keys.shape[0] == 0:
+            return None if m else out
+        step = 1 << 19
+        for lo in range(0, m, step):  # in slices: the temporaries stay small and warm
+            q = query[lo:lo + step]
+            qpos = _hash_rows(q, self.bits).astype(np.int64)
+            todo = np.arange(q.shape[0])
+            while todo.size:
+                rec = self.slots[qpos[todo]]
+                row = rec["row"]
+                if (row < 0).any():
+                    return None  # an empty slot: that key is not in the table
+                hit = rec["word"] == q[todo, 0]
+                if w > 1:
+                    hit[hit] = (self.keys[row[hit], 1:] == q[todo[hit], 1:]).all(axis=1)
+                out[lo + todo[hit]] = row[hit]
+                todo = todo[~hit]
+                qpos[todo] = (qpos[todo] + 1) & self.mask
+        return out
+
+
+_TABLE_CACHE: dict[int, tuple[np.ndarray, _KeyTable]] = {}
+
+
+def _table_for(keys: np.ndarray) -> _KeyTable:
+    """One hash table per key array (the state names are looked up more than once)."""
+    hit = _TABLE_CACHE.get(id(keys))
+    if hit is not None and hit[0] is keys:
+        return hit[1]
+    table = _KeyTable(keys)
+    _TABLE_CACHE[id(keys)] = (keys, table)
+    return table
+
+
+_KEY_CACHE: dict[int, tuple[list[str], np.ndarray | None]] = {}
+
+
+def _keys_for(names: list[str]) -> np.ndarray | None:
+    """Token keys of a list of names, remembered while one file is parsed."""
+    hit = _KEY_CACHE.get(id(names))
+    if hit is not None and hit[0] is names:
+        return hit[1]
+    keys = _token_keys(" ".join(names).encode("utf-8"))
+    _KEY_CACHE[id(names)] = (names, keys)  # cleared when the parse ends
+    return keys
+
+
 def _fast_transitions(
-    sc: _Scanner, sidx: dict[str, int], eidx: dict[str, int]
+    sc: _Scanner, names: list[str], events: list[Event]
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """<TransRel> without a Python object per token: chunks of token keys are looked up
+    in hash tables of the state and event names as they come."""
     saved = sc.pos
-    plain = sc.section_text("TransRel")
+    plain = sc.section_bytes("TransRel")
     if plain is None:
         return None
-    toks = plain[0].split()
-    m = len(toks) // 3
-    try:
-        if len(toks) % 3:
-            raise KeyError
-        src = np.fromiter(map(sidx.__getitem__, toks[0::3]), dtype=np.int32, count=m)
-        ev = np.fromiter(map(eidx.__getitem__, toks[1::3]), dtype=np.int32, count=m)
-        dst = np.fromiter(map(sidx.__getitem__, toks[2::3]), dtype=np.int32, count=m)
-    except KeyError:
-        sc.pos = saved  # let the token-by-token reader find and name the culprit
+    state_keys = _keys_for(names) if names else None
+    event_keys = _keys_for([e.name for e in events]) if events else None
+    if state_keys is None or event_keys is None:
+        sc.pos = saved
         return None
-    return src, ev, dst
+    states, evs = _table_for(state_keys), _table_for(event_keys)
+    out: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
+    carry = np.empty((0, 1), dtype="<u8")
+    for keys in _iter_token_keys(plain[0]):
+        if keys is None:
+            sc.pos = saved
+            return None
+        if carry.shape[0]:
+            w = max(carry.shape[1], keys.shape[1])
+            keys = np.concatenate((_widen(carry, w), _widen(keys, w)))
+        usable = keys.shape[0] // 3 * 3
+        carry = keys[usable:]
+        tri = keys[:usable].reshape(-1, 3, keys.shape[1])
+        src = _find_runs(states, tri[:, 0])
+        ev = evs.find(tri[:, 1])
+        dst = states.find(tri[:, 2])
+        if src is None or ev is None or dst is None:
+            sc.pos = saved  # let the token-by-token reader find and name the culprit
+            return None
+        out.append((src, ev, dst))
+    if carry.shape[0]:
+        sc.pos = saved  # a dangling part of a transition
+        return None
+    if not out:
+        return _empty3()
+    return (np.concatenate([o[0] for o in out]), np.concatenate([o[1] for o in out]),
+            np.concatenate([o[2] for o in out]))
+
+
+def _find_runs(table: _KeyTable, query: np.ndarray) -> np.ndarray | None:
+    """:meth:`_KeyTable.find`, looking up each run of equal rows once (sources come
+    grouped in the files libFAUDES and we write)."""
+    if query.shape[0] < 2:
+        return table.find(query)
+    head = np.ones(query.shape[0], dtype=bool)
+    head[1:] = (query[1:] != query[:-1]).any(axis=1)
+    found = table.find(query[head])
+    if found is None:
+        return None
+    return found[np.cumsum(head) - 1]
+
+
+def _empty3() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    e = np.empty(0, dtype=np.int32)
+    return e, e, e
 
 
 def _slow_transitions(
@@ -334,7 +591,7 @@ def _slow_transitions(
         if t.kind == "opt":
             continue  # a transition attribute: not carried
         if t.kind in ("begin", "empty"):
-            raise sc.fail(t.pos, f"transition attributes are not supported ({t.describe()})")
+            raise sc.fail(t.pos, f"expected </TransRel>, found {t.describe()}")
         e, d = sc.next(), sc.next()
         for tok in (e, d):
             if tok.kind not in ("word", "str"):
@@ -357,12 +614,13 @@ def _slow_transitions(
 def read_gen(path: str | Path) -> Automaton:
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
+        data = p.read_bytes()
+        text = data.decode("utf-8")
     except OSError as exc:
         raise SpecError(str(path), None, f"cannot read: {exc.strerror}") from None
     except UnicodeDecodeError:
         raise SpecError(str(path), None, "not UTF-8 text") from None
-    return parse_gen(text, str(path))
+    return parse_gen(text, str(path), raw=data if data.isascii() else None)
 
 
 def faudes_symbol_ok(name: str) -> bool:

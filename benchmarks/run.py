@@ -1,0 +1,158 @@
+"""des-auv benchmarks: `make bench` (or `python benchmarks/run.py [--quick] [NAME ...]`).
+
+Each benchmark prints a table and writes benchmarks/results/NAME.json.  libFAUDES
+(`pip install faudes`) is measured in the same run, in a subprocess, when installed.
+Figures and the commands that reproduce them are recorded in docs/performance.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+sys.path.insert(0, str(HERE.parent))
+
+from random_automata import random_automaton  # noqa: E402
+
+import des_auv  # noqa: E402
+from des_auv.algorithms.reach import _forward_graph  # noqa: E402,F401
+
+RESULTS = HERE / "results"
+
+
+def _best(fn: Any, repeat: int = 3) -> float:
+    best = float("inf")
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t)
+    return best
+
+
+def _faudes_available() -> bool:
+    try:
+        import faudes  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def _run_child(code: str, timeout: float = 900) -> dict[str, Any]:
+    """Run python code in a fresh process; it prints one JSON line last."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=timeout, check=True)
+    data: dict[str, Any] = json.loads(out.stdout.strip().splitlines()[-1])
+    after = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    data.setdefault("child_maxrss_mb", max(after, before) / 1024)
+    return data
+
+
+def bench_trim(n: int) -> dict[str, Any]:
+    """Issue 2: load + trim of a random automaton written as .gen, against libFAUDES."""
+    tmp = Path(tempfile.mkdtemp(prefix="desauv-bench-"))
+    gen = tmp / f"random{n}.gen"
+    a = random_automaton(n)
+    des_auv.save(a, gen)
+    res: dict[str, Any] = {"states": n, "events": 8, "transitions": a.n_transitions,
+                           "file_mb": round(gen.stat().st_size / 2**20, 1)}
+    ours = _run_child(f"""
+import json, time, des_auv
+t0 = time.perf_counter(); a = des_auv.load({str(gen)!r}); t1 = time.perf_counter()
+b = des_auv.trim(a); t2 = time.perf_counter()
+print(json.dumps({{"load_s": t1 - t0, "trim_s": t2 - t1, "trimmed_states": b.n_states}}))
+""")
+    res["ours_load_s"], res["ours_trim_s"] = ours["load_s"], ours["trim_s"]
+    res["ours_load_trim_s"] = ours["load_s"] + ours["trim_s"]
+    res["trimmed_states"] = ours["trimmed_states"]
+
+    # Trim alone against a bare scipy.sparse.csgraph BFS forward plus backward.
+    import numpy as np
+    import scipy.sparse as sp
+    from scipy.sparse import csgraph
+
+    def bare() -> None:
+        m = a.n_states
+        g = sp.csr_matrix((np.ones(a.n_transitions, np.int8), a.dst, a.indptr), shape=(m, m))
+        fwd = csgraph.breadth_first_order(g, a.initial_index, return_predecessors=False)
+        back = g.T.tocsr()
+        marked = np.flatnonzero(a.marked_mask)
+        ind = np.concatenate([back.indptr, [back.indptr[-1] + marked.size]])
+        g2 = sp.csr_matrix((np.ones(back.nnz + marked.size, np.int8),
+                            np.concatenate([back.indices, marked]), ind), shape=(m + 1, m + 1))
+        bwd = csgraph.breadth_first_order(g2, m, return_predecessors=False)
+        keep = np.zeros(m + 1, bool)
+        keep[bwd] = True
+        keep2 = np.zeros(m, bool)
+        keep2[fwd] = True
+        _ = keep2 & keep[:m]
+
+    def ours_trim() -> None:
+        fresh = des_auv.Automaton.from_arrays(a.states, a.event_objects, a.src, a.ev, a.dst,
+                                              a.initial_index, a.marked_mask,
+                                              check_names=False)
+        des_auv.trim(fresh)
+
+    res["bare_bfs_s"] = _best(bare)
+    res["ours_trim_warm_s"] = _best(ours_trim)
+    res["trim_over_bare"] = res["ours_trim_warm_s"] / res["bare_bfs_s"]
+
+    # des-auv check on it, end to end (CLI), with peak memory.
+    t = time.perf_counter()
+    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    proc = subprocess.run([sys.executable, "-m", "des_auv", "check", str(gen), "--json"],
+                          capture_output=True, text=True)
+    res["check_cli_s"] = time.perf_counter() - t
+    res["check_exit"] = proc.returncode
+    after = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    res["check_peak_mb"] = max(before, after) / 1024
+
+    if _faudes_available():
+        fa = _run_child(f"""
+import json, time, faudes
+t0 = time.perf_counter(); g = faudes.System({str(gen)!r}); t1 = time.perf_counter()
+g.Trim(); t2 = time.perf_counter()
+print(json.dumps({{"load_s": t1 - t0, "trim_s": t2 - t1, "trimmed_states": g.Size()}}))
+""")
+        res["faudes_load_s"], res["faudes_trim_s"] = fa["load_s"], fa["trim_s"]
+        res["faudes_load_trim_s"] = fa["load_s"] + fa["trim_s"]
+        res["faudes_trimmed_states"] = fa["trimmed_states"]
+        res["speedup_vs_faudes"] = res["faudes_load_trim_s"] / res["ours_load_trim_s"]
+    gen.unlink()
+    return res
+
+
+BENCHMARKS = {
+    "trim": (lambda quick: bench_trim(50_000 if quick else 1_000_000)),
+}
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("names", nargs="*", help=f"benchmarks to run ({', '.join(BENCHMARKS)})")
+    ap.add_argument("--quick", action="store_true", help="small sizes (a smoke run)")
+    args = ap.parse_args()
+    RESULTS.mkdir(exist_ok=True)
+    for name in args.names or list(BENCHMARKS):
+        print(f"== {name}", flush=True)
+        res = BENCHMARKS[name](args.quick)
+        res["machine"] = f"{platform.machine()}, {platform.python_version()}"
+        for k, v in res.items():
+            print(f"  {k:<24} {v:.3f}" if isinstance(v, float) else f"  {k:<24} {v}")
+        suffix = "-quick" if args.quick else ""
+        (RESULTS / f"{name}{suffix}.json").write_text(json.dumps(res, indent=2) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
