@@ -19,16 +19,18 @@ $(STAMP): pyproject.toml
 
 demo: $(STAMP)
 	@mkdir -p out
-	$(PY) -m des_auv.demo out
+	$(PY) proofs/paper_claims.py --out out
+	@echo
+	@$(VENV)/bin/des-auv check specs/G.yaml || test $$? -eq 1  # exit 1: G fails, as the paper says
 
-test: $(STAMP)
+test: $(STAMP) lint
 	$(PY) -m pytest
 
 bench: $(STAMP)
 	$(PY) benchmarks/run.py
 
 lint: $(STAMP)
-	$(VENV)/bin/ruff check des_auv tests benchmarks
+	$(VENV)/bin/ruff check des_auv tests benchmarks proofs
 	$(VENV)/bin/mypy
 
 clean:

@@ -448,7 +448,7 @@ class Automaton:
             rptr = csc.indptr.astype(np.int64)
             cached = (_readonly(rptr), _readonly(order))
             self._cache["reverse_csr"] = cached
-        return cached  # type: ignore[no-any-return]
+        return cached
 
     # ------------------------------------------------------------------ derived values
     def with_changes(self, **changes: Any) -> Automaton:

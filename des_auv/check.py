@@ -44,7 +44,8 @@ def parse_progress(aut: Automaton, names: Iterable[str] | Progress | None) -> Pr
     """
     if names is None or isinstance(names, Progress):
         return names
-    evs, sts = set(), set()
+    evs: set[str] = set()
+    sts: set[str] = set()
     evnames = set(aut.events)
     for raw in names:
         nm = raw.strip()

@@ -22,8 +22,10 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 import scipy.sparse as sp
 from scipy.sparse import csgraph
 
@@ -253,7 +255,8 @@ def _johnson(
 
 
 def _bounded(
-    start: int, nbrs: Callable[[int], list[int]], allowed: set[int], rank: IntArray,
+    start: int, nbrs: Callable[[int], list[int]], allowed: set[int],
+    rank: npt.NDArray[np.integer[Any]],
     max_length: int, budget: _Budget,
 ) -> Iterator[list[int] | None]:
     """Elementary cycles of at most ``max_length`` states whose lowest-ranked state is
@@ -290,7 +293,7 @@ def elementary_cycles(
     max_cycles: int | None = DEFAULT_MAX_CYCLES,
     budget: int | None = DEFAULT_BUDGET,
     max_length: int | None = None,
-    rank: IntArray | None = None,
+    rank: npt.NDArray[np.integer[Any]] | None = None,
     components: list[IntArray] | None = None,
 ) -> CycleEnumeration:
     """Elementary cycles of the automaton's graph, each listed once.

@@ -14,6 +14,7 @@ they follow the BFS tree from q0.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -91,7 +92,7 @@ def reachable_mask(aut: Automaton) -> BoolArray:
                             aut.n_states)
         mask.setflags(write=False)
         aut._cache["reachable"] = mask
-    return mask  # type: ignore[no-any-return]
+    return mask
 
 
 def coreachable_mask(aut: Automaton, targets: BoolArray | None = None) -> BoolArray:
@@ -122,7 +123,7 @@ def subautomaton(aut: Automaton, keep: BoolArray, name: str | None = None) -> Au
     kept = np.flatnonzero(keep)
     if kept.size == aut.n_states:
         new_names: tuple[str, ...] | list[str] = names
-        labels = aut._state_labels
+        labels: Sequence[str | None] | None = aut._state_labels
     else:
         new_names = [names[i] for i in kept.tolist()]
         labels = (None if aut._state_labels is None
@@ -199,7 +200,7 @@ def shortest_paths(aut: Automaton) -> ShortestPaths:
                                                   directed=True, return_predecessors=True)
         cached = ShortestPaths(aut, order.astype(np.int64), pred.astype(np.int64))
         aut._cache["bfs_tree"] = cached
-    return cached  # type: ignore[no-any-return]
+    return cached
 
 
 class ShortestPaths:

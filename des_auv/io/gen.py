@@ -418,7 +418,8 @@ def _hash_rows(rows: np.ndarray, bits: int) -> np.ndarray:
         for j in range(rows.shape[1]):
             h = (h ^ rows[:, j]) * _MIX
             h ^= h >> np.uint64(29)
-        return (h * _MIX) >> np.uint64(64 - bits)
+        out: np.ndarray = (h * _MIX) >> np.uint64(64 - bits)
+        return out
 
 
 _SLOT = np.dtype([("word", "<u8"), ("row", "<i8")])
@@ -565,7 +566,8 @@ def _find_runs(table: _KeyTable, query: np.ndarray) -> np.ndarray | None:
     found = table.find(query[head])
     if found is None:
         return None
-    return found[np.cumsum(head) - 1]
+    out: np.ndarray = found[np.cumsum(head) - 1]
+    return out
 
 
 def _empty3() -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -264,15 +264,12 @@ def parse_spec(text: str, path: str = "<spec>") -> Automaton:
         return Automaton(states, events, triples, initial, marked, name=name,
                          progress=progress, meta=meta)
     except ValidationError as exc:
-        line = {
-            "state": lambda: _line_of(sseq, exc.index or 0),
-            "event": lambda: _line_of(eseq, exc.index or 0),
-            "transition": lambda: _line_of(tseq, exc.index or 0),
-            "initial": lambda: _line_of(doc, "initial"),
-            "marked": lambda: (_line_of(mseq, exc.index or 0) if mseq is not None
-                               else _line_of(doc, "marked")),
-            "progress": lambda: _line_of(doc, "progress"),
-        }.get(exc.kind, lambda: None)()
+        i = exc.index or 0
+        where: dict[str, Any] = {"state": (sseq, i), "event": (eseq, i),
+                                 "transition": (tseq, i), "initial": (doc, "initial"),
+                                 "marked": (mseq, i) if mseq is not None else (doc, "marked"),
+                                 "progress": (doc, "progress")}
+        line = _line_of(*where[exc.kind]) if exc.kind in where else None
         raise ctx.fail(line, exc.message) from None
 
 

@@ -1,0 +1,158 @@
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from des_auv.cli import main
+from tests.conftest import DATA, ROOT, SPECS
+
+GOOD = """\
+name: m
+states: [idle, busy]
+events:
+  - {id: a, controllable: true}
+  - b
+transitions:
+  - [idle, a, busy]
+  - [busy, b, idle]
+initial: idle
+marked: [idle]
+"""
+GEN = (DATA / "faudes_machine.gen").read_text()
+
+
+def run(capsys, *argv: str) -> tuple[int, str, str]:
+    rc = main(list(argv))
+    out, err = capsys.readouterr()
+    return rc, out, err
+
+
+def test_check_G_fails_with_exit_1_and_reports_the_cycle(capsys):
+    rc, out, _ = run(capsys, "check", str(SPECS / "G.yaml"))
+    assert rc == 1
+    assert "ε · (Σ12 Σ24 Σ41)^ω   S1 → S2 → S4 → S1" in out
+
+
+def test_check_json(capsys):
+    rc, out, _ = run(capsys, "check", str(SPECS / "G.yaml"), "--json")
+    assert rc == 1
+    j = json.loads(out)
+    for key in ("ok", "unreachable", "blocking", "deadlocks", "sccs", "livelocks"):
+        assert key in j
+    assert j["ok"] is False
+    assert {"prefix": [], "cycle": ["s12", "s24", "s41"], "states": ["S1", "S2", "S4", "S1"],
+            "through_marked": True, "uncontrollable": False} in j["livelocks"]
+
+
+def test_check_ok_exit_0(capsys):
+    rc, out, _ = run(capsys, "check", str(SPECS / "F.yaml"))
+    assert rc == 0 and "verdict: OK" in out
+    rc, _, _ = run(capsys, "check", str(DATA / "faudes_machine.gen"))
+    assert rc == 0
+
+
+def test_progress_option(capsys):
+    rc, out, _ = run(capsys, "check", str(SPECS / "G.yaml"), "--json", "--progress",
+                     "s41,s51,s81")
+    cycles = [lv["cycle"] for lv in json.loads(out)["livelocks"]]
+    assert ["s12", "s24", "s41"] not in cycles and rc == 1
+    rc, out, _ = run(capsys, "check", str(DATA / "faudes_machine.gen"), "--json",
+                     "--progress", "")
+    assert rc == 1 and json.loads(out)["livelocks"]  # nothing is progress: idle cycles count
+
+
+BAD_INPUTS = [
+    ("nondet.yaml", GOOD.replace("[busy, b, idle]", "[idle, a, idle]"),
+     "nondet.yaml:8: nondeterministic: state 'idle' has two transitions on event 'a' "
+     "(to 'busy' and to 'idle')"),
+    ("unknown_state.yaml", GOOD.replace("[busy, b, idle]", "[busy, b, nowhere]"),
+     "unknown_state.yaml:8: transition uses unknown state 'nowhere' as its target state"),
+    ("unknown_event.yaml", GOOD.replace("[busy, b, idle]", "[busy, s99, idle]"),
+     "unknown_event.yaml:8: transition uses unknown event 's99'"),
+    ("dup_state.yaml", GOOD.replace("[idle, busy]", "[idle, busy, busy]"),
+     "dup_state.yaml:2: duplicate state name 'busy'"),
+    ("dup_event.yaml", GOOD.replace("  - b\n", "  - b\n  - b\n"),
+     "dup_event.yaml:6: duplicate event name 'b'"),
+    ("attrs.yaml", GOOD.replace("  - b\n", "  - b\n  - {id: b, controllable: true}\n"),
+     "attrs.yaml:6: event 'b' declared twice with different attributes (controllable false vs "
+     "true, observable true vs true)"),
+    ("no_init.yaml", GOOD.replace("initial: idle\n", ""),
+     "no_init.yaml:1: no initial state (give exactly one with 'initial:')"),
+    ("two_init.yaml", GOOD.replace("initial: idle", "initial: [idle, busy]"),
+     "two_init.yaml:9: 2 initial states ['idle', 'busy'] (exactly one is allowed)"),
+    ("malformed.yaml", GOOD.replace("marked: [idle]", "marked: [idle"),
+     "malformed.yaml:11: invalid YAML: expected ',' or ']', but got '<stream end>'"),
+    ("types.yaml", GOOD.replace("[idle, busy]", "{idle: 1}"),
+     "types.yaml:2: states must be a list, not a mapping"),
+    ("unbalanced.gen", GEN.replace("</TransRel>", ""),
+     "unbalanced.gen:30: expected </TransRel>, found <InitStates>"),
+    ("attr.gen", GEN.replace("+C+", "+Z+", 1),
+     "attr.gen:15: unknown event attribute '+Z+' (known flags: C c O o F f A a)"),
+    ("gen_unknown.gen", GEN.replace("down           c              idle",
+                                    "down           c              nowhere"),
+     "gen_unknown.gen:27: transition uses unknown state 'nowhere'"),
+    ("model.txt", GOOD,
+     "model.txt: unknown file format '.txt' (known: .gen, .json, .yaml, .yml)"),
+]
+
+
+@pytest.mark.parametrize(("name", "text", "message"), BAD_INPUTS,
+                         ids=[b[0] for b in BAD_INPUTS])
+def test_bad_input_is_one_line_and_exit_2(tmp_path: Path, capsys, monkeypatch, name, text,
+                                          message):
+    monkeypatch.chdir(tmp_path)
+    Path(name).write_text(text)
+    rc, out, err = run(capsys, "check", name)
+    assert rc == 2 and out == ""
+    assert err == f"error: {message}\n"
+
+
+def test_missing_file(capsys, tmp_path: Path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    rc, _, err = run(capsys, "check", "nope.yaml")
+    assert rc == 2 and err == "error: nope.yaml: cannot read: No such file or directory\n"
+
+
+def test_bad_progress_name(capsys):
+    rc, _, err = run(capsys, "check", str(SPECS / "G.yaml"), "--progress", "s99")
+    assert rc == 2 and err == "error: progress: 's99' is neither an event nor a state of G\n"
+
+
+def test_usage_errors_exit_2(capsys):
+    rc, _, err = run(capsys, "check")
+    assert rc == 2 and err.startswith("error: des-auv check: the following arguments are "
+                                      "required: file")
+    rc, _, err = run(capsys, "frobnicate")
+    assert rc == 2 and "invalid choice: 'frobnicate'" in err
+    rc, _, _ = run(capsys)
+    assert rc == 2
+
+
+def test_internal_error_exit_3(capsys, monkeypatch):
+    import des_auv.cli as cli
+
+    def boom(*a, **k):
+        raise RuntimeError("bug")
+
+    monkeypatch.setattr(cli, "check", boom)
+    rc, _, err = run(capsys, "check", str(SPECS / "F.yaml"))
+    assert rc == 3 and "internal error" in err and "RuntimeError: bug" in err
+
+
+def test_help_has_examples(capsys):
+    assert main(["check", "--help"]) == 0
+    assert "example: des-auv check specs/G.yaml --json" in capsys.readouterr().out
+
+
+def test_console_script_no_traceback(tmp_path: Path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(GOOD.replace("[busy, b, idle]", "[busy, s99, idle]"))
+    proc = subprocess.run([sys.executable, "-m", "des_auv", "check", str(bad)],
+                          capture_output=True, text=True, cwd=ROOT)
+    assert proc.returncode == 2
+    assert proc.stderr == f"error: {bad}:8: transition uses unknown event 's99'\n"
+    assert "Traceback" not in proc.stderr
