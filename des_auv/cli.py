@@ -65,8 +65,8 @@ def _cmd_check(args: argparse.Namespace) -> int:
     progress = None if args.progress is None else args.progress.split(",")
     rep = check(aut, progress, max_witnesses=args.max_witnesses, max_cycles=args.max_cycles)
     if args.json:
-        json.dump(rep.to_json(), sys.stdout, ensure_ascii=False)
-        sys.stdout.write("\n")
+        # One write: json.dump's many small writes are slow on large reports.
+        sys.stdout.write(json.dumps(rep.to_json(), ensure_ascii=False) + "\n")
     else:
         from .report import format_check
 

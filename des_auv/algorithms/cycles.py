@@ -171,10 +171,11 @@ class _Hops:
 
     def __init__(self, aut: Automaton, edge_mask: BoolArray | None) -> None:
         ids = np.flatnonzero(edge_mask) if edge_mask is not None else np.arange(aut.n_transitions)
-        n = np.int64(aut.n_states)
+        n, k = np.int64(aut.n_states), np.int64(max(aut.n_events, 1))
         key = aut.src[ids].astype(np.int64) * n + aut.dst[ids]
         ev = aut.ev[ids]
-        order = np.lexsort((ev, aut.controllable_mask[ev], key))
+        # One composite key (pair, controllable, event): a single sort instead of lexsort.
+        order = np.argsort((key * 2 + aut.controllable_mask[ev]) * k + ev, kind="stable")
         self.n = n
         self.key = key[order]
         self.ev = ev[order]
@@ -295,6 +296,7 @@ def elementary_cycles(
     max_length: int | None = None,
     rank: npt.NDArray[np.integer[Any]] | None = None,
     components: list[IntArray] | None = None,
+    hops: _Hops | None = None,
 ) -> CycleEnumeration:
     """Elementary cycles of the automaton's graph, each listed once.
 
@@ -304,7 +306,8 @@ def elementary_cycles(
     only cycles of at most that many states are enumerated (shortest-first in spirit:
     a depth-bounded search from each state in ``rank`` order, default index order),
     which keeps large graphs to short, readable cycles; without it, Johnson (1975).
-    ``components``: the non-trivial SCCs of the restricted graph, when already known.
+    ``components``: the non-trivial SCCs of the restricted graph, when already known;
+    ``hops``: a :class:`_Hops` index of the same restricted transitions.
     """
     n = aut.n_states
     nmask = np.ones(n, dtype=bool) if node_mask is None else node_mask
@@ -312,7 +315,8 @@ def elementary_cycles(
     if edge_mask is not None:
         emask &= edge_mask
     nbrs = _Neighbours(aut, nmask, emask)
-    hops = _Hops(aut, emask)
+    if hops is None:
+        hops = _Hops(aut, emask)
     bud = _Budget(budget if budget is not None else 1 << 62)
     found: list[Cycle] = []
 
@@ -579,7 +583,7 @@ def livelocks(
         found.setdefault(cyc.key(), lasso(cyc))
     enum = elementary_cycles(aut, node_mask=nodes, edge_mask=emask, max_cycles=max_cycles,
                              budget=budget, max_length=max_length, rank=rank,
-                             components=regions)
+                             components=regions, hops=hops)
     for c in enum.cycles:
         found.setdefault(c.key(), lasso(c))
     ordered = sorted(found.values(),

@@ -1,0 +1,74 @@
+"""Regenerate docs/cli.md from real runs: `python docs/build_cli_md.py`.
+
+tests/test_docs.py checks that docs/cli.md matches what the commands print now, so the
+reference cannot drift from the program.
+"""
+
+from __future__ import annotations
+
+import shlex
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+INTRO = """# des-auv command line
+
+Every command prints a human-readable report by default and one JSON object with
+`--json`.  Exit codes are the same everywhere:
+
+| code | meaning |
+|---|---|
+| 0 | the property holds |
+| 1 | a property fails (the report says which, with a witness) |
+| 2 | bad input or usage: one line `error: FILE:LINE: message`, never a traceback |
+| 3 | internal error (a bug: the traceback is printed, please report it) |
+
+The outputs below are real: `python docs/build_cli_md.py` regenerates this page, and
+the test suite fails when it no longer matches the program.
+"""
+
+SECTIONS: list[tuple[str, str, list[str]]] = [
+    ("des-auv check", "Reachability, blocking, deadlock, SCCs and livelocks of one "
+     "automaton, each verdict with its witness (see [check.md](check.md)).",
+     ["des-auv check --help",
+      "des-auv check specs/G.yaml",
+      "des-auv check specs/F.yaml",
+      "des-auv check specs/G.yaml --progress s41,s51,s81",
+      "des-auv check tests/data/faudes_machine.gen"]),
+    ("Machine-readable output", "`--json` prints one object; `ok`, `unreachable`, "
+     "`blocking`, `deadlocks`, `sccs` and `livelocks` are always present (event names are "
+     "the declared ids).",
+     ["des-auv check specs/F.yaml --json"]),
+    ("Errors", "A user error is one line naming the file and line, exit code 2.",
+     ["des-auv check tests/data/bad_unknown_event.yaml",
+      "des-auv check tests/data/bad_nondeterministic.yaml",
+      "des-auv check nope.yaml",
+      "des-auv check specs/G.yaml --progress s99"]),
+]
+
+
+def run(cmd: str) -> tuple[int, str]:
+    argv = shlex.split(cmd)
+    assert argv[0] == "des-auv"
+    proc = subprocess.run([sys.executable, "-m", "des_auv", *argv[1:]], cwd=ROOT,
+                          capture_output=True, text=True, env={"COLUMNS": "100",
+                                                               "PATH": "/usr/bin:/bin"})
+    return proc.returncode, proc.stdout + proc.stderr
+
+
+def render() -> str:
+    out = [INTRO]
+    for title, text, cmds in SECTIONS:
+        out.append(f"\n## {title}\n\n{text}\n")
+        for cmd in cmds:
+            rc, text_out = run(cmd)
+            out.append(f"\n```console\n$ {cmd}\n{text_out.rstrip()}\n```\n"
+                       f"exit code {rc}\n")
+    return "".join(out)
+
+
+if __name__ == "__main__":
+    (ROOT / "docs" / "cli.md").write_text(render())
+    print("wrote docs/cli.md")
