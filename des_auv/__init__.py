@@ -14,7 +14,16 @@ from __future__ import annotations
 
 __version__ = "0.1.0"
 
+from .algorithms.compose import component_states, parallel, product, selfloop
+from .algorithms.control import (
+    controllability,
+    is_controllable,
+    is_nonblocking,
+    supcon,
+    synthesize,
+)
 from .algorithms.cycles import elementary_cycles, livelocks, strongly_connected_components
+from .algorithms.language import language_equal, language_included, minimize, project
 from .algorithms.reach import (
     accessible,
     blocking_states,
@@ -43,12 +52,25 @@ __all__ = [
     "blocking_states",
     "check",
     "coaccessible",
+    "component_states",
+    "controllability",
     "deadlock_states",
     "elementary_cycles",
+    "is_controllable",
+    "is_nonblocking",
     "is_trim",
+    "language_equal",
+    "language_included",
     "livelocks",
     "load",
+    "minimize",
+    "parallel",
+    "product",
+    "project",
     "save",
+    "selfloop",
     "strongly_connected_components",
+    "supcon",
+    "synthesize",
     "trim",
 ]

@@ -24,7 +24,7 @@ import numpy.typing as npt
 
 from .errors import ValidationError
 
-__all__ = ["Automaton", "Event", "State", "Progress"]
+__all__ = ["Automaton", "Event", "State", "Progress", "LazyNames"]
 
 IntArray = npt.NDArray[np.int32]
 BoolArray = npt.NDArray[np.bool_]
@@ -69,6 +69,11 @@ class Progress:
     states: frozenset[str] = field(default_factory=frozenset)
 
 
+class LazyNames(Sequence[str]):
+    """Base of name sequences computed on demand (e.g. composite state names), which an
+    Automaton keeps as they are instead of turning them into a tuple."""
+
+
 def _readonly(a: np.ndarray[Any, Any]) -> np.ndarray[Any, Any]:
     a.setflags(write=False)
     return a
@@ -108,8 +113,8 @@ class Automaton:
     )
 
     name: str
-    _state_names: tuple[str, ...]
-    _state_labels: tuple[str | None, ...] | None
+    _state_names: Sequence[str]
+    _state_labels: Sequence[str | None] | None
     _events: tuple[Event, ...]
     src: IntArray
     ev: IntArray
@@ -224,13 +229,14 @@ class Automaton:
             if m.size and (m.min() < 0 or m.max() >= n):
                 raise ValidationError("marked state index out of range", "marked")
             marked_mask[m.astype(np.int64)] = True
-        names = tuple(state_names)
+        names = state_names if isinstance(state_names, (tuple, LazyNames)) else tuple(state_names)
         sidx = _index_names(names, "state") if check_names else None
         _index_names([e.name for e in events], "event", list(events))
         self._init_arrays(
             name=name,
             state_names=names,
-            state_labels=tuple(state_labels) if state_labels is not None else None,
+            state_labels=(None if state_labels is None else state_labels
+                          if isinstance(state_labels, (tuple, LazyNames)) else tuple(state_labels)),
             events=tuple(events),
             src=np.asarray(src, dtype=np.int32),
             ev=np.asarray(ev, dtype=np.int32),
@@ -248,8 +254,8 @@ class Automaton:
         self,
         *,
         name: str,
-        state_names: tuple[str, ...],
-        state_labels: tuple[str | None, ...] | None,
+        state_names: Sequence[str],
+        state_labels: Sequence[str | None] | None,
         events: tuple[Event, ...],
         src: IntArray,
         ev: IntArray,
@@ -333,12 +339,12 @@ class Automaton:
 
     # ------------------------------------------------------------------ names at the edge
     @property
-    def states(self) -> tuple[str, ...]:
-        """State names, in index order."""
+    def states(self) -> Sequence[str]:
+        """State names, in index order (a tuple, or computed on demand for compositions)."""
         return self._state_names
 
     @property
-    def state_labels(self) -> tuple[str | None, ...]:
+    def state_labels(self) -> Sequence[str | None]:
         if self._state_labels is None:
             return (None,) * self.n_states
         return self._state_labels

@@ -122,7 +122,7 @@ def subautomaton(aut: Automaton, keep: BoolArray, name: str | None = None) -> Au
     names = aut.states
     kept = np.flatnonzero(keep)
     if kept.size == aut.n_states:
-        new_names: tuple[str, ...] | list[str] = names
+        new_names: Sequence[str] = names
         labels: Sequence[str | None] | None = aut._state_labels
     else:
         new_names = [names[i] for i in kept.tolist()]

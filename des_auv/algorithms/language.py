@@ -1,0 +1,225 @@
+"""Language operations: inclusion and equality with counterexamples, natural projection
+with determinisation, and minimisation.
+
+* Inclusion Lm(A) ⊆ Lm(B) (or of the generated, prefix-closed languages): a
+  breadth-first search of A × B̄, where B̄ is B completed with a dead state; the first
+  product state that refutes inclusion gives a shortest counterexample string.
+* Natural projection P: Σ* → Σo* (Cassandras & Lafortune §2.5.2 and §3.3): ε-closure over
+  the erased events and the subset construction.
+* Minimisation: Hopcroft, "An n log n algorithm for minimizing states in a finite
+  automaton" (1971), on the accessible part completed with a dead state; the initial
+  partition separates marked, unmarked and dead, so both the marked and the generated
+  language are preserved (as libFAUDES's StateMin does).
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..automaton import Automaton
+from ..errors import DesError
+from .reach import accessible
+
+__all__ = ["Inclusion", "language_included", "language_equal", "project", "minimize"]
+
+
+@dataclass(frozen=True)
+class Inclusion:
+    """Whether one language is included in another; if not, a shortest string of the
+    first that the second lacks."""
+
+    holds: bool
+    counterexample: tuple[str, ...] | None = None
+
+    def __bool__(self) -> bool:
+        return self.holds
+
+
+def _completed_table(b: Automaton, events: list[str]) -> tuple[np.ndarray, int]:
+    """Dense (n_B + 1, |events|) table of B with a dead state n_B for what B lacks."""
+    dead = b.n_states
+    table = np.full((b.n_states + 1, len(events)), dead, dtype=np.int64)
+    col = {e: i for i, e in enumerate(events)}
+    # B's events that A lacks never occur in A's strings: their column is -1, dropped.
+    bcols = np.array([col.get(e, -1) for e in b.events] or [-1], dtype=np.int64)
+    c = bcols[b.ev]
+    use = c >= 0
+    table[b.src[use], c[use]] = b.dst[use]
+    return table, dead
+
+
+def language_included(a: Automaton, b: Automaton, *, marked: bool = True) -> Inclusion:
+    """Lm(a) ⊆ Lm(b) (``marked=False``: L(a) ⊆ L(b)), with a shortest counterexample."""
+    events = list(a.events)
+    table, dead = _completed_table(b, events)
+    bmarked = np.concatenate((b.marked_mask, [False]))
+    start = (a.initial_index, b.initial_index)
+    parent: dict[tuple[int, int], tuple[tuple[int, int], int] | None] = {start: None}
+    queue = deque([start])
+
+    def refutes(p: tuple[int, int]) -> bool:
+        qa, qb = p
+        if not marked:
+            return qb == dead
+        return bool(a.marked_mask[qa]) and not bool(bmarked[qb])
+
+    while queue:
+        p = queue.popleft()
+        if refutes(p):
+            string: list[str] = []
+            cur: tuple[int, int] | None = p
+            while parent[cur] is not None:  # type: ignore[index]
+                prev, e = parent[cur]  # type: ignore[index,misc]
+                string.append(events[e])
+                cur = prev
+            return Inclusion(False, tuple(reversed(string)))
+        qa, qb = p
+        for e, qa2 in a.successors(qa):
+            q = (qa2, int(table[qb, e]))
+            if q not in parent:
+                parent[q] = (p, e)
+                queue.append(q)
+    return Inclusion(True)
+
+
+def language_equal(a: Automaton, b: Automaton, *, marked: bool = True) -> Inclusion:
+    """Equality of the marked (or generated) languages; the counterexample is a shortest
+    string in one language and not the other."""
+    ab = language_included(a, b, marked=marked)
+    ba = language_included(b, a, marked=marked)
+    if ab and ba:
+        return Inclusion(True)
+    options = [x.counterexample for x in (ab, ba) if not x and x.counterexample is not None]
+    return Inclusion(False, min(options, key=len))
+
+
+def project(aut: Automaton, keep: Iterable[str], name: str | None = None) -> Automaton:
+    """Natural projection onto the events ``keep``, determinised (subset construction).
+
+    States of the result are sets of states of ``aut`` (named ``{q1,q3}``); a set is
+    marked when one of its states is.
+    """
+    keep_set = set(keep)
+    unknown = keep_set - set(aut.events)
+    if unknown:
+        raise DesError(f"project: {sorted(unknown)} are not events of {aut.name}")
+    kept_idx = [i for i, e in enumerate(aut.events) if e in keep_set]
+    erased = np.array([e not in keep_set for e in aut.events], dtype=bool)
+
+    def closure(states: Iterable[int]) -> frozenset[int]:
+        seen = set(states)
+        stack = list(seen)
+        while stack:
+            q = stack.pop()
+            for e, d in aut.successors(q):
+                if erased[e] and d not in seen:
+                    seen.add(d)
+                    stack.append(d)
+        return frozenset(seen)
+
+    start = closure([aut.initial_index])
+    index = {start: 0}
+    order = [start]
+    src: list[int] = []
+    ev: list[int] = []
+    dst: list[int] = []
+    new_event = {old: j for j, old in enumerate(kept_idx)}
+    i = 0
+    while i < len(order):
+        cur = order[i]
+        moves: dict[int, set[int]] = {}
+        for q in cur:
+            for e, d in aut.successors(q):
+                if not erased[e]:
+                    moves.setdefault(e, set()).add(d)
+        for e in sorted(moves):
+            nxt = closure(moves[e])
+            if nxt not in index:
+                index[nxt] = len(order)
+                order.append(nxt)
+            src.append(i)
+            ev.append(new_event[e])
+            dst.append(index[nxt])
+        i += 1
+    names = ["{" + ",".join(aut.states[q] for q in sorted(s)) + "}" for s in order]
+    marked = np.array([bool(aut.marked_mask[list(s)].any()) for s in order], dtype=bool)
+    events = [aut.event_objects[j] for j in kept_idx]
+    return Automaton.from_arrays(names, events, src, ev, dst, 0, marked,
+                                 name=name or f"P({aut.name})", check_names=False)
+
+
+def minimize(aut: Automaton, name: str | None = None) -> Automaton:
+    """The minimal deterministic automaton with the same marked and generated languages.
+
+    Each state of the result is named after the first state of its class.
+    """
+    a = accessible(aut)
+    n, k = a.n_states, a.n_events
+    dead = n
+    table = np.full((n + 1, max(k, 1)), dead, dtype=np.int64)
+    if a.n_transitions:
+        table[a.src, a.ev] = a.dst
+    # Preimages per event: pre[e][t] = sources with δ(s, e) = t (dead included).
+    pre: list[dict[int, list[int]]] = []
+    for e in range(k):
+        d: dict[int, list[int]] = {}
+        for s_, t in enumerate(table[:, e].tolist()):
+            d.setdefault(t, []).append(s_)
+        pre.append(d)
+    block_of = np.empty(n + 1, dtype=np.int64)
+    marked = np.concatenate((a.marked_mask, [False]))
+    initial = [set(np.flatnonzero(marked).tolist()),
+               set(np.flatnonzero(~marked[:n]).tolist()), {dead}]
+    blocks: list[set[int]] = [b for b in initial if b]
+    for i, members in enumerate(blocks):
+        for q in members:
+            block_of[q] = i
+    work = set(range(len(blocks)))
+    while work:
+        splitter = blocks[work.pop()]
+        for e in range(k):
+            x: set[int] = set()
+            for t in splitter:
+                x.update(pre[e].get(t, ()))
+            touched: dict[int, set[int]] = {}
+            for q in x:
+                touched.setdefault(int(block_of[q]), set()).add(q)
+            for bi, inter in touched.items():
+                y = blocks[bi]
+                if len(inter) == len(y):
+                    continue
+                rest = y - inter
+                blocks[bi] = inter
+                nb = len(blocks)
+                blocks.append(rest)
+                for q in rest:
+                    block_of[q] = nb
+                if bi in work:
+                    work.add(nb)
+                else:
+                    work.add(bi if len(inter) <= len(rest) else nb)
+    dead_block = int(block_of[dead])
+    live = [i for i in range(len(blocks)) if i != dead_block]
+    reps = {i: min(blocks[i]) for i in live}
+    live.sort(key=lambda i: reps[i])  # keep the original order of first states
+    new = {b: j for j, b in enumerate(live)}
+    src, ev, dst = [], [], []
+    for b in live:
+        r = reps[b]
+        for e in range(k):
+            t = int(table[r, e])
+            tb = int(block_of[t])
+            if tb != dead_block:
+                src.append(new[b])
+                ev.append(e)
+                dst.append(new[tb])
+    names = [a.states[reps[b]] for b in live]
+    mk = np.array([bool(marked[reps[b]]) for b in live], dtype=bool)
+    return Automaton.from_arrays(names, list(a.event_objects), src, ev, dst,
+                                 new[int(block_of[a.initial_index])], mk,
+                                 name=name or a.name, check_names=False)
+

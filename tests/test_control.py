@@ -1,0 +1,124 @@
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+
+import des_auv
+from des_auv import Automaton, Event
+from des_auv.algorithms.reach import subautomaton
+from tests.faudes_oracle import to_faudes
+from tests.strategies import automata
+
+
+@st.composite
+def plant_and_spec(draw, max_states: int = 5):
+    g = draw(automata(max_states=max_states, max_events=3))
+    k = draw(automata(max_states=max_states, max_events=3))
+    evs = [g.event(e) for e in k.events if e in g.events]
+    k = Automaton(k.states, evs, [t for t in k.transitions if t[1] in g.events], k.initial,
+                  k.marked, name="K")
+    return g, k
+
+
+def transfer_line(n: int) -> tuple[Automaton, Automaton]:
+    ms = [Automaton(["I", "W"], [Event(f"s{i}", controllable=True), Event(f"f{i}")],
+                    [("I", f"s{i}", "W"), ("W", f"f{i}", "I")], "I", ["I"], name=f"M{i}")
+          for i in range(1, n + 1)]
+    bs = [Automaton(["E", "F"], [Event(f"f{i}"), Event(f"s{i + 1}", controllable=True)],
+                    [("E", f"f{i}", "F"), ("F", f"s{i + 1}", "E")], "E", ["E"], name=f"B{i}")
+          for i in range(1, n)]
+    return des_auv.parallel(*ms, name="plant"), des_auv.parallel(*bs, name="spec")
+
+
+@pytest.mark.parametrize("n", [2, 3, 4, 5])
+def test_transfer_line_supervisor_size(n):
+    plant, spec = transfer_line(n)
+    sup = des_auv.supcon(plant, spec)
+    assert sup.n_states == 2 * 3 ** (n - 1)
+    assert des_auv.is_controllable(plant, sup) and des_auv.is_nonblocking(sup)
+
+
+@given(plant_and_spec())
+def test_supcon_laws(case):
+    g, k = case
+    syn = des_auv.synthesize(g, k)
+    sup = syn.supervisor
+    h = des_auv.parallel(g, k)
+    assert des_auv.language_included(sup, h)  # contained in the specification
+    if syn.empty:
+        assert sup.n_transitions == 0 and not sup.marked
+        assert "empty" in syn.reason
+        return
+    assert des_auv.is_controllable(g, sup)
+    assert des_auv.is_nonblocking(sup) and des_auv.is_trim(sup)
+    again = des_auv.supcon(g, sup)  # idempotent
+    assert des_auv.language_equal(again, sup)
+
+
+@given(plant_and_spec(max_states=3))
+@settings(max_examples=80)
+def test_every_controllable_nonblocking_subautomaton_is_inside_supcon(case):
+    g, k = case
+    h = des_auv.parallel(g, k)
+    assume(h.n_states <= 9)
+    sup = des_auv.supcon(g, k)
+    others = [q for q in range(h.n_states) if q != h.initial_index]
+    for r in range(len(others) + 1):
+        for subset in itertools.combinations(others, r):
+            keep = np.zeros(h.n_states, dtype=bool)
+            keep[[h.initial_index, *subset]] = True
+            cand = des_auv.trim(subautomaton(h, keep))
+            if not cand.marked:
+                continue
+            if des_auv.is_controllable(g, cand) and des_auv.is_nonblocking(cand):
+                assert des_auv.language_included(cand, sup), (cand.transitions, sup.transitions)
+
+
+@given(plant_and_spec())
+def test_controllability_witness(case):
+    g, k = case
+    c = des_auv.controllability(g, k)
+    if c.holds:
+        return
+    h = des_auv.parallel(g, des_auv.selfloop(k, [e for e in g.event_objects
+                                                 if e.name not in k.events]))
+    assert h.run(c.string) is not None  # the string is in the closed-loop language
+    assert not g.event(c.event).controllable
+    qg = g.run(c.string)
+    assert qg is not None and g.step(qg, g.event_index(c.event)) is not None
+    assert h.run([*c.string, c.event]) is None
+
+
+faudes = pytest.importorskip("faudes", reason="libFAUDES oracle: pip install faudes")
+
+
+@given(plant_and_spec())
+def test_supcon_equals_libfaudes(case):
+    g, k = case
+    fg, fk = to_faudes(g), to_faudes(k)
+    faudes.InvProject(fk, fg.Alphabet())
+    r = faudes.System()
+    faudes.SupCon(fg, fk, r)
+    ours = des_auv.supcon(g, k)
+    assert faudes.LanguageEquality(r, to_faudes(ours))
+    rc = faudes.System(r)
+    faudes.PrefixClosure(rc)
+    oc = to_faudes(ours)
+    faudes.PrefixClosure(oc)
+    if ours.marked:
+        assert faudes.LanguageEquality(rc, oc)
+
+
+@given(plant_and_spec())
+def test_controllability_and_nonblocking_verdicts_equal_libfaudes(case):
+    g, k = case
+    fg = to_faudes(g)
+    h = des_auv.trim(des_auv.parallel(g, des_auv.selfloop(
+        k, [e for e in g.event_objects if e.name not in k.events])))
+    fh = to_faudes(h)
+    assert des_auv.is_controllable(g, h) == faudes.IsControllable(fg, fh)
+    assert des_auv.is_nonblocking(g) == faudes.IsNonblocking(fg)
