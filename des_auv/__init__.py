@@ -36,6 +36,8 @@ from .automaton import Automaton, Event, Progress, State
 from .check import CheckReport, check
 from .errors import DesError, SpecError, UsageError, ValidationError
 from .io import load, save
+from .supervisor import SupervisorSpec, closed_loop, load_supervisor
+from .verify import VerifyReport, verify
 
 __all__ = [
     "Automaton",
@@ -45,12 +47,15 @@ __all__ = [
     "Progress",
     "SpecError",
     "State",
+    "SupervisorSpec",
+    "VerifyReport",
     "UsageError",
     "ValidationError",
     "__version__",
     "accessible",
     "blocking_states",
     "check",
+    "closed_loop",
     "coaccessible",
     "component_states",
     "controllability",
@@ -63,6 +68,7 @@ __all__ = [
     "language_included",
     "livelocks",
     "load",
+    "load_supervisor",
     "minimize",
     "parallel",
     "product",
@@ -73,4 +79,5 @@ __all__ = [
     "supcon",
     "synthesize",
     "trim",
+    "verify",
 ]

@@ -16,8 +16,8 @@ from typing import NoReturn
 
 from . import __version__
 from .check import DEFAULT_WITNESSES, check
-from .errors import DesError
-from .io import load
+from .errors import DesError, UsageError
+from .io import load, save
 
 EXIT_OK, EXIT_FAIL, EXIT_USAGE, EXIT_INTERNAL = 0, 1, 2, 3
 
@@ -32,7 +32,8 @@ class _Parser(argparse.ArgumentParser):
 def _parser() -> argparse.ArgumentParser:
     p = _Parser(
         prog="des-auv",
-        description="Check discrete-event models for blocking, deadlock and livelock.",
+        description="Check, verify and synthesise discrete-event models: blocking, "
+                    "deadlock, livelock, supervisors.",
         epilog="exit codes: 0 holds, 1 a property fails, 2 bad input or usage, "
                "3 internal error",
     )
@@ -57,7 +58,94 @@ def _parser() -> argparse.ArgumentParser:
                    help=f"list at most N blocking/deadlock states (default {DEFAULT_WITNESSES})")
     c.add_argument("--max-cycles", type=int, default=1000, metavar="N",
                    help="stop enumerating elementary cycles after N (default 1000)")
+    v = sub.add_parser(
+        "verify",
+        help="verify a supervisor on its plant: admissible, nonblocking, deadlock-free, "
+             "livelock bounded, reset",
+        description="Build the closed loop of a supervisor spec on its plant and verify it "
+                    "property by property, each failure with a witness string.  Without "
+                    "--supervisor, check the plant alone for --pattern repeated more than "
+                    "--bound times.",
+        epilog="example: des-auv verify specs/Gc.yaml --supervisor specs/M.yaml\n"
+               "         des-auv verify specs/G.yaml --pattern s12,s24,s41 --bound 2 --json",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    v.add_argument("plant", help="the plant automaton (e.g. specs/Gc.yaml)")
+    v.add_argument("--supervisor", metavar="SUP", help="supervisor spec (e.g. specs/M.yaml)")
+    v.add_argument("--pattern", metavar="EVENTS", help="comma-separated event pattern")
+    v.add_argument("--bound", type=int, metavar="K", help="the pattern may repeat K times")
+    v.add_argument("--json", action="store_true", help="print one JSON object")
+    y = sub.add_parser(
+        "synth",
+        help="supremal controllable nonblocking supervisor (supcon) of a plant and a spec",
+        description="Synthesise the supremal controllable nonblocking supervisor of PLANT "
+                    "for the specification SPEC (a file, or --pattern/--bound for 'the "
+                    "pattern repeats at most K times in a row') and write it to OUT.  Exit 1 "
+                    "when the supervisor is empty.",
+        epilog="example: des-auv synth specs/G.yaml --pattern s12,s24,s41 --bound 2 "
+               "-o out/sup.yaml",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    y.add_argument("plant", help="the plant automaton")
+    y.add_argument("spec", nargs="?", help="the specification automaton")
+    y.add_argument("--pattern", metavar="EVENTS", help="comma-separated event pattern")
+    y.add_argument("--bound", type=int, metavar="K", help="the pattern may repeat K times")
+    y.add_argument("-o", "--output", metavar="OUT", help="write the supervisor here "
+                   "(.yaml, .yml, .json or .gen; '-' for YAML on stdout)")
+    y.add_argument("--json", action="store_true", help="print the outcome as JSON")
     return p
+
+
+def _pattern(arg: str | None) -> list[str] | None:
+    return None if arg is None else [x.strip() for x in arg.split(",") if x.strip()]
+
+
+def _cmd_verify(args: argparse.Namespace) -> int:
+    from .report import format_verify
+    from .supervisor import load_supervisor
+    from .verify import verify
+
+    plant = load(args.plant)
+    sup = load_supervisor(args.supervisor) if args.supervisor else None
+    if sup is None and (args.pattern is None or args.bound is None):
+        raise UsageError("verify without --supervisor needs --pattern and --bound")
+    rep = verify(plant, sup, pattern=_pattern(args.pattern), bound=args.bound)
+    if args.json:
+        sys.stdout.write(json.dumps(rep.to_json(), ensure_ascii=False) + "\n")
+    else:
+        sys.stdout.write(format_verify(rep))
+    return EXIT_OK if rep.ok else EXIT_FAIL
+
+
+def _cmd_synth(args: argparse.Namespace) -> int:
+    from .algorithms.control import synthesize
+    from .algorithms.patterns import pattern_spec
+    from .io.spec import generate_spec
+
+    plant = load(args.plant)
+    if args.spec is not None:
+        spec = load(args.spec)
+    elif args.pattern is not None and args.bound is not None:
+        spec = pattern_spec(plant.event_objects, _pattern(args.pattern) or [], args.bound)
+    else:
+        raise UsageError("synth needs a SPEC file, or --pattern and --bound")
+    syn = synthesize(plant, spec)
+    if args.output == "-":
+        sys.stdout.write(generate_spec(syn.supervisor))
+    elif args.output:
+        save(syn.supervisor, args.output)
+    out = {"empty": syn.empty, "reason": syn.reason, "states": syn.supervisor.n_states,
+           "transitions": syn.supervisor.n_transitions, "explored": syn.product_states,
+           "removed": syn.removed, "output": args.output}
+    if args.json:
+        sys.stdout.write(json.dumps(out, ensure_ascii=False) + "\n")
+    elif args.output != "-":
+        sys.stdout.write(f"supcon({plant.name}, {spec.name}): {syn.reason}\n")
+        for cause, n in sorted(syn.removed.items()):
+            sys.stdout.write(f"  removed {n} state(s): {cause}\n")
+        if args.output:
+            sys.stdout.write(f"  written to {args.output}\n")
+    return EXIT_FAIL if syn.empty else EXIT_OK
 
 
 def _cmd_check(args: argparse.Namespace) -> int:
@@ -84,7 +172,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help(sys.stderr)
         return EXIT_USAGE
     try:
-        return {"check": _cmd_check}[args.command](args)
+        return {"check": _cmd_check, "verify": _cmd_verify,
+                "synth": _cmd_synth}[args.command](args)
     except DesError as exc:
         sys.stderr.write(f"error: {exc}\n")
         return EXIT_USAGE

@@ -6,8 +6,9 @@ from collections.abc import Sequence
 
 from .automaton import Automaton
 from .check import CheckReport
+from .verify import VerifyReport
 
-__all__ = ["format_check", "format_string", "event_text"]
+__all__ = ["format_check", "format_verify", "format_string", "event_text"]
 
 LIST_LIMIT = 10
 
@@ -115,3 +116,27 @@ def format_check(rep: CheckReport, source: str | None = None) -> str:
     else:
         lines.append("verdict: FAILS (" + ", ".join(rep.failures) + ")")
     return "\n".join(lines) + "\n"
+
+
+def format_verify(rep: VerifyReport) -> str:
+    a = rep.subject
+    what = "closed loop" if rep.supervised else "plant alone"
+    lines = [f"des-auv verify: {a.name} ({what}: {a.n_states} states, "
+             f"{a.n_transitions} transitions)", ""]
+    for name, p in rep.properties.items():
+        if p.holds:
+            lines.append(f"  {name:<18}holds" + (f": {p.detail}" if p.detail else ""))
+        else:
+            lines.append(f"  {name:<18}FAILS: {p.detail}")
+            lines.append(f"  {'':<18}witness: {_witness_text(a, p.witness)}"
+                         + (f"  (reaches {p.state})" if p.state else ""))
+    lines.append("")
+    failed = [n for n, p in rep.properties.items() if not p.holds]
+    lines.append("verdict: OK (all properties hold)" if not failed
+                 else "verdict: FAILS (" + ", ".join(failed) + ")")
+    return "\n".join(lines) + "\n"
+
+
+def _witness_text(aut: Automaton, names: Sequence[str]) -> str:
+    known = set(aut.events)
+    return " ".join(event_text(aut, n) if n in known else n for n in names) or "ε"

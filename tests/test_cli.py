@@ -156,3 +156,56 @@ def test_console_script_no_traceback(tmp_path: Path):
     assert proc.returncode == 2
     assert proc.stderr == f"error: {bad}:8: transition uses unknown event 's99'\n"
     assert "Traceback" not in proc.stderr
+
+
+def test_verify_M_on_Gc(capsys):
+    rc, out, _ = run(capsys, "verify", str(SPECS / "Gc.yaml"), "--supervisor",
+                     str(SPECS / "M.yaml"), "--json")
+    j = json.loads(out)
+    assert rc == 0 and j["ok"] is True
+    assert set(j["properties"]) == {"admissible", "nonblocking", "deadlock_free",
+                                    "livelock_bounded", "reset"}
+    assert all(set(p) >= {"holds", "witness"} for p in j["properties"].values())
+
+
+def test_verify_G_alone(capsys):
+    rc, out, _ = run(capsys, "verify", str(SPECS / "G.yaml"), "--pattern", "s12,s24,s41",
+                     "--bound", "2", "--json")
+    j = json.loads(out)
+    assert rc == 1 and j["ok"] is False
+    assert j["properties"]["livelock_bounded"]["witness"] == ["s12", "s24", "s41"] * 3
+    rc, out, _ = run(capsys, "verify", str(SPECS / "G.yaml"), "--pattern", "s12,s24,s41",
+                     "--bound", "2")
+    assert "witness: Σ12 Σ24 Σ41 Σ12 Σ24 Σ41 Σ12 Σ24 Σ41" in out
+
+
+def test_verify_usage(capsys):
+    rc, _, err = run(capsys, "verify", str(SPECS / "G.yaml"))
+    assert rc == 2 and err == "error: verify without --supervisor needs --pattern and --bound\n"
+    rc, _, err = run(capsys, "verify", str(SPECS / "G.yaml"), "--pattern", "s12,s99",
+                     "--bound", "2")
+    assert rc == 2 and err == "error: pattern events ['s99'] are not in the alphabet\n"
+
+
+def test_synth(capsys, tmp_path: Path):
+    out_file = tmp_path / "sup.gen"
+    rc, out, _ = run(capsys, "synth", str(SPECS / "G.yaml"), "--pattern", "s12,s24,s41",
+                     "--bound", "2", "-o", str(out_file))
+    assert rc == 0 and "supervisor with 16 states" in out
+    import des_auv
+
+    assert des_auv.load(out_file).n_states == 16
+    rc, out, _ = run(capsys, "synth", str(DATA / "faudes_machine.gen"),
+                     str(DATA / "faudes_machine.gen"), "--json")
+    assert rc == 0 and json.loads(out)["empty"] is False
+
+
+def test_synth_empty_exits_1(capsys, tmp_path: Path):
+    g = tmp_path / "g.yaml"
+    g.write_text("states: [a, b]\nevents: [u]\ntransitions: [[a, u, b]]\ninitial: a\n"
+                 "marked: [a, b]\n")
+    k = tmp_path / "k.yaml"
+    k.write_text("states: [a]\nevents: [u]\ntransitions: []\ninitial: a\nmarked: [a]\n")
+    rc, out, _ = run(capsys, "synth", str(g), str(k))
+    assert rc == 1 and "the supervisor is empty" in out
+    assert "removed 1 state(s): uncontrollable u" in out

@@ -1,0 +1,326 @@
+"""The supervisor M = (F, φ) as data, its history detectors, and the closed loop M/Gc.
+
+Xu & Feng (2009), §IV, Fig. 7: F is an automaton driven by *event feedback* from the
+controlled automaton Gc; φ maps each state of F to a control pattern γ — the
+controllable events of Gc it enables.  The paper leaves open what raises each σm and
+how F knows "the cycle has repeated"; a supervisor spec (``specs/M.yaml``) declares it:
+
+* ``control``: φ, per state of F, the controllable events of Gc it enables
+  (uncontrollable events are never disabled);
+* ``feedback``: for each event of F, what raises it — a Gc event (F then moves in the
+  same step as Gc, so the loop shows the Gc event), a history detector's alarm, or F
+  itself (``internal``);
+* ``detectors``: history the state of Gc does not hold, each generated from an event
+  pattern and a bound k — a Knuth–Morris–Pratt matcher of pattern^k
+  (:mod:`des_auv.algorithms.patterns`).  A detector counts while M is idle; at the k-th
+  repetition it raises its alarm and, until F takes it, M enables no controllable event
+  (the alarm is urgent).  Any intervention puts every detector to sleep; the plant's
+  ``wake`` event (the new path, Σ01) wakes them with their history cleared;
+* ``livelock``: the property to verify — no run holds pattern^(k+1) without an
+  intervention.
+
+The closed loop is the synchronous composition Gc ‖ F_φ ‖ D1 ‖ D2 …, where F_φ is F with
+its event-triggered transitions relabelled by their Gc events and, at each state x,
+self-loops on the uncontrollable events and on φ(x).  It is an ordinary Automaton.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from .algorithms.compose import parallel
+from .algorithms.patterns import kmp_delta
+from .automaton import Automaton, Event
+from .errors import DesError, SpecError
+from .io.spec import _line_of, _Loader, _Map
+
+__all__ = ["Detector", "Feedback", "SupervisorSpec", "load_supervisor", "detector_automaton",
+           "closed_loop", "supervised_plant"]
+
+
+@dataclass(frozen=True)
+class Detector:
+    name: str
+    pattern: tuple[str, ...]
+    bound: int
+    reason: str = ""
+
+
+@dataclass(frozen=True)
+class Feedback:
+    kind: str  # "event", "detector" or "internal"
+    source: str = ""  # the Gc event or the detector name
+    reason: str = ""
+
+
+@dataclass
+class SupervisorSpec:
+    name: str
+    automaton: Automaton  # F
+    control: dict[str, frozenset[str]]  # φ
+    feedback: dict[str, Feedback]
+    detectors: dict[str, Detector]
+    livelock_pattern: tuple[str, ...]
+    livelock_bound: int
+    interventions: tuple[str, ...]
+    reset_event: str
+    wake_event: str
+    plant_path: Path | None = None
+    path: Path | None = None
+    reasons: dict[str, str] = field(default_factory=dict)
+    lines: dict[str, int] = field(default_factory=dict)
+
+    def where(self, key: str) -> str:
+        if self.path is None:
+            return ""
+        line = self.lines.get(key)
+        return f"{self.path}:{line}: " if line else f"{self.path}: "
+
+
+# --------------------------------------------------------------------------- loading
+_TOP = ("name", "description", "plant", "automaton", "control", "feedback", "detectors",
+        "livelock", "interventions", "reset", "wake")
+
+
+def load_supervisor(path: str | Path) -> SupervisorSpec:
+    """Read a supervisor spec (YAML); ``automaton`` and ``plant`` are paths relative to it."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise SpecError(str(path), None, f"cannot read: {exc.strerror}") from None
+
+    def fail(line: int | None, msg: str) -> SpecError:
+        return SpecError(str(path), line, msg)
+
+    try:
+        doc = yaml.load(text, Loader=_Loader)  # noqa: S506 - a SafeLoader subclass
+    except SpecError as exc:
+        raise fail(exc.line, exc.message) from None
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        raise fail(mark.line + 1 if mark else None, f"invalid YAML: {exc.problem}") from None
+    if not isinstance(doc, _Map):
+        raise fail(1, "a supervisor spec must be a mapping")
+    for k in doc:
+        if k not in _TOP:
+            raise fail(doc.lines[k], f"unknown key {k!r} in the supervisor spec "
+                                     f"(allowed: {', '.join(_TOP)})")
+    for req in ("automaton", "control", "feedback", "livelock"):
+        if req not in doc:
+            raise fail(doc.line, f"missing required key {req!r}")
+    from .io import load
+
+    fpath = p.parent / str(doc["automaton"])
+    F = load(fpath)
+    lines: dict[str, int] = {k: doc.lines[k] for k in doc}
+
+    def names(v: Any, key: str, line: int | None) -> tuple[str, ...]:
+        if not isinstance(v, list) or not all(isinstance(x, (str, int)) for x in v):
+            raise fail(line, f"{key} must be a list of names")
+        return tuple(str(x) for x in v)
+
+    def mapping(v: Any, key: str, line: int | None) -> _Map:
+        if not isinstance(v, _Map):
+            raise fail(line, f"{key} must be a mapping")
+        return v
+
+    control: dict[str, frozenset[str]] = {}
+    reasons: dict[str, str] = {}
+    cmap = mapping(doc["control"], "control", doc.lines["control"])
+    for x, v in cmap.items():
+        if not F.has_state(str(x)):
+            raise fail(cmap.lines[x], f"control names {x!r}, which is not a state of {F.name}")
+        line = cmap.lines[x]
+        if isinstance(v, _Map):
+            if "enable" not in v:
+                raise fail(line, f"control of {x} needs 'enable'")
+            control[str(x)] = frozenset(names(v["enable"], f"control.{x}.enable", line))
+            if "reason" in v:
+                reasons[f"control.{x}"] = str(v["reason"])
+        else:
+            control[str(x)] = frozenset(names(v, f"control.{x}", line))
+        lines[f"control.{x}"] = line
+    for x in F.states:
+        if x not in control:
+            raise fail(cmap.line, f"control has no entry for state {x!r} of {F.name}")
+
+    feedback: dict[str, Feedback] = {}
+    fmap = mapping(doc["feedback"], "feedback", doc.lines["feedback"])
+    for ev, v in fmap.items():
+        line = fmap.lines[ev]
+        if str(ev) not in F.events:
+            raise fail(line, f"feedback names {ev!r}, which is not an event of {F.name}")
+        v = mapping(v, f"feedback.{ev}", line)
+        kinds = [k for k in ("event", "detector", "internal") if k in v]
+        if len(kinds) != 1:
+            raise fail(line, f"feedback of {ev} needs exactly one of event, detector, internal")
+        src = "" if kinds[0] == "internal" else str(v[kinds[0]])
+        feedback[str(ev)] = Feedback(kinds[0], src, str(v.get("reason", "")))
+        lines[f"feedback.{ev}"] = line
+    for ev in F.events:
+        if ev not in feedback:
+            raise fail(fmap.line, f"feedback does not say what raises {ev!r}")
+
+    detectors: dict[str, Detector] = {}
+    if "detectors" in doc:
+        dmap = mapping(doc["detectors"], "detectors", doc.lines["detectors"])
+        for dn, v in dmap.items():
+            line = dmap.lines[dn]
+            v = mapping(v, f"detectors.{dn}", line)
+            if "pattern" not in v or "bound" not in v:
+                raise fail(line, f"detector {dn} needs a pattern and a bound")
+            b = v["bound"]
+            if not isinstance(b, int) or isinstance(b, bool) or b < 1:
+                raise fail(_line_of(v, "bound"), f"detector {dn}: bound must be a whole "
+                                                 f"number >= 1, not {b!r}")
+            detectors[str(dn)] = Detector(str(dn), names(v["pattern"], "pattern", line), b,
+                                          str(v.get("reason", "")))
+            lines[f"detectors.{dn}"] = line
+    for ev, fb in feedback.items():
+        if fb.kind == "detector" and fb.source not in detectors:
+            raise fail(lines[f"feedback.{ev}"], f"feedback of {ev} names unknown detector "
+                                                f"{fb.source!r}")
+
+    lv = mapping(doc["livelock"], "livelock", doc.lines["livelock"])
+    if "pattern" not in lv or "bound" not in lv:
+        raise fail(doc.lines["livelock"], "livelock needs a pattern and a bound")
+    bound = lv["bound"]
+    if not isinstance(bound, int) or isinstance(bound, bool) or bound < 1:
+        raise fail(_line_of(lv, "bound"), f"livelock bound must be a whole number >= 1, "
+                                          f"not {bound!r}")
+    interventions = (names(doc["interventions"], "interventions", doc.lines["interventions"])
+                     if "interventions" in doc else
+                     tuple(e for e, fb in feedback.items() if fb.kind == "detector"))
+    for e in interventions:
+        if e not in F.events:
+            raise fail(doc.lines.get("interventions"), f"intervention {e!r} is not an event "
+                                                      f"of {F.name}")
+    internal = [e for e, fb in feedback.items() if fb.kind == "internal"]
+    reset = str(doc["reset"]) if "reset" in doc else (internal[0] if internal else "")
+    if reset and reset not in F.events:
+        raise fail(doc.lines.get("reset"), f"reset event {reset!r} is not an event of {F.name}")
+    wake = str(doc["wake"]) if "wake" in doc else ""
+    plant_path = p.parent / str(doc["plant"]) if "plant" in doc else None
+    return SupervisorSpec(
+        name=str(doc.get("name", p.stem)), automaton=F, control=control, feedback=feedback,
+        detectors=detectors, livelock_pattern=names(lv["pattern"], "pattern",
+                                                    doc.lines["livelock"]),
+        livelock_bound=bound, interventions=interventions, reset_event=reset, wake_event=wake,
+        plant_path=plant_path, path=p, reasons=reasons, lines=lines,
+    )
+
+
+# --------------------------------------------------------------------------- building
+def _check_against(plant: Automaton, sup: SupervisorSpec) -> None:
+    F = sup.automaton
+    for x, evs in sup.control.items():
+        for e in evs:
+            if e not in plant.events:
+                raise DesError(f"{sup.where('control.' + x)}control of {x} enables {e!r}, "
+                               f"which is not an event of {plant.name}")
+            if not plant.event(e).controllable:
+                raise DesError(f"{sup.where('control.' + x)}control of {x} lists {e!r}, which "
+                               f"is uncontrollable in {plant.name}: it is never disabled")
+    for ev, fb in sup.feedback.items():
+        if fb.kind == "event":
+            if fb.source not in plant.events:
+                raise DesError(f"{sup.where('feedback.' + ev)}feedback of {ev} names "
+                               f"{fb.source!r}, which is not an event of {plant.name}")
+            for s, e, _ in F.transitions:
+                if e == ev and plant.event(fb.source).controllable and \
+                        fb.source not in sup.control[s]:
+                    raise DesError(f"{sup.where('feedback.' + ev)}{ev} is raised by "
+                                   f"{fb.source} in state {s}, but control of {s} does not "
+                                   f"enable {fb.source}")
+    for d in sup.detectors.values():
+        for e in d.pattern:
+            if e not in plant.events:
+                raise DesError(f"{sup.where('detectors.' + d.name)}detector {d.name}: "
+                               f"pattern event {e!r} is not an event of {plant.name}")
+    if sup.wake_event and sup.wake_event not in plant.events:
+        raise DesError(f"{sup.where('wake')}wake event {sup.wake_event!r} is not an event of "
+                       f"{plant.name}")
+    for e in sup.livelock_pattern:
+        if e not in plant.events:
+            raise DesError(f"{sup.where('livelock')}livelock pattern event {e!r} is not an "
+                           f"event of {plant.name}")
+
+
+def detector_automaton(plant: Automaton, det: Detector, output: Event,
+                       interventions: list[Event], wake: str | None) -> Automaton:
+    """The history detector: counts pattern^bound in the plant's events while awake.
+
+    States ``{name}0 … {name}{L-1}`` (matched so far), ``{name}!`` (alarm: raise
+    ``output``; only uncontrollable plant events meanwhile) and ``{name}~`` (asleep after
+    an intervention, until the plant event ``wake`` clears and restarts it).  Every state
+    is marked: a detector observes, it does not decide what is finished.
+    """
+    word = list(det.pattern) * det.bound
+    L = len(word)
+    pe = plant.events
+    delta = kmp_delta(word, pe)
+    st = [f"{det.name}{j}" for j in range(L)]
+    alarm, asleep = f"{det.name}!", f"{det.name}~"
+    trans: list[tuple[str, str, str]] = []
+    for j in range(L):
+        for a in pe:
+            t = delta[j][a]
+            trans.append((st[j], a, alarm if t == L else st[t]))
+    trans.extend((alarm, a, alarm) for a in pe if not plant.event(a).controllable)
+    # Another detector's alarm (an intervention) puts this one to sleep; its own output
+    # can only come from its alarm.
+    for iv in interventions:
+        if iv.name == output.name:
+            continue
+        trans.extend((s, iv.name, asleep) for s in [*st, alarm, asleep])
+    trans.append((alarm, output.name, asleep))
+    trans.extend((asleep, a, st[0] if a == wake else asleep) for a in pe)
+    events = list(plant.event_objects) + list({e.name: e for e in
+                                               [*interventions, output]}.values())
+    return Automaton([*st, alarm, asleep], events, trans, st[0], [*st, alarm, asleep],
+                     name=det.name)
+
+
+def supervised_plant(plant: Automaton, sup: SupervisorSpec) -> Automaton:
+    """F_φ: F with event-triggered transitions relabelled by their plant events and, in
+    each state x, self-loops on the plant's uncontrollable events and on φ(x)."""
+    F = sup.automaton
+    relabel = {e: fb.source for e, fb in sup.feedback.items() if fb.kind == "event"}
+    trans: list[tuple[str, str, str]] = []
+    moving: dict[str, set[str]] = {x: set() for x in F.states}
+    for s, e, d in F.transitions:
+        label = relabel.get(e, e)
+        trans.append((s, label, d))
+        moving[s].add(label)
+    for x in F.states:
+        for pe in plant.event_objects:
+            if pe.name in moving[x]:
+                continue
+            if not pe.controllable or pe.name in sup.control[x]:
+                trans.append((x, pe.name, x))
+    events = list(plant.event_objects) + [e for e in F.event_objects if e.name not in relabel]
+    return Automaton(F.states, events, trans, F.initial, sorted(F.marked),
+                     name=F.name, meta={"relabelled": relabel})
+
+
+def closed_loop(plant: Automaton, supervisor: SupervisorSpec) -> Automaton:
+    """M/Gc: Gc ‖ F_φ ‖ detectors, an ordinary Automaton (reachable part).
+
+    State names join the components: ``S4.X1.trap3.wander0``.
+    """
+    _check_against(plant, supervisor)
+    F = supervisor.automaton
+    fphi = supervised_plant(plant, supervisor)
+    interventions = [F.event(e) for e in supervisor.interventions]
+    wake = supervisor.wake_event or None
+    outputs = {fb.source: F.event(e) for e, fb in supervisor.feedback.items()
+               if fb.kind == "detector"}
+    dets = [detector_automaton(plant, d, outputs[d.name], interventions, wake)
+            for d in supervisor.detectors.values() if d.name in outputs]
+    loop = parallel(plant, fphi, *dets, name=f"{supervisor.name}/{plant.name}")
+    return loop

@@ -1,0 +1,204 @@
+"""``verify``: the supervisor M on its plant, property by property, each with a witness.
+
+On the closed loop M/Gc (:func:`des_auv.supervisor.closed_loop`):
+
+1. **admissible** — no reachable loop state disables an uncontrollable event that the
+   plant allows there: the loop's language is controllable with respect to the plant's
+   (Ramadge & Wonham 1987).  Witness: a shortest string and the disabled event.
+2. **nonblocking** — from every reachable loop state a marked state can be reached.
+   Witness: a shortest string to a blocking state.
+3. **deadlock_free** — no reachable unmarked loop state has nothing enabled.
+4. **livelock_bounded** — no run holds pattern^(k+1) without an intervention: the
+   product with a KMP monitor of pattern^(k+1) whose count the interventions restart
+   (:mod:`des_auv.algorithms.patterns`).  Witness: a shortest such string.
+5. **reset** — every entry into F's reset state finds the plant back at its initial state
+   and every history detector cleared (awake, nothing counted), and every reset event
+   returns F to its initial state.  Witness: a shortest string to a violation.
+
+Without a supervisor the plant itself is checked, with the pattern and bound given;
+admissible and reset then hold trivially.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .algorithms.compose import component_states, parallel
+from .algorithms.patterns import pattern_monitor
+from .algorithms.reach import blocking_states, deadlock_states, shortest_paths
+from .automaton import Automaton
+from .supervisor import SupervisorSpec, closed_loop
+
+__all__ = ["PropertyResult", "VerifyReport", "verify", "PROPERTY_NAMES"]
+
+PROPERTY_NAMES = ("admissible", "nonblocking", "deadlock_free", "livelock_bounded", "reset")
+
+
+@dataclass(frozen=True)
+class PropertyResult:
+    holds: bool
+    witness: tuple[str, ...] = ()
+    detail: str = ""
+    state: str | None = None
+
+    def to_json(self) -> dict[str, Any]:
+        out: dict[str, Any] = {"holds": self.holds, "witness": list(self.witness)}
+        if self.detail:
+            out["detail"] = self.detail
+        if self.state is not None:
+            out["state"] = self.state
+        return out
+
+
+@dataclass
+class VerifyReport:
+    subject: Automaton  # the closed loop, or the plant alone
+    properties: dict[str, PropertyResult] = field(default_factory=dict)
+    supervised: bool = True
+
+    @property
+    def ok(self) -> bool:
+        return all(p.holds for p in self.properties.values())
+
+    def to_json(self) -> dict[str, Any]:
+        return {"ok": self.ok, "subject": self.subject.name,
+                "states": self.subject.n_states, "transitions": self.subject.n_transitions,
+                "properties": {k: v.to_json() for k, v in self.properties.items()}}
+
+
+def _admissible(plant: Automaton, loop: Automaton) -> PropertyResult:
+    _, digits = component_states(loop)
+    g = digits[:, 0]
+    # Uncontrollable plant events enabled at each loop state's plant component ...
+    unc = [e for e in range(plant.n_events) if not plant.controllable_mask[e]]
+    ptab = np.full((plant.n_states, max(plant.n_events, 1)), -1, dtype=np.int64)
+    ptab[plant.src, plant.ev] = plant.dst
+    ltab = np.full((loop.n_states, max(loop.n_events, 1)), -1, dtype=np.int64)
+    ltab[loop.src, loop.ev] = loop.dst
+    col = {e: i for i, e in enumerate(loop.events)}
+    paths = shortest_paths(loop)
+    worst: tuple[int, int] | None = None
+    for u in unc:
+        off = (ptab[g, u] >= 0) & (ltab[:, col[plant.events[u]]] < 0)
+        off &= paths.rank >= 0
+        if off.any():
+            q = np.flatnonzero(off)
+            q0 = int(q[np.argmin(paths.rank[q])])
+            if worst is None or paths.rank[q0] < paths.rank[worst[0]]:
+                worst = (q0, u)
+    if worst is None:
+        return PropertyResult(True)
+    qw, u = worst
+    return PropertyResult(False, (*paths.names(qw), plant.events[u]),
+                          f"the supervisor disables the uncontrollable {plant.events[u]}",
+                          loop.states[qw])
+
+
+def _livelock(subject: Automaton, pattern: Sequence[str], bound: int,
+              interventions: Sequence[str], plant_events: Sequence[str]) -> PropertyResult:
+    # The supervisor's own bookkeeping events (not the plant's, not interventions) do not
+    # break a repetition: the pattern is read in the plant's events.
+    plant_set, iv = set(plant_events), set(interventions)
+    internal = [e for e in subject.events if e not in plant_set and e not in iv]
+    mon = pattern_monitor(subject.event_objects, pattern, bound + 1, interventions,
+                          internal, name="monitor")
+    prod = parallel(subject, mon)
+    _, digits = component_states(prod)
+    bad = np.flatnonzero(digits[:, 1] == mon.state_index("matched"))
+    label = " ".join(subject.event(p).label or p for p in pattern)
+    if bad.size == 0:
+        return PropertyResult(True, (), f"no run holds ({label})^{bound + 1} without an "
+                                        f"intervention")
+    paths = shortest_paths(prod)
+    q = int(bad[np.argmin(paths.rank[bad])])
+    return PropertyResult(False, paths.names(q), f"({label})^{bound + 1} with no intervention",
+                          prod.states[q].rsplit(".", 1)[0])
+
+
+def _reset(plant: Automaton, loop: Automaton, sup: SupervisorSpec) -> PropertyResult:
+    F = sup.automaton
+    names, digits = component_states(loop)
+    fcol, ndet = 1, len(names) - 2
+    # F's reset states: those the reset event leaves.
+    reset_states = {F.state_index(s) for s, e, d in F.transitions if e == sup.reset_event}
+    comp_names = loop.states.component_names  # type: ignore[attr-defined]
+
+    def det_state(q: int, j: int) -> str:
+        return str(comp_names[2 + j][digits[q, 2 + j]])
+
+    paths = shortest_paths(loop)
+    bad: list[tuple[int, int, str]] = []  # (rank, transition, why)
+    fsrc, fdst = digits[loop.src, fcol], digits[loop.dst, fcol]
+    for t in np.flatnonzero(~np.isin(fsrc, list(reset_states)) &
+                            np.isin(fdst, list(reset_states))).tolist():
+        d = int(loop.dst[t])
+        if digits[d, 0] != plant.initial_index:
+            bad.append((int(paths.rank[loop.src[t]]), t,
+                        f"F enters its reset state with {plant.name} at "
+                        f"{plant.states[digits[d, 0]]}, not {plant.initial}"))
+        for j in range(ndet):
+            if det_state(d, j) != f"{names[2 + j]}0":
+                bad.append((int(paths.rank[loop.src[t]]), t,
+                            f"F enters its reset state with detector {names[2 + j]} at "
+                            f"{det_state(d, j)}, not cleared"))
+    if sup.reset_event:
+        rid = loop.event_index(sup.reset_event)
+        for t in np.flatnonzero(loop.ev == rid).tolist():
+            d = int(loop.dst[t])
+            if digits[d, fcol] != F.initial_index:
+                bad.append((int(paths.rank[loop.src[t]]), t,
+                            f"{sup.reset_event} leaves F at {F.states[digits[d, fcol]]}"))
+    if not bad:
+        rl = F.event(sup.reset_event).label or sup.reset_event if sup.reset_event else "-"
+        return PropertyResult(True, (), f"entering reset finds {plant.name} at "
+                                        f"{plant.initial} and the detectors cleared; {rl} "
+                                        f"returns F to {F.initial}")
+    _, t, why = min(bad)
+    return PropertyResult(False, (*paths.names(int(loop.src[t])), loop.events[loop.ev[t]]),
+                          why, loop.states[int(loop.dst[t])])
+
+
+def verify(plant: Automaton, supervisor: SupervisorSpec | None = None, *,
+           pattern: Sequence[str] | None = None, bound: int | None = None) -> VerifyReport:
+    """Verify ``supervisor`` on ``plant`` (or the plant alone), property by property.
+
+    ``pattern`` and ``bound`` override the supervisor's livelock declaration; without a
+    supervisor they are required.
+    """
+    if supervisor is None:
+        if pattern is None or bound is None:
+            from .errors import UsageError
+
+            raise UsageError("without a supervisor, give the pattern and the bound to check")
+        subject = plant
+        interventions: Sequence[str] = ()
+    else:
+        subject = closed_loop(plant, supervisor)
+        pattern = tuple(pattern) if pattern is not None else supervisor.livelock_pattern
+        bound = bound if bound is not None else supervisor.livelock_bound
+        interventions = supervisor.interventions
+    rep = VerifyReport(subject, supervised=supervisor is not None)
+    if supervisor is None:
+        rep.properties["admissible"] = PropertyResult(True, (), "no supervisor: nothing is "
+                                                                "disabled")
+    else:
+        rep.properties["admissible"] = _admissible(plant, subject)
+    nb, blk = blocking_states(subject, 1)
+    rep.properties["nonblocking"] = (
+        PropertyResult(True) if nb == 0 else
+        PropertyResult(False, blk[0].path, f"{nb} blocking state(s)", blk[0].state))
+    nd, dl = deadlock_states(subject, 1)
+    rep.properties["deadlock_free"] = (
+        PropertyResult(True) if nd == 0 else
+        PropertyResult(False, dl[0].path, f"{nd} deadlock state(s)", dl[0].state))
+    rep.properties["livelock_bounded"] = _livelock(subject, pattern, bound, interventions,
+                                                   plant.events)
+    if supervisor is None:
+        rep.properties["reset"] = PropertyResult(True, (), "no supervisor: nothing to reset")
+    else:
+        rep.properties["reset"] = _reset(plant, subject, supervisor)
+    return rep
