@@ -20,8 +20,11 @@ $(STAMP): pyproject.toml
 demo: $(STAMP)
 	@mkdir -p out
 	$(PY) proofs/paper_claims.py --out out
+	$(PY) proofs/synthesis_study.py > out/synthesis.txt
 	@echo
 	@$(VENV)/bin/des-auv check specs/G.yaml || test $$? -eq 1  # exit 1: G fails, as the paper says
+	@echo
+	$(VENV)/bin/des-auv verify specs/Gc.yaml --supervisor specs/M.yaml
 
 test: $(STAMP) lint
 	$(PY) -m pytest

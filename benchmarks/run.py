@@ -135,8 +135,64 @@ print(json.dumps({{"load_s": t1 - t0, "trim_s": t2 - t1, "trimmed_states": g.Siz
     return res
 
 
+def bench_supcon(sizes: list[int], faudes_sizes: list[int]) -> dict[str, Any]:
+    """Issue 3: supcon on the transfer line against libFAUDES SupCon, and the parallel
+    composition of the plant with its spec; each size in a fresh process."""
+    res: dict[str, Any] = {"rows": []}
+    for n in sizes:
+        ours = _run_child(f"""
+import json, resource, sys, time
+sys.path.insert(0, {str(HERE)!r})
+from transfer_line import plant_and_spec
+import des_auv
+p, k = plant_and_spec({n})
+t0 = time.perf_counter(); sup = des_auv.supcon(p, k); t1 = time.perf_counter()
+h = des_auv.parallel(p, k); t2 = time.perf_counter()
+print(json.dumps({{"supcon_s": t1 - t0, "states": sup.n_states,
+                   "parallel_s": t2 - t1, "parallel_states": h.n_states,
+                   "parallel_transitions": h.n_transitions,
+                   "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}}))
+""")
+        row: dict[str, Any] = {"N": n, **ours, "expected_states": 2 * 3 ** (n - 1)}
+        if n in faudes_sizes and _faudes_available():
+            fa = _run_child(f"""
+import json, time, faudes
+def gen(states, evs, trans, name):
+    g = faudes.System(); g.Name(name)
+    for e, c in evs:
+        (g.InsControllableEvent if c else g.InsUncontrollableEvent)(e)
+    for s in states:
+        g.InsState(s)
+    g.SetInitState(states[0]); g.SetMarkedState(states[0])
+    for t in trans:
+        g.SetTransition(*t)
+    return g
+def par(gs):
+    r = gs[0]
+    for g in gs[1:]:
+        out = faudes.System(); faudes.Parallel(r, g, out); r = out
+    return r
+n = {n}
+ms = [gen(["I", "W"], [(f"s{{i}}", True), (f"f{{i}}", False)],
+          [("I", f"s{{i}}", "W"), ("W", f"f{{i}}", "I")], f"M{{i}}") for i in range(1, n + 1)]
+bs = [gen(["E", "F"], [(f"f{{i}}", False), (f"s{{i+1}}", True)],
+          [("E", f"f{{i}}", "F"), ("F", f"s{{i+1}}", "E")], f"B{{i}}") for i in range(1, n)]
+p, k = par(ms), par(bs)
+faudes.InvProject(k, p.Alphabet())
+r = faudes.System()
+t0 = time.perf_counter(); faudes.SupCon(p, k, r); t1 = time.perf_counter()
+print(json.dumps({{"faudes_supcon_s": t1 - t0, "faudes_states": r.Size()}}))
+""", timeout=1800)
+            row.update(fa)
+            row["speedup_vs_faudes"] = fa["faudes_supcon_s"] / ours["supcon_s"]
+        res["rows"].append(row)
+    return res
+
+
 BENCHMARKS = {
     "trim": (lambda quick: bench_trim(50_000 if quick else 1_000_000)),
+    "supcon": (lambda quick: bench_supcon([6, 8] if quick else [8, 9, 10, 11, 12],
+                                          [6, 8] if quick else [9, 10, 11])),
 }
 
 
@@ -151,6 +207,11 @@ def main() -> int:
         res = BENCHMARKS[name](args.quick)
         res["machine"] = f"{platform.machine()}, {platform.python_version()}"
         for k, v in res.items():
+            if k == "rows":
+                for row in v:
+                    print("  " + ", ".join(f"{a}={b:.3f}" if isinstance(b, float) else
+                                           f"{a}={b}" for a, b in row.items()))
+                continue
             print(f"  {k:<24} {v:.3f}" if isinstance(v, float) else f"  {k:<24} {v}")
         suffix = "-quick" if args.quick else ""
         (RESULTS / f"{name}{suffix}.json").write_text(json.dumps(res, indent=2) + "\n")

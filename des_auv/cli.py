@@ -75,6 +75,7 @@ def _parser() -> argparse.ArgumentParser:
     v.add_argument("--pattern", metavar="EVENTS", help="comma-separated event pattern")
     v.add_argument("--bound", type=int, metavar="K", help="the pattern may repeat K times")
     v.add_argument("--json", action="store_true", help="print one JSON object")
+    v.add_argument("--loop", metavar="OUT", help="also write the closed loop (any format)")
     y = sub.add_parser(
         "synth",
         help="supremal controllable nonblocking supervisor (supcon) of a plant and a spec",
@@ -110,6 +111,8 @@ def _cmd_verify(args: argparse.Namespace) -> int:
     if sup is None and (args.pattern is None or args.bound is None):
         raise UsageError("verify without --supervisor needs --pattern and --bound")
     rep = verify(plant, sup, pattern=_pattern(args.pattern), bound=args.bound)
+    if args.loop:
+        save(rep.subject, args.loop)
     if args.json:
         sys.stdout.write(json.dumps(rep.to_json(), ensure_ascii=False) + "\n")
     else:

@@ -37,6 +37,20 @@ SECTIONS: list[tuple[str, str, list[str]]] = [
       "des-auv check specs/F.yaml",
       "des-auv check specs/G.yaml --progress s41,s51,s81",
       "des-auv check tests/data/faudes_machine.gen"]),
+    ("des-auv verify", "The supervisor on its plant — admissible, nonblocking, deadlock-free, "
+     "livelock bounded, reset — each failure with a witness (see "
+     "[supervisor.md](supervisor.md)).  Without `--supervisor`, the plant alone against "
+     "`--pattern` repeated more than `--bound` times.",
+     ["des-auv verify --help",
+      "des-auv verify specs/Gc.yaml --supervisor specs/M.yaml",
+      "des-auv verify specs/Gc.yaml --supervisor specs/M.yaml --json",
+      "des-auv verify specs/G.yaml --pattern s12,s24,s41 --bound 2"]),
+    ("des-auv synth", "The supremal controllable nonblocking supervisor (supcon) of a plant "
+     "and a specification — a file, or `--pattern`/`--bound` for \"the pattern repeats at "
+     "most K times in a row\".  Exit 1 when it is empty.",
+     ["des-auv synth --help",
+      "des-auv synth specs/G.yaml --pattern s12,s24,s41 --bound 2 -o /tmp/supG.yaml",
+      "des-auv synth tests/data/all_uncontrollable_G.yaml --pattern s12,s24,s41 --bound 2"]),
     ("Machine-readable output", "`--json` prints one object; `ok`, `unreachable`, "
      "`blocking`, `deadlocks`, `sccs` and `livelocks` are always present (event names are "
      "the declared ids).",
@@ -45,7 +59,8 @@ SECTIONS: list[tuple[str, str, list[str]]] = [
      ["des-auv check tests/data/bad_unknown_event.yaml",
       "des-auv check tests/data/bad_nondeterministic.yaml",
       "des-auv check nope.yaml",
-      "des-auv check specs/G.yaml --progress s99"]),
+      "des-auv check specs/G.yaml --progress s99",
+      "des-auv verify specs/G.yaml"]),
 ]
 
 

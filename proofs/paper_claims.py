@@ -22,7 +22,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 import des_auv  # noqa: E402
-from des_auv.report import format_check, format_string  # noqa: E402
+from des_auv.report import format_check, format_string, format_verify  # noqa: E402
 
 SPECS = ROOT / "specs"
 PAPER_CYCLE = ["s12", "s24", "s41"]
@@ -101,6 +101,20 @@ def F_is_well_formed() -> tuple[bool, str]:
         "X1 → X2 → X3 → X4 → X1 and X1 → X3: reachable, nonblocking, deadlock-free")
 
 
+def M_breaks_the_cycle() -> tuple[bool, str]:
+    M = des_auv.load_supervisor(SPECS / "M.yaml")
+    rep = des_auv.verify(_load("Gc"), M)
+    held = [n for n, p in rep.properties.items() if p.holds]
+    return rep.ok, (f"M/Gc ({rep.subject.n_states} states): " + ", ".join(held) + " hold")
+
+
+def G_alone_is_unbounded() -> tuple[bool, str]:
+    rep = des_auv.verify(_load("G"), pattern=PAPER_CYCLE, bound=2)
+    p = rep.properties["livelock_bounded"]
+    return (not p.holds and list(p.witness) == PAPER_CYCLE * 3,
+            f"livelock_bounded fails with {format_string(_load('G'), p.witness)}")
+
+
 CLAIMS = [
     Claim("§III", "G passes the textbook tests: nonblocking, deadlock-free, and blind to "
           "the endless cycle", textbook_G_is_fine),
@@ -113,6 +127,10 @@ CLAIMS = [
     Claim("§IV", "Gc alone keeps the cycle; it takes the supervisor M to break it",
           Gc_alone_keeps_the_cycle),
     Claim("§IV", "F (Fig. 7) is reachable, nonblocking and deadlock-free", F_is_well_formed),
+    Claim("§IV", "G alone repeats the cycle k+1 = 3 times with no one to stop it",
+          G_alone_is_unbounded),
+    Claim("§IV", "M = (F, φ) on Gc is admissible, nonblocking, deadlock-free, bounds the "
+          "cycle at k = 2 and resets correctly", M_breaks_the_cycle),
 ]
 
 
@@ -124,6 +142,14 @@ def write_reports(out: Path) -> None:
         (out / f"{name}.check.txt").write_text(format_check(rep, f"specs/{name}.yaml"))
         (out / f"{name}.check.json").write_text(
             json.dumps(rep.to_json(), ensure_ascii=False, indent=2) + "\n")
+    M = des_auv.load_supervisor(SPECS / "M.yaml")
+    ver = des_auv.verify(_load("Gc"), M)
+    (out / "M_on_Gc.verify.txt").write_text(format_verify(ver))
+    (out / "M_on_Gc.verify.json").write_text(
+        json.dumps(ver.to_json(), ensure_ascii=False, indent=2) + "\n")
+    des_auv.save(ver.subject, out / "M_on_Gc.loop.yaml")
+    alone = des_auv.verify(_load("G"), pattern=PAPER_CYCLE, bound=2)
+    (out / "G_alone.verify.txt").write_text(format_verify(alone))
 
 
 def main() -> int:

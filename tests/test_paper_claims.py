@@ -25,7 +25,8 @@ def test_demo_writes_reports(tmp_path: Path):
     proc = subprocess.run([sys.executable, str(ROOT / "proofs" / "paper_claims.py"), "--out",
                            str(tmp_path)], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stdout + proc.stderr
-    assert "6 of 6 claims hold" in proc.stdout
+    assert "8 of 8 claims hold" in proc.stdout
+    assert (tmp_path / "M_on_Gc.verify.json").exists()
     g = json.loads((tmp_path / "G.check.json").read_text())
     assert ["s12", "s24", "s41"] in [lv["cycle"] for lv in g["livelocks"]]
     assert "(Σ12 Σ24 Σ41)^ω" in (tmp_path / "G.check.txt").read_text()

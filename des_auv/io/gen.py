@@ -16,8 +16,10 @@ integers through a dict, which keeps a million-state file to a few seconds.
 
 from __future__ import annotations
 
+import os
 import re
 from collections.abc import Iterator
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -346,20 +348,27 @@ def _skip_section(sc: _Scanner, begin: _Tok) -> None:
 
 
 _CHUNK = 1 << 22  # 4 MiB: temporaries stay in cache and need no fresh pages
+_WORKERS = max(1, min(4, os.cpu_count() or 1))
 _WS_BYTE = re.compile(rb"\s")
 
 
-def _iter_token_keys(buf: bytes) -> Iterator[np.ndarray | None]:
-    """The tokens of ``buf``, a few MiB at a time, as rows of uint64 words (see
-    :func:`_chunk_keys`); None for a chunk with stray control characters."""
+def _chunk_views(buf: bytes) -> Iterator[np.ndarray]:
+    """``buf`` as uint8 views of a few MiB each, cut at white space."""
     pos, n = 0, len(buf)
     while pos < n:
         end = min(pos + _CHUNK, n)
         if end < n:  # move the cut to white space so no token is split
             m = _WS_BYTE.search(buf, end)
             end = m.start() if m else n
-        yield _chunk_keys(np.frombuffer(buf, dtype=np.uint8, count=end - pos, offset=pos))
+        yield np.frombuffer(buf, dtype=np.uint8, count=end - pos, offset=pos)
         pos = end
+
+
+def _iter_token_keys(buf: bytes) -> Iterator[np.ndarray | None]:
+    """The tokens of ``buf``, chunk by chunk, as rows of uint64 words (see
+    :func:`_chunk_keys`); None for a chunk with stray control characters."""
+    for view in _chunk_views(buf):
+        yield _chunk_keys(view)
 
 
 def _widen(rows: np.ndarray, width: int) -> np.ndarray:
@@ -528,32 +537,42 @@ def _fast_transitions(
         sc.pos = saved
         return None
     states, evs = _table_for(state_keys), _table_for(event_keys)
-    out: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
-    carry = np.empty((0, 1), dtype="<u8")
-    for keys in _iter_token_keys(plain[0]):
-        if keys is None:
+    # Two passes over the chunks, each spread over the cores (numpy releases the GIL in
+    # the long gathers): token keys per chunk, then lookups per block of whole triples.
+    with ThreadPoolExecutor(max_workers=_WORKERS) as pool:
+        chunks = list(pool.map(_chunk_keys, _chunk_views(plain[0])))
+        if any(c is None for c in chunks):
             sc.pos = saved
             return None
+        blocks: list[np.ndarray] = []
+        carry = np.empty((0, 1), dtype="<u8")
+        for keys in chunks:
+            assert keys is not None
+            if carry.shape[0]:
+                w = max(carry.shape[1], keys.shape[1])
+                keys = np.concatenate((_widen(carry, w), _widen(keys, w)))
+            usable = keys.shape[0] // 3 * 3
+            carry = keys[usable:]
+            blocks.append(keys[:usable].reshape(-1, 3, keys.shape[1]))
         if carry.shape[0]:
-            w = max(carry.shape[1], keys.shape[1])
-            keys = np.concatenate((_widen(carry, w), _widen(keys, w)))
-        usable = keys.shape[0] // 3 * 3
-        carry = keys[usable:]
-        tri = keys[:usable].reshape(-1, 3, keys.shape[1])
-        src = _find_runs(states, tri[:, 0])
-        ev = evs.find(tri[:, 1])
-        dst = states.find(tri[:, 2])
-        if src is None or ev is None or dst is None:
-            sc.pos = saved  # let the token-by-token reader find and name the culprit
+            sc.pos = saved  # a dangling part of a transition
             return None
-        out.append((src, ev, dst))
-    if carry.shape[0]:
-        sc.pos = saved  # a dangling part of a transition
+
+        def lookup(tri: np.ndarray) -> tuple[np.ndarray, ...] | None:
+            src = _find_runs(states, tri[:, 0])
+            ev = evs.find(tri[:, 1])
+            dst = states.find(tri[:, 2])
+            return None if src is None or ev is None or dst is None else (src, ev, dst)
+
+        out = list(pool.map(lookup, blocks))
+    if any(o is None for o in out):
+        sc.pos = saved  # let the token-by-token reader find and name the culprit
         return None
     if not out:
         return _empty3()
-    return (np.concatenate([o[0] for o in out]), np.concatenate([o[1] for o in out]),
-            np.concatenate([o[2] for o in out]))
+    return (np.concatenate([o[0] for o in out if o is not None]),
+            np.concatenate([o[1] for o in out if o is not None]),
+            np.concatenate([o[2] for o in out if o is not None]))
 
 
 def _find_runs(table: _KeyTable, query: np.ndarray) -> np.ndarray | None:
