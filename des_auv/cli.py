@@ -49,7 +49,8 @@ def _parser() -> argparse.ArgumentParser:
                "         des-auv check specs/G.yaml --progress s41   # Σ41 counts as progress",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    c.add_argument("file", help="automaton file (.yaml, .yml, .json or libFAUDES .gen)")
+    c.add_argument("file", help="automaton file (.yaml .yml .json .gen .wmod .fsm .ads; "
+                               "'-' for standard input)")
     c.add_argument("--progress", metavar="NAMES",
                    help="comma-separated events and/or states that count as progress "
                         "(overrides the spec; an empty string means nothing does)")
@@ -94,6 +95,57 @@ def _parser() -> argparse.ArgumentParser:
     y.add_argument("-o", "--output", metavar="OUT", help="write the supervisor here "
                    "(.yaml, .yml, .json or .gen; '-' for YAML on stdout)")
     y.add_argument("--json", action="store_true", help="print the outcome as JSON")
+
+    r = sub.add_parser(
+        "render",
+        help="draw an automaton (or a closed loop) with Graphviz",
+        description="Draw FILE as a diagram: marked states double, an entry arrow on the "
+                    "initial state, controllable events solid with a tick, uncontrollable "
+                    "dashed.  --highlight draws a witness in colour.  With --supervisor, "
+                    "FILE is the plant and the closed loop is drawn, the events the "
+                    "supervisor disables greyed.",
+        epilog="example: des-auv render specs/G.yaml -o G.svg --highlight livelock\n"
+               "         des-auv render specs/G.yaml -o G.png --highlight cycle=s12,s24,s41\n"
+               "         des-auv render specs/Gc.yaml --supervisor specs/M.yaml -o loop.svg",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    r.add_argument("file", help="automaton file ('-' for standard input)")
+    r.add_argument("-o", "--output", required=True, metavar="OUT",
+                   help="diagram to write: .svg, .png, .pdf or .dot ('-' for DOT on stdout)")
+    r.add_argument("--highlight", metavar="WHAT",
+                   help="livelock, livelock=N, blocking or cycle=E1,E2,...")
+    r.add_argument("--progress", metavar="NAMES", help="progress for --highlight livelock")
+    r.add_argument("--supervisor", metavar="SUP", help="draw the closed loop with this "
+                   "supervisor spec")
+    r.add_argument("--no-disabled", action="store_true",
+                   help="with --supervisor: do not draw the disabled events")
+    r.add_argument("--max-states", type=int, default=300, metavar="N",
+                   help="refuse diagrams with more states (default 300)")
+    r.add_argument("--condense", action="store_true",
+                   help="draw the SCC condensation instead of every state")
+
+    c2 = sub.add_parser(
+        "convert",
+        help="convert between formats (.yaml .json .gen .wmod .fsm .ads, and .dot out)",
+        description="Read IN and write OUT, each format by its extension (or --from/--to; "
+                    "'-' for stdin/stdout).  What OUT's format cannot carry is said on "
+                    "stderr.",
+        epilog="example: des-auv convert specs/G.yaml G.wmod\n"
+               "         des-auv convert model.wmod#plant - --to fsm",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    c2.add_argument("input", help="input file; FILE.wmod#component picks a Waters component")
+    c2.add_argument("output", help="output file")
+    c2.add_argument("--from", dest="from_fmt", metavar="FMT", help="input format")
+    c2.add_argument("--to", dest="to_fmt", metavar="FMT", help="output format")
+
+    inf = sub.add_parser(
+        "info", help="sizes, alphabet with its partition, initial and marked states",
+        description="Summarise an automaton: sizes, the alphabet with the controllable/"
+                    "uncontrollable partition, the initial and the marked states.",
+        epilog="example: des-auv info specs/Gc.yaml --json")
+    inf.add_argument("file", help="automaton file ('-' for standard input)")
+    inf.add_argument("--json", action="store_true", help="print one JSON object")
     return p
 
 
@@ -151,6 +203,107 @@ def _cmd_synth(args: argparse.Namespace) -> int:
     return EXIT_FAIL if syn.empty else EXIT_OK
 
 
+def _cmd_render(args: argparse.Namespace) -> int:
+    from .render import condensation, disabled_events, highlight_from, render, to_dot
+
+    aut = load(args.file)
+    plant = None
+    if args.supervisor:
+        from .supervisor import closed_loop, load_supervisor
+
+        plant = aut
+        aut = closed_loop(plant, load_supervisor(args.supervisor))
+    if args.condense:
+        aut = condensation(aut)
+    hl = None
+    if args.highlight:
+        progress = None if args.progress is None else args.progress.split(",")
+        hl = highlight_from(aut, args.highlight, progress)
+    disabled = (disabled_events(plant, aut) if plant is not None and not args.no_disabled
+                and not args.condense else None)
+    dot = to_dot(aut, hl, disabled, plant, max_states=args.max_states)
+    if args.output == "-":
+        sys.stdout.write(dot)
+    else:
+        render(dot, args.output)
+        sys.stderr.write(f"wrote {args.output}: {aut.name}, {aut.n_states} states, "
+                         f"{aut.n_transitions} transitions\n")
+    return EXIT_OK
+
+
+def _cmd_convert(args: argparse.Namespace) -> int:
+    from .io import LOST_IN, format_of
+
+    aut = load(args.input, args.from_fmt)
+    to = format_of(args.output, args.to_fmt, writing=True) if (
+        args.output != "-" or args.to_fmt) else "yaml"
+    save(aut, args.output, to)
+    lost = [what for what in LOST_IN.get(to, []) if _carries(aut, what)]
+    if lost:
+        sys.stderr.write(f"note: {to} cannot carry " + "; ".join(lost) + "\n")
+    return EXIT_OK
+
+
+def _carries(aut: object, what: str) -> bool:
+    """Whether the automaton has something of the kind ``what`` that would be lost."""
+    from .automaton import Automaton
+
+    assert isinstance(aut, Automaton)
+    if what == "state labels":
+        return any(lb is not None for lb in aut.state_labels)
+    if what.startswith("event labels"):
+        return any(e.label or e.reason for e in aut.event_objects)
+    if what == "progress declarations":
+        return aut.progress is not None
+    if what == "observability":
+        return any(not e.observable for e in aut.event_objects)
+    if what == "the name":
+        return bool(aut.name)
+    if what.startswith("the order of the states"):
+        return aut.initial_index != 0
+    return True
+
+
+def _cmd_info(args: argparse.Namespace) -> int:
+    aut = load(args.file)
+    info = {
+        "name": aut.name, "states": aut.n_states, "events": aut.n_events,
+        "transitions": aut.n_transitions, "initial": aut.initial,
+        "marked": [s for s in aut.states if s in aut.marked] if aut.n_states <= 10000
+        else int(aut.marked_mask.sum()),
+        "controllable": [e for e in aut.events if e in aut.controllable],
+        "uncontrollable": [e for e in aut.events if e not in aut.controllable],
+        "unobservable": [e.name for e in aut.event_objects if not e.observable],
+        "progress": None if aut.progress is None else {
+            "events": sorted(aut.progress.events), "states": sorted(aut.progress.states)},
+    }
+    if args.json:
+        sys.stdout.write(json.dumps(info, ensure_ascii=False) + "\n")
+        return EXIT_OK
+    from .report import event_text
+
+    def names(xs: list[str], events: bool = False) -> str:
+        shown = [event_text(aut, x) if events else x for x in xs[:30]]
+        return (", ".join(shown) + (f", … ({len(xs) - 30} more)" if len(xs) > 30 else "")
+                ) or "none"
+
+    marked = info["marked"] if isinstance(info["marked"], list) else []
+    lines = [f"{aut.name}: {aut.n_states} states, {aut.n_events} events, "
+             f"{aut.n_transitions} transitions",
+             f"  initial         {aut.initial}",
+             f"  marked          {names(marked) if marked else info['marked']}",
+             f"  controllable    {names(info['controllable'], True)}",  # type: ignore[arg-type]
+             f"  uncontrollable  {names(info['uncontrollable'], True)}"]  # type: ignore[arg-type]
+    if info["unobservable"]:
+        lines.append(f"  unobservable    {names(info['unobservable'], True)}")  # type: ignore[arg-type]
+    if aut.progress is not None:
+        p = aut.progress
+        lines.append("  progress        " + (", ".join(sorted(p.events) + sorted(p.states))
+                                             or "nothing (declared)"))
+    sys.stdout.write("\n".join(lines) + "\n")
+    return EXIT_OK
+
+
 def _cmd_check(args: argparse.Namespace) -> int:
     aut = load(args.file)
     progress = None if args.progress is None else args.progress.split(",")
@@ -175,8 +328,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help(sys.stderr)
         return EXIT_USAGE
     try:
-        return {"check": _cmd_check, "verify": _cmd_verify,
-                "synth": _cmd_synth}[args.command](args)
+        return {"check": _cmd_check, "verify": _cmd_verify, "synth": _cmd_synth,
+                "render": _cmd_render, "convert": _cmd_convert,
+                "info": _cmd_info}[args.command](args)
     except DesError as exc:
         sys.stderr.write(f"error: {exc}\n")
         return EXIT_USAGE

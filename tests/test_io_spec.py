@@ -143,7 +143,7 @@ def test_schema_rejects_what_the_loader_rejects(bad):
 
 
 def test_save_and_load_by_extension(tmp_path: Path, G):
-    for ext in ("yaml", "yml", "json", "gen"):
+    for ext in ("yaml", "yml", "json", "gen", "wmod", "fsm", "ads"):
         p = tmp_path / f"G.{ext}"
         des_auv.save(G, p)
         back = des_auv.load(p)

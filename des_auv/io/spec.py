@@ -281,15 +281,18 @@ def _plain(v: Any) -> Any:
     return v
 
 
-def read_spec(path: str | Path) -> Automaton:
-    p = Path(path)
+def _read_text(path: str | Path) -> str:
+    """A text file's contents, or a SpecError naming the file."""
     try:
-        text = p.read_text(encoding="utf-8")
+        return Path(path).read_text(encoding="utf-8")
     except OSError as exc:
         raise SpecError(str(path), None, f"cannot read: {exc.strerror}") from None
     except UnicodeDecodeError:
         raise SpecError(str(path), None, "not UTF-8 text") from None
-    return parse_spec(text, str(path))
+
+
+def read_spec(path: str | Path) -> Automaton:
+    return parse_spec(_read_text(path), str(path))
 
 
 def spec_dict(aut: Automaton) -> dict[str, Any]:

@@ -1,0 +1,186 @@
+"""TCT / CTCT ASCII input files (.ADS).
+
+TCT (Wonham's toolbox) names nothing: states are 0 … size−1 with 0 initial, events are
+integers 0 … 999 with odd = controllable, even = uncontrollable.  The file holds a name
+line, ``State size …`` with the size, ``Marker states:`` (one per line, ``*`` for all,
+ended by a blank line), ``Vocal states:`` (ignored) and ``Transitions:`` triples
+``source event target``.  ``#`` starts a comment.
+
+Writing an automaton with names, we number the states with the initial state first and
+give each event an integer of the right parity (its own name when that is already such
+an integer), and record the names in comments — ``# des-auv state 3 = S4``, ``# des-auv
+event 11 = s41`` — which TCT ignores and our reader uses, so our own files round-trip
+with their names.  Observability cannot be carried: TCT has none (we say so on writing).
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+from ..automaton import Automaton, Event
+from ..errors import DesError, SpecError, ValidationError
+
+__all__ = ["parse_ads", "read_ads", "generate_ads", "write_ads"]
+
+_NAME_NOTE = re.compile(r"#\s*des-auv\s+(state|event)\s+(\d+)\s*=\s*(\S+)\s*$")
+
+
+def parse_ads(text: str, path: str = "<ads>") -> Automaton:
+    raw = text.splitlines()
+    state_names: dict[int, str] = {}
+    event_names: dict[int, str] = {}
+    lines: list[tuple[int, str]] = []
+    for i, ln in enumerate(raw, 1):
+        m = _NAME_NOTE.match(ln.strip())
+        if m:
+            (state_names if m.group(1) == "state" else event_names)[int(m.group(2))] = \
+                m.group(3)
+            continue
+        if ln.lstrip().startswith("#"):
+            continue  # a comment line is not a blank line (blank lines end lists)
+        body = ln.split("#", 1)[0].rstrip()
+        lines.append((i, body))
+
+    def fail(line: int | None, msg: str) -> SpecError:
+        return SpecError(path, line, msg)
+
+    it = iter(lines)
+    name = ""
+    for _i, ln in it:
+        if ln.strip():
+            name = ln.strip()
+            break
+    else:
+        raise fail(1, "empty file: expected a name line")
+    size: int | None = None
+    marked: list[int] = []
+    all_marked = False
+    trans: list[tuple[int, int, int, int]] = []
+    section = ""
+    for i, ln in it:
+        s = ln.strip()
+        low = s.lower()
+        if low.startswith("state size"):
+            section = "size"
+            continue
+        if low.startswith("marker states"):
+            section = "marker"
+            continue
+        if low.startswith("vocal states"):
+            section = "vocal"
+            continue
+        if low.startswith("transitions"):
+            section = "trans"
+            continue
+        if not s:
+            if section in ("marker", "vocal"):
+                section = "after"
+            continue
+        if section == "size":
+            if not s.isdigit():
+                raise fail(i, f"the state size must be a whole number, not {s!r}")
+            size = int(s)
+            section = "after"
+        elif section == "marker":
+            if s == "*":
+                all_marked = True
+            elif s.isdigit():
+                marked.append(int(s))
+            else:
+                raise fail(i, f"a marker state must be a state number or *, not {s!r}")
+        elif section == "vocal":
+            continue
+        elif section == "trans":
+            parts = s.split()
+            if len(parts) != 3 or not all(p.isdigit() for p in parts):
+                raise fail(i, f"a transition is 'source event target' (three numbers), "
+                              f"got {s!r}")
+            a, e, b = (int(p) for p in parts)
+            if e > 999:
+                raise fail(i, f"event {e} is out of TCT's range 0..999")
+            trans.append((a, e, b, i))
+        else:
+            raise fail(i, f"unexpected line {s!r} (expected a section heading)")
+    if size is None:
+        raise fail(None, "no 'State size' section")
+    if size < 1:
+        raise fail(None, "state size 0: an automaton needs its initial state")
+    for a, _, b, i in trans:
+        for q in (a, b):
+            if q >= size:
+                raise fail(i, f"transition uses state {q}, but the state size is {size}")
+    for q in marked:
+        if q >= size:
+            raise fail(None, f"marker state {q} is not below the state size {size}")
+    evs = sorted({e for _, e, _, _ in trans} | set(event_names))
+    events = [Event(event_names.get(e, str(e)), controllable=e % 2 == 1) for e in evs]
+    sname = [state_names.get(q, str(q)) for q in range(size)]
+    emap = {e: event_names.get(e, str(e)) for e in evs}
+    try:
+        return Automaton(sname, events, [(sname[a], emap[e], sname[b]) for a, e, b, _ in trans],
+                         sname[0], sname if all_marked else [sname[q] for q in marked],
+                         name=name)
+    except ValidationError as exc:
+        line = trans[exc.index][3] if exc.kind == "transition" and exc.index is not None \
+            else None
+        raise fail(line, exc.message) from None
+
+
+def read_ads(path: str | Path) -> Automaton:
+    from .spec import _read_text
+
+    return parse_ads(_read_text(path), str(path))
+
+
+def _event_numbers(aut: Automaton) -> list[int]:
+    """An integer per event with TCT's parity: its own name if that fits, else the next
+    free number of the right parity."""
+    nums: list[int | None] = []
+    used: set[int] = set()
+    for e in aut.event_objects:
+        n = int(e.name) if e.name.isdigit() else None
+        if n is not None and n <= 999 and n % 2 == int(e.controllable) and n not in used:
+            nums.append(n)
+            used.add(n)
+        else:
+            nums.append(None)
+    out: list[int] = []
+    nxt = {0: 0, 1: 1}
+    for e, n in zip(aut.event_objects, nums, strict=True):
+        if n is None:
+            p = int(e.controllable)
+            while nxt[p] in used:
+                nxt[p] += 2
+            n = nxt[p]
+            if n > 999:
+                raise DesError(f"too many {'controllable' if p else 'uncontrollable'} events "
+                               "for TCT's labels 0..999")
+            used.add(n)
+        out.append(n)
+    return out
+
+
+def generate_ads(aut: Automaton) -> str:
+    order = [aut.initial_index] + [q for q in range(aut.n_states) if q != aut.initial_index]
+    num = {q: i for i, q in enumerate(order)}
+    ev = _event_numbers(aut)
+    name = re.sub(r"\s+", "_", aut.name or "AUTOMATON")
+    out = [name, "# written by des-auv: names are kept in the des-auv comments below"]
+    for q in order:
+        if aut.states[q] != str(num[q]):
+            out.append(f"# des-auv state {num[q]} = {aut.states[q]}")
+    for i, e in enumerate(aut.events):
+        if e != str(ev[i]):
+            out.append(f"# des-auv event {ev[i]} = {e}")
+    out += ["", "State size (State set will be (0,1....,size-1)):", str(aut.n_states), "",
+            "Marker states:"]
+    out += [str(num[q]) for q in order if aut.marked_mask[q]]
+    out += ["", "Vocal states:", "", "Transitions:"]
+    for s, e, d in zip(aut.src.tolist(), aut.ev.tolist(), aut.dst.tolist(), strict=True):
+        out.append(f"{num[s]} {ev[e]} {num[d]}")
+    return "\n".join(out) + "\n"
+
+
+def write_ads(aut: Automaton, path: str | Path) -> None:
+    Path(path).write_text(generate_ads(aut), encoding="utf-8")
