@@ -4,9 +4,22 @@ VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test bench lint clean setup
+.PHONY: demo test bench lint clean setup graphviz
 
-setup: $(STAMP)
+setup: $(STAMP) graphviz
+
+# Graphviz's dot draws the diagrams: Debian's package when it is missing and apt-get can
+# be used, else a one-line hint.
+graphviz:
+	@command -v dot >/dev/null 2>&1 || { \
+	  if command -v apt-get >/dev/null 2>&1 && [ "$$(id -u)" = 0 ]; then \
+	    echo "installing Debian's graphviz (for diagrams)"; \
+	    apt-get update -qq >/dev/null && DEBIAN_FRONTEND=noninteractive \
+	      apt-get install -y -qq graphviz >/dev/null; \
+	  fi; \
+	  command -v dot >/dev/null 2>&1 || \
+	    { echo "hint: diagrams need Graphviz: install it (Debian: apt-get install graphviz)"; \
+	      exit 2; }; }
 
 $(STAMP): pyproject.toml
 	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info < (3, 10))' || \
@@ -17,7 +30,7 @@ $(STAMP): pyproject.toml
 	  { echo "hint: pip could not install the dependencies (is PyPI reachable?)"; exit 2; }
 	@touch $(STAMP)
 
-demo: $(STAMP)
+demo: $(STAMP) graphviz
 	@mkdir -p out
 	$(PY) proofs/paper_claims.py --out out
 	$(PY) proofs/synthesis_study.py > out/synthesis.txt
@@ -26,7 +39,7 @@ demo: $(STAMP)
 	@echo
 	$(VENV)/bin/des-auv verify specs/Gc.yaml --supervisor specs/M.yaml
 
-test: $(STAMP) lint
+test: $(STAMP) graphviz lint
 	$(PY) -m pytest
 
 bench: $(STAMP)

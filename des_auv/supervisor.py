@@ -34,7 +34,7 @@ import yaml
 
 from .algorithms.compose import parallel
 from .algorithms.patterns import kmp_delta
-from .automaton import Automaton, Event
+from .automaton import Automaton, Event, State
 from .errors import DesError, SpecError
 from .io.spec import _line_of, _Loader, _Map
 
@@ -304,7 +304,8 @@ def supervised_plant(plant: Automaton, sup: SupervisorSpec) -> Automaton:
             if not pe.controllable or pe.name in sup.control[x]:
                 trans.append((x, pe.name, x))
     events = list(plant.event_objects) + [e for e in F.event_objects if e.name not in relabel]
-    return Automaton(F.states, events, trans, F.initial, sorted(F.marked),
+    states = [State(x, lb) for x, lb in zip(F.states, F.state_labels, strict=True)]
+    return Automaton(states, events, trans, F.initial, sorted(F.marked),
                      name=F.name, meta={"relabelled": relabel})
 
 

@@ -51,6 +51,24 @@ SECTIONS: list[tuple[str, str, list[str]]] = [
      ["des-auv synth --help",
       "des-auv synth specs/G.yaml --pattern s12,s24,s41 --bound 2 -o /tmp/supG.yaml",
       "des-auv synth tests/data/all_uncontrollable_G.yaml --pattern s12,s24,s41 --bound 2"]),
+    ("des-auv render", "Diagrams through Graphviz: marked states double, an entry arrow on the "
+     "initial state, controllable events solid with a tick, uncontrollable dashed, a legend; "
+     "`--highlight` draws a witness in red; `--supervisor` draws the closed loop with the "
+     "events the supervisor disables greyed.  `-o -` prints the DOT.",
+     ["des-auv render --help",
+      "des-auv render specs/G.yaml -o /tmp/G.svg --highlight cycle=s12,s24,s41",
+      "des-auv render specs/Gc.yaml --supervisor specs/M.yaml -o /tmp/loop.png",
+      "des-auv render specs/F.yaml -o -"]),
+    ("des-auv convert", "Between formats by extension (or `--from`/`--to`); `-` is standard "
+     "input or output.  What the target format cannot carry is said on stderr (see "
+     "[formats.md](formats.md)).",
+     ["des-auv convert --help",
+      "des-auv convert specs/G.yaml /tmp/G.wmod",
+      "des-auv convert tests/data/supremica_machine.wmod#machine - --to fsm",
+      "des-auv convert tests/data/tct_machine.ADS /tmp/machine.gen"]),
+    ("des-auv info", "Sizes, the alphabet with its partition, the initial and marked states.",
+     ["des-auv info specs/Gc.yaml",
+      "des-auv info tests/data/supremica_machine.wmod#at_most_one_break --json"]),
     ("Machine-readable output", "`--json` prints one object; `ok`, `unreachable`, "
      "`blocking`, `deadlocks`, `sccs` and `livelocks` are always present (event names are "
      "the declared ids).",
@@ -60,7 +78,9 @@ SECTIONS: list[tuple[str, str, list[str]]] = [
       "des-auv check tests/data/bad_nondeterministic.yaml",
       "des-auv check nope.yaml",
       "des-auv check specs/G.yaml --progress s99",
-      "des-auv verify specs/G.yaml"]),
+      "des-auv verify specs/G.yaml",
+      "des-auv convert tests/data/supremica_machine.wmod /tmp/x.yaml",
+      "des-auv render specs/G.yaml -o /tmp/G.svg --highlight livelock=99"]),
 ]
 
 

@@ -150,6 +150,25 @@ def write_reports(out: Path) -> None:
     des_auv.save(ver.subject, out / "M_on_Gc.loop.yaml")
     alone = des_auv.verify(_load("G"), pattern=PAPER_CYCLE, bound=2)
     (out / "G_alone.verify.txt").write_text(format_verify(alone))
+    write_diagrams(out, ver.subject)
+
+
+def write_diagrams(out: Path, loop: des_auv.Automaton) -> None:
+    """G, Gc, F and the closed loop as SVG and PNG; G with its livelock highlighted."""
+    from des_auv.render import disabled_events, highlight_from, render, to_dot
+
+    G, Gc = _load("G"), _load("Gc")
+    dots = {
+        "G": to_dot(G),
+        "G_livelock": to_dot(G, highlight_from(G, "cycle=" + ",".join(PAPER_CYCLE))),
+        "Gc": to_dot(Gc),
+        "F": to_dot(_load("F")),
+        "M_on_Gc.loop": to_dot(loop, disabled=disabled_events(Gc, loop), plant=Gc),
+    }
+    for name, dot in dots.items():
+        (out / f"{name}.dot").write_text(dot)
+        for ext in ("svg", "png"):
+            render(dot, out / f"{name}.{ext}")
 
 
 def main() -> int:

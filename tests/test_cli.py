@@ -210,3 +210,51 @@ def test_synth_empty_exits_1(capsys, tmp_path: Path):
     rc, out, _ = run(capsys, "synth", str(g), str(k))
     assert rc == 1 and "the supervisor is empty" in out
     assert "removed 1 state(s): uncontrollable u" in out
+
+
+@pytest.mark.parametrize("cmd", ["check", "verify", "synth", "render", "convert", "info"])
+def test_every_command_has_help_with_an_example(capsys, cmd):
+    assert main([cmd, "--help"]) == 0
+    assert "example: des-auv " + cmd in capsys.readouterr().out
+
+
+def test_top_level_help_lists_commands_and_exit_codes(capsys):
+    assert main(["--help"]) == 0
+    out = capsys.readouterr().out
+    for cmd in ("check", "verify", "synth", "render", "convert", "info"):
+        assert cmd in out
+    assert "exit codes: 0 holds, 1 a property fails, 2 bad input or usage, 3 internal" in out
+
+
+def test_info(capsys):
+    rc, out, _ = run(capsys, "info", str(SPECS / "G.yaml"))
+    assert rc == 0 and "G: 8 states, 19 events, 19 transitions" in out
+    assert "controllable    Σ41, Σ51, Σ63, Σ81, Σ84, Σ85" in out
+    rc, out, _ = run(capsys, "info", str(SPECS / "G.yaml"), "--json")
+    j = json.loads(out)
+    assert j["initial"] == "S1" and j["marked"] == ["S1"] and len(j["uncontrollable"]) == 13
+
+
+def test_convert_notes_what_is_lost(capsys, tmp_path: Path):
+    rc, _, err = run(capsys, "convert", str(SPECS / "G.yaml"), str(tmp_path / "G.wmod"))
+    assert rc == 0
+    assert err == ("note: wmod cannot carry state labels; event labels and reasons; progress "
+                   "declarations\n")
+    import des_auv
+
+    back = des_auv.load(tmp_path / "G.wmod")
+    assert set(back.transitions) == set(des_auv.load(SPECS / "G.yaml").transitions)
+
+
+def test_stdin_and_stdout(tmp_path: Path):
+    text = (SPECS / "F.yaml").read_text()
+    proc = subprocess.run([sys.executable, "-m", "des_auv", "convert", "-", "-", "--to", "fsm"],
+                          input=text, capture_output=True, text=True, cwd=ROOT)
+    assert proc.returncode == 0 and proc.stdout.startswith("4\n")
+    proc2 = subprocess.run([sys.executable, "-m", "des_auv", "check", "-", "--json"],
+                           input=proc.stdout, capture_output=True, text=True, cwd=ROOT)
+    assert proc2.returncode == 0 and json.loads(proc2.stdout)["ok"] is True
+    gen = (DATA / "faudes_machine.gen").read_text()
+    proc3 = subprocess.run([sys.executable, "-m", "des_auv", "info", "-"], input=gen,
+                           capture_output=True, text=True, cwd=ROOT)
+    assert proc3.returncode == 0 and proc3.stdout.startswith("machine: 3 states")

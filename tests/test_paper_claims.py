@@ -27,6 +27,9 @@ def test_demo_writes_reports(tmp_path: Path):
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "8 of 8 claims hold" in proc.stdout
     assert (tmp_path / "M_on_Gc.verify.json").exists()
+    for name in ("G", "G_livelock", "Gc", "F", "M_on_Gc.loop"):
+        assert (tmp_path / f"{name}.svg").read_text().lstrip().startswith("<?xml")
+        assert (tmp_path / f"{name}.png").read_bytes()[:4] == b"\x89PNG"
     g = json.loads((tmp_path / "G.check.json").read_text())
     assert ["s12", "s24", "s41"] in [lv["cycle"] for lv in g["livelocks"]]
     assert "(Σ12 Σ24 Σ41)^ω" in (tmp_path / "G.check.txt").read_text()

@@ -15,6 +15,7 @@ A module may hold several components: ``load("m.wmod#name")`` picks one;
 
 from __future__ import annotations
 
+import re
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -42,18 +43,17 @@ def _child(el: ET.Element, name: str) -> ET.Element | None:
     return got[0] if got else None
 
 
-def _line_index(text: str) -> dict[str, int]:
-    """Where each Name="…" first appears, for error lines (ElementTree keeps none)."""
-    out: dict[str, int] = {}
+_NAMED = re.compile(r'<(\w+)\b[^>]*?\bName="([^"]*)"')
+
+
+def _line_index(text: str) -> dict[object, int]:
+    """Where each ``<Tag … Name="x"`` first appears — keyed by (tag, name) and by name —
+    for error lines (ElementTree keeps none)."""
+    out: dict[object, int] = {}
     for i, line in enumerate(text.splitlines(), 1):
-        start = 0
-        while True:
-            j = line.find('Name="', start)
-            if j < 0:
-                break
-            k = line.find('"', j + 6)
-            out.setdefault(line[j + 6:k], i)
-            start = k + 1
+        for m in _NAMED.finditer(line):
+            out.setdefault((m.group(1), m.group(2)), i)
+            out.setdefault(m.group(2), i)
     return out
 
 
@@ -67,8 +67,11 @@ def parse_wmod(text: str, path: str = "<wmod>") -> dict[str, tuple[str, Automato
         raise SpecError(path, line, f"invalid XML: {msg}") from None
     lines = _line_index(text)
 
-    def fail(name: str | None, msg: str) -> SpecError:
+    def fail(name: object, msg: str) -> SpecError:
         return SpecError(path, lines.get(name or "", None), msg)
+
+    def comp(cname: str) -> tuple[str, str]:
+        return ("SimpleComponent", cname)
 
     if _tag(root) != "Module":
         raise SpecError(path, 1, f"expected a <Module> element, found <{_tag(root)}>")
@@ -82,14 +85,14 @@ def parse_wmod(text: str, path: str = "<wmod>") -> dict[str, tuple[str, Automato
         if not name:
             raise fail(None, "an <EventDecl> has no Name")
         if kind not in KINDS:
-            raise fail(name, f"event {name!r} has unknown kind {kind!r} (known: "
+            raise fail(("EventDecl", name), f"event {name!r} has unknown kind {kind!r} (known: "
                              f"{', '.join(KINDS)})")
         if kind == "PROPOSITION":
             if name == ":accepting":
                 has_accepting = True
             continue
         if name in events:
-            raise fail(name, f"event {name!r} declared twice")
+            raise fail(("EventDecl", name), f"event {name!r} declared twice")
         events[name] = Event(name, controllable=kind == "CONTROLLABLE",
                              observable=d.get("Observable", "true") != "false")
     comps = _child(root, "ComponentList")
@@ -99,11 +102,11 @@ def parse_wmod(text: str, path: str = "<wmod>") -> dict[str, tuple[str, Automato
     for c in _children(comps, "SimpleComponent"):
         cname, ckind = c.get("Name") or "", c.get("Kind") or ""
         if ckind not in COMPONENT_KINDS:
-            raise fail(cname, f"component {cname!r} has unknown kind {ckind!r} (known: "
+            raise fail(comp(cname), f"component {cname!r} has unknown kind {ckind!r} (known: "
                               f"{', '.join(COMPONENT_KINDS)})")
         graph = _child(c, "Graph")
         if graph is None:
-            raise fail(cname, f"component {cname!r} has no <Graph>")
+            raise fail(comp(cname), f"component {cname!r} has no <Graph>")
         used: list[str] = []
         blocked = _child(graph, "LabelBlock")
         if blocked is not None:
@@ -115,7 +118,7 @@ def parse_wmod(text: str, path: str = "<wmod>") -> dict[str, tuple[str, Automato
         for n in _children(nodes, "SimpleNode") if nodes is not None else []:
             sname = n.get("Name")
             if not sname:
-                raise fail(cname, f"a node of {cname!r} has no Name")
+                raise fail(comp(cname), f"a node of {cname!r} has no Name")
             states.append(State(sname))
             if n.get("Initial") == "true":
                 initial.append(sname)
@@ -129,7 +132,7 @@ def parse_wmod(text: str, path: str = "<wmod>") -> dict[str, tuple[str, Automato
         for e in _children(edges, "Edge") if edges is not None else []:
             src, dst = e.get("Source"), e.get("Target")
             if src is None or dst is None:
-                raise fail(cname, f"an edge of {cname!r} lacks Source or Target")
+                raise fail(comp(cname), f"an edge of {cname!r} lacks Source or Target")
             lb = _child(e, "LabelBlock")
             labels = [i.get("Name") or "" for i in _children(lb, "SimpleIdentifier")] \
                 if lb is not None else []
@@ -142,16 +145,16 @@ def parse_wmod(text: str, path: str = "<wmod>") -> dict[str, tuple[str, Automato
                 used.append(ev)
                 trans.append((src, ev, dst))
         if not initial:
-            raise fail(cname, f"component {cname!r} has no initial state")
+            raise fail(comp(cname), f"component {cname!r} has no initial state")
         if len(initial) > 1:
-            raise fail(initial[1], f"component {cname!r} has {len(initial)} initial states "
+            raise fail(("SimpleNode", initial[1]), f"component {cname!r} has {len(initial)} initial states "
                                    f"{initial} (exactly one is allowed)")
         alphabet = [events[e] for e in events if e in set(used)]
         try:
             aut = Automaton(states, alphabet, trans, initial[0], marked, name=cname,
                             meta={"kind": ckind})
         except ValidationError as exc:
-            raise fail(cname, f"component {cname!r}: {exc.message}") from None
+            raise fail(comp(cname), f"component {cname!r}: {exc.message}") from None
         out[cname] = (ckind, aut)
     if not out:
         raise fail(None, "the module has no components")
