@@ -147,8 +147,9 @@ def parse_wmod(text: str, path: str = "<wmod>") -> dict[str, tuple[str, Automato
         if not initial:
             raise fail(comp(cname), f"component {cname!r} has no initial state")
         if len(initial) > 1:
-            raise fail(("SimpleNode", initial[1]), f"component {cname!r} has {len(initial)} initial states "
-                                   f"{initial} (exactly one is allowed)")
+            raise fail(("SimpleNode", initial[1]),
+                       f"component {cname!r} has {len(initial)} initial states {initial} "
+                       f"(exactly one is allowed)")
         alphabet = [events[e] for e in events if e in set(used)]
         try:
             aut = Automaton(states, alphabet, trans, initial[0], marked, name=cname,
