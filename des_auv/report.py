@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+from .algorithms.reach import Witness
 from .automaton import Automaton
 from .check import CheckReport
 from .verify import VerifyReport
@@ -61,23 +62,22 @@ def format_check(rep: CheckReport, source: str | None = None) -> str:
     else:
         row("reachable", f"all {a.n_states} states")
     row("deterministic", "yes")
-    if rep.blocking_count:
-        row("blocking", f"FAIL: {rep.blocking_count} reachable state(s) cannot reach a "
-            "marked state")
-        for w in rep.blocking[:LIST_LIMIT]:
+    def witnesses(key: str, count: int, found: Sequence[Witness], fail: str,
+                  fine: str) -> None:
+        if not count:
+            row(key, fine)
+            return
+        row(key, f"FAIL: {count} {fail}")
+        for w in found[:LIST_LIMIT]:
             lines.append(f"      {w.state}  after {format_string(a, w.path)}")
-        if rep.blocking_count > LIST_LIMIT:
-            lines.append(f"      … {rep.blocking_count - LIST_LIMIT} more (see --json)")
-    else:
-        row("blocking", "none: every reachable state can reach a marked state")
-    if rep.deadlock_count:
-        row("deadlocks", f"FAIL: {rep.deadlock_count} unmarked state(s) with no event enabled")
-        for w in rep.deadlocks[:LIST_LIMIT]:
-            lines.append(f"      {w.state}  after {format_string(a, w.path)}")
-        if rep.deadlock_count > LIST_LIMIT:
-            lines.append(f"      … {rep.deadlock_count - LIST_LIMIT} more (see --json)")
-    else:
-        row("deadlocks", "none")
+        if count > LIST_LIMIT:
+            lines.append(f"      … {count - LIST_LIMIT} more (see --json)")
+
+    witnesses("blocking", rep.blocking_count, rep.blocking,
+              "reachable state(s) cannot reach a marked state",
+              "none: every reachable state can reach a marked state")
+    witnesses("deadlocks", rep.deadlock_count, rep.deadlocks,
+              "unmarked state(s) with no event enabled", "none")
     if rep.sccs:
         row("SCCs", f"{len(rep.sccs)} non-trivial (reachable)")
         for comp in rep.sccs[:LIST_LIMIT]:

@@ -10,6 +10,20 @@ ROOT = Path(__file__).resolve().parent.parent
 SPECS = ROOT / "specs"
 DATA = Path(__file__).resolve().parent / "data"
 
+# A small valid spec that the error tests mutate one line at a time.
+GOOD_SPEC = """\
+name: m
+states: [idle, busy]
+events:
+  - {id: a, controllable: true}
+  - b
+transitions:
+  - [idle, a, busy]
+  - [busy, b, idle]
+initial: idle
+marked: [idle]
+"""
+
 settings.register_profile("default", max_examples=150, deadline=None,
                           suppress_health_check=[HealthCheck.too_slow])
 settings.register_profile("ci", max_examples=300, deadline=None,

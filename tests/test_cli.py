@@ -8,20 +8,9 @@ from pathlib import Path
 import pytest
 
 from des_auv.cli import main
-from tests.conftest import DATA, ROOT, SPECS
+from tests.conftest import DATA, GOOD_SPEC, ROOT, SPECS
 
-GOOD = """\
-name: m
-states: [idle, busy]
-events:
-  - {id: a, controllable: true}
-  - b
-transitions:
-  - [idle, a, busy]
-  - [busy, b, idle]
-initial: idle
-marked: [idle]
-"""
+GOOD = GOOD_SPEC
 GEN = (DATA / "faudes_machine.gen").read_text()
 
 

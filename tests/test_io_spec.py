@@ -11,23 +11,12 @@ from hypothesis import given
 import des_auv
 from des_auv import SpecError
 from des_auv.io.spec import generate_spec, parse_spec
-from tests.conftest import SPECS
+from tests.conftest import GOOD_SPEC, SPECS
 from tests.strategies import automata
 
 SCHEMA = json.loads((SPECS / "schema" / "automaton.schema.json").read_text())
 
-GOOD = """\
-name: m
-states: [idle, busy]
-events:
-  - {id: a, controllable: true}
-  - b
-transitions:
-  - [idle, a, busy]
-  - [busy, b, idle]
-initial: idle
-marked: [idle]
-"""
+GOOD = GOOD_SPEC
 
 
 def test_parse_good():
