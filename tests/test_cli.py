@@ -85,8 +85,8 @@ BAD_INPUTS = [
                                     "down           c              nowhere"),
      "gen_unknown.gen:27: transition uses unknown state 'nowhere'"),
     ("model.txt", GOOD,
-     "model.txt: unknown file format '.txt' (known: .ads, .fsm, .gen, .json, .wmod, .yaml, "
-     ".yml)"),
+     "model.txt: unknown file format '.txt' (known: .ads, .cif, .fsm, .gen, .json, .wmod, "
+     ".xml, .yaml, .yml)"),
 ]
 
 

@@ -51,6 +51,22 @@ def test_reference_fsm():
     assert b.marked == {"A", "C"}
 
 
+def test_reference_cif_xml_and_faudes_xml():
+    from des_auv.io.cif import parse_cif
+
+    comps = parse_cif((DATA / "escet_machine.cif").read_text(), "m.cif")
+    kind, m = comps["machine"]
+    assert kind == "plant" and m.controllable == {"c_a", "c_c", "c_d"}
+    assert len(m.transitions) == 4 and m.marked == {"idle"}
+    assert comps["at_most_one_break"][0] == "requirement"
+    cmt = des_auv.load(f"{DATA / 'cmt_n2_excerpt.cif'}#R11C")  # invariants are skipped
+    assert cmt.initial == "l1" and cmt.n_transitions == 2
+    u = des_auv.load(DATA / "ultrades_machine.xml")
+    assert set(u.transitions) == MACHINE and u.controllable == {"a", "c", "d"}
+    x = des_auv.load(DATA / "faudes_machine_x.gen")  # libFAUDES's XML flavour
+    assert set(x.transitions) == MACHINE and x.marked == {"idle"}
+
+
 def test_reference_ads():
     a = des_auv.load(DATA / "tct_machine.ADS")
     assert set(a.transitions) == {("0", "11", "1"), ("1", "10", "2"), ("1", "15", "0"),
@@ -58,10 +74,10 @@ def test_reference_ads():
     assert a.controllable == {"11", "13", "15"} and a.marked == {"0"} and a.name == "MACHINE"
 
 
-@pytest.mark.parametrize("fmt", ["wmod", "fsm", "ads", "gen", "yaml", "json"])
+@pytest.mark.parametrize("fmt", ["wmod", "fsm", "ads", "cif", "xml", "gen", "yaml", "json"])
 @given(a=automata(labels=False))
 def test_round_trips_keep_the_structure(fmt, a):
-    if fmt == "ads":  # TCT has no observability
+    if fmt in ("ads", "cif", "xml"):  # no observability there
         a = a.with_changes(events=[des_auv.Event(e.name, e.controllable)
                                    for e in a.event_objects])
     back = loads(dumps(a, fmt), fmt)
@@ -83,6 +99,8 @@ def test_ads_keeps_names_in_comments(G):
 WMOD = (DATA / "supremica_machine.wmod").read_text()
 FSM = (DATA / "umdes_machine.fsm").read_text()
 ADS = (DATA / "tct_machine.ADS").read_text()
+CIF = (DATA / "escet_machine.cif").read_text()
+XML = (DATA / "ultrades_machine.xml").read_text()
 
 BAD = [
     ("trunc.wmod", WMOD[:400], "trunc.wmod:2: invalid XML: unclosed token"),
@@ -123,6 +141,32 @@ BAD = [
      "marker.ADS:17: a marker state must be a state number or *, not 'idle'"),
     ("label.ADS", ADS.replace("0 11 1", "0 1011 1"),
      "label.ADS:31: event 1011 is out of TCT's range 0..999"),
+    ("guard.cif", CIF.replace("edge c_a goto busy;", "edge c_a when true goto busy;"),
+     "guard.cif:9: edge 'when' clauses (guards, updates) are not supported"),
+    ("undeclared.cif", CIF.replace("edge c_d goto idle;", "edge zz goto idle;"),
+     "undeclared.cif:12: automaton 'machine' uses undeclared event 'zz'"),
+    ("unclosed.cif", CIF[:CIF.index("\nend")], "unclosed.cif:14: automaton 'machine' is never "
+     "closed with 'end'"),
+    ("noinit.cif", CIF.replace("location idle: initial; marked;", "location idle: marked;"),
+     "noinit.cif:8: automaton 'machine' has no initial location"),
+    ("target.cif", CIF.replace("edge c_c goto idle;", "edge c_c goto nowhere;"),
+     "target.cif:14: automaton 'machine': transition uses unknown state 'nowhere' as its "
+     "target state"),
+    ("data.cif", CIF.replace("plant automaton machine:", "disc int x = 0;\nplant automaton "
+                                                        "machine:"),
+     "data.cif:7: CIF construct 'disc' is not supported (only explicit automata are read)"),
+    ("trunc.xml", XML[:500], "trunc.xml:11: invalid XML: unclosed token"),
+    ("marking.xml", XML.replace('Marking="Unmarked" Id="1"', 'Marking="Often" Id="1"'),
+     "marking.xml: state 'busy': Marking must be Marked or Unmarked, not 'Often'"),
+    ("ctrl.xml", XML.replace('Controllability="Uncontrollable"', 'Controllability="Maybe"'),
+     "ctrl.xml: event 'b': Controllability must be Controllable or Uncontrollable, not "
+     "'Maybe'"),
+    ("target.xml", XML.replace('Origin="2" Trigger="2" Destination="0"',
+                               'Origin="2" Trigger="2" Destination="9"'),
+     "target.xml: transition refers to unknown state id '9'"),
+    ("event.xml", XML.replace('Origin="0" Trigger="0"', 'Origin="0" Trigger="7"'),
+     "event.xml: transition refers to unknown event id '7'"),
+    ("noinit.xml", XML.replace('<InitialState Id="0"/>', ''), "noinit.xml: no initial state"),
     ("nondet.ADS", ADS.replace("1 15 0", "1 10 0"),
      "nondet.ADS:33: nondeterministic: state '1' has two transitions on event '10' (to '2' "
      "and to '0')"),

@@ -23,10 +23,13 @@ FORMATS = {
     "wmod": "Waters/Supremica module",
     "fsm": "UMDES/DESUMA/DESops .fsm",
     "ads": "TCT ASCII input (.ADS)",
+    "cif": "Eclipse ESCET CIF (explicit automata)",
+    "xml": "UltraDES automaton XML",
 }
 WRITE_ONLY = {"dot": "Graphviz DOT (write only; see des-auv render)"}
 EXTENSIONS = {".yaml": "yaml", ".yml": "yaml", ".json": "json", ".gen": "gen",
-              ".wmod": "wmod", ".fsm": "fsm", ".ads": "ads", ".dot": "dot"}
+              ".wmod": "wmod", ".fsm": "fsm", ".ads": "ads", ".cif": "cif", ".xml": "xml",
+              ".dot": "dot"}
 
 # What each format cannot carry (said when converting into it).
 LOST_IN = {
@@ -37,6 +40,11 @@ LOST_IN = {
     "ads": ["observability", "state labels", "event labels and reasons",
             "progress declarations", "the order of the states (the initial state is written "
             "first; names survive in des-auv comments)"],
+    "cif": ["observability", "state labels", "event labels and reasons",
+            "progress declarations"],
+    "xml": ["observability", "state labels", "event labels and reasons",
+            "progress declarations", "the order of the states (the initial state is written "
+            "first)"],
     "dot": ["everything but the drawing: DOT is not read back"],
 }
 
@@ -61,16 +69,26 @@ def format_of(path: str | Path, fmt: str | None = None, *, writing: bool = False
 
 def sniff(text: str) -> str:
     """The format of text read from standard input."""
-    head = text.lstrip()[:200]
-    if head.startswith("<?xml") or head.startswith("<Module"):
+    head = text.lstrip()[:2000]
+    if "<Module" in head:
         return "wmod"
-    if head.startswith("<Generator"):
+    if "<Automaton" in head:
+        return "xml"
+    if "<Generator" in head:
         return "gen"
-    first = head.split("\n", 1)[0].strip()
+    if "State size" in head:
+        return "ads"
+    lines = [ln.strip() for ln in head.splitlines() if ln.strip()]
+    first = lines[0] if lines else ""
     if first.isdigit():
         return "fsm"
-    if head.startswith("{"):
+    if first.startswith("{"):
         return "json"
+    code = [ln for ln in lines if not ln.startswith(("#", "//"))]
+    if first.startswith("//") or (code and code[0].split(" ", 1)[0] in (
+            "controllable", "uncontrollable", "event", "plant", "requirement", "supervisor",
+            "automaton")):
+        return "cif"
     return "yaml"
 
 
@@ -88,17 +106,27 @@ def loads(text: str, fmt: str, path: str = "<stdin>", component: str | None = No
         return parse_fsm(text, path)
     if fmt == "ads":
         return parse_ads(text, path)
+    if fmt == "cif":
+        from .cif import parse_cif
+        from .wmod import _pick
+
+        return _pick(parse_cif(text, path), path, component)
+    if fmt == "xml":
+        from .xml_formats import parse_ultrades
+
+        return parse_ultrades(text, path)
     return parse_spec(text, path)
 
 
 def load(path: str | Path, fmt: str | None = None) -> Automaton:
     """Read an automaton; the format follows from the extension (.yaml/.yml/.json/.gen/
-    .wmod/.fsm/.ads), or ``fmt``.  ``-`` reads standard input (format sniffed).  A Waters
-    module with several components takes ``FILE.wmod#component``."""
+    .wmod/.fsm/.ads/.cif/.xml), or ``fmt``.  ``-`` reads standard input (format sniffed).
+    A Waters module or CIF file with several automata takes ``FILE#name``."""
     p = str(path)
-    if p == "-":
+    if p == "-" or p.startswith("-#"):
         text = sys.stdin.read()
-        return loads(text, format_of("-", fmt) if fmt else sniff(text), "<stdin>")
+        return loads(text, format_of("-", fmt) if fmt else sniff(text), "-",
+                     p[2:] or None)
     base, _, component = p.partition("#")
     f = format_of(base, fmt)
     if f == "gen":
@@ -119,6 +147,14 @@ def dumps(automaton: Automaton, fmt: str) -> str:
         return generate_fsm(automaton)
     if fmt == "ads":
         return generate_ads(automaton)
+    if fmt == "cif":
+        from .cif import generate_cif
+
+        return generate_cif(automaton)
+    if fmt == "xml":
+        from .xml_formats import generate_ultrades
+
+        return generate_ultrades(automaton)
     if fmt == "dot":
         from ..render import to_dot
 

@@ -168,6 +168,10 @@ def parse_gen(text: str, path: str = "<gen>", raw: bytes | None = None) -> Autom
 
 
 def _parse_gen(text: str, path: str, raw: bytes | None) -> Automaton:
+    if text.lstrip().startswith("<?xml"):  # libFAUDES's XML flavour (System.XWrite)
+        from .xml_formats import parse_faudes_xml
+
+        return parse_faudes_xml(text, path)
     sc = _Scanner(text, path, raw)
     head = sc.expect_begin("Generator")
     if head.kind == "empty":

@@ -177,7 +177,7 @@ def _pick(comps: dict[str, tuple[str, Automaton]], path: str, component: str | N
           ) -> Automaton:
     if component is None:
         if len(comps) > 1:
-            raise DesError(f"{path}: the module holds {len(comps)} components "
+            raise DesError(f"{path}: the file holds {len(comps)} components "
                            f"({', '.join(comps)}); name one as {path}#{next(iter(comps))}")
         return next(iter(comps.values()))[1]
     if component not in comps:
