@@ -26,7 +26,7 @@ $(STAMP): pyproject.toml
 	  { echo "hint: des-auv needs Python >= 3.10 (found $$($(PYTHON) --version 2>&1))"; exit 2; }
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV) || \
 	  { echo "hint: cannot create a virtualenv; on Debian: apt-get install python3-venv"; exit 2; }
-	$(PY) -m pip install -q --disable-pip-version-check -e '.[test,oracles,dev]' || \
+	$(PY) -m pip install -q --disable-pip-version-check -e '.[test,oracles,dev,plots]' || \
 	  { echo "hint: pip could not install the dependencies (is PyPI reachable?)"; exit 2; }
 	@touch $(STAMP)
 
@@ -46,7 +46,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/run.py
 
 lint: $(STAMP)
-	$(VENV)/bin/ruff check des_auv tests benchmarks proofs
+	$(VENV)/bin/ruff check des_auv sim tests benchmarks proofs docs
 	$(VENV)/bin/mypy
 
 clean:

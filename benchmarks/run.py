@@ -189,10 +189,42 @@ print(json.dumps({{"faudes_supcon_s": t1 - t0, "faudes_states": r.Size()}}))
     return res
 
 
+def bench_fuzzy(n: int) -> dict[str, Any]:
+    """Issue 5: the fuzzy engine against scikit-fuzzy's ControlSystemSimulation on the same
+    controllers, same inputs, in the same run."""
+    import numpy as np
+
+    from sim.fuzzy import load_controllers
+    from tests.sim.skfuzzy_oracle import skfuzzy_eval, to_skfuzzy
+
+    rows = []
+    for name, c in load_controllers().items():
+        rng = np.random.default_rng(0)
+        x = np.column_stack([rng.uniform(v.lo, v.hi, n) for v in c.inputs])
+        one = _best(lambda c=c, x=x: [c.evaluate(row) for row in x[:200]]) / 200
+        batch = _best(lambda c=c, x=x: c.evaluate(x)) / n
+        row: dict[str, Any] = {"controller": name, "rules": len(c.rules),
+                               "ours_single_us": one * 1e6, "ours_batch_us": batch * 1e6}
+        try:
+            sim = to_skfuzzy(c)
+            t = time.perf_counter()
+            for r in x[:200]:
+                skfuzzy_eval(sim, c, r)
+            sk = (time.perf_counter() - t) / 200
+            row["skfuzzy_us"] = sk * 1e6
+            row["speedup_single"] = sk / one
+            row["speedup_batch"] = sk / batch
+        except ImportError:
+            pass
+        rows.append(row)
+    return {"rows": rows, "batch": n}
+
+
 BENCHMARKS = {
     "trim": (lambda quick: bench_trim(50_000 if quick else 1_000_000)),
     "supcon": (lambda quick: bench_supcon([6, 8] if quick else [8, 9, 10, 11, 12],
                                           [6, 8] if quick else [9, 10, 11])),
+    "fuzzy": (lambda quick: bench_fuzzy(1000 if quick else 10000)),
 }
 
 

@@ -19,5 +19,19 @@ def test_paper_map_names_existing_files():
     import re
 
     text = (ROOT / "docs" / "paper-map.md").read_text()
-    for path in re.findall(r"`((?:des_auv|specs|proofs|docs|tests|benchmarks)/[^`]+)`", text):
-        assert (ROOT / path.split("::")[0]).exists(), path
+    for path in re.findall(r"`((?:des_auv|sim|specs|proofs|docs|tests|benchmarks)/[^`]+)`",
+                           text):
+        p = path.split("::")[0]
+        assert list(ROOT.glob(p)) if "*" in p else (ROOT / p).exists(), path
+
+
+def test_simulator_md_rule_tables_are_current():
+    import build_simulator_md
+
+    from sim.fuzzy import load_controllers
+
+    text = (ROOT / "docs" / "simulator.md").read_text()
+    for name, c in load_controllers().items():
+        assert build_simulator_md.table(c) in text, (
+            f"docs/simulator.md is stale for {name}: run python docs/build_simulator_md.py")
+        assert (ROOT / "docs" / "figures" / f"fuzzy_{name}.png").exists()

@@ -1,0 +1,235 @@
+"""Mamdani fuzzy inference, batched with numpy; controllers are data (specs/fuzzy/*.yaml).
+
+Mamdani & Assilian, "An experiment in linguistic synthesis with a fuzzy logic
+controller", Int. J. Man-Machine Studies 7(1), 1975: AND and implication by min,
+aggregation by max, defuzzification by the centroid.  The centroid is the exact
+centroid of the aggregated membership sampled on the output universe and joined by
+straight lines — the same quantity scikit-fuzzy's ``defuzz(…, "centroid")`` computes —
+so results agree with scikit-fuzzy's ``control`` API (the test oracle) to rounding.
+Crisp inputs are clipped to their universe, as scikit-fuzzy's interpolation does.
+
+Evaluating a batch of n input vectors costs a few (n × sets) and (n × grid) array
+operations, whatever the number of rules: firing strengths per rule, then the maximum
+per output set, then one clipped-and-maximised (n × sets × grid) block.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+import yaml
+
+from des_auv.errors import SpecError
+
+__all__ = ["FuzzySet", "Variable", "Rule", "Controller", "load_controller",
+           "load_controllers", "FUZZY_DIR"]
+
+FUZZY_DIR = Path(__file__).resolve().parent.parent / "specs" / "fuzzy"
+Array = npt.NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class FuzzySet:
+    """A triangular (a, b, c) or trapezoidal (a, b, c, d) membership function; a == b or
+    c == d makes a shoulder."""
+
+    name: str
+    points: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        p = self.points
+        if len(p) not in (3, 4) or any(p[i] > p[i + 1] for i in range(len(p) - 1)):
+            raise ValueError(f"set {self.name}: points must be 3 (triangle) or 4 "
+                             f"(trapezoid) non-decreasing numbers, not {list(p)}")
+
+    def membership(self, x: Array) -> Array:
+        p = self.points
+        a, b = p[0], p[1]
+        c, d = (p[1], p[2]) if len(p) == 3 else (p[2], p[3])
+        x = np.asarray(x, dtype=float)
+        rise = np.ones_like(x) if b == a else (x - a) / (b - a)
+        fall = np.ones_like(x) if d == c else (d - x) / (d - c)
+        mu = np.minimum(rise, fall)
+        mu = np.where((x >= b) & (x <= c), 1.0, mu)
+        return np.clip(mu, 0.0, 1.0)
+
+
+@dataclass(frozen=True)
+class Variable:
+    name: str
+    lo: float
+    hi: float
+    step: float
+    sets: tuple[FuzzySet, ...]
+
+    @property
+    def grid(self) -> Array:
+        n = int(round((self.hi - self.lo) / self.step)) + 1
+        return np.linspace(self.lo, self.hi, n)
+
+    def index(self, set_name: str) -> int:
+        for i, s in enumerate(self.sets):
+            if s.name == set_name:
+                return i
+        raise KeyError(set_name)
+
+
+@dataclass(frozen=True)
+class Rule:
+    antecedent: tuple[int, ...]  # per input, the index of its set (-1: not used)
+    consequent: int  # index of the output set
+
+
+class Controller:
+    """A Mamdani controller: inputs, one output, rules; call it on crisp inputs."""
+
+    def __init__(self, name: str, inputs: Sequence[Variable], output: Variable,
+                 rules: Sequence[Rule], default: float = 0.0, description: str = "",
+                 notes: Mapping[str, Any] | None = None) -> None:
+        self.name = name
+        self.inputs = tuple(inputs)
+        self.output = output
+        self.rules = tuple(rules)
+        self.default = default
+        self.description = description
+        self.notes = dict(notes or {})
+        # The centroid is exact for the aggregate joined linearly between grid points:
+        # per segment, area 0.5·dx·(y1+y2) and moment 0.5·dx·(y1+y2)·x1 + dx²·(y1+2·y2)/6.
+        self._grid = output.grid
+        self._out_mu = np.stack([s.membership(self._grid) for s in output.sets])  # (S, G)
+        self._ante = np.array([r.antecedent for r in rules], dtype=np.int64)  # (R, k)
+        self._cons = np.array([r.consequent for r in rules], dtype=np.int64)  # (R,)
+        # Which rules conclude which output set, for the max per set as one product.
+        self._onehot = np.zeros((len(rules), len(output.sets)))
+        self._onehot[np.arange(len(rules)), self._cons] = 1.0
+        # Input memberships tabulated on each input's grid: every set's corners lie on the
+        # grid, so linear interpolation in the table is exact.
+        self._tables = [np.stack([s.membership(v.grid) for s in v.sets]) for v in inputs]
+        dx = np.diff(self._grid)
+        self._c_area = 0.5 * dx
+        self._c_m1 = 0.5 * dx * self._grid[:-1]
+        self._c_m2 = dx * dx / 6.0
+
+    def __repr__(self) -> str:
+        return (f"<Controller {self.name}: {', '.join(v.name for v in self.inputs)} -> "
+                f"{self.output.name}, {len(self.rules)} rules>")
+
+    def memberships(self, x: Array) -> list[Array]:
+        """Per input, the (n, sets) membership degrees of the clipped crisp values."""
+        out = []
+        for j, v in enumerate(self.inputs):
+            tab = self._tables[j]
+            t = (np.clip(x[:, j], v.lo, v.hi) - v.lo) / v.step
+            i0 = np.minimum(t.astype(np.int64), tab.shape[1] - 2)
+            f = (t - i0)[:, None]
+            out.append(tab[:, i0].T * (1.0 - f) + tab[:, i0 + 1].T * f)
+        return out
+
+    def evaluate(self, x: npt.ArrayLike) -> Array:
+        """Outputs for a batch: ``x`` has shape (n, inputs) (or (inputs,) for one)."""
+        arr = np.asarray(x, dtype=float)
+        single = arr.ndim == 1
+        if single:
+            arr = arr[None, :]
+        if arr.shape[1] != len(self.inputs):
+            raise ValueError(f"{self.name} takes {len(self.inputs)} inputs, got "
+                             f"{arr.shape[1]}")
+        mus = self.memberships(arr)
+        fire: Array | None = None
+        for j, mu in enumerate(mus):
+            col = self._ante[:, j]
+            part = np.where(col >= 0, mu[:, np.maximum(col, 0)], 1.0)
+            fire = part if fire is None else np.minimum(fire, part)
+        assert fire is not None
+        # Strength of each output set: the strongest rule concluding it (fire >= 0, so a
+        # product with the one-hot map keeps exactly the rules of that set).
+        strength = (fire[:, :, None] * self._onehot[None, :, :]).max(axis=1)  # (n, S)
+        agg = np.minimum(strength[:, :, None], self._out_mu[None, :, :]).max(axis=1)  # (n, G)
+        y1, y2 = agg[:, :-1], agg[:, 1:]
+        area = (self._c_area * (y1 + y2)).sum(axis=1)
+        moment = (self._c_m1 * (y1 + y2) + self._c_m2 * (y1 + 2.0 * y2)).sum(axis=1)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            out = np.where(area > 0, moment / area, self.default)
+        return out[0] if single else out
+
+    def __call__(self, *x: float) -> float:
+        return float(self.evaluate(np.array(x, dtype=float)))
+
+    def surface(self, n: int = 61) -> tuple[Array, Array, Array]:
+        """The control surface of a two-input controller on an n × n grid."""
+        if len(self.inputs) != 2:
+            raise ValueError("a surface needs two inputs")
+        a = np.linspace(self.inputs[0].lo, self.inputs[0].hi, n)
+        b = np.linspace(self.inputs[1].lo, self.inputs[1].hi, n)
+        A, B = np.meshgrid(a, b, indexing="ij")
+        Z = self.evaluate(np.column_stack([A.ravel(), B.ravel()])).reshape(A.shape)
+        return A, B, Z
+
+
+# --------------------------------------------------------------------------- loading
+def _variable(path: str, name: str, spec: Any) -> Variable:
+    if not isinstance(spec, dict) or "universe" not in spec or "sets" not in spec:
+        raise SpecError(path, None, f"variable {name}: needs 'universe' and 'sets'")
+    u = spec["universe"]
+    if not (isinstance(u, list) and len(u) == 3 and u[0] < u[1] and u[2] > 0):
+        raise SpecError(path, None, f"variable {name}: universe must be [low, high, step]")
+    sets = []
+    for sname, pts in spec["sets"].items():
+        try:
+            sets.append(FuzzySet(str(sname), tuple(float(p) for p in pts)))
+        except (ValueError, TypeError) as exc:
+            raise SpecError(path, None, f"variable {name}: {exc}") from None
+    return Variable(str(name), float(u[0]), float(u[1]), float(u[2]), tuple(sets))
+
+
+def load_controller(path: str | Path) -> Controller:
+    """A controller from YAML: inputs, one output, and rules as a table (two inputs) or a
+    list of ``{if: {input: set, …}, then: set}``."""
+    p = str(path)
+    try:
+        doc = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise SpecError(p, None, f"cannot read: {exc.strerror}") from None
+    inputs = [_variable(p, k, v) for k, v in doc["inputs"].items()]
+    (oname, ospec), = doc["output"].items()
+    output = _variable(p, oname, ospec)
+    names = [v.name for v in inputs]
+    rules: list[Rule] = []
+
+    def set_index(var: Variable, s: str) -> int:
+        try:
+            return var.index(str(s))
+        except KeyError:
+            raise SpecError(p, None, f"rule uses unknown set {s!r} of {var.name}") from None
+
+    r = doc["rules"]
+    if isinstance(r, dict) and "table" in r:
+        t = r["table"]
+        rows, cols = inputs[names.index(t["rows"])], inputs[names.index(t["cols"])]
+        for rname, outs in t["values"].items():
+            if len(outs) != len(cols.sets):
+                raise SpecError(p, None, f"table row {rname} needs {len(cols.sets)} entries")
+            for cset, o in zip(cols.sets, outs, strict=True):
+                ante = [-1] * len(inputs)
+                ante[names.index(rows.name)] = set_index(rows, rname)
+                ante[names.index(cols.name)] = cols.index(cset.name)
+                rules.append(Rule(tuple(ante), set_index(output, o)))
+    else:
+        for item in r:
+            ante = [-1] * len(inputs)
+            for var, s in item["if"].items():
+                ante[names.index(var)] = set_index(inputs[names.index(var)], s)
+            rules.append(Rule(tuple(ante), set_index(output, item["then"])))
+    return Controller(str(doc.get("name", Path(path).stem)), inputs, output, rules,
+                      float(doc.get("default", 0.0)), str(doc.get("description", "")),
+                      doc.get("scaling"))
+
+
+def load_controllers(directory: str | Path = FUZZY_DIR) -> dict[str, Controller]:
+    return {c.name: c for c in (load_controller(f) for f in sorted(Path(directory)
+                                                                   .glob("*.yaml")))}
