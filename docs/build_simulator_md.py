@@ -13,11 +13,56 @@ from sim.fuzzy import load_controllers  # noqa: E402
 
 HEAD = """# The simulator
 
-Issue 5 builds the compact simulator in `sim/`; so far its fuzzy engine and the paper's
-six fuzzy controllers exist.  The vehicle, the world, the five sonars, the behaviours and
-the run loop are still to come (the remaining parts of issue 5).
+Issue 5 builds the compact simulator in `sim/` (it depends on `des_auv`, never the
+reverse).  Built so far: the vehicle (`sim/vehicle.py`), the world and its ray casting
+(`sim/world.py`), the five sonars (`sim/sonar.py`), scenes as data (`sim/scenario.py`,
+`sim/scenarios/`) and the fuzzy engine with the paper's six controllers (`sim/fuzzy.py`,
+`specs/fuzzy/`).  Still to come (issue 5): the five behaviours, the run loop with its
+`Trace`, plots and exports, and the simulator's performance targets.
 
-## The fuzzy engine (`sim/fuzzy.py`)
+## The vehicle (`sim/vehicle.py`)
+
+An under-actuated torpedo AUV of the REMUS class, reduced to what the paper needs: one
+thruster, rudder and stern planes, so it controls speed, yaw rate and pitch only — it
+moves along its own axis (plus the current), cannot hover, sway, heave or pivot.
+First-order responses with limits, 3-D kinematics, explicit Euler at 0.05 s.
+
+| parameter | default | source / reason |
+|---|---|---|
+| top speed | 2.5 m/s | REMUS 100 specification (about 5 knots) |
+| nominal speed | 2.0 m/s | the paper's Fig. 13 (speed ≈ 2 m/s) |
+| emergency reverse | −0.5 m/s | slow astern thrust for S9; a torpedo AUV backs off slowly |
+| minimum turning radius (full rudder) | 20 m | a parameter: published REMUS models disagree (6–22 m); 20 m is the conservative end |
+| fin limits | ±15° | usual REMUS fin travel |
+| speed time constant | 2.5 s | issue 5's guidance (≈ 2.5 s) |
+| yaw-rate and pitch time constants | 2.5 s | issue 5's guidance (2–3 s) |
+| pitch limit | ±25° | issue 5; the paper's Fig. 13 plots pitch within ±20° |
+| heading autopilot | 1.5° of rudder per degree of heading error | saturates at 10° of error: full rudder in a real turn |
+| depth autopilot | 2° of pitch per metre of depth error | saturates at 12.5 m of error |
+
+The steady turn at full rudder has exactly the minimum radius: the commanded yaw rate is
+(δ/δmax)·u/R_min, and the yaw rate is also clamped to |u|/R_min so a slowing vehicle never
+turns tighter (tested: `tests/sim/test_world_sonar_vehicle.py`).
+
+## The world and the sonars (`sim/world.py`, `sim/sonar.py`)
+
+x east, y north, z depth.  Obstacles stand on the seabed up to a `top` depth: boxes (the
+paper's cubes), vertical cylinders, walls (thin rectangles along a segment) and extruded
+polygons (U-shapes, corridors); seabeds are flat, sloped (a plane) or a heightmap
+(bilinear).  Ranges are exact ray casts: ray–segment intersection for each side face with
+the depth checked against the top, the ray–plane intersection for the top face, the
+quadratic for cylinders, the plane for flat and sloped seabeds, and marching plus
+bisection for heightmaps.
+
+The five sonars — So1 forward-left (30° to port), So2 forward, So3 forward-right (30° to
+starboard), So4 forward-down (30° below the bow), So5 downward — have R_max = 100 m
+(Fig. 12 plots 0–100 m; So5's R_max5 is a parameter, 100 m by default).  A beam width is
+sampled by its axis and four rays on its edge, the nearest echo reported; Gaussian noise
+and dropouts (read as R_max) come from an explicit seed.  Danger levels are
+e = k·(R_max − R) with k = 6/R_max, on [0, 6].
+
+"""
+HEAD += """## The fuzzy engine (`sim/fuzzy.py`)
 
 Mamdani inference — min for AND and for implication, max for aggregation, centroid
 defuzzification — on triangular and trapezoidal sets, evaluated in batches with numpy.

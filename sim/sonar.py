@@ -1,0 +1,94 @@
+"""The five ranging sonars of Xu & Feng (2009), §2.2, and their danger levels.
+
+So1 forward-left, So2 forward, So3 forward-right, So4 forward-down, So5 downward.  So1–So4
+share R_max (100 m: Fig. 12 plots 0–100 m), So5 has its own R_max5.  Each sonar is a
+direction in the body frame (yaw from the bow, clockwise positive; pitch, nose-up
+positive), turned into the world by the vehicle's heading and pitch.  A beam of width w
+is sampled by its axis and four rays on a cone of half-angle w/2, and reports the
+nearest return (sonars report the first echo).  Gaussian noise and dropouts (a dropout
+reads R_max, "no echo") come from an explicit seed.
+
+Danger levels (larger = closer): e = k·(R_max − R) with k = 6/R_max, on [0, 6] — the
+universe of the fuzzy inputs (paper-model.md §1).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from .world import World
+
+__all__ = ["SonarSpec", "SonarSuite", "PAPER_SONARS", "SONAR_NAMES", "danger"]
+
+Array = npt.NDArray[np.float64]
+SONAR_NAMES = ("FL", "F", "FR", "FD", "D")
+
+
+@dataclass(frozen=True)
+class SonarSpec:
+    name: str
+    yaw_deg: float  # from the bow, clockwise (starboard) positive
+    pitch_deg: float  # nose-up positive: forward-down is negative
+    max_range: float = 100.0
+
+
+PAPER_SONARS = (
+    SonarSpec("FL", -30.0, 0.0),
+    SonarSpec("F", 0.0, 0.0),
+    SonarSpec("FR", 30.0, 0.0),
+    SonarSpec("FD", 0.0, -30.0),
+    SonarSpec("D", 0.0, -90.0, 100.0),
+)
+
+
+def _direction(heading: float, pitch: float, yaw: float, tilt: float) -> Array:
+    """Unit vector (east, north, down) of a sonar axis in the world."""
+    h = heading + yaw
+    el = pitch + tilt  # elevation above the horizon
+    return np.array([math.cos(el) * math.sin(h), math.cos(el) * math.cos(h), -math.sin(el)])
+
+
+def danger(ranges: Array, max_ranges: Array) -> Array:
+    """e = k (R_max − R), k = 6 / R_max, clipped to [0, 6]."""
+    return np.clip(6.0 / max_ranges * (max_ranges - ranges), 0.0, 6.0)
+
+
+class SonarSuite:
+    """The five sonars on a vehicle: ranges and danger levels from a pose."""
+
+    def __init__(self, specs: tuple[SonarSpec, ...] = PAPER_SONARS, beam_width_deg: float = 0.0,
+                 noise_std: float = 0.0, dropout: float = 0.0, seed: int | None = 0) -> None:
+        self.specs = specs
+        self.beam = math.radians(beam_width_deg)
+        self.noise_std = noise_std
+        self.dropout = dropout
+        self.rng = np.random.default_rng(seed)
+        self.max_ranges = np.array([s.max_range for s in specs])
+        offsets = [(0.0, 0.0)]
+        if self.beam > 0:
+            half = self.beam / 2
+            offsets += [(half, 0.0), (-half, 0.0), (0.0, half), (0.0, -half)]
+        self.offsets = offsets
+
+    def ranges(self, world: World, x: float, y: float, depth: float, heading: float,
+               pitch: float) -> Array:
+        k = len(self.offsets)
+        dirs = np.array([_direction(heading, pitch, math.radians(s.yaw_deg) + dy,
+                                    math.radians(s.pitch_deg) + dp)
+                         for s in self.specs for dy, dp in self.offsets])
+        origins = np.tile([x, y, depth], (dirs.shape[0], 1))
+        rmax = np.repeat(self.max_ranges, k)
+        r = world.cast(origins, dirs, rmax).reshape(len(self.specs), k).min(axis=1)
+        if self.noise_std > 0:
+            r = r + self.rng.normal(0.0, self.noise_std, r.shape) * (r < self.max_ranges)
+        if self.dropout > 0:
+            r = np.where(self.rng.random(r.shape) < self.dropout, self.max_ranges, r)
+        out: Array = np.clip(r, 0.0, self.max_ranges)
+        return out
+
+    def dangers(self, ranges: Array) -> Array:
+        return danger(ranges, self.max_ranges)

@@ -1,0 +1,94 @@
+"""An under-actuated torpedo AUV of the REMUS class, as a reduced model.
+
+One thruster, a rudder and stern planes: the vehicle controls its speed, its yaw rate
+and its pitch, and nothing else — no sway, no heave, no hovering, no pivoting; it moves
+along its own axis (plus the water current).  The model is the honest minimum the paper
+needs (Xu & Feng 2009, §I: "six DOF, four controllable"):
+
+* speed:     u' = (u_c − u) / τ_u,   u_c ∈ [u_reverse, u_max];
+* yaw rate:  r' = (r_c − r) / τ_r,   r_c = (δ / δ_max) · u / R_min, with the rudder
+  δ = clip(K_ψ · (ψ_d − ψ), ±δ_max) — at full rudder the steady turn has radius R_min;
+* pitch:     θ' = (θ_c − θ) / τ_θ,   θ_c = clip(K_z · (z − z_d), ±θ_max) (nose up to rise);
+* kinematics (x east, y north, z depth down, ψ clockwise from north):
+  x' = u cos θ sin ψ + c_x,  y' = u cos θ cos ψ + c_y,  z' = −u sin θ + c_z.
+
+Defaults and their sources are in docs/simulator.md.  Integration is explicit Euler at
+``dt`` (default 0.05 s, ten steps per 0.5 s control step), which these first-order
+responses with time constants of seconds integrate well.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+__all__ = ["VehicleParams", "VehicleState", "Command", "step", "wrap_angle"]
+
+
+@dataclass(frozen=True)
+class VehicleParams:
+    max_speed: float = 2.5  # m/s, REMUS 100 top speed
+    nominal_speed: float = 2.0  # m/s, the paper's Fig. 13
+    reverse_speed: float = -0.5  # m/s, slow emergency reverse (S9)
+    min_turn_radius: float = 20.0  # m at full rudder (published REMUS models: 6-22 m)
+    fin_limit_deg: float = 15.0  # rudder and stern-plane limit
+    tau_speed: float = 2.5  # s
+    tau_yaw: float = 2.5  # s, yaw-rate response
+    tau_pitch: float = 2.5  # s
+    max_pitch_deg: float = 25.0
+    heading_gain: float = 1.5  # degrees of rudder per degree of heading error
+    depth_gain_deg_per_m: float = 2.0  # degrees of pitch per metre of depth error
+    dt: float = 0.05  # s, integration step
+
+
+@dataclass(frozen=True)
+class VehicleState:
+    x: float = 0.0
+    y: float = 0.0
+    depth: float = 50.0
+    heading: float = 0.0  # rad, clockwise from north
+    pitch: float = 0.0  # rad, nose up positive
+    speed: float = 2.0  # m/s along the body axis
+    yaw_rate: float = 0.0  # rad/s, clockwise positive
+
+
+@dataclass(frozen=True)
+class Command:
+    """What the autopilot is asked for: heading (rad), depth (m) and speed (m/s)."""
+
+    heading: float
+    depth: float
+    speed: float
+
+
+def wrap_angle(a: float) -> float:
+    """An angle in (−π, π]."""
+    return math.atan2(math.sin(a), math.cos(a))
+
+
+def step(s: VehicleState, cmd: Command, p: VehicleParams, duration: float,
+         current: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> VehicleState:
+    """Integrate the vehicle for ``duration`` seconds under the autopilot command."""
+    n = max(1, int(round(duration / p.dt)))
+    h = duration / n
+    x, y, z, psi, th, u, r = s.x, s.y, s.depth, s.heading, s.pitch, s.speed, s.yaw_rate
+    dmax = math.radians(p.fin_limit_deg)
+    tmax = math.radians(p.max_pitch_deg)
+    uc = min(max(cmd.speed, p.reverse_speed), p.max_speed)
+    cx, cy, cz = current
+    for _ in range(n):
+        rudder = min(max(p.heading_gain * wrap_angle(cmd.heading - psi), -dmax), dmax)
+        rc = (rudder / dmax) * u / p.min_turn_radius
+        thc = min(max(math.radians(p.depth_gain_deg_per_m) * (z - cmd.depth), -tmax), tmax)
+        u += (uc - u) / p.tau_speed * h
+        r += (rc - r) / p.tau_yaw * h
+        rmax = abs(u) / p.min_turn_radius  # no turn tighter than R_min, even while slowing
+        r = min(max(r, -rmax), rmax)
+        th += (thc - th) / p.tau_pitch * h
+        th = min(max(th, -tmax), tmax)
+        psi = wrap_angle(psi + r * h)
+        ch = math.cos(th)
+        x += (u * ch * math.sin(psi) + cx) * h
+        y += (u * ch * math.cos(psi) + cy) * h
+        z += (-u * math.sin(th) + cz) * h
+    return replace(s, x=x, y=y, depth=z, heading=psi, pitch=th, speed=u, yaw_rate=r)

@@ -1,0 +1,250 @@
+"""The world: obstacles on a seabed, and exact ray casting against them.
+
+Coordinates: x east, y north, z depth (metres, positive down).  Every obstacle stands on
+the seabed and reaches up to its ``top`` depth; it is solid for z ≥ top.
+
+* :class:`Prism` — an extruded polygon (the paper's cubes are axis-aligned boxes, walls
+  are thin rectangles along a segment, U-shapes and corridors are polygons).  A ray hits
+  a side face (ray–segment intersection in plan, then the depth at that range is checked
+  against the top) or the top face (the ray meets the plane z = top inside the polygon).
+* :class:`Cylinder` — a vertical cylinder: the quadratic in plan, or its top disc.
+* Seabeds — :class:`FlatSeabed`, :class:`SlopedSeabed` (a plane: exact), and
+  :class:`HeightmapSeabed` (bilinear; found by marching along the ray at a quarter cell
+  and refining by bisection).
+
+Rays are cast in batches (``origins`` and unit ``directions`` as (m, 3) arrays): one
+numpy expression per obstacle.  A ray that hits nothing within ``max_range`` returns
+``max_range``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+import numpy.typing as npt
+
+__all__ = ["Prism", "Cylinder", "FlatSeabed", "SlopedSeabed", "HeightmapSeabed", "World",
+           "box", "wall"]
+
+Array = npt.NDArray[np.float64]
+INF = np.inf
+
+
+@dataclass(frozen=True)
+class Prism:
+    """An extruded polygon from the seabed up to depth ``top``."""
+
+    vertices: tuple[tuple[float, float], ...]
+    top: float
+    name: str = ""
+
+    @property
+    def xy(self) -> Array:
+        return np.asarray(self.vertices, dtype=float)
+
+    def contains(self, x: Array, y: Array, z: Array) -> npt.NDArray[np.bool_]:
+        return _inside(self.xy, x, y) & (z >= self.top)
+
+    def hit(self, o: Array, d: Array) -> Array:
+        v = self.xy
+        a, b = v, np.roll(v, -1, axis=0)
+        e = b - a  # (k, 2)
+        ox, oy, oz = o[:, 0:1], o[:, 1:2], o[:, 2:3]
+        dx, dy, dz = d[:, 0:1], d[:, 1:2], d[:, 2:3]
+        denom = dx * e[None, :, 1] - dy * e[None, :, 0]  # (m, k)
+        wx, wy = a[None, :, 0] - ox, a[None, :, 1] - oy
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (wx * e[None, :, 1] - wy * e[None, :, 0]) / denom
+            s = (wx * dy - wy * dx) / denom
+            ok = (np.abs(denom) > 1e-12) & (t > 1e-9) & (s >= 0) & (s <= 1)
+            ok &= (oz + t * dz) >= self.top
+            t_side = np.where(ok, t, INF).min(axis=1)
+            tt = (self.top - o[:, 2]) / d[:, 2]
+            px, py = o[:, 0] + tt * d[:, 0], o[:, 1] + tt * d[:, 1]
+            top_ok = (d[:, 2] > 1e-12) & (tt > 1e-9) & _inside(v, px, py)
+        out: Array = np.minimum(t_side, np.where(top_ok, tt, INF))
+        return out
+
+
+def box(xmin: float, xmax: float, ymin: float, ymax: float, top: float,
+        name: str = "") -> Prism:
+    return Prism(((xmin, ymin), (xmax, ymin), (xmax, ymax), (xmin, ymax)), top, name)
+
+
+def wall(x1: float, y1: float, x2: float, y2: float, thickness: float, top: float,
+         name: str = "") -> Prism:
+    ux, uy = x2 - x1, y2 - y1
+    n = math.hypot(ux, uy)
+    px, py = -uy / n * thickness / 2, ux / n * thickness / 2
+    return Prism(((x1 + px, y1 + py), (x2 + px, y2 + py), (x2 - px, y2 - py),
+                  (x1 - px, y1 - py)), top, name)
+
+
+@dataclass(frozen=True)
+class Cylinder:
+    cx: float
+    cy: float
+    radius: float
+    top: float
+    name: str = ""
+
+    def contains(self, x: Array, y: Array, z: Array) -> npt.NDArray[np.bool_]:
+        return ((x - self.cx) ** 2 + (y - self.cy) ** 2 <= self.radius ** 2) & (z >= self.top)
+
+    def hit(self, o: Array, d: Array) -> Array:
+        fx, fy = o[:, 0] - self.cx, o[:, 1] - self.cy
+        a = d[:, 0] ** 2 + d[:, 1] ** 2
+        b = 2 * (fx * d[:, 0] + fy * d[:, 1])
+        c = fx ** 2 + fy ** 2 - self.radius ** 2
+        disc = b * b - 4 * a * c
+        with np.errstate(divide="ignore", invalid="ignore"):
+            sq = np.sqrt(np.maximum(disc, 0))
+            t1 = (-b - sq) / (2 * a)
+            ok = (a > 1e-12) & (disc >= 0) & (t1 > 1e-9) & (o[:, 2] + t1 * d[:, 2] >= self.top)
+            t_side = np.where(ok, t1, INF)
+            tt = (self.top - o[:, 2]) / d[:, 2]
+            px, py = o[:, 0] + tt * d[:, 0] - self.cx, o[:, 1] + tt * d[:, 1] - self.cy
+            top_ok = (d[:, 2] > 1e-12) & (tt > 1e-9) & (px * px + py * py <= self.radius ** 2)
+        return np.minimum(t_side, np.where(top_ok, tt, INF))
+
+
+@dataclass(frozen=True)
+class FlatSeabed:
+    depth: float
+
+    def depth_at(self, x: Array, y: Array) -> Array:
+        return np.full(np.shape(x), self.depth, dtype=float)
+
+    def hit(self, o: Array, d: Array, max_range: float) -> Array:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (self.depth - o[:, 2]) / d[:, 2]
+        return np.where((d[:, 2] > 1e-12) & (t > 0), t, INF)
+
+
+@dataclass(frozen=True)
+class SlopedSeabed:
+    """The plane depth = depth0 + gx·x + gy·y (a 15° slope along x: gx = tan 15°)."""
+
+    depth0: float
+    gx: float = 0.0
+    gy: float = 0.0
+
+    def depth_at(self, x: Array, y: Array) -> Array:
+        return self.depth0 + self.gx * np.asarray(x, float) + self.gy * np.asarray(y, float)
+
+    def hit(self, o: Array, d: Array, max_range: float) -> Array:
+        num = self.depth0 + self.gx * o[:, 0] + self.gy * o[:, 1] - o[:, 2]
+        den = d[:, 2] - self.gx * d[:, 0] - self.gy * d[:, 1]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = num / den
+        return np.where((den > 1e-12) & (t > 0), t, INF)
+
+
+@dataclass(frozen=True)
+class HeightmapSeabed:
+    """Depths on a regular grid (rows along y, columns along x), bilinear in between;
+    beyond the grid the edge values continue."""
+
+    x0: float
+    y0: float
+    cell: float
+    depths: tuple[tuple[float, ...], ...]
+
+    def depth_at(self, x: Array, y: Array) -> Array:
+        g = np.asarray(self.depths, dtype=float)
+        fx = np.clip((np.asarray(x, float) - self.x0) / self.cell, 0, g.shape[1] - 1.000001)
+        fy = np.clip((np.asarray(y, float) - self.y0) / self.cell, 0, g.shape[0] - 1.000001)
+        i, j = fy.astype(int), fx.astype(int)
+        ty, tx = fy - i, fx - j
+        out: Array = ((g[i, j] * (1 - tx) + g[i, j + 1] * tx) * (1 - ty)
+                      + (g[i + 1, j] * (1 - tx) + g[i + 1, j + 1] * tx) * ty)
+        return out
+
+    def hit(self, o: Array, d: Array, max_range: float) -> Array:
+        ds = self.cell / 4
+        ts = np.arange(ds, max_range + ds, ds)
+        px = o[:, 0:1] + ts[None, :] * d[:, 0:1]
+        py = o[:, 1:2] + ts[None, :] * d[:, 1:2]
+        pz = o[:, 2:3] + ts[None, :] * d[:, 2:3]
+        below = pz >= self.depth_at(px, py)
+        first = np.where(below.any(axis=1), below.argmax(axis=1), -1)
+        out = np.full(o.shape[0], INF)
+        for r in np.flatnonzero(first >= 0).tolist():
+            hi = ts[first[r]]
+            lo = hi - ds
+            for _ in range(30):  # bisection to well below a millimetre
+                mid = 0.5 * (lo + hi)
+                p = o[r] + mid * d[r]
+                if p[2] >= float(self.depth_at(np.array(p[0]), np.array(p[1]))):
+                    hi = mid
+                else:
+                    lo = mid
+            out[r] = hi
+        return out
+
+
+Seabed = FlatSeabed | SlopedSeabed | HeightmapSeabed
+
+
+@dataclass(frozen=True)
+class World:
+    seabed: Seabed
+    obstacles: tuple[Prism | Cylinder, ...] = ()
+    bounds: tuple[float, float, float, float] = (-1e9, 1e9, -1e9, 1e9)
+    notes: dict[str, str] = field(default_factory=dict)
+
+    def cast(self, origins: Array, directions: Array, max_range: float | Array) -> Array:
+        """Range to the first surface along each ray, at most ``max_range``."""
+        o = np.atleast_2d(np.asarray(origins, dtype=float))
+        d = np.atleast_2d(np.asarray(directions, dtype=float))
+        rmax = np.broadcast_to(np.asarray(max_range, dtype=float), (o.shape[0],))
+        t = self.seabed.hit(o, d, float(rmax.max()))
+        for ob in self.obstacles:
+            t = np.minimum(t, ob.hit(o, d))
+        out: Array = np.minimum(t, rmax)
+        return out
+
+    def seabed_depth(self, x: float, y: float) -> float:
+        return float(self.seabed.depth_at(np.array(x), np.array(y)))
+
+    def collides(self, x: float, y: float, z: float) -> bool:
+        """Inside an obstacle, or below the seabed."""
+        if z >= self.seabed_depth(x, y):
+            return True
+        X, Y, Z = np.array([x]), np.array([y]), np.array([z])
+        return any(bool(ob.contains(X, Y, Z)[0]) for ob in self.obstacles)
+
+    def clearance(self, x: float, y: float, z: float, rays: int = 32) -> float:
+        """Horizontal distance to the nearest obstacle at this depth (ring of rays)."""
+        ang = np.linspace(0, 2 * np.pi, rays, endpoint=False)
+        d = np.column_stack([np.sin(ang), np.cos(ang), np.zeros(rays)])
+        o = np.tile([x, y, z], (rays, 1))
+        t = np.full(rays, INF)
+        for ob in self.obstacles:
+            t = np.minimum(t, ob.hit(o, d))
+        return float(t.min())
+
+
+def _inside(poly: Array, x: Array, y: Array) -> npt.NDArray[np.bool_]:
+    """Point in polygon (crossing number), vectorised over the points."""
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    inside = np.zeros(np.shape(x), dtype=bool)
+    k = len(poly)
+    for i in range(k):
+        x1, y1 = poly[i]
+        x2, y2 = poly[(i + 1) % k]
+        cond = (y1 > y) != (y2 > y)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            xc = (x2 - x1) * (y - y1) / (y2 - y1) + x1
+        inside ^= cond & (x < xc)
+    return inside
+
+
+def polygon_area(vertices: Sequence[tuple[float, float]]) -> float:
+    v = np.asarray(vertices, dtype=float)
+    return 0.5 * float(np.abs(np.dot(v[:, 0], np.roll(v[:, 1], -1))
+                              - np.dot(v[:, 1], np.roll(v[:, 0], -1))))

@@ -1,0 +1,56 @@
+"""Scenes as data: the paper's two scenes load; bad scenes are refused with FILE:LINE."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from des_auv import SpecError
+from sim.scenario import SCENARIO_DIR, load_scenario, parse_scenario
+
+GOOD = """\
+name: s
+bounds: [0, 1000, -100, 100]
+seabed: {flat: 200}
+obstacles:
+  - {box: [400, 500, -50, 50], top: 20}
+start: {x: 0, y: 0, depth: 100, heading: 90}
+goal: {x: 900, y: 0, depth: 100}
+"""
+
+
+def test_paper_scenes_load():
+    two = load_scenario(SCENARIO_DIR / "paper_two_cubes.yaml")
+    assert len(two.world.obstacles) == 2 and two.start[3] == pytest.approx(math.pi / 2)
+    semi = load_scenario(SCENARIO_DIR / "paper_semi_closed.yaml")
+    assert semi.expect == {"reach_goal": False, "supervised_reach_goal": True}
+    assert not semi.world.collides(*semi.start[:3])
+
+
+def test_good_scene():
+    sc = parse_scenario(GOOD, "s.yaml")
+    assert sc.path == ((0.0, 0.0), (900.0, 0.0)) and sc.world.seabed_depth(5, 5) == 200.0
+
+
+@pytest.mark.parametrize(("text", "message"), [
+    (GOOD.replace("name: s", "name: s\ncolour: red"), "s.yaml:2: unknown key 'colour' in the "
+     "scenario"),
+    (GOOD.replace("[400, 500, -50, 50]", "[500, 400, -50, 50]"), "s.yaml:5: obstacle 1: box "
+     "[x0, x1, y0, y1] needs x0 < x1 and y0 < y1 (a negative or zero size)"),
+    (GOOD.replace("{x: 0, y: 0, depth: 100", "{x: 450, y: 0, depth: 100"), "s.yaml:6: the "
+     "start is inside an obstacle or below the seabed"),
+    (GOOD.replace("{x: 900, y: 0", "{x: 1900, y: 0"), "s.yaml:7: the goal is outside the "
+     "world's bounds"),
+    (GOOD.replace("{flat: 200}", "{flat: -5}"), "s.yaml:3: a flat seabed needs a positive "
+     "depth"),
+    (GOOD.replace("top: 20}", "top: 20, colour: red}"), "s.yaml:5: unknown key 'colour' in "
+     "obstacle 1"),
+    (GOOD.replace("{box: [400, 500, -50, 50], top: 20}", "{cylinder: [400, 0, -3]}"),
+     "s.yaml:5: obstacle 1: cylinder radius must be positive"),
+    (GOOD.replace("seabed: {flat: 200}\n", ""), "s.yaml:1: missing required key 'seabed'"),
+])
+def test_bad_scenes(text, message):
+    with pytest.raises(SpecError) as ei:
+        parse_scenario(text, "s.yaml")
+    assert str(ei.value).startswith(message)
