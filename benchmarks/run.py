@@ -201,7 +201,7 @@ def bench_fuzzy(n: int) -> dict[str, Any]:
     for name, c in load_controllers().items():
         rng = np.random.default_rng(0)
         x = np.column_stack([rng.uniform(v.lo, v.hi, n) for v in c.inputs])
-        one = _best(lambda c=c, x=x: [c.evaluate(row) for row in x[:200]]) / 200
+        one = _best(lambda c=c, x=x: [c.evaluate_one(row) for row in x[:200]]) / 200
         batch = _best(lambda c=c, x=x: c.evaluate(x)) / n
         row: dict[str, Any] = {"controller": name, "rules": len(c.rules),
                                "ours_single_us": one * 1e6, "ours_batch_us": batch * 1e6}
@@ -220,11 +220,33 @@ def bench_fuzzy(n: int) -> dict[str, Any]:
     return {"rows": rows, "batch": n}
 
 
+def bench_sim() -> dict[str, Any]:
+    """Issue 5: a 1,250 s simulated run — 2,500 control steps, five sonars cast and fuzzy
+    inference every step — against real time."""
+    from sim.run import simulate
+    from sim.scenario import SCENARIO_DIR, load_scenario
+
+    sc = load_scenario(SCENARIO_DIR / "paper_two_cubes.yaml")
+    rows = []
+    for name in ("holding-distance + holding-altitude", "emergency-yaw",
+                 "holding-distance + emergency-ascend", "go-to-destination"):
+        best, steps, simulated = float("inf"), 0, 0.0
+        for _ in range(3):
+            t = time.perf_counter()
+            tr = simulate(sc, name, 1250.0, goal_radius=0.0)
+            best = min(best, time.perf_counter() - t)
+            steps, simulated = len(tr), float(tr.t[-1])
+        rows.append({"behaviour": name, "steps": steps, "simulated_s": simulated,
+                     "wall_s": best, "x_real_time": simulated / best})
+    return {"rows": rows}
+
+
 BENCHMARKS = {
     "trim": (lambda quick: bench_trim(50_000 if quick else 1_000_000)),
     "supcon": (lambda quick: bench_supcon([6, 8] if quick else [8, 9, 10, 11, 12],
                                           [6, 8] if quick else [9, 10, 11])),
     "fuzzy": (lambda quick: bench_fuzzy(1000 if quick else 10000)),
+    "sim": (lambda quick: bench_sim()),
 }
 
 

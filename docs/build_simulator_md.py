@@ -13,12 +13,16 @@ from sim.fuzzy import load_controllers  # noqa: E402
 
 HEAD = """# The simulator
 
-Issue 5 builds the compact simulator in `sim/` (it depends on `des_auv`, never the
-reverse).  Built so far: the vehicle (`sim/vehicle.py`), the world and its ray casting
-(`sim/world.py`), the five sonars (`sim/sonar.py`), scenes as data (`sim/scenario.py`,
-`sim/scenarios/`) and the fuzzy engine with the paper's six controllers (`sim/fuzzy.py`,
-`specs/fuzzy/`).  Still to come (issue 5): the five behaviours, the run loop with its
-`Trace`, plots and exports, and the simulator's performance targets.
+The compact simulator lives in `sim/` (it depends on `des_auv`, never the reverse): the
+vehicle (`sim/vehicle.py`), the world and its ray casting (`sim/world.py`), the five
+sonars (`sim/sonar.py`), scenes as data (`sim/scenario.py`, `sim/scenarios/`), the fuzzy
+engine with the paper's six controllers (`sim/fuzzy.py`, `specs/fuzzy/`), the five
+behaviours and the combinations of S6, S7, S8 (`sim/behaviours.py`), and a run loop
+(`sim/run.py`) that runs one behaviour or a fixed schedule of behaviours at the paper's
+0.5 s control step and returns a `Trace` (time series of pose, speed, sonar ranges,
+danger levels, commands and the active behaviour; `.to_csv()`, `.to_json()`, `.plot()`
+through `sim/plotting.py`).  Running the declared automata and the supervisor — the
+closed loop — is issue 6.
 
 ## The vehicle (`sim/vehicle.py`)
 
@@ -60,6 +64,42 @@ starboard), So4 forward-down (30° below the bow), So5 downward — have R_max =
 sampled by its axis and four rays on its edge, the nearest echo reported; Gaussian noise
 and dropouts (read as R_max) come from an explicit seed.  Danger levels are
 e = k·(R_max − R) with k = 6/R_max, on [0, 6].
+
+## The behaviours (`sim/behaviours.py`)
+
+Each maps the perception (ranges, dangers, pose, the mission) to a desired heading, depth
+and speed for the autopilot; memory (the TCLC integral, derivatives of the holding
+errors, the side being followed) lives in a `Memory` the run loop owns.
+
+| behaviour | heading | depth |
+|---|---|---|
+| go-to-destination | PCLC: the bearing to the goal; TCLC: that bearing − (Kp·Di + Ki∫Di + Kd·Di'), Di the signed cross-track distance to S→T (positive to starboard), limited to ±60° | the mission depth |
+| emergency-yaw | current heading + 10°·H2(H1(eFL, eFR), eCF) | unchanged |
+| emergency-ascend | unchanged | current depth − 6 m·(V2(V1(eFD, eCF), eCD) − 1/3) |
+| holding-distance | current heading ± 8°·HD(eD, ecD), towards the side obstacle (the side chosen by emergency-yaw, or the sonar seeing more) | unchanged |
+| holding-altitude | as go-to-destination | a rise 4 m·(HA(eA, ecA) − 1/3) when low; otherwise the mission depth, but never nearer the bottom than the safety altitude |
+| S6 holding-distance + emergency-ascend | holding-distance | emergency-ascend |
+| S7 holding-altitude + emergency-ascend | go-to-destination | the larger rise of the two |
+| S8 holding-distance + holding-altitude | holding-distance | holding-altitude |
+
+Choices and why: the side distance is the side sonar's range × sin 30° (the
+perpendicular distance to a wall parallel to the track); safety distance 30 m and safety
+altitude 20 m keep well inside the sonars' 100 m; TCLC gains Kp = 0.01 rad/m,
+Ki = 0.0002 rad/(m·s), Kd = 0.05 rad/(m/s) converge from 80 m off the path without
+overshoot beyond a metre.  When the side sonar loses the contour (a convex corner), the
+vehicle holds its heading over the sonar's look-ahead (the last side distance / tan 30°)
+and then turns back gently (a fixed error of 1.5 units, not full rudder): without that
+it cut a corner to 5 m; with it, the clearance stays within 26–35 m round two corners.
+With only the forward sonar seeing an obstacle, emergency-yaw cannot know its side and
+turns to starboard by convention.
+
+What the tests prove (`tests/sim/test_behaviours.py`): PCLC reaches the goal from eight
+start headings; TCLC converges from 80 m off onto the path (within 1 m); holding-distance
+keeps 30 m ± 5 along a straight wall and 30 m ± 10 round two corners; holding-altitude
+keeps 20 m ± 10 over a 15° slope rising 160 m; emergency-yaw turns away from an obstacle
+offset to either side; emergency-ascend is 10 m above a seabed step's top before it
+reaches it; the same seed gives an identical trace.  The run loop reaches 1,500–1,700×
+real time (performance.md).
 
 """
 HEAD += """## The fuzzy engine (`sim/fuzzy.py`)

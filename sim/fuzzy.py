@@ -110,6 +110,13 @@ class Controller:
         # Input memberships tabulated on each input's grid: every set's corners lie on the
         # grid, so linear interpolation in the table is exact.
         self._tables = [np.stack([s.membership(v.grid) for s in v.sets]) for v in inputs]
+        self._points = {v.name: [s.points for s in v.sets] for v in inputs}
+        self._rules_py = [(r.antecedent, r.consequent) for r in rules]
+        self._by_first: dict[int, list[tuple[int, int]]] | None = None
+        if len(inputs) == 2 and all(r.antecedent[0] >= 0 for r in rules):
+            self._by_first = {k: [] for k in range(len(inputs[0].sets))}
+            for r in rules:
+                self._by_first[r.antecedent[0]].append((r.antecedent[1], r.consequent))
         dx = np.diff(self._grid)
         self._c_area = 0.5 * dx
         self._c_m1 = 0.5 * dx * self._grid[:-1]
@@ -129,6 +136,46 @@ class Controller:
             f = (t - i0)[:, None]
             out.append(tab[:, i0].T * (1.0 - f) + tab[:, i0 + 1].T * f)
         return out
+
+    def evaluate_one(self, x: Sequence[float]) -> float:
+        """One crisp input vector: the same inference, with the small per-rule work in
+        plain Python and only the aggregation and centroid on arrays (a control step's
+        path, where numpy's per-call overhead would dominate)."""
+        mus = []
+        for v, xv in zip(self.inputs, x, strict=True):
+            xv = min(max(float(xv), v.lo), v.hi)
+            mus.append([_tri(p, xv) for p in self._points[v.name]])
+        strength = [0.0] * len(self.output.sets)
+        if self._by_first is not None:  # two inputs: only rules whose first set is live
+            m0, m1 = mus
+            for k0, mu0 in enumerate(m0):
+                if mu0 <= 0.0:
+                    continue
+                for k1, cons in self._by_first[k0]:
+                    w = m1[k1] if k1 >= 0 else 1.0
+                    if mu0 < w:
+                        w = mu0
+                    if w > strength[cons]:
+                        strength[cons] = w
+        else:
+            for ante, cons in self._rules_py:
+                w = 1.0
+                for j, k in enumerate(ante):
+                    if k >= 0:
+                        m = mus[j][k]
+                        if m < w:
+                            w = m
+                if w > strength[cons]:
+                    strength[cons] = w
+        live = [i for i, w in enumerate(strength) if w > 0]
+        if not live:
+            return self.default
+        agg = np.minimum(np.array([strength[i] for i in live])[:, None],
+                         self._out_mu[live]).max(axis=0)
+        y1, y2 = agg[:-1], agg[1:]
+        area = float(self._c_area @ (y1 + y2))
+        moment = float(self._c_m1 @ (y1 + y2) + self._c_m2 @ (y1 + 2.0 * y2))
+        return moment / area if area > 0 else self.default
 
     def evaluate(self, x: npt.ArrayLike) -> Array:
         """Outputs for a batch: ``x`` has shape (n, inputs) (or (inputs,) for one)."""
@@ -157,8 +204,16 @@ class Controller:
             out = np.where(area > 0, moment / area, self.default)
         return out[0] if single else out
 
+    def set_centroid(self, i: int) -> float:
+        """The output when only output set ``i`` is concluded, fully: its centroid."""
+        y = self._out_mu[i]
+        y1, y2 = y[:-1], y[1:]
+        area = float((self._c_area * (y1 + y2)).sum())
+        moment = float((self._c_m1 * (y1 + y2) + self._c_m2 * (y1 + 2.0 * y2)).sum())
+        return moment / area if area > 0 else self.default
+
     def __call__(self, *x: float) -> float:
-        return float(self.evaluate(np.array(x, dtype=float)))
+        return self.evaluate_one(x)
 
     def surface(self, n: int = 61) -> tuple[Array, Array, Array]:
         """The control surface of a two-input controller on an n × n grid."""
@@ -169,6 +224,17 @@ class Controller:
         A, B = np.meshgrid(a, b, indexing="ij")
         Z = self.evaluate(np.column_stack([A.ravel(), B.ravel()])).reshape(A.shape)
         return A, B, Z
+
+
+def _tri(p: tuple[float, ...], x: float) -> float:
+    """A triangle or trapezoid's membership at x (scalar twin of FuzzySet.membership)."""
+    a, b = p[0], p[1]
+    c, d = (p[1], p[2]) if len(p) == 3 else (p[2], p[3])
+    if b <= x <= c:
+        return 1.0
+    if x < b:
+        return 1.0 if a == b else max(0.0, (x - a) / (b - a))
+    return 1.0 if d == c else max(0.0, (d - x) / (d - c))
 
 
 # --------------------------------------------------------------------------- loading

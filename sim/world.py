@@ -41,22 +41,33 @@ class Prism:
     top: float
     name: str = ""
 
+    def __post_init__(self) -> None:
+        v = np.asarray(self.vertices, dtype=float)
+        object.__setattr__(self, "_a", v)
+        object.__setattr__(self, "_e", np.roll(v, -1, axis=0) - v)
+        object.__setattr__(self, "_bbox", (v[:, 0].min(), v[:, 0].max(), v[:, 1].min(),
+                                           v[:, 1].max()))
+
     @property
     def xy(self) -> Array:
         return np.asarray(self.vertices, dtype=float)
 
     def contains(self, x: Array, y: Array, z: Array) -> npt.NDArray[np.bool_]:
-        return _inside(self.xy, x, y) & (z >= self.top)
+        x0, x1, y0, y1 = self._bbox  # type: ignore[attr-defined]
+        xa, ya, za = np.asarray(x), np.asarray(y), np.asarray(z)
+        near: npt.NDArray[np.bool_] = ((xa >= x0) & (xa <= x1) & (ya >= y0) & (ya <= y1)
+                                       & (za >= self.top))
+        if near.any():
+            near = near & _inside(self._a, xa, ya)  # type: ignore[attr-defined]
+        return near
 
     def hit(self, o: Array, d: Array) -> Array:
-        v = self.xy
-        a, b = v, np.roll(v, -1, axis=0)
-        e = b - a  # (k, 2)
+        a, e = self._a, self._e  # type: ignore[attr-defined]
         ox, oy, oz = o[:, 0:1], o[:, 1:2], o[:, 2:3]
         dx, dy, dz = d[:, 0:1], d[:, 1:2], d[:, 2:3]
-        denom = dx * e[None, :, 1] - dy * e[None, :, 0]  # (m, k)
-        wx, wy = a[None, :, 0] - ox, a[None, :, 1] - oy
         with np.errstate(divide="ignore", invalid="ignore"):
+            denom = dx * e[None, :, 1] - dy * e[None, :, 0]  # (m, k)
+            wx, wy = a[None, :, 0] - ox, a[None, :, 1] - oy
             t = (wx * e[None, :, 1] - wy * e[None, :, 0]) / denom
             s = (wx * dy - wy * dx) / denom
             ok = (np.abs(denom) > 1e-12) & (t > 1e-9) & (s >= 0) & (s <= 1)
@@ -64,7 +75,11 @@ class Prism:
             t_side = np.where(ok, t, INF).min(axis=1)
             tt = (self.top - o[:, 2]) / d[:, 2]
             px, py = o[:, 0] + tt * d[:, 0], o[:, 1] + tt * d[:, 1]
-            top_ok = (d[:, 2] > 1e-12) & (tt > 1e-9) & _inside(v, px, py)
+            x0, x1, y0, y1 = self._bbox  # type: ignore[attr-defined]
+            top_ok = (d[:, 2] > 1e-12) & (tt > 1e-9) & (px >= x0) & (px <= x1) & (py >= y0) \
+                & (py <= y1)
+            if top_ok.any():
+                top_ok &= _inside(a, px, py)
         out: Array = np.minimum(t_side, np.where(top_ok, tt, INF))
         return out
 
@@ -229,19 +244,20 @@ class World:
 
 
 def _inside(poly: Array, x: Array, y: Array) -> npt.NDArray[np.bool_]:
-    """Point in polygon (crossing number), vectorised over the points."""
-    x = np.asarray(x, dtype=float)
-    y = np.asarray(y, dtype=float)
-    inside = np.zeros(np.shape(x), dtype=bool)
-    k = len(poly)
-    for i in range(k):
-        x1, y1 = poly[i]
-        x2, y2 = poly[(i + 1) % k]
-        cond = (y1 > y) != (y2 > y)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            xc = (x2 - x1) * (y - y1) / (y2 - y1) + x1
-        inside ^= cond & (x < xc)
-    return inside
+    """Point in polygon (crossing number), vectorised over points and edges at once."""
+    xa = np.asarray(x, dtype=float)
+    ya = np.asarray(y, dtype=float)
+    shape = xa.shape
+    px, py = xa.reshape(-1, 1), ya.reshape(-1, 1)
+    x1, y1 = poly[None, :, 0], poly[None, :, 1]
+    nxt = np.roll(poly, -1, axis=0)
+    x2, y2 = nxt[None, :, 0], nxt[None, :, 1]
+    cond = (y1 > py) != (y2 > py)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        xc = (x2 - x1) * (py - y1) / (y2 - y1) + x1
+    crossings = np.count_nonzero(cond & (px < xc), axis=1)
+    out: npt.NDArray[np.bool_] = (crossings % 2 == 1).reshape(shape)
+    return out
 
 
 def polygon_area(vertices: Sequence[tuple[float, float]]) -> float:

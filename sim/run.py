@@ -1,0 +1,153 @@
+"""The run loop: sonars → behaviour → autopilot → vehicle, at the paper's 0.5 s control
+step (finer integration inside), and the :class:`Trace` it returns.
+
+This loop runs one behaviour, or a fixed schedule of behaviours, for testing the parts;
+running the declared automata and the supervisor is the closed loop of issue 6.
+Randomness (sonar noise and dropouts) comes only from the explicit seed.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from .behaviours import Memory, Mission, Perception, Tuning, behaviour
+from .scenario import Scenario
+from .sonar import SONAR_NAMES, SonarSuite
+from .vehicle import VehicleParams, VehicleState, step
+
+__all__ = ["Trace", "simulate", "CONTROL_STEP"]
+
+CONTROL_STEP = 0.5  # s, the paper's
+Array = npt.NDArray[np.float64]
+
+
+@dataclass
+class Trace:
+    """Time series of one run: pose, speed, sonar ranges and dangers, commands, behaviour."""
+
+    t: Array
+    x: Array
+    y: Array
+    depth: Array
+    heading: Array
+    pitch: Array
+    speed: Array
+    altitude: Array
+    water_depth: Array
+    ranges: Array  # (n, 5): FL F FR FD D
+    dangers: Array  # (n, 5)
+    cmd_heading: Array
+    cmd_depth: Array
+    cmd_speed: Array
+    behaviour: list[str]
+    outcome: str = ""  # "goal", "collision", "time"
+    meta: dict[str, Any] = field(default_factory=dict)
+
+    COLUMNS = ("t", "x", "y", "depth", "heading", "pitch", "speed", "altitude",
+               "water_depth", "cmd_heading", "cmd_depth", "cmd_speed")
+
+    def __len__(self) -> int:
+        return int(self.t.size)
+
+    def rows(self) -> list[dict[str, Any]]:
+        out = []
+        for i in range(len(self)):
+            row: dict[str, Any] = {c: float(getattr(self, c)[i]) for c in self.COLUMNS}
+            for j, n in enumerate(SONAR_NAMES):
+                row[f"range_{n}"] = float(self.ranges[i, j])
+                row[f"danger_{n}"] = float(self.dangers[i, j])
+            row["behaviour"] = self.behaviour[i]
+            out.append(row)
+        return out
+
+    def to_csv(self, path: str | Path) -> None:
+        rows = self.rows()
+        with Path(path).open("w", newline="", encoding="utf-8") as f:
+            w = csv.DictWriter(f, fieldnames=list(rows[0]) if rows else list(self.COLUMNS))
+            w.writeheader()
+            w.writerows(rows)
+
+    def to_json(self, path: str | Path | None = None) -> dict[str, Any]:
+        data = {"outcome": self.outcome, "meta": self.meta, "rows": self.rows()}
+        if path is not None:
+            Path(path).write_text(json.dumps(data) + "\n", encoding="utf-8")
+        return data
+
+    def plot(self, path: str | Path | None = None, scenario: Scenario | None = None) -> Any:
+        """Figures of the run (matplotlib, the ``plots`` extra); see :mod:`sim.plotting`."""
+        from .plotting import plot_trace
+
+        return plot_trace(self, path, scenario)
+
+    def equals(self, other: Trace) -> bool:
+        return all(np.array_equal(getattr(self, c), getattr(other, c)) for c in self.COLUMNS) \
+            and np.array_equal(self.ranges, other.ranges) and self.behaviour == other.behaviour
+
+
+def simulate(scenario: Scenario, schedule: str | Sequence[tuple[float, str]],
+             duration: float, *, seed: int = 0, params: VehicleParams | None = None,
+             tuning: Tuning | None = None, mode: str = "TCLC", speed: float | None = None,
+             goal_radius: float = 15.0, sonar: SonarSuite | None = None) -> Trace:
+    """Run one behaviour (a name) or a schedule [(start time, name), …] for ``duration``
+    seconds of simulated time, or until the goal is reached or the vehicle collides."""
+    p = params or VehicleParams()
+    t_ = tuning or Tuning()
+    sched = [(0.0, schedule)] if isinstance(schedule, str) else sorted(schedule)
+    for _, name in sched:
+        behaviour(name)  # fail early on an unknown name
+    so = scenario.sonar
+    suite = sonar or SonarSuite(beam_width_deg=float(so.get("beam_width", 0.0)),
+                                noise_std=float(so.get("noise", 0.0)),
+                                dropout=float(so.get("dropout", 0.0)), seed=seed)
+    x, y, z, psi = scenario.start
+    state = VehicleState(x=x, y=y, depth=z, heading=psi, speed=speed or p.nominal_speed)
+    mission = Mission((scenario.path[0][0], scenario.path[0][1]), scenario.goal,
+                      speed or p.nominal_speed, mode)
+    mem = Memory()
+    n = int(math.ceil(duration / CONTROL_STEP)) + 1
+    cols = {c: np.zeros(n) for c in Trace.COLUMNS}
+    ranges = np.zeros((n, 5))
+    dangers = np.zeros((n, 5))
+    names: list[str] = []
+    outcome = "time"
+    k = 0
+    for k in range(n):
+        t = k * CONTROL_STEP
+        current = [b for s0, b in sched if s0 <= t][-1]
+        r = suite.ranges(scenario.world, state.x, state.y, state.depth, state.heading,
+                         state.pitch)
+        e = suite.dangers(r)
+        perc = Perception(r, e, suite.max_ranges, state.x, state.y, state.depth,
+                          state.heading, state.pitch, state.speed, CONTROL_STEP)
+        cmd = behaviour(current)(perc, mission, mem, t_)
+        bottom = scenario.world.seabed_depth(state.x, state.y)
+        for c, v in (("t", t), ("x", state.x), ("y", state.y), ("depth", state.depth),
+                     ("heading", state.heading), ("pitch", state.pitch),
+                     ("speed", state.speed), ("altitude", bottom - state.depth),
+                     ("water_depth", bottom), ("cmd_heading", cmd.heading),
+                     ("cmd_depth", cmd.depth), ("cmd_speed", cmd.speed)):
+            cols[c][k] = v
+        ranges[k], dangers[k] = r, e
+        names.append(current)
+        if math.hypot(state.x - scenario.goal[0], state.y - scenario.goal[1]) < goal_radius:
+            outcome = "goal"
+            break
+        if scenario.world.collides(state.x, state.y, state.depth):
+            outcome = "collision"
+            break
+        if k == n - 1:
+            break
+        state = step(state, cmd, p, CONTROL_STEP, scenario.current)
+    m = k + 1
+    return Trace(**{c: v[:m] for c, v in cols.items()}, ranges=ranges[:m],
+                 dangers=dangers[:m], behaviour=names, outcome=outcome,
+                 meta={"scenario": scenario.name, "seed": seed, "mode": mode})

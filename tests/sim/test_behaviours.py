@@ -1,0 +1,123 @@
+"""The behaviours and the run loop, each proved on a scene built for it."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from sim.behaviours import STATE_BEHAVIOURS
+from sim.fuzzy import load_controllers
+from sim.run import simulate
+from sim.scenario import SCENARIO_DIR, load_scenario, parse_scenario
+
+
+def scene(obstacles: str = "", seabed: str = "{flat: 250}",
+          start: str = "{x: 0, y: 0, depth: 100, heading: 90}",
+          goal: str = "{x: 800, y: 0, depth: 100}", extra: str = ""):
+    return parse_scenario(f"bounds: [-2000, 2000, -2000, 2000]\nseabed: {seabed}\n"
+                          f"obstacles: [{obstacles}]\nstart: {start}\ngoal: {goal}\n{extra}",
+                          "test.yaml")
+
+
+@pytest.mark.parametrize("heading", range(0, 360, 45))
+def test_pclc_reaches_the_goal_from_any_start_heading(heading):
+    tr = simulate(scene(start=f"{{x: 0, y: 0, depth: 100, heading: {heading}}}"),
+                  "go-to-destination", 1000, mode="PCLC")
+    assert tr.outcome == "goal"
+
+
+def test_tclc_converges_onto_the_path():
+    sc = scene(start="{x: 0, y: 80, depth: 100, heading: 90}",
+               goal="{x: 1500, y: 0, depth: 100}", extra="path: [[0, 0], [1500, 0]]\n")
+    tr = simulate(sc, "go-to-destination", 700)
+    assert abs(tr.y[0]) == 80
+    assert np.abs(tr.y[-200:]).max() < 1.0  # within a metre of the path after 600 s
+
+
+def test_holding_distance_along_a_straight_wall():
+    sc = scene("{wall: [[-100, 40], [1500, 40]], thickness: 4, top: 0}",
+               goal="{x: 1900, y: 0, depth: 100}")
+    tr = simulate(sc, "holding-distance", 400)
+    side = 38.0 - tr.y  # the wall's near face is at y = 38
+    assert side[100:].min() > 25 and side[100:].max() < 35  # safety distance 30 m ± 5
+
+
+def test_holding_distance_round_a_corner():
+    sc = scene("{box: [-100, 300, 40, 600], top: 0}", goal="{x: 1900, y: 1900, depth: 100}")
+    tr = simulate(sc, "holding-distance", 600)
+    clear = np.array([sc.world.clearance(x, y, z)
+                      for x, y, z in zip(tr.x, tr.y, tr.depth, strict=True)])
+    assert clear[60:].min() > 20 and clear[60:].max() < 40  # round two corners, 30 m ± 10
+    assert tr.x.max() > 300 and tr.y.max() > 600  # it went round the east face and beyond
+    assert tr.outcome != "collision"
+
+
+def test_holding_altitude_over_a_15_degree_slope():
+    g = -math.tan(math.radians(15))
+    sc = scene(seabed=f"{{slope: {{depth0: 260, gx: {g}}}}}",
+               start="{x: 0, y: 0, depth: 230, heading: 90}", goal="{x: 1900, y: 0, depth: 300}")
+    tr = simulate(sc, "holding-altitude", 300)
+    assert tr.water_depth[-1] < tr.water_depth[0] - 100  # the bottom rose by > 100 m
+    assert tr.altitude[60:].min() > 10 and tr.altitude[60:].max() < 30  # 20 m ± 10
+    assert tr.outcome != "collision"
+
+
+@pytest.mark.parametrize(("offset", "sign"), [(35, +1), (-35, -1)])
+def test_emergency_yaw_turns_away_from_the_obstacle(offset, sign):
+    # An obstacle ahead, offset to port (+y when heading east) or to starboard (−y).
+    sc = scene(f"{{box: [60, 120, {offset - 45}, {offset + 45}], top: 0}}")
+    tr = simulate(sc, "emergency-yaw", 30)
+    turned = math.degrees(tr.heading[-1] - tr.heading[0])
+    assert sign * turned > 30  # clockwise (starboard) away from a port obstacle, and back
+    assert tr.outcome != "collision"
+
+
+def test_emergency_ascend_climbs_before_a_seabed_step():
+    sc = scene("{box: [300, 2000, -2000, 2000], top: 90}", goal="{x: 1900, y: 0, depth: 100}")
+    tr = simulate(sc, "emergency-ascend", 300)
+    before = tr.depth[np.searchsorted(tr.x, 300) - 1]
+    assert before < 90 - 10  # already 10 m above the step's top when it reaches it
+    assert tr.outcome != "collision"
+
+
+def test_combined_behaviours_run(tmp_path: Path):
+    sc = load_scenario(SCENARIO_DIR / "paper_two_cubes.yaml")
+    for name in STATE_BEHAVIOURS.values():
+        tr = simulate(sc, name, 60)
+        assert len(tr) == 121 and set(tr.behaviour) == {name}
+
+
+def test_schedule_and_same_seed_same_trace():
+    sc = scene("{box: [300, 400, -100, 100], top: 0}",
+               extra="sonar: {noise: 1.5, dropout: 0.1, beam_width: 6}\n")
+    sched = [(0.0, "go-to-destination"), (60.0, "emergency-yaw"), (90.0, "holding-distance")]
+    a = simulate(sc, sched, 200, seed=3)
+    b = simulate(sc, sched, 200, seed=3)
+    c = simulate(sc, sched, 200, seed=4)
+    assert a.equals(b) and not a.equals(c)
+    assert a.behaviour[0] == "go-to-destination" and a.behaviour[130] == "emergency-yaw"
+    assert a.behaviour[-1] == "holding-distance"
+
+
+def test_trace_exports_and_plot(tmp_path: Path):
+    sc = load_scenario(SCENARIO_DIR / "paper_two_cubes.yaml")
+    tr = simulate(sc, "holding-distance + holding-altitude", 40)
+    tr.to_csv(tmp_path / "t.csv")
+    lines = (tmp_path / "t.csv").read_text().splitlines()
+    assert len(lines) == len(tr) + 1 and "range_FD" in lines[0] and "behaviour" in lines[0]
+    data = tr.to_json(tmp_path / "t.json")
+    assert json.loads((tmp_path / "t.json").read_text())["rows"][3] == data["rows"][3]
+    pytest.importorskip("matplotlib", reason="plots need the 'plots' extra (make test has it)")
+    tr.plot(tmp_path / "t.png", sc)
+    assert (tmp_path / "t.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_the_fast_single_path_equals_the_batch_path():
+    rng = np.random.default_rng(5)
+    for c in load_controllers().values():
+        x = np.column_stack([rng.uniform(v.lo - 1, v.hi + 1, 300) for v in c.inputs])
+        assert np.allclose([c.evaluate_one(row) for row in x], c.evaluate(x), atol=1e-12)
