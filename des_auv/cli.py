@@ -146,7 +146,20 @@ def _parser() -> argparse.ArgumentParser:
         epilog="example: des-auv info specs/Gc.yaml --json")
     inf.add_argument("file", help="automaton file ('-' for standard input)")
     inf.add_argument("--json", action="store_true", help="print one JSON object")
+    _plugins(sub)
     return p
+
+
+def _plugins(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    """Commands other installed packages contribute (entry point group
+    ``des_auv.commands``: a function that adds a subparser with a ``handler``)."""
+    from importlib.metadata import entry_points
+
+    for ep in entry_points(group="des_auv.commands"):
+        try:
+            ep.load()(sub)
+        except ImportError:  # a plugin whose package is broken: leave it out
+            continue
 
 
 def _pattern(arg: str | None) -> list[str] | None:
@@ -328,6 +341,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help(sys.stderr)
         return EXIT_USAGE
     try:
+        handler = getattr(args, "handler", None)
+        if handler is not None:  # a plugin's command
+            return int(handler(args))
         return {"check": _cmd_check, "verify": _cmd_verify, "synth": _cmd_synth,
                 "render": _cmd_render, "convert": _cmd_convert,
                 "info": _cmd_info}[args.command](args)

@@ -69,6 +69,14 @@ SECTIONS: list[tuple[str, str, list[str]]] = [
     ("des-auv info", "Sizes, the alphabet with its partition, the initial and marked states.",
      ["des-auv info specs/Gc.yaml",
       "des-auv info tests/data/supremica_machine.wmod#at_most_one_break --json"]),
+    ("des-auv simulate", "Run a scenario of `sim/scenarios/` (or any scenario file) with one "
+     "behaviour or a schedule, and write the trace (CSV, JSON), the metrics and a plot.  The "
+     "closed loop under the declared automata is issue 6.",
+     ["des-auv simulate --help",
+      "des-auv simulate paper_two_cubes --behaviour 'holding-distance + holding-altitude' "
+      "--duration 300 -o /tmp/run",
+      "des-auv simulate paper_two_cubes --behaviour go-to-destination --json",
+      "des-auv simulate tests/data/bad_scene.yaml"]),
     ("Machine-readable output", "`--json` prints one object; `ok`, `unreachable`, "
      "`blocking`, `deadlocks`, `sccs` and `livelocks` are always present (event names are "
      "the declared ids).",

@@ -201,7 +201,8 @@ def test_synth_empty_exits_1(capsys, tmp_path: Path):
     assert "removed 1 state(s): uncontrollable u" in out
 
 
-@pytest.mark.parametrize("cmd", ["check", "verify", "synth", "render", "convert", "info"])
+@pytest.mark.parametrize("cmd", ["check", "verify", "synth", "render", "convert", "info",
+                                 "simulate"])
 def test_every_command_has_help_with_an_example(capsys, cmd):
     assert main([cmd, "--help"]) == 0
     assert "example: des-auv " + cmd in capsys.readouterr().out

@@ -54,3 +54,26 @@ def test_bad_scenes(text, message):
     with pytest.raises(SpecError) as ei:
         parse_scenario(text, "s.yaml")
     assert str(ei.value).startswith(message)
+
+
+def test_simulate_command(tmp_path, capsys):
+    from des_auv.cli import main
+
+    rc = main(["simulate", "paper_two_cubes", "--behaviour",
+               "holding-distance + holding-altitude", "--duration", "60", "-o", str(tmp_path)])
+    out = capsys.readouterr().out
+    assert rc == 0 and out.startswith("paper_two_cubes: time limit reached after 60.0 s")
+    for f in ("trace.csv", "trace.json", "metrics.json", "trace.png"):
+        assert (tmp_path / f).exists()
+    from tests.conftest import DATA
+
+    bad = str(DATA / "bad_scene.yaml")
+    rc = main(["simulate", bad])
+    err = capsys.readouterr().err
+    assert rc == 2 and err == (f"error: {bad}:6: the start is inside an obstacle or below "
+                               "the seabed\n")
+    rc = main(["simulate", "paper_two_cubes", "--behaviour", "0:go-to-destination,x:y"])
+    assert rc == 2 and "is not 'seconds:behaviour'" in capsys.readouterr().err
+    rc = main(["simulate", "paper_two_cubes", "--behaviour", "go-to-destination",
+               "--duration", "700"])
+    assert rc == 1 and "COLLIDED" in capsys.readouterr().out  # no avoidance: hits the cube
