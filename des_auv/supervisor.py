@@ -30,13 +30,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from .algorithms.compose import parallel
 from .algorithms.patterns import kmp_delta
 from .automaton import Automaton, Event, State
 from .errors import DesError, SpecError
-from .io.spec import _line_of, _Loader, _Map
+from .io.spec import _line_of, _Map, load_located
 
 __all__ = ["Detector", "Feedback", "SupervisorSpec", "load_supervisor", "detector_automaton",
            "closed_loop", "supervised_plant"]
@@ -97,22 +95,8 @@ def load_supervisor(path: str | Path) -> SupervisorSpec:
     def fail(line: int | None, msg: str) -> SpecError:
         return SpecError(str(path), line, msg)
 
-    try:
-        doc = yaml.load(text, Loader=_Loader)  # noqa: S506 - a SafeLoader subclass
-    except SpecError as exc:
-        raise fail(exc.line, exc.message) from None
-    except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        raise fail(mark.line + 1 if mark else None, f"invalid YAML: {exc.problem}") from None
-    if not isinstance(doc, _Map):
-        raise fail(1, "a supervisor spec must be a mapping")
-    for k in doc:
-        if k not in _TOP:
-            raise fail(doc.lines[k], f"unknown key {k!r} in the supervisor spec "
-                                     f"(allowed: {', '.join(_TOP)})")
-    for req in ("automaton", "control", "feedback", "livelock"):
-        if req not in doc:
-            raise fail(doc.line, f"missing required key {req!r}")
+    doc = load_located(text, str(path), "the supervisor spec", _TOP,
+                       ("automaton", "control", "feedback", "livelock"))
     from .io import load
 
     fpath = p.parent / str(doc["automaton"])

@@ -28,10 +28,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from des_auv.errors import SpecError
-from des_auv.io.spec import _line_of, _Loader, _Map
+from des_auv.io.spec import _line_of, _Map, load_located
 
 from .world import (
     Cylinder,
@@ -69,22 +67,8 @@ def parse_scenario(text: str, path: str = "<scenario>") -> Scenario:
     def fail(line: int | None, msg: str) -> SpecError:
         return SpecError(path, line, msg)
 
-    try:
-        doc = yaml.load(text, Loader=_Loader)  # noqa: S506 - a SafeLoader subclass
-    except SpecError as exc:
-        raise fail(exc.line, exc.message) from None
-    except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        raise fail(mark.line + 1 if mark else None, f"invalid YAML: {exc.problem}") from None
-    if not isinstance(doc, _Map):
-        raise fail(1, "a scenario must be a mapping")
-    for k in doc:
-        if k not in TOP_KEYS:
-            raise fail(doc.lines[k], f"unknown key {k!r} in the scenario (allowed: "
-                                     f"{', '.join(TOP_KEYS)})")
-    for req in ("bounds", "seabed", "start", "goal"):
-        if req not in doc:
-            raise fail(doc.line, f"missing required key {req!r}")
+    doc = load_located(text, path, "the scenario", TOP_KEYS,
+                       ("bounds", "seabed", "start", "goal"))
 
     def nums(v: Any, n: int | None, what: str, line: int | None) -> list[float]:
         if not isinstance(v, list) or (n is not None and len(v) != n) or not all(

@@ -153,20 +153,40 @@ def _name_list(ctx: _Ctx, parent: Any, key: str, what: str) -> tuple[list[str], 
     return [_want_str(ctx, seq, i, f"{what} item") for i in range(len(seq))], seq
 
 
-def parse_spec(text: str, path: str = "<spec>") -> Automaton:
-    """Parse spec text (YAML or JSON) into a validated :class:`Automaton`."""
-    ctx = _Ctx(path)
+def load_located(text: str, path: str, what: str = "",
+                 allowed: Sequence[str] = (), required: Sequence[str] = ()) -> Any:
+    """YAML (or JSON) whose mappings and lists remember their lines (``_Map``/``_Seq``).
+
+    Errors are :class:`SpecError` with the file and line.  With ``what`` the document
+    must be a mapping (named so in the message) whose keys are ``allowed`` (when given)
+    and include ``required``.
+    """
     try:
         doc = yaml.load(text, Loader=_Loader)  # noqa: S506 - a SafeLoader subclass
     except SpecError as exc:
-        raise ctx.fail(exc.line, exc.message) from None
+        raise SpecError(path, exc.line, exc.message) from None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark is not None else None
         problem = exc.problem or exc.context or "malformed"
-        raise ctx.fail(line, f"invalid YAML: {problem}") from None
+        raise SpecError(path, line, f"invalid YAML: {problem}") from None
     except yaml.YAMLError as exc:
-        raise ctx.fail(None, f"invalid YAML: {exc}") from None
+        raise SpecError(path, None, f"invalid YAML: {exc}") from None
+    if what:
+        if not isinstance(doc, _Map):
+            raise SpecError(path, getattr(doc, "line", 1), f"{what} must be a mapping")
+        if allowed:
+            _check_keys(_Ctx(path), doc, allowed, what)
+        for req in required:
+            if req not in doc:
+                raise SpecError(path, doc.line, f"missing required key {req!r}")
+    return doc
+
+
+def parse_spec(text: str, path: str = "<spec>") -> Automaton:
+    """Parse spec text (YAML or JSON) into a validated :class:`Automaton`."""
+    ctx = _Ctx(path)
+    doc = load_located(text, path)
     if not isinstance(doc, _Map):
         raise ctx.fail(getattr(doc, "line", 1),
                        f"a spec must be a mapping with states, events and transitions, "
