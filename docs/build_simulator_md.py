@@ -136,6 +136,31 @@ def table(c) -> str:  # type: ignore[no-untyped-def]
     return "\n".join([head, sep, *rows])
 
 
+def guards_section() -> str:
+    from dataclasses import fields
+
+    from sim.guards import GUARDS, GuardParams
+
+    gp = GuardParams()
+    lines = ["\n## Events from sensors and the runtime automaton (groundwork of issue 6)\n\n"
+             "Every event of G and Gc has a guard (`sim/guards.py`), keyed by its id; "
+             "`tests/sim/test_runtime.py` fails if a spec event has none or a guard names "
+             "no event.  The runtime (`sim/runtime.py`) fires at most one event per "
+             "control step — uncontrollable events first, then controllable ones, each "
+             "in the spec's order — runs the behaviour named by the current state's "
+             "label, and every event log is replayed on the spec "
+             "(`sim/closed_loop.py`).  Two thresholds per sonar give hysteresis:\n\n"
+             "| threshold | metres |\n|---|---|\n"]
+    lines += [f"| {f.name} | {getattr(gp, f.name):g} |\n" for f in fields(gp)]
+    lines.append("\n| event | guard |\n|---|---|\n")
+    lines += [f"| {e} | {desc} |\n" for e, (_, desc) in GUARDS.items()]
+    lines.append("\nWith these guards, G alone on the two-cube scene of §5.1 reaches the "
+                 "goal but goes round the tall cube through S1 → S2 → S4 → S1 four times "
+                 "and comes within 6 m of it; tuning the guards and the behaviours so "
+                 "that the trace follows the paper's S2, S4, S6 is issue 6's work.\n")
+    return "".join(lines)
+
+
 def main() -> int:
     import matplotlib
 
@@ -163,6 +188,7 @@ def main() -> int:
         fig.savefig(ROOT / "docs" / "figures" / f"fuzzy_{name}.png", dpi=90)
         plt.close(fig)
         out.append(f"\n![{name} control surface](figures/fuzzy_{name}.png)\n")
+    out.append(guards_section())
     (ROOT / "docs" / "simulator.md").write_text("".join(out))
     print("wrote docs/simulator.md and docs/figures/fuzzy_*.png")
     return 0

@@ -11,7 +11,7 @@ from __future__ import annotations
 import csv
 import json
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -93,17 +93,28 @@ class Trace:
             and np.array_equal(self.ranges, other.ranges) and self.behaviour == other.behaviour
 
 
-def simulate(scenario: Scenario, schedule: str | Sequence[tuple[float, str]],
+Selector = Callable[[float, np.ndarray], str]
+
+
+def simulate(scenario: Scenario, schedule: str | Sequence[tuple[float, str]] | Selector,
              duration: float, *, seed: int = 0, params: VehicleParams | None = None,
              tuning: Tuning | None = None, mode: str = "TCLC", speed: float | None = None,
              goal_radius: float = 15.0, sonar: SonarSuite | None = None) -> Trace:
-    """Run one behaviour (a name) or a schedule [(start time, name), …] for ``duration``
-    seconds of simulated time, or until the goal is reached or the vehicle collides."""
+    """Run one behaviour (a name), a schedule [(start time, name), …], or a selector —
+    a function of (time, sonar ranges) naming the behaviour of each step, as the runtime
+    automata are — for ``duration`` seconds, or until the goal is reached or the vehicle
+    collides."""
     p = params or VehicleParams()
     t_ = tuning or Tuning()
-    sched = [(0.0, schedule)] if isinstance(schedule, str) else sorted(schedule)
-    for _, name in sched:
-        behaviour(name)  # fail early on an unknown name
+    if callable(schedule):
+        select: Selector = schedule
+    else:
+        sched = [(0.0, schedule)] if isinstance(schedule, str) else sorted(schedule)
+        for _, name in sched:
+            behaviour(name)  # fail early on an unknown name
+
+        def select(t: float, r: np.ndarray) -> str:
+            return [b for s0, b in sched if s0 <= t][-1]
     so = scenario.sonar
     suite = sonar or SonarSuite(beam_width_deg=float(so.get("beam_width", 0.0)),
                                 noise_std=float(so.get("noise", 0.0)),
@@ -122,9 +133,9 @@ def simulate(scenario: Scenario, schedule: str | Sequence[tuple[float, str]],
     k = 0
     for k in range(n):
         t = k * CONTROL_STEP
-        current = [b for s0, b in sched if s0 <= t][-1]
         r = suite.ranges(scenario.world, state.x, state.y, state.depth, state.heading,
                          state.pitch)
+        current = select(t, r)
         e = suite.dangers(r)
         perc = Perception(r, e, suite.max_ranges, state.x, state.y, state.depth,
                           state.heading, state.pitch, state.speed, CONTROL_STEP)

@@ -1,0 +1,119 @@
+"""Events from sensors: a guard — a named predicate on the sonar ranges, the pose and
+the history — for every event of G and Gc, keyed by the event's id in the spec.
+
+The paper does not say what raises each event; paper-model.md §3 reads each Σij as a
+sensor situation, and these guards make that reading precise.  Two thresholds per
+sonar give hysteresis against chattering at the edge of a range: an obstacle is *seen*
+below the detection range and *clear* only beyond the (larger) clearing range.  Events
+the supervisor orders (→ S0, → S9) and the completions of its actions (Σ01, Σ90) read
+flags the supervisor's runtime sets, not the sonars.
+
+Thresholds are parameters (:class:`GuardParams`), documented with their reasons in
+docs/simulator.md.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+__all__ = ["GuardParams", "GuardContext", "GUARDS", "guard_names"]
+
+FL, F, FR, FD, D = range(5)
+
+
+@dataclass(frozen=True)
+class GuardParams:
+    forward_detect: float = 60.0  # m: the forward sonar sees an obstacle
+    forward_clear: float = 80.0  # m: ... and is clear again (hysteresis 20 m)
+    side_detect: float = 70.0  # m along the 30° side beams (35 m abeam)
+    side_clear: float = 95.0  # m
+    down_detect: float = 60.0  # m: the forward-down sonar sees something ahead-below
+    down_clear: float = 80.0
+    bottom_detect: float = 40.0  # m: the downward sonar sees the bottom close
+    bottom_clear: float = 60.0
+
+
+@dataclass
+class GuardContext:
+    """What a guard may read: the ranges of this step and flags of the supervisor."""
+
+    ranges: np.ndarray
+    params: GuardParams
+    flags: dict[str, bool] = field(default_factory=dict)
+
+    # --- sonar situations, with hysteresis built in by the two thresholds
+    def fwd_sees(self) -> bool:
+        return bool(self.ranges[F] < self.params.forward_detect)
+
+    def fwd_clear(self) -> bool:
+        return bool(self.ranges[F] > self.params.forward_clear)
+
+    def side_sees(self) -> bool:
+        return bool(min(self.ranges[FL], self.ranges[FR]) < self.params.side_detect)
+
+    def side_clear(self) -> bool:
+        return bool(min(self.ranges[FL], self.ranges[FR]) > self.params.side_clear)
+
+    def fd_sees(self) -> bool:
+        return bool(self.ranges[FD] < self.params.down_detect)
+
+    def fd_clear(self) -> bool:
+        return bool(self.ranges[FD] > self.params.down_clear)
+
+    def bottom_sees(self) -> bool:
+        return bool(self.ranges[D] < self.params.bottom_detect)
+
+    def bottom_clear(self) -> bool:
+        return bool(self.ranges[D] > self.params.bottom_clear)
+
+    def flag(self, name: str) -> bool:
+        return bool(self.flags.get(name, False))
+
+
+Guard = Callable[[GuardContext], bool]
+
+# Event id -> (guard, the condition in words).  One entry per event of G and Gc.
+GUARDS: dict[str, tuple[Guard, str]] = {
+    "s12": (lambda c: c.fwd_sees(), "forward sonar sees an obstacle (R2 < forward_detect)"),
+    "s13": (lambda c: c.fd_sees() and not c.fwd_sees(),
+            "forward-down sonar sees an obstacle, forward clear"),
+    "s24": (lambda c: c.fwd_clear() and c.side_sees(),
+            "forward clear (R2 > forward_clear) and a side sonar sees the obstacle"),
+    "s35": (lambda c: c.fd_clear() and c.bottom_sees(),
+            "forward-down clear and the downward sonar sees the bottom"),
+    "s41": (lambda c: c.side_clear() and c.fwd_clear(),
+            "both side sonars clear (obstacle passed), forward clear"),
+    "s42": (lambda c: c.fwd_sees(), "forward sonar sees an obstacle again"),
+    "s46": (lambda c: c.fd_sees(), "forward-down sonar sees while following a side"),
+    "s51": (lambda c: c.bottom_clear() and c.fd_clear(), "downward and forward-down clear"),
+    "s53": (lambda c: c.fd_sees(), "forward-down sonar sees again"),
+    "s57": (lambda c: c.fd_sees() and c.bottom_sees(),
+            "forward-down sees while following the bottom"),
+    "s63": (lambda c: c.side_clear(), "side clear while ascending"),
+    "s68": (lambda c: c.fd_clear() and c.bottom_sees(),
+            "forward-down clear while following a side, bottom below"),
+    "s72": (lambda c: c.fwd_sees(), "forward sonar sees an obstacle in S7"),
+    "s78": (lambda c: c.side_sees() and c.fd_clear(), "a side sonar sees in S7, ascent done"),
+    "s81": (lambda c: c.side_clear() and c.bottom_clear() and c.fwd_clear() and c.fd_clear(),
+            "all sonars clear"),
+    "s84": (lambda c: c.bottom_clear() and c.side_sees(), "bottom clear, side still seen"),
+    "s85": (lambda c: c.side_clear() and c.bottom_sees(), "side clear, bottom still seen"),
+    "s86": (lambda c: c.fd_sees() and c.side_sees(), "forward-down sees, side seen, in S8"),
+    "s87": (lambda c: c.fd_sees() and not c.side_sees(), "forward-down sees, side clear"),
+    # Gc: the supervisor's orders and the completions of its actions.
+    "s10": (lambda c: c.flag("plan"), "the supervisor orders real-time path planning"),
+    "s40": (lambda c: c.flag("plan"), "the supervisor orders real-time path planning"),
+    "s50": (lambda c: c.flag("plan"), "the supervisor orders real-time path planning"),
+    "s80": (lambda c: c.flag("plan"), "the supervisor orders real-time path planning"),
+    "s01": (lambda c: c.flag("path_ready"), "the new path is ready"),
+    **{f"s{i}9": ((lambda c: c.flag("reverse")), "the supervisor orders emergency reverse")
+       for i in range(1, 9)},
+    "s90": (lambda c: c.flag("backed_off"), "the reverse is done: backed off far enough"),
+}
+
+
+def guard_names() -> set[str]:
+    return set(GUARDS)

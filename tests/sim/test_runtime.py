@@ -1,0 +1,76 @@
+"""Guards and runtime automata (groundwork of issue 6)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import des_auv
+from sim.closed_loop import run_automaton
+from sim.guards import GUARDS, GuardContext, GuardParams
+from sim.runtime import LogEntry, RuntimeAutomaton, RuntimeVerificationError, missing_guards
+from sim.scenario import SCENARIO_DIR, load_scenario
+from tests.conftest import SPECS
+
+
+@pytest.mark.parametrize("spec", ["G.yaml", "Gc.yaml"])
+def test_every_event_has_a_guard(spec):
+    aut = des_auv.load(SPECS / spec)
+    missing, _ = missing_guards(aut)
+    assert missing == set()
+
+
+def test_every_guard_names_an_event_of_Gc():
+    gc = des_auv.load(SPECS / "Gc.yaml")
+    _, stray = missing_guards(gc)
+    assert stray == set()
+    assert all(desc for _, desc in GUARDS.values())
+
+
+def ctx(fl=100.0, f=100.0, fr=100.0, fd=100.0, d=100.0, **flags):
+    return GuardContext(np.array([fl, f, fr, fd, d]), GuardParams(), flags)
+
+
+def test_runtime_fires_one_event_by_priority_and_logs_it(G):
+    rt = RuntimeAutomaton(G)
+    assert rt.step(0.0, ctx()) is None and rt.state_name == "S1"
+    # forward and forward-down both see: Σ12 fires (Σ13 wants the forward sonar clear)
+    assert rt.step(0.5, ctx(f=40, fd=40)) == "s12" and rt.state_name == "S2"
+    assert rt.step(1.0, ctx(f=40, fl=50)) is None  # forward still sees: stay in S2
+    assert rt.step(1.5, ctx(f=90, fl=50)) == "s24" and rt.label == "holding-distance"
+    assert [e.event for e in rt.log] == ["s12", "s24"]
+
+
+def test_hysteresis_between_detect_and_clear(G):
+    rt = RuntimeAutomaton(G)
+    rt.step(0.0, ctx(f=55))  # seen (< 60)
+    rt.step(0.5, ctx(f=70, fl=50))  # between 60 and 80: not clear yet
+    assert rt.state_name == "S2"
+
+
+def test_control_pattern_restricts_controllable_events(G):
+    rt = RuntimeAutomaton(G, state=G.state_index("S4"))
+    assert rt.step(0.0, ctx(), allowed=set()) is None  # Σ41 withheld
+    assert rt.step(0.5, ctx(), allowed={"s41"}) == "s41"
+
+
+def test_replay_catches_a_step_the_spec_does_not_allow(G):
+    from sim.runtime import replay
+
+    good = [LogEntry(1.0, "S1", "s12", "S2"), LogEntry(2.0, "S2", "s24", "S4")]
+    assert G.states[replay(G, good)] == "S4"
+    with pytest.raises(RuntimeVerificationError,
+                       match=r"t = 3.0 s: G has no transition S4 --s13--> S3"):
+        replay(G, [*good, LogEntry(3.0, "S4", "s13", "S3")])
+
+
+def test_G_drives_the_simulator_and_its_log_replays():
+    sc = load_scenario(SCENARIO_DIR / "paper_two_cubes.yaml")
+    run = run_automaton(sc, 900)
+    assert run.log and run.log[0].event == "s12"  # the forward sonar sees the tall cube
+    assert set(run.states) >= {"S1", "S2", "S4"}
+    assert len(run.states) == len(run.trace)
+    # the behaviour at each step is the state's label
+    g = des_auv.load(SPECS / "G.yaml")
+    labels = dict(zip(g.states, g.state_labels, strict=True))
+    assert all(labels[s] == b for s, b in zip(run.states, run.trace.behaviour, strict=True))
