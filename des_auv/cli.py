@@ -126,7 +126,7 @@ def _parser() -> argparse.ArgumentParser:
 
     c2 = sub.add_parser(
         "convert",
-        help="convert between formats (.yaml .json .gen .wmod .fsm .ads, and .dot out)",
+        help="convert between formats (.yaml .json .gen .wmod .fsm .ads .cif .xml; .dot out)",
         description="Read IN and write OUT, each format by its extension (or --from/--to; "
                     "'-' for stdin/stdout).  What OUT's format cannot carry is said on "
                     "stderr.",
