@@ -154,6 +154,16 @@ def guards_section() -> str:
     lines += [f"| {f.name} | {getattr(gp, f.name):g} |\n" for f in fields(gp)]
     lines.append("\n| event | guard |\n|---|---|\n")
     lines += [f"| {e} | {desc} |\n" for e, (_, desc) in GUARDS.items()]
+    lines.append("\n### The real-time planner (`sim/planner.py`)\n\n"
+                 "For S0 (Fig. 15): an online occupancy grid (10 m cells) marks every cell "
+                 "a horizontal sonar return hits; planning inflates the marked cells by "
+                 "the safety distance, runs A* on the 8-connected grid (octile heuristic, "
+                 "no squeezing between diagonal cells; checked against networkx's "
+                 "`astar_path` on random grids), shortcuts the cell path by line of "
+                 "sight, and replaces every corner by an arc of the minimum turning "
+                 "radius, dropping corners too tight for one.  On the semi-closed area, "
+                 "from inside the U to B beyond its bottom, the planned path leaves "
+                 "through the open side and keeps more than 15 m from every wall.\n")
     lines.append("\nWith these guards, G alone on the two-cube scene of §5.1 reaches the "
                  "goal but goes round the tall cube through S1 → S2 → S4 → S1 four times "
                  "and comes within 6 m of it; tuning the guards and the behaviours so "
