@@ -74,7 +74,7 @@ class OccupancyGrid:
         k = int(math.ceil(inflate / self.cell))
         if k <= 0 or not occ.any():
             return occ
-        out = occ.copy()
+        out: npt.NDArray[np.bool_] = occ.copy()
         ii, jj = np.nonzero(occ)
         for di in range(-k, k + 1):
             for dj in range(-k, k + 1):
