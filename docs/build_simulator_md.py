@@ -167,7 +167,11 @@ def guards_section() -> str:
     lines.append("\nWith these guards, G alone on the two-cube scene of §5.1 reaches the "
                  "goal but goes round the tall cube through S1 → S2 → S4 → S1 four times "
                  "and comes within 6 m of it; tuning the guards and the behaviours so "
-                 "that the trace follows the paper's S2, S4, S6 is issue 6's work.\n")
+                 "that the trace follows the paper's S2, S4, S6 is issue 6's work.  In the semi-closed "
+                 "area of Fig. 6, G alone never reaches B (4,000 s simulated): its log "
+                 "settles into the cycle Σ12 Σ24 Σ42 Σ24 Σ41 — the paper's endless cycle "
+                 "through S1, S2, S4 with one S2 ↔ S4 hand-back inside it "
+                 "(`tests/sim/test_runtime.py`).\n")
     return "".join(lines)
 
 
