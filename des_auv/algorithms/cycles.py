@@ -609,9 +609,3 @@ def livelocks(
         excluded_complete=excl_complete,
         excluded_bound=excl_bound,
     )
-
-
-def scc_names(aut: Automaton, comps: list[IntArray]) -> list[list[str]]:
-    sn = aut.states
-    return [[sn[q] for q in c.tolist()] for c in comps]
-
