@@ -81,6 +81,11 @@ errors, the side being followed) lives in a `Memory` the run loop owns.
 | S6 holding-distance + emergency-ascend | holding-distance | emergency-ascend |
 | S7 holding-altitude + emergency-ascend | go-to-destination | the larger rise of the two |
 | S8 holding-distance + holding-altitude | holding-distance | holding-altitude |
+| S9 emergency reverse (Gc) | unchanged, astern at −0.5 m/s | unchanged |
+| S0 real-time path planning (Gc) | unchanged, slow ahead at 1 m/s | unchanged |
+
+The desired path may have several legs (a planned path does): go-to-destination follows
+the current leg and moves to the next within 25 m of its end or once past it.
 
 Choices and why: the side distance is the side sonar's range × sin 30° (the
 perpendicular distance to a wall parallel to the track); safety distance 30 m and safety

@@ -7,8 +7,12 @@ for the autopilot.  Behaviours with memory (the TCLC integral, the derivative of
 holding error, the side being followed) keep it in a :class:`Memory` that the run loop
 owns, so a run is reproducible.
 
-* go-to-destination: PCLC, ψd = Ab (the bearing to the goal); TCLC, ψd = Ab − Θ with
-  Θ = Kp·Di + Ki∫Di dt + Kd·dDi/dt on the signed cross-track distance Di to the path S→T.
+* go-to-destination: PCLC, ψd = Ab (the bearing to the goal, or to the end of the leg of
+  the desired path being followed); TCLC, ψd = Ab − Θ with Θ = Kp·Di + Ki∫Di dt +
+  Kd·dDi/dt on the signed cross-track distance Di to that leg (the path S→T, or a
+  planned path of several legs).
+* emergency reverse (S9) and real-time path planning (S0), Gc's added states: astern
+  at the reverse speed, and slow ahead while the new path is computed.
 * emergency-yaw: H1(eFL, eFR) → dH1, H2(dH1, eCF) → dH2, a yaw relative to the current
   heading (positive = clockwise, starboard).
 * emergency-ascend: V1(eFD, eCF) → dD1, V2(dD1, eCD) → dD2, a rise (never a descent).
@@ -54,6 +58,9 @@ class Tuning:
     tclc_max_deg: float = 60.0
     side_angle_deg: float = 30.0  # the side sonars' angle off the bow
     lost_contour_units: float = 1.5  # holding-distance's error when the contour is lost
+    waypoint_radius: float = 25.0  # m: a leg's end counts as reached within this
+    reverse_speed: float = -0.5  # m/s, emergency reverse (S9)
+    planning_speed: float = 1.0  # m/s while a new path is computed (S0)
 
 
 @dataclass(frozen=True)
@@ -76,6 +83,13 @@ class Mission:
     goal: tuple[float, float, float]  # x, y, depth
     speed: float = 2.0
     mode: str = "TCLC"  # or "PCLC"
+    waypoints: tuple[tuple[float, float], ...] = ()  # the desired path; () = start → goal
+
+    def path(self) -> tuple[tuple[float, float], ...]:
+        pts = self.waypoints or (self.start, (self.goal[0], self.goal[1]))
+        if pts[-1] != (self.goal[0], self.goal[1]):
+            pts = (*pts, (self.goal[0], self.goal[1]))
+        return pts
 
 
 @dataclass
@@ -85,6 +99,7 @@ class Memory:
     last_ed: float | None = None
     last_ea: float | None = None
     side: int = 0  # -1 obstacle on the port side, +1 starboard, 0 not chosen yet
+    segment: int = 0  # the leg of the desired path being followed
     notes: dict[str, float] = field(default_factory=dict)
 
 
@@ -103,24 +118,38 @@ def _rise_floor(c: Controller) -> float:
 
 
 # --------------------------------------------------------------------------- heading parts
-def goal_bearing(p: Perception, m: Mission) -> float:
-    return math.atan2(m.goal[0] - p.x, m.goal[1] - p.y)
+def _leg(p: Perception, m: Mission, mem: Memory, t: Tuning
+         ) -> tuple[tuple[float, float], tuple[float, float]]:
+    """The leg of the desired path being followed, moving on when its end is reached
+    (within the waypoint radius, or passed along the leg)."""
+    pts = m.path()
+    while mem.segment < len(pts) - 2:
+        (ax, ay), (bx, by) = pts[mem.segment], pts[mem.segment + 1]
+        ux, uy = bx - ax, by - ay
+        n = math.hypot(ux, uy) or 1.0
+        along = ((p.x - ax) * ux + (p.y - ay) * uy) / n
+        if math.hypot(p.x - bx, p.y - by) < t.waypoint_radius or along >= n:
+            mem.segment += 1
+            mem.integral = 0.0
+            mem.last_di = None
+        else:
+            break
+    return pts[mem.segment], pts[mem.segment + 1]
 
 
-def cross_track(p: Perception, m: Mission) -> float:
-    """Signed distance to the path S→T: positive to the right (starboard) of it."""
-    sx, sy = m.start
-    tx, ty = m.goal[0], m.goal[1]
-    ux, uy = tx - sx, ty - sy
+def cross_track(p: Perception, a: tuple[float, float], b: tuple[float, float]) -> float:
+    """Signed distance to the leg a→b: positive to the right (starboard) of it."""
+    ux, uy = b[0] - a[0], b[1] - a[1]
     n = math.hypot(ux, uy) or 1.0
-    return ((p.x - sx) * uy - (p.y - sy) * ux) / n
+    return ((p.x - a[0]) * uy - (p.y - a[1]) * ux) / n
 
 
 def go_heading(p: Perception, m: Mission, mem: Memory, t: Tuning) -> float:
-    ab = goal_bearing(p, m)
+    a, b = _leg(p, m, mem, t)
+    ab = math.atan2(b[0] - p.x, b[1] - p.y)  # the bearing to the leg's end
     if m.mode == "PCLC":
         return ab
-    di = cross_track(p, m)
+    di = cross_track(p, a, b)
     mem.integral = float(np.clip(mem.integral + di * p.dt, -2000, 2000))
     ddi = 0.0 if mem.last_di is None else (di - mem.last_di) / p.dt
     mem.last_di = di
@@ -236,6 +265,16 @@ def distance_and_altitude(p: Perception, m: Mission, mem: Memory, t: Tuning) -> 
     return Command(holding_heading(p, mem, t), altitude_depth(p, m, mem, t), m.speed)
 
 
+def emergency_reverse(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Command:
+    """S9: back off astern, slowly, holding heading and depth."""
+    return Command(p.heading, p.depth, t.reverse_speed)
+
+
+def path_planning(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Command:
+    """S0: slow ahead on the current heading while the new path is computed."""
+    return Command(p.heading, p.depth, t.planning_speed)
+
+
 BEHAVIOURS: dict[str, Behaviour] = {
     "go-to-destination": go_to_destination,
     "emergency-yaw": emergency_yaw,
@@ -245,6 +284,8 @@ BEHAVIOURS: dict[str, Behaviour] = {
     "holding-distance + emergency-ascend": distance_and_ascend,
     "holding-altitude + emergency-ascend": altitude_and_ascend,
     "holding-distance + holding-altitude": distance_and_altitude,
+    "emergency reverse": emergency_reverse,
+    "real-time path planning": path_planning,
 }
 
 # The states of G (specs/G.yaml) and the behaviour each runs.
@@ -252,7 +293,8 @@ STATE_BEHAVIOURS = {"S1": "go-to-destination", "S2": "emergency-yaw",
                     "S3": "emergency-ascend", "S4": "holding-distance",
                     "S5": "holding-altitude", "S6": "holding-distance + emergency-ascend",
                     "S7": "holding-altitude + emergency-ascend",
-                    "S8": "holding-distance + holding-altitude"}
+                    "S8": "holding-distance + holding-altitude",
+                    "S9": "emergency reverse", "S0": "real-time path planning"}
 
 
 def behaviour(name: str) -> Behaviour:

@@ -122,7 +122,7 @@ def simulate(scenario: Scenario, schedule: str | Sequence[tuple[float, str]] | S
     x, y, z, psi = scenario.start
     state = VehicleState(x=x, y=y, depth=z, heading=psi, speed=speed or p.nominal_speed)
     mission = Mission((scenario.path[0][0], scenario.path[0][1]), scenario.goal,
-                      speed or p.nominal_speed, mode)
+                      speed or p.nominal_speed, mode, tuple(scenario.path))
     mem = Memory()
     n = int(math.ceil(duration / CONTROL_STEP)) + 1
     cols = {c: np.zeros(n) for c in Trace.COLUMNS}

@@ -121,3 +121,24 @@ def test_the_fast_single_path_equals_the_batch_path():
     for c in load_controllers().values():
         x = np.column_stack([rng.uniform(v.lo - 1, v.hi + 1, 300) for v in c.inputs])
         assert np.allclose([c.evaluate_one(row) for row in x], c.evaluate(x), atol=1e-12)
+
+
+def test_tclc_follows_a_path_of_several_legs():
+    sc = scene(goal="{x: 600, y: 600, depth: 100}",
+               extra="path: [[0, 0], [600, 0], [600, 600]]\n")
+    tr = simulate(sc, "go-to-destination", 900)
+    assert tr.outcome == "goal"
+    # along the first leg it keeps to y ≈ 0, then turns north onto x ≈ 600
+    first = (tr.x > 100) & (tr.x < 450)
+    assert np.abs(tr.y[first]).max() < 5.0
+    second = tr.y > 150
+    assert np.abs(tr.x[second] - 600).max() < 30.0
+
+
+def test_emergency_reverse_backs_off_from_a_wall():
+    sc = scene("{wall: [[60, -100], [60, 100]], thickness: 4, top: 0}")
+    tr = simulate(sc, [(0.0, "go-to-destination"), (10.0, "emergency reverse")], 60,
+                  mode="PCLC")
+    i = 20  # t = 10 s
+    assert tr.speed[-1] < 0 and tr.x[-1] < tr.x[i]  # going astern, away from the wall
+    assert tr.outcome != "collision"
