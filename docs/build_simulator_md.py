@@ -103,7 +103,7 @@ start headings; TCLC converges from 80 m off onto the path (within 1 m); holding
 keeps 30 m ± 5 along a straight wall and 30 m ± 10 round two corners; holding-altitude
 keeps 20 m ± 10 over a 15° slope rising 160 m; emergency-yaw turns away from an obstacle
 offset to either side; emergency-ascend is 10 m above a seabed step's top before it
-reaches it; the same seed gives an identical trace.  The run loop reaches 1,500–1,700×
+reaches it; the same seed gives an identical trace.  The run loop reaches 1,500–2,400×
 real time (performance.md).
 
 """
