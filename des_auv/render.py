@@ -224,25 +224,23 @@ def condensation(aut: Automaton) -> Automaton:
     names = [f"C{i}" for i in range(len(comps))]
     labels = [f"{c.size} state(s): {aut.states[int(c[0])]}" + (" …" if c.size > 1 else "")
               for c in comps]
-    seen: dict[tuple[int, int], int] = {}
-    trans = []
     from .automaton import Event, State
 
+    # One arrow per pair of components, and (to stay deterministic) per source and event.
+    pairs: set[tuple[int, int]] = set()
+    by_event: dict[tuple[int, str], tuple[str, str, str]] = {}
     events: dict[str, Event] = {}
     for s, e, d in zip(aut.src.tolist(), aut.ev.tolist(), aut.dst.tolist(), strict=True):
         a, b = int(label[s]), int(label[d])
-        if a == b or (a, b) in seen:
-            continue
-        seen[(a, b)] = e
         ev = aut.event_objects[e]
+        if a == b or (a, b) in pairs or (a, ev.name) in by_event:
+            continue
+        pairs.add((a, b))
         events.setdefault(ev.name, ev)
-        trans.append((names[a], ev.name, names[b]))
+        by_event[(a, ev.name)] = (names[a], ev.name, names[b])
     marked = sorted({names[int(label[q])] for q in np.flatnonzero(aut.marked_mask).tolist()})
-    uniq: dict[tuple[str, str], tuple[str, str, str]] = {}
-    for t in trans:
-        uniq.setdefault((t[0], t[1]), t)
     return Automaton([State(n, lb) for n, lb in zip(names, labels, strict=True)],
-                     list(events.values()), list(uniq.values()),
+                     list(events.values()), list(by_event.values()),
                      names[int(label[aut.initial_index])], marked,
                      name=f"{aut.name} (SCC condensation)")
 
