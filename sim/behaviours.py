@@ -55,7 +55,7 @@ class Tuning:
     tclc_kp: float = 0.01  # rad per metre of cross-track distance
     tclc_ki: float = 0.0002  # rad per metre-second
     tclc_kd: float = 0.05  # rad per (m/s)
-    tclc_max_deg: float = 60.0
+    tclc_max_deg: float = 35.0
     side_angle_deg: float = 30.0  # the side sonars' angle off the bow
     lost_contour_units: float = 1.5  # holding-distance's error when the contour is lost
     waypoint_radius: float = 25.0  # m: a leg's end counts as reached within this

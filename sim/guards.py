@@ -14,12 +14,13 @@ docs/simulator.md.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["GuardParams", "GuardContext", "GUARDS", "guard_names"]
+__all__ = ["GuardParams", "GuardContext", "SensorHistory", "GUARDS", "guard_names"]
 
 FL, F, FR, FD, D = range(5)
 
@@ -34,6 +35,23 @@ class GuardParams:
     down_clear: float = 80.0
     bottom_detect: float = 40.0  # m: the downward sonar sees the bottom close
     bottom_clear: float = 60.0
+    forward_close: float = 40.0  # m: while following a contour, only this close ahead is new
+    low_margin: float = 15.0  # m: forward-down sees *below* the forward beam (see fd_low)
+    fd_pitch_deg: float = 30.0  # the forward-down sonar's depression
+    pass_distance: float = 60.0  # m run with the sides clear before a contour counts as passed
+
+
+@dataclass
+class SensorHistory:
+    """What guards remember between control steps (the runtime updates it each step)."""
+
+    side_clear_run: float = 0.0  # metres travelled with both side sonars clear
+
+    def update(self, ranges: np.ndarray, params: GuardParams, travelled: float) -> None:
+        if min(ranges[FL], ranges[FR]) > params.side_clear:
+            self.side_clear_run += travelled
+        else:
+            self.side_clear_run = 0.0
 
 
 @dataclass
@@ -43,6 +61,7 @@ class GuardContext:
     ranges: np.ndarray
     params: GuardParams
     flags: dict[str, bool] = field(default_factory=dict)
+    history: SensorHistory = field(default_factory=SensorHistory)
 
     # --- sonar situations, with hysteresis built in by the two thresholds
     def fwd_sees(self) -> bool:
@@ -57,8 +76,20 @@ class GuardContext:
     def side_clear(self) -> bool:
         return bool(min(self.ranges[FL], self.ranges[FR]) > self.params.side_clear)
 
+    def fwd_close(self) -> bool:
+        return bool(self.ranges[F] < self.params.forward_close)
+
     def fd_sees(self) -> bool:
         return bool(self.ranges[FD] < self.params.down_detect)
+
+    def fd_low(self) -> bool:
+        """The forward-down sonar sees something the forward sonar does not: an obstacle
+        below the vehicle's depth.  A face that reaches above the vehicle returns on both
+        beams, the forward one at about R_FD·cos(depression); a low obstacle leaves the
+        forward beam much longer than that (or clear)."""
+        p = self.params
+        seen_by_f = self.ranges[FD] * math.cos(math.radians(p.fd_pitch_deg)) + p.low_margin
+        return bool(self.fd_sees() and self.ranges[F] > seen_by_f)
 
     def fd_clear(self) -> bool:
         return bool(self.ranges[FD] > self.params.down_clear)
@@ -68,6 +99,11 @@ class GuardContext:
 
     def bottom_clear(self) -> bool:
         return bool(self.ranges[D] > self.params.bottom_clear)
+
+    def side_passed(self) -> bool:
+        """The side sonars have been clear for ``pass_distance`` of travel: the side
+        beams look 30° ahead, so they lose a convex corner before the vehicle is past it."""
+        return self.side_clear() and self.history.side_clear_run >= self.params.pass_distance
 
     def flag(self, name: str) -> bool:
         return bool(self.flags.get(name, False))
@@ -84,23 +120,24 @@ GUARDS: dict[str, tuple[Guard, str]] = {
             "forward clear (R2 > forward_clear) and a side sonar sees the obstacle"),
     "s35": (lambda c: c.fd_clear() and c.bottom_sees(),
             "forward-down clear and the downward sonar sees the bottom"),
-    "s41": (lambda c: c.side_clear() and c.fwd_clear(),
-            "both side sonars clear (obstacle passed), forward clear"),
-    "s42": (lambda c: c.fwd_sees(), "forward sonar sees an obstacle again"),
-    "s46": (lambda c: c.fd_sees(), "forward-down sonar sees while following a side"),
+    "s41": (lambda c: c.side_passed() and c.fwd_clear(),
+            "both side sonars clear for pass_distance (obstacle passed), forward clear"),
+    "s42": (lambda c: c.fwd_close(),
+            "forward sonar sees an obstacle close ahead (R2 < forward_close) while following"),
+    "s46": (lambda c: c.fd_low(), "forward-down sonar sees a low obstacle while following a side"),
     "s51": (lambda c: c.bottom_clear() and c.fd_clear(), "downward and forward-down clear"),
     "s53": (lambda c: c.fd_sees(), "forward-down sonar sees again"),
     "s57": (lambda c: c.fd_sees() and c.bottom_sees(),
             "forward-down sees while following the bottom"),
-    "s63": (lambda c: c.side_clear(), "side clear while ascending"),
+    "s63": (lambda c: c.side_passed(), "side passed (clear for pass_distance) while ascending"),
     "s68": (lambda c: c.fd_clear() and c.bottom_sees(),
             "forward-down clear while following a side, bottom below"),
     "s72": (lambda c: c.fwd_sees(), "forward sonar sees an obstacle in S7"),
     "s78": (lambda c: c.side_sees() and c.fd_clear(), "a side sonar sees in S7, ascent done"),
-    "s81": (lambda c: c.side_clear() and c.bottom_clear() and c.fwd_clear() and c.fd_clear(),
-            "all sonars clear"),
+    "s81": (lambda c: c.side_passed() and c.bottom_clear() and c.fwd_clear() and c.fd_clear(),
+            "all sonars clear, the side passed"),
     "s84": (lambda c: c.bottom_clear() and c.side_sees(), "bottom clear, side still seen"),
-    "s85": (lambda c: c.side_clear() and c.bottom_sees(), "side clear, bottom still seen"),
+    "s85": (lambda c: c.side_passed() and c.bottom_sees(), "side passed, bottom still seen"),
     "s86": (lambda c: c.fd_sees() and c.side_sees(), "forward-down sees, side seen, in S8"),
     "s87": (lambda c: c.fd_sees() and not c.side_sees(), "forward-down sees, side clear"),
     # Gc: the supervisor's orders and the completions of its actions.

@@ -1,8 +1,9 @@
 """The run loop: sonars → behaviour → autopilot → vehicle, at the paper's 0.5 s control
 step (finer integration inside), and the :class:`Trace` it returns.
 
-This loop runs one behaviour, or a fixed schedule of behaviours, for testing the parts;
-running the declared automata and the supervisor is the closed loop of issue 6.
+The loop runs one behaviour, a fixed schedule of behaviours (for testing the parts), or
+a :class:`Driver` — the declared automata and the supervisor of :mod:`sim.closed_loop`,
+which name each step's behaviour and may replace the desired path (a planned path).
 Randomness (sonar noise and dropouts) comes only from the explicit seed.
 """
 
@@ -12,16 +13,16 @@ import csv
 import json
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 import numpy.typing as npt
 
 from .behaviours import Memory, Mission, Perception, Tuning, behaviour
 from .scenario import Scenario
-from .sonar import SONAR_NAMES, SonarSuite
+from .sonar import PAPER_SONARS, SONAR_NAMES, SonarSuite
 from .vehicle import VehicleParams, VehicleState, step
 
 __all__ = ["Trace", "simulate", "CONTROL_STEP"]
@@ -51,6 +52,7 @@ class Trace:
     behaviour: list[str]
     outcome: str = ""  # "goal", "collision", "time"
     meta: dict[str, Any] = field(default_factory=dict)
+    state: list[str] = field(default_factory=list)  # the automaton's state, when one ran
 
     COLUMNS = ("t", "x", "y", "depth", "heading", "pitch", "speed", "altitude",
                "water_depth", "cmd_heading", "cmd_depth", "cmd_speed")
@@ -66,6 +68,8 @@ class Trace:
                 row[f"range_{n}"] = float(self.ranges[i, j])
                 row[f"danger_{n}"] = float(self.dangers[i, j])
             row["behaviour"] = self.behaviour[i]
+            if self.state:
+                row["state"] = self.state[i]
             out.append(row)
         return out
 
@@ -96,18 +100,46 @@ class Trace:
 Selector = Callable[[float, np.ndarray], str]
 
 
-def simulate(scenario: Scenario, schedule: str | Sequence[tuple[float, str]] | Selector,
+def sonar_suite(scenario: Scenario, seed: int) -> SonarSuite:
+    """The scene's sonars: the paper's five, with its noise, dropouts, beam width and
+    (reduced) range of the four forward sonars."""
+    so = scenario.sonar
+    specs = PAPER_SONARS
+    if "range" in so:
+        specs = tuple(replace(s, max_range=float(so["range"])) if s.name != "D" else s
+                      for s in PAPER_SONARS)
+    return SonarSuite(specs, beam_width_deg=float(so.get("beam_width", 0.0)),
+                      noise_std=float(so.get("noise", 0.0)),
+                      dropout=float(so.get("dropout", 0.0)), seed=seed)
+
+
+@runtime_checkable
+class Driver(Protocol):
+    """What chooses the behaviour of each control step (the runtime automata do)."""
+
+    def decide(self, t: float, perception: Perception, mission: Mission
+               ) -> tuple[str, Mission | None]:
+        """The behaviour to run now, and a new mission (a new desired path) or None."""
+        ...
+
+
+def simulate(scenario: Scenario,
+             schedule: str | Sequence[tuple[float, str]] | Selector | Driver,
              duration: float, *, seed: int = 0, params: VehicleParams | None = None,
              tuning: Tuning | None = None, mode: str = "TCLC", speed: float | None = None,
              goal_radius: float = 15.0, sonar: SonarSuite | None = None) -> Trace:
-    """Run one behaviour (a name), a schedule [(start time, name), …], or a selector —
-    a function of (time, sonar ranges) naming the behaviour of each step, as the runtime
-    automata are — for ``duration`` seconds, or until the goal is reached or the vehicle
-    collides."""
+    """Run one behaviour (a name), a schedule [(start time, name), …], a selector — a
+    function of (time, sonar ranges) naming the behaviour of each step — or a
+    :class:`Driver`, for ``duration`` seconds, or until the goal is reached or the
+    vehicle collides."""
     p = params or VehicleParams()
     t_ = tuning or Tuning()
-    if callable(schedule):
-        select: Selector = schedule
+    driver: Driver | None = schedule if isinstance(schedule, Driver) else None
+    if driver is not None:
+        def select(t: float, r: np.ndarray) -> str:
+            return ""
+    elif callable(schedule):
+        select = schedule
     else:
         sched = [(0.0, schedule)] if isinstance(schedule, str) else sorted(schedule)
         for _, name in sched:
@@ -115,10 +147,7 @@ def simulate(scenario: Scenario, schedule: str | Sequence[tuple[float, str]] | S
 
         def select(t: float, r: np.ndarray) -> str:
             return [b for s0, b in sched if s0 <= t][-1]
-    so = scenario.sonar
-    suite = sonar or SonarSuite(beam_width_deg=float(so.get("beam_width", 0.0)),
-                                noise_std=float(so.get("noise", 0.0)),
-                                dropout=float(so.get("dropout", 0.0)), seed=seed)
+    suite = sonar or sonar_suite(scenario, seed)
     x, y, z, psi = scenario.start
     state = VehicleState(x=x, y=y, depth=z, heading=psi, speed=speed or p.nominal_speed)
     mission = Mission((scenario.path[0][0], scenario.path[0][1]), scenario.goal,
@@ -135,10 +164,16 @@ def simulate(scenario: Scenario, schedule: str | Sequence[tuple[float, str]] | S
         t = k * CONTROL_STEP
         r = suite.ranges(scenario.world, state.x, state.y, state.depth, state.heading,
                          state.pitch)
-        current = select(t, r)
         e = suite.dangers(r)
         perc = Perception(r, e, suite.max_ranges, state.x, state.y, state.depth,
                           state.heading, state.pitch, state.speed, CONTROL_STEP)
+        if driver is not None:
+            current, new_mission = driver.decide(t, perc, mission)
+            if new_mission is not None:  # a new desired path: follow it from its first leg
+                mission = new_mission
+                mem.segment, mem.integral, mem.last_di = 0, 0.0, None
+        else:
+            current = select(t, r)
         cmd = behaviour(current)(perc, mission, mem, t_)
         bottom = scenario.world.seabed_depth(state.x, state.y)
         for c, v in (("t", t), ("x", state.x), ("y", state.y), ("depth", state.depth),

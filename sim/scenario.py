@@ -15,7 +15,14 @@
     goal: {x: 3000, y: 0, depth: 100}
     path: [[0, 0], [3000, 0]]                            # desired path (waypoints)
     current: [0.2, 0, 0]                                 # optional, m/s east, north, down
-    expect: {reach_goal: true}                           # the expected outcome
+    duration: 2500                                       # time limit (s) of a run
+    sonar: {noise: 1.0, dropout: 0.02, range: 60, beam_width: 6}   # optional
+    expect:                                              # expected outcomes
+      supervised: {outcome: goal, visits: [S2, S4, S6], min_clearance: 10}
+      unsupervised: {outcome: time, repeats: {pattern: [s12, s24, s41], at_least: 3}}
+
+``supervised`` is Gc under M, ``unsupervised`` G alone; the keys an expectation may
+hold are :data:`EXPECT_KEYS` (checked by :mod:`sim.metrics`).
 
 Errors name the file and line (unknown keys, negative sizes, a start inside an obstacle
 or below the seabed, a goal outside the world).
@@ -43,11 +50,23 @@ from .world import (
     wall,
 )
 
-__all__ = ["Scenario", "load_scenario", "parse_scenario", "SCENARIO_DIR"]
+__all__ = ["Scenario", "load_scenario", "parse_scenario", "SCENARIO_DIR", "EXPECT_KEYS",
+           "scenario_names", "find_scenario"]
 
 SCENARIO_DIR = Path(__file__).resolve().parent / "scenarios"
 TOP_KEYS = ("name", "description", "bounds", "seabed", "obstacles", "start", "goal", "path",
-            "current", "expect", "sonar")
+            "current", "expect", "sonar", "duration")
+EXPECT_KEYS = {
+    "outcome": "goal, time (no goal, no collision) or safe (goal or time)",
+    "visits": "states visited in this order (a subsequence of the state changes)",
+    "min_clearance": "metres: the horizontal clearance never drops below it",
+    "min_altitude": "metres: the distance to what lies below never drops below it",
+    "interventions": "at least this many supervisor interventions (σm12, σm13)",
+    "max_time": "seconds: the goal is reached within it",
+    "repeats": "{pattern: [events], at_least: N}: the pattern repeats N times in a row",
+}
+SONAR_KEYS = ("noise", "dropout", "range", "beam_width")
+DEFAULT_DURATION = 2500.0
 
 
 @dataclass(frozen=True)
@@ -61,6 +80,7 @@ class Scenario:
     expect: dict[str, Any] = field(default_factory=dict)
     sonar: dict[str, Any] = field(default_factory=dict)
     description: str = ""
+    duration: float = DEFAULT_DURATION
 
 
 def parse_scenario(text: str, path: str = "<scenario>") -> Scenario:
@@ -183,13 +203,75 @@ def parse_scenario(text: str, path: str = "<scenario>") -> Scenario:
     waypoints = tuple(tuple(nums(p, 2, "path waypoint", doc.lines.get("path"))) for p in wps)
     current = tuple(nums(doc["current"], 3, "current", doc.lines["current"])) \
         if "current" in doc else (0.0, 0.0, 0.0)
+    expect = doc.get("expect") or {}
+    eline = doc.lines.get("expect")
+    if not isinstance(expect, dict):
+        raise fail(eline, "expect must be {supervised: {...}, unsupervised: {...}}")
+    for run_kind, exp in expect.items():
+        line = _line_of(expect, run_kind) or eline
+        if run_kind not in ("supervised", "unsupervised"):
+            raise fail(line, f"expect: unknown run {run_kind!r} (supervised or unsupervised)")
+        if not isinstance(exp, dict):
+            raise fail(line, f"expect.{run_kind} must be a mapping")
+        for k, v in exp.items():
+            kl = _line_of(exp, k) or line
+            if k not in EXPECT_KEYS:
+                raise fail(kl, f"expect.{run_kind}: unknown key {k!r} (known: "
+                               f"{', '.join(EXPECT_KEYS)})")
+            if k == "outcome" and v not in ("goal", "time", "safe"):
+                raise fail(kl, f"expect.{run_kind}.outcome must be goal, time or safe, "
+                               f"not {v!r}")
+            if k == "visits" and not (isinstance(v, list) and all(isinstance(x, str)
+                                                                   for x in v)):
+                raise fail(kl, f"expect.{run_kind}.visits must be a list of state ids")
+            if k in ("min_clearance", "min_altitude", "interventions", "max_time") and (
+                    not isinstance(v, (int, float)) or isinstance(v, bool) or v < 0):
+                raise fail(kl, f"expect.{run_kind}.{k} must be a non-negative number")
+            if k == "repeats" and not (isinstance(v, dict) and isinstance(v.get("pattern"),
+                                                                          list)
+                                       and isinstance(v.get("at_least"), int)):
+                raise fail(kl, f"expect.{run_kind}.repeats must be "
+                               "{pattern: [events], at_least: N}")
+    sonar = doc.get("sonar") or {}
+    if not isinstance(sonar, dict):
+        raise fail(doc.lines.get("sonar"), "sonar must be a mapping")
+    for k, v in sonar.items():
+        kl = _line_of(sonar, k) or doc.lines.get("sonar")
+        if k not in SONAR_KEYS:
+            raise fail(kl, f"sonar: unknown key {k!r} (known: {', '.join(SONAR_KEYS)})")
+        if not isinstance(v, (int, float)) or isinstance(v, bool) or v < 0 or (
+                k == "dropout" and v > 1) or (k == "range" and v == 0):
+            raise fail(kl, f"sonar.{k} must be a non-negative number"
+                           + (" at most 1" if k == "dropout" else ""))
+    duration = doc.get("duration", DEFAULT_DURATION)
+    if not isinstance(duration, (int, float)) or isinstance(duration, bool) or duration <= 0:
+        raise fail(doc.lines.get("duration"), "duration must be a positive number of seconds")
     return Scenario(str(doc.get("name", Path(path).stem)), world, (sx, sy, sz, heading),
                     (gx, gy, gz), waypoints, current,  # type: ignore[arg-type]
-                    dict(doc.get("expect") or {}), dict(doc.get("sonar") or {}),
-                    str(doc.get("description", "")))
+                    {k: dict(v) for k, v in expect.items()}, dict(sonar),
+                    str(doc.get("description", "")), float(duration))
 
 
 def load_scenario(path: str | Path) -> Scenario:
     from des_auv.io.spec import _read_text
 
     return parse_scenario(_read_text(path), str(path))
+
+
+def scenario_names() -> list[str]:
+    """The scenarios of the library (sim/scenarios/*.yaml), by name."""
+    return sorted(p.stem for p in SCENARIO_DIR.glob("*.yaml"))
+
+
+def find_scenario(name_or_path: str | Path) -> Path:
+    """A path as given, or a name in the library."""
+    p = Path(name_or_path)
+    if p.exists():
+        return p
+    lib = SCENARIO_DIR / f"{name_or_path}.yaml"
+    if lib.exists():
+        return lib
+    from des_auv.errors import UsageError
+
+    raise UsageError(f"no scenario {str(name_or_path)!r} (neither a file nor one of "
+                     f"{len(scenario_names())} in sim/scenarios/; see 'des-auv scenarios list')")

@@ -76,8 +76,8 @@ def test_smoothed_path_flies_with_the_minimum_radius_and_stays_clear():
     start, goal = (1000.0, 1100.0), (1800.0, 1100.0)  # inside the U, goal beyond its bottom
     path = plan(grid, start, goal, safety=30.0, min_radius=20.0)
     assert path is not None and path[0] == start and path[-1] == goal
-    # it leaves the U through its open side (x < 500) before reaching the goal
-    assert min(x for x, _ in path) < 500
+    # it leaves the U through its open side (the arms end at x = 700) before the goal
+    assert min(x for x, _ in path) < 700
     for p, q in zip(path, path[1:], strict=False):
         for t in np.linspace(0, 1, 8):
             x, y = p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])

@@ -7,7 +7,7 @@ import pytest
 
 import des_auv
 from sim.closed_loop import run_automaton
-from sim.guards import GUARDS, GuardContext, GuardParams
+from sim.guards import GUARDS, GuardContext, GuardParams, SensorHistory
 from sim.runtime import LogEntry, RuntimeAutomaton, RuntimeVerificationError, missing_guards
 from sim.scenario import SCENARIO_DIR, load_scenario
 from tests.conftest import SPECS
@@ -27,8 +27,10 @@ def test_every_guard_names_an_event_of_Gc():
     assert all(desc for _, desc in GUARDS.values())
 
 
-def ctx(fl=100.0, f=100.0, fr=100.0, fd=100.0, d=100.0, **flags):
-    return GuardContext(np.array([fl, f, fr, fd, d]), GuardParams(), flags)
+def ctx(fl=100.0, f=100.0, fr=100.0, fd=100.0, d=100.0, passed=100.0, **flags):
+    """Ranges of one step; ``passed``: metres run so far with the side sonars clear."""
+    return GuardContext(np.array([fl, f, fr, fd, d]), GuardParams(), flags,
+                        SensorHistory(side_clear_run=passed))
 
 
 def test_runtime_fires_one_event_by_priority_and_logs_it(G):

@@ -24,7 +24,10 @@ def test_paper_scenes_load():
     two = load_scenario(SCENARIO_DIR / "paper_two_cubes.yaml")
     assert len(two.world.obstacles) == 2 and two.start[3] == pytest.approx(math.pi / 2)
     semi = load_scenario(SCENARIO_DIR / "paper_semi_closed.yaml")
-    assert semi.expect == {"reach_goal": False, "supervised_reach_goal": True}
+    assert semi.expect["supervised"]["outcome"] == "goal"
+    assert semi.expect["unsupervised"]["repeats"] == {"pattern": ["s12", "s24", "s41"],
+                                                      "at_least": 3}
+    assert semi.duration == 3000
     assert not semi.world.collides(*semi.start[:3])
 
 
@@ -49,6 +52,19 @@ def test_good_scene():
     (GOOD.replace("{box: [400, 500, -50, 50], top: 20}", "{cylinder: [400, 0, -3]}"),
      "s.yaml:5: obstacle 1: cylinder radius must be positive"),
     (GOOD.replace("seabed: {flat: 200}\n", ""), "s.yaml:1: missing required key 'seabed'"),
+    (GOOD + "expect: {superviser: {outcome: goal}}\n", "s.yaml:8: expect: unknown run "
+     "'superviser' (supervised or unsupervised)"),
+    (GOOD + "expect:\n  supervised: {outcome: arrive}\n", "s.yaml:9: expect.supervised."
+     "outcome must be goal, time or safe, not 'arrive'"),
+    (GOOD + "expect:\n  supervised:\n    visit: [S2]\n", "s.yaml:10: expect.supervised: "
+     "unknown key 'visit'"),
+    (GOOD + "expect:\n  unsupervised: {min_clearance: -1}\n", "s.yaml:9: expect."
+     "unsupervised.min_clearance must be a non-negative number"),
+    (GOOD + "sonar: {range: 0}\n", "s.yaml:8: sonar.range must be a non-negative number"),
+    (GOOD + "sonar: {dropout: 2}\n", "s.yaml:8: sonar.dropout must be a non-negative number "
+     "at most 1"),
+    (GOOD + "sonar: {gain: 2}\n", "s.yaml:8: sonar: unknown key 'gain'"),
+    (GOOD + "duration: -5\n", "s.yaml:8: duration must be a positive number of seconds"),
 ])
 def test_bad_scenes(text, message):
     with pytest.raises(SpecError) as ei:
