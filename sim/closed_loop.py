@@ -185,7 +185,8 @@ class AutomatonDriver:
             travelled = 0.0
         self._last = (p.x, p.y)
         self.history.update(p.ranges, self.gp, travelled)
-        self.grid.add_returns(p.x, p.y, p.heading, p.ranges[:3], self._yaws, p.max_ranges[:3])
+        self.grid.add_returns(p.x, p.y, p.heading, p.ranges[:3].tolist(), self._yaws,
+                              p.max_ranges[:3].tolist())
         flags, new = self._flags(t, p, mission)
         fired = self.rt.step(t, GuardContext(p.ranges, self.gp, flags, self.history))
         if fired is None or (fired != "s01"):

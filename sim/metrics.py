@@ -100,8 +100,8 @@ def _plan_true_map(sc: Scenario, cell: float, safety: float, min_radius: float
                    ) -> tuple[tuple[float, float], ...] | None:
     grid = OccupancyGrid.over(sc.world.bounds, cell)
     jj, ii = np.meshgrid(np.arange(grid.nx), np.arange(grid.ny))
-    cx = grid.x0 + (jj + 0.5) * cell
-    cy = grid.y0 + (ii + 0.5) * cell
+    cx = (grid.x0 + (jj + 0.5) * cell).astype(np.float64)
+    cy = (grid.y0 + (ii + 0.5) * cell).astype(np.float64)
     cz = np.full(cx.shape, sc.goal[2])
     for ob in sc.world.obstacles:
         grid.hits[ob.contains(cx, cy, cz)] = 1

@@ -22,7 +22,7 @@ import numpy.typing as npt
 
 from .behaviours import Memory, Mission, Perception, Tuning, behaviour
 from .scenario import Scenario
-from .sonar import PAPER_SONARS, SONAR_NAMES, SonarSuite
+from .sonar import PAPER_SONARS, SONAR_NAMES, SonarSpec, SonarSuite
 from .vehicle import VehicleParams, VehicleState, step
 
 __all__ = ["Trace", "simulate", "CONTROL_STEP"]
@@ -104,7 +104,7 @@ def sonar_suite(scenario: Scenario, seed: int) -> SonarSuite:
     """The scene's sonars: the paper's five, with its noise, dropouts, beam width and
     (reduced) range of the four forward sonars."""
     so = scenario.sonar
-    specs = PAPER_SONARS
+    specs: tuple[SonarSpec, ...] = PAPER_SONARS
     if "range" in so:
         specs = tuple(replace(s, max_range=float(so["range"])) if s.name != "D" else s
                       for s in PAPER_SONARS)
@@ -123,6 +123,10 @@ class Driver(Protocol):
         ...
 
 
+def _no_selector(t: float, r: np.ndarray) -> str:
+    return ""
+
+
 def simulate(scenario: Scenario,
              schedule: str | Sequence[tuple[float, str]] | Selector | Driver,
              duration: float, *, seed: int = 0, params: VehicleParams | None = None,
@@ -135,9 +139,9 @@ def simulate(scenario: Scenario,
     p = params or VehicleParams()
     t_ = tuning or Tuning()
     driver: Driver | None = schedule if isinstance(schedule, Driver) else None
-    if driver is not None:
-        def select(t: float, r: np.ndarray) -> str:
-            return ""
+    select: Selector
+    if isinstance(schedule, Driver):
+        select = _no_selector
     elif callable(schedule):
         select = schedule
     else:
@@ -194,6 +198,7 @@ def simulate(scenario: Scenario,
             break
         state = step(state, cmd, p, CONTROL_STEP, scenario.current)
     m = k + 1
-    return Trace(**{c: v[:m] for c, v in cols.items()}, ranges=ranges[:m],
+    return Trace(**{c: v[:m] for c, v in cols.items()},  # type: ignore[arg-type]
+                 ranges=ranges[:m],
                  dangers=dangers[:m], behaviour=names, outcome=outcome,
                  meta={"scenario": scenario.name, "seed": seed, "mode": mode})
