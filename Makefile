@@ -46,7 +46,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/run.py
 
 lint: $(STAMP)
-	$(VENV)/bin/ruff check des_auv sim tests benchmarks proofs docs
+	$(VENV)/bin/ruff check des_auv sim tests benchmarks proofs docs tools
 	$(VENV)/bin/mypy
 
 clean:

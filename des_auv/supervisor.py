@@ -50,9 +50,10 @@ class Detector:
 
 @dataclass(frozen=True)
 class Feedback:
-    kind: str  # "event", "detector" or "internal"
-    source: str = ""  # the Gc event or the detector name
+    kind: str  # "event", "detector", "sensor" or "internal"
+    source: str = ""  # the Gc event, the detector or the sensor condition's name
     reason: str = ""
+    sensor: str = ""  # a detector's alternative: a sensor condition that raises it too
 
 
 @dataclass
@@ -141,10 +142,22 @@ def load_supervisor(path: str | Path) -> SupervisorSpec:
             raise fail(line, f"feedback names {ev!r}, which is not an event of {F.name}")
         v = mapping(v, f"feedback.{ev}", line)
         kinds = [k for k in ("event", "detector", "internal") if k in v]
+        also = str(v["sensor"]) if "sensor" in v else ""
+        if not kinds and also:
+            kinds = ["sensor"]
+        elif also and kinds != ["detector"]:
+            raise fail(line, f"feedback of {ev}: a sensor may only accompany a detector")
         if len(kinds) != 1:
-            raise fail(line, f"feedback of {ev} needs exactly one of event, detector, internal")
-        src = "" if kinds[0] == "internal" else str(v[kinds[0]])
-        feedback[str(ev)] = Feedback(kinds[0], src, str(v.get("reason", "")))
+            raise fail(line, f"feedback of {ev} needs exactly one of event, detector, sensor, "
+                             "internal")
+        unknown = [k for k in v if k not in ("event", "detector", "internal", "sensor",
+                                             "reason")]
+        if unknown:
+            raise fail(line, f"feedback of {ev}: unknown key {unknown[0]!r}")
+        src = "" if kinds[0] == "internal" else (also if kinds[0] == "sensor"
+                                                 else str(v[kinds[0]]))
+        feedback[str(ev)] = Feedback(kinds[0], src, str(v.get("reason", "")),
+                                     also if kinds[0] == "detector" else "")
         lines[f"feedback.{ev}"] = line
     for ev in F.events:
         if ev not in feedback:
@@ -236,13 +249,16 @@ def _check_against(plant: Automaton, sup: SupervisorSpec) -> None:
 
 
 def detector_automaton(plant: Automaton, det: Detector, output: Event,
-                       interventions: list[Event], wake: str | None) -> Automaton:
+                       interventions: list[Event], wake: str | None,
+                       sensor: bool = False) -> Automaton:
     """The history detector: counts pattern^bound in the plant's events while awake.
 
     States ``{name}0 … {name}{L-1}`` (matched so far), ``{name}!`` (alarm: raise
     ``output``; only uncontrollable plant events meanwhile) and ``{name}~`` (asleep after
     an intervention, until the plant event ``wake`` clears and restarts it).  Every state
-    is marked: a detector observes, it does not decide what is finished.
+    is marked: a detector observes, it does not decide what is finished.  With a
+    ``sensor`` alternative the output may also come from any awake state (the sensor
+    condition is not a function of the history, so the model lets it occur at any time).
     """
     word = list(det.pattern) * det.bound
     L = len(word)
@@ -263,6 +279,8 @@ def detector_automaton(plant: Automaton, det: Detector, output: Event,
             continue
         trans.extend((s, iv.name, asleep) for s in [*st, alarm, asleep])
     trans.append((alarm, output.name, asleep))
+    if sensor:
+        trans.extend((s, output.name, asleep) for s in st)
     trans.extend((asleep, a, st[0] if a == wake else asleep) for a in pe)
     events = list(plant.event_objects) + list({e.name: e for e in
                                                [*interventions, output]}.values())
@@ -305,7 +323,10 @@ def closed_loop(plant: Automaton, supervisor: SupervisorSpec) -> Automaton:
     wake = supervisor.wake_event or None
     outputs = {fb.source: F.event(e) for e, fb in supervisor.feedback.items()
                if fb.kind == "detector"}
-    dets = [detector_automaton(plant, d, outputs[d.name], interventions, wake)
+    sensed = {fb.source for fb in supervisor.feedback.values()
+              if fb.kind == "detector" and fb.sensor}
+    dets = [detector_automaton(plant, d, outputs[d.name], interventions, wake,
+                               sensor=d.name in sensed)
             for d in supervisor.detectors.values() if d.name in outputs]
     loop = parallel(plant, fphi, *dets, name=f"{supervisor.name}/{plant.name}")
     return loop

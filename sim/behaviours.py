@@ -38,7 +38,7 @@ from .fuzzy import Controller, load_controllers
 from .vehicle import Command, wrap_angle
 
 __all__ = ["Perception", "Mission", "Memory", "BEHAVIOURS", "STATE_BEHAVIOURS", "behaviour",
-           "Tuning"]
+           "Tuning", "course"]
 
 FL, F, FR, FD, D = range(5)
 
@@ -142,6 +142,22 @@ def cross_track(p: Perception, a: tuple[float, float], b: tuple[float, float]) -
     ux, uy = b[0] - a[0], b[1] - a[1]
     n = math.hypot(ux, uy) or 1.0
     return ((p.x - a[0]) * uy - (p.y - a[1]) * ux) / n
+
+
+def course(p: Perception, m: Mission) -> float:
+    """The bearing to the nearest point 100 m further along the desired path: where
+    go-to-destination would steer (without changing any behaviour's memory)."""
+    pts = m.path()
+    best, best_d = pts[-1], math.inf
+    for (ax, ay), (bx, by) in zip(pts[:-1], pts[1:], strict=True):
+        ux, uy = bx - ax, by - ay
+        n = math.hypot(ux, uy) or 1.0
+        s = min(max(((p.x - ax) * ux + (p.y - ay) * uy) / n, 0.0), n)
+        d = math.hypot(p.x - (ax + ux * s / n), p.y - (ay + uy * s / n))
+        if d < best_d:
+            s2 = min(s + 100.0, n)
+            best, best_d = (ax + ux * s2 / n, ay + uy * s2 / n), d
+    return math.atan2(best[0] - p.x, best[1] - p.y)
 
 
 def go_heading(p: Perception, m: Mission, mem: Memory, t: Tuning) -> float:

@@ -29,12 +29,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from des_auv import Automaton, SupervisorSpec, load, load_supervisor
+from des_auv import Automaton, DesError, SupervisorSpec, load, load_supervisor
 from des_auv import closed_loop as compose_closed_loop
 from des_auv.algorithms.compose import component_states
 
-from .behaviours import BEHAVIOURS, Mission, Perception
-from .guards import GUARDS, Guard, GuardContext, GuardParams, SensorHistory
+from .behaviours import BEHAVIOURS, Mission, Perception, course
+from .vehicle import wrap_angle
+from .guards import GUARDS, SENSORS, Guard, GuardContext, GuardParams, SensorHistory
 from .planner import OccupancyGrid, plan
 from .run import Trace, simulate
 from .runtime import LogEntry, RuntimeAutomaton, replay
@@ -63,15 +64,35 @@ class SupervisorParams:
     min_radius: float = 20.0  # m, the vehicle's minimum turning radius
 
 
+def _sensor(sup: SupervisorSpec, name: str, ev: str) -> Guard:
+    if name not in SENSORS:
+        raise DesError(f"{sup.where('feedback.' + ev)}feedback of {ev} names the sensor "
+                       f"{name!r}, which the simulator does not know (known: "
+                       f"{', '.join(SENSORS)})")
+    return SENSORS[name][0]
+
+
 def feedback_guards(sup: SupervisorSpec) -> dict[str, tuple[Guard, str]]:
-    """Guards of F's own events (detector alarms, internal moves): event feedback fires
-    as soon as F can take it — the closed loop decides when that is."""
+    """Guards of F's own events.  A detector's alarm and F's internal moves fire as soon
+    as F can take them (the closed loop decides when that is); a sensor condition fires
+    when it holds — the driver tells the guards which detectors are in their alarm state
+    (flag ``alarm:NAME``)."""
     out: dict[str, tuple[Guard, str]] = {}
     for ev, fb in sup.feedback.items():
-        if fb.kind != "event":
-            why = (f"the {fb.source} detector's alarm" if fb.kind == "detector"
-                   else "F's internal move")
-            out[ev] = ((lambda c: True), f"{why}: fires as soon as F can take it")
+        if fb.kind == "internal":
+            out[ev] = ((lambda c: True), "F's internal move: fires as soon as F can take it")
+        elif fb.kind == "sensor":
+            out[ev] = (_sensor(sup, fb.source, ev), f"sensor {fb.source}: "
+                                                    f"{SENSORS[fb.source][1]}")
+        elif fb.kind == "detector":
+            key = f"alarm:{fb.source}"
+            if fb.sensor:
+                sense = _sensor(sup, fb.sensor, ev)
+                out[ev] = ((lambda c, k=key, g=sense: c.flag(k) or g(c)),
+                           f"the {fb.source} detector's alarm, or sensor {fb.sensor}: "
+                           f"{SENSORS[fb.sensor][1]}")
+            else:
+                out[ev] = ((lambda c, k=key: c.flag(k)), f"the {fb.source} detector's alarm")
     return out
 
 
@@ -118,6 +139,8 @@ class AutomatonDriver:
             self._digits = digits
             self._ip, self._if = names.index(self.plant.name), names.index(
                 self.sup.automaton.name)
+            self._alarms = [(i, f"alarm:{n}", f"{n}!") for i, n in enumerate(names)
+                            if n in self.sup.detectors]
             F = self.sup.automaton
             self._f_orders = [ORDERS.get(lb or "", "") for lb in F.state_labels]
             self.rt = RuntimeAutomaton(self.aut, {**GUARDS, **feedback_guards(self.sup)})
@@ -145,6 +168,9 @@ class AutomatonDriver:
         order = self._f_orders[self.f_state()]
         if order:
             flags[order] = True
+        parts = self.rt.state_name.split(".")  # the components' states: S4.X1.trap3.…
+        for i, key, alarm_state in self._alarms:
+            flags[key] = parts[i] == alarm_state
         q = self.plant.states[self.plant_state()]
         entered = self._entered
         if entered.get("state") != q:
@@ -185,10 +211,12 @@ class AutomatonDriver:
             travelled = 0.0
         self._last = (p.x, p.y)
         self.history.update(p.ranges, self.gp, travelled)
+        self.history.off_course = abs(wrap_angle(p.heading - course(p, mission)))
         self.grid.add_returns(p.x, p.y, p.heading, p.ranges[:3].tolist(), self._yaws,
                               p.max_ranges[:3].tolist())
         flags, new = self._flags(t, p, mission)
-        fired = self.rt.step(t, GuardContext(p.ranges, self.gp, flags, self.history))
+        fired = self.rt.step(t, GuardContext(p.ranges, self.gp, flags, self.history,
+                                             p.max_ranges))
         if fired is None or (fired != "s01"):
             new = None  # the path changes with Σ01 only
         self.states.append(self.rt.state_name)

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["GuardParams", "GuardContext", "SensorHistory", "GUARDS", "guard_names"]
+__all__ = ["GuardParams", "GuardContext", "SensorHistory", "GUARDS", "SENSORS", "guard_names"]
 
 FL, F, FR, FD, D = range(5)
 
@@ -39,6 +39,9 @@ class GuardParams:
     low_margin: float = 15.0  # m: forward-down sees *below* the forward beam (see fd_low)
     fd_pitch_deg: float = 30.0  # the forward-down sonar's depression
     pass_distance: float = 60.0  # m run with the sides clear before a contour counts as passed
+    on_course_deg: float = 20.0  # heading this near the course back to the path: resume it
+    too_close_forward: float = 25.0  # m: the supervisor's "too close" (reverse) ahead ...
+    too_close_side: float = 20.0  # m ... and along a side beam (10 m abeam)
 
 
 @dataclass
@@ -46,6 +49,7 @@ class SensorHistory:
     """What guards remember between control steps (the runtime updates it each step)."""
 
     side_clear_run: float = 0.0  # metres travelled with both side sonars clear
+    off_course: float = math.pi  # rad between the heading and the course to the path
 
     def update(self, ranges: np.ndarray, params: GuardParams, travelled: float) -> None:
         if min(ranges[FL], ranges[FR]) > params.side_clear:
@@ -62,25 +66,34 @@ class GuardContext:
     params: GuardParams
     flags: dict[str, bool] = field(default_factory=dict)
     history: SensorHistory = field(default_factory=SensorHistory)
+    max_ranges: np.ndarray | None = None  # the sonars' R_max: thresholds never exceed them
+
+    def _lim(self, k: int, threshold: float, clear: bool) -> float:
+        """A threshold the sonar can report: with a reduced range, "clear" is "no echo"
+        and "sees" keeps its ratio to R_max (so hysteresis remains)."""
+        if self.max_ranges is None:
+            return threshold
+        r = float(self.max_ranges[k])
+        return min(threshold, r - 0.5) if clear else min(threshold, 0.75 * r)
 
     # --- sonar situations, with hysteresis built in by the two thresholds
     def fwd_sees(self) -> bool:
-        return bool(self.ranges[F] < self.params.forward_detect)
+        return bool(self.ranges[F] < self._lim(F, self.params.forward_detect, False))
 
     def fwd_clear(self) -> bool:
-        return bool(self.ranges[F] > self.params.forward_clear)
+        return bool(self.ranges[F] > self._lim(F, self.params.forward_clear, True))
 
     def side_sees(self) -> bool:
-        return bool(min(self.ranges[FL], self.ranges[FR]) < self.params.side_detect)
+        return bool(min(self.ranges[FL], self.ranges[FR]) < self._lim(FL, self.params.side_detect, False))
 
     def side_clear(self) -> bool:
-        return bool(min(self.ranges[FL], self.ranges[FR]) > self.params.side_clear)
+        return bool(min(self.ranges[FL], self.ranges[FR]) > self._lim(FL, self.params.side_clear, True))
 
     def fwd_close(self) -> bool:
         return bool(self.ranges[F] < self.params.forward_close)
 
     def fd_sees(self) -> bool:
-        return bool(self.ranges[FD] < self.params.down_detect)
+        return bool(self.ranges[FD] < self._lim(FD, self.params.down_detect, False))
 
     def fd_low(self) -> bool:
         """The forward-down sonar sees something the forward sonar does not: an obstacle
@@ -92,7 +105,7 @@ class GuardContext:
         return bool(self.fd_sees() and self.ranges[F] > seen_by_f)
 
     def fd_clear(self) -> bool:
-        return bool(self.ranges[FD] > self.params.down_clear)
+        return bool(self.ranges[FD] > self._lim(FD, self.params.down_clear, True))
 
     def bottom_sees(self) -> bool:
         return bool(self.ranges[D] < self.params.bottom_detect)
@@ -104,6 +117,17 @@ class GuardContext:
         """The side sonars have been clear for ``pass_distance`` of travel: the side
         beams look 30° ahead, so they lose a convex corner before the vehicle is past it."""
         return self.side_clear() and self.history.side_clear_run >= self.params.pass_distance
+
+    def too_close(self) -> bool:
+        p = self.params
+        return bool(self.ranges[F] < p.too_close_forward
+                    or min(self.ranges[FL], self.ranges[FR]) < p.too_close_side)
+
+    def on_course(self) -> bool:
+        """Following a contour has brought the heading round to the course towards the
+        desired path (within ``on_course_deg``): the contour no longer stands in the way
+        (without this, holding-distance circles an obstacle for ever)."""
+        return self.history.off_course < math.radians(self.params.on_course_deg)
 
     def flag(self, name: str) -> bool:
         return bool(self.flags.get(name, False))
@@ -120,8 +144,9 @@ GUARDS: dict[str, tuple[Guard, str]] = {
             "forward clear (R2 > forward_clear) and a side sonar sees the obstacle"),
     "s35": (lambda c: c.fd_clear() and c.bottom_sees(),
             "forward-down clear and the downward sonar sees the bottom"),
-    "s41": (lambda c: c.side_passed() and c.fwd_clear(),
-            "both side sonars clear for pass_distance (obstacle passed), forward clear"),
+    "s41": (lambda c: c.fwd_clear() and (c.side_passed() or c.on_course()),
+            "forward clear, and both side sonars clear for pass_distance (obstacle passed) "
+            "or the heading back on course to the path"),
     "s42": (lambda c: c.fwd_close(),
             "forward sonar sees an obstacle close ahead (R2 < forward_close) while following"),
     "s46": (lambda c: c.fd_low(), "forward-down sonar sees a low obstacle while following a side"),
@@ -149,6 +174,13 @@ GUARDS: dict[str, tuple[Guard, str]] = {
     **{f"s{i}9": ((lambda c: c.flag("reverse")), "the supervisor orders emergency reverse")
        for i in range(1, 9)},
     "s90": (lambda c: c.flag("backed_off"), "the reverse is done: backed off far enough"),
+}
+
+
+# Sensor conditions a supervisor spec may name in its feedback (``sensor: too_close``).
+SENSORS: dict[str, tuple[Guard, str]] = {
+    "too_close": ((lambda c: c.too_close()),
+                  "R2 < too_close_forward or a side range < too_close_side"),
 }
 
 

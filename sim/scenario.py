@@ -11,6 +11,7 @@
       - {cylinder: [1500, 0, 20], top: 100}              # cx cy radius
       - {wall: [[0, 0], [0, 100]], thickness: 5, top: 0}
       - {polygon: [[0, 0], [50, 0], [50, 50]], top: 20}
+      - {box: [0, 90, 0, 90], top: 60, bottom: 90}         # an overhang (floats)
     start: {x: 0, y: 0, depth: 100, heading: 90}         # heading in degrees from north
     goal: {x: 3000, y: 0, depth: 100}
     path: [[0, 0], [3000, 0]]                            # desired path (waypoints)
@@ -143,7 +144,7 @@ def parse_scenario(text: str, path: str = "<scenario>") -> Scenario:
             raise fail(line, "an obstacle must be a mapping like {box: [...], top: DEPTH}")
         shapes = [k for k in ("box", "cylinder", "wall", "polygon") if k in ob]
         extra = [k for k in ob if k not in ("box", "cylinder", "wall", "polygon", "top",
-                                            "thickness", "name")]
+                                            "thickness", "name", "bottom")]
         if extra:
             raise fail(line, f"unknown key {extra[0]!r} in obstacle {i + 1}")
         if len(shapes) != 1:
@@ -151,12 +152,18 @@ def parse_scenario(text: str, path: str = "<scenario>") -> Scenario:
                              "polygon")
         top = number(ob, "top", f"obstacle {i + 1}: top") if "top" in ob else 0.0
         name = str(ob.get("name", f"{shapes[0]}{i + 1}"))
+        bottom = number(ob, "bottom", f"obstacle {i + 1}: bottom") if "bottom" in ob \
+            else math.inf
+        if bottom <= top:
+            raise fail(line, f"obstacle {i + 1}: bottom must be deeper than top")
+        if bottom < math.inf and shapes[0] != "box":
+            raise fail(line, f"obstacle {i + 1}: only a box may have a bottom (an overhang)")
         if shapes[0] == "box":
             x0, x1, y0, y1 = nums(ob["box"], 4, "box", line)
             if x1 <= x0 or y1 <= y0:
                 raise fail(line, f"obstacle {i + 1}: box [x0, x1, y0, y1] needs x0 < x1 and "
                                  f"y0 < y1 (a negative or zero size)")
-            obstacles.append(box(x0, x1, y0, y1, top, name))
+            obstacles.append(box(x0, x1, y0, y1, top, name, bottom))
         elif shapes[0] == "cylinder":
             cx, cy, r = nums(ob["cylinder"], 3, "cylinder", line)
             if r <= 0:

@@ -35,11 +35,13 @@ INF = np.inf
 
 @dataclass(frozen=True)
 class Prism:
-    """An extruded polygon from the seabed up to depth ``top``."""
+    """An extruded polygon from depth ``bottom`` (default: down to the seabed) up to
+    depth ``top``; a finite bottom makes an overhang the vehicle may pass beneath."""
 
     vertices: tuple[tuple[float, float], ...]
     top: float
     name: str = ""
+    bottom: float = INF
 
     def __post_init__(self) -> None:
         v = np.asarray(self.vertices, dtype=float)
@@ -56,7 +58,7 @@ class Prism:
         x0, x1, y0, y1 = self._bbox  # type: ignore[attr-defined]
         xa, ya, za = np.asarray(x), np.asarray(y), np.asarray(z)
         near: npt.NDArray[np.bool_] = ((xa >= x0) & (xa <= x1) & (ya >= y0) & (ya <= y1)
-                                       & (za >= self.top))
+                                       & (za >= self.top) & (za <= self.bottom))
         if near.any():
             near = near & _inside(self._a, xa, ya)  # type: ignore[attr-defined]
         return near
@@ -71,7 +73,8 @@ class Prism:
             t = (wx * e[None, :, 1] - wy * e[None, :, 0]) / denom
             s = (wx * dy - wy * dx) / denom
             ok = (np.abs(denom) > 1e-12) & (t > 1e-9) & (s >= 0) & (s <= 1)
-            ok &= (oz + t * dz) >= self.top
+            zt = oz + t * dz
+            ok &= (zt >= self.top) & (zt <= self.bottom)
             t_side = np.where(ok, t, INF).min(axis=1)
             tt = (self.top - o[:, 2]) / d[:, 2]
             px, py = o[:, 0] + tt * d[:, 0], o[:, 1] + tt * d[:, 1]
@@ -80,13 +83,21 @@ class Prism:
                 & (py <= y1)
             if top_ok.any():
                 top_ok &= _inside(a, px, py)
-        out: Array = np.minimum(t_side, np.where(top_ok, tt, INF))
+            out: Array = np.minimum(t_side, np.where(top_ok, tt, INF))
+            if self.bottom < INF:  # the underside, seen from below
+                tb = (self.bottom - o[:, 2]) / d[:, 2]
+                bx, by = o[:, 0] + tb * d[:, 0], o[:, 1] + tb * d[:, 1]
+                bot_ok = (d[:, 2] < -1e-12) & (tb > 1e-9) & (bx >= x0) & (bx <= x1) \
+                    & (by >= y0) & (by <= y1)
+                if bot_ok.any():
+                    bot_ok &= _inside(a, bx, by)
+                out = np.minimum(out, np.where(bot_ok, tb, INF))
         return out
 
 
 def box(xmin: float, xmax: float, ymin: float, ymax: float, top: float,
-        name: str = "") -> Prism:
-    return Prism(((xmin, ymin), (xmax, ymin), (xmax, ymax), (xmin, ymax)), top, name)
+        name: str = "", bottom: float = INF) -> Prism:
+    return Prism(((xmin, ymin), (xmax, ymin), (xmax, ymax), (xmin, ymax)), top, name, bottom)
 
 
 def wall(x1: float, y1: float, x2: float, y2: float, thickness: float, top: float,

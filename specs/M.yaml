@@ -26,7 +26,10 @@ control:
     reason: reset of Gc — nothing is ordered until F is idle again
 # Event feedback: what raises each event of F.
 feedback:
-  sm12: {detector: wander, reason: the vehicle wavers in front of an obstacle}
+  sm12:
+    detector: wander
+    sensor: too_close
+    reason: the vehicle wavers in front of an obstacle, or comes too close to one
   sm13: {detector: trap, reason: the endless cycle has repeated k times}
   sm23: {event: s90, reason: Gc has backed off and entered planning (Σ90)}
   sm34: {event: s01, reason: the new path is handed to go-to-destination (Σ01)}

@@ -1,0 +1,13 @@
+name: box_canyon
+description: "a narrow box canyon (140 m wide, 600 m long: longer than the sonar range)"
+bounds: [-300, 1800, -700, 700]
+seabed: {flat: 250}
+obstacles:
+  - {wall: [[900, -70], [900, 70]], thickness: 10, top: 0}
+  - {wall: [[300, 70], [900, 70]], thickness: 10, top: 0}
+  - {wall: [[300, -70], [900, -70]], thickness: 10, top: 0}
+start: {x: 0, y: 0, depth: 100, heading: 90}
+goal: {x: 1400, y: 0, depth: 100}
+duration: 4000
+expect:
+  supervised: {outcome: goal, min_clearance: 5}

@@ -1,0 +1,12 @@
+name: concave_corner
+description: "a wall across the path meeting a wall alongside it (an L, concave towards the vehicle)"
+bounds: [-300, 1800, -800, 600]
+seabed: {flat: 250}
+obstacles:
+  - {wall: [[900, -500], [900, 150]], thickness: 10, top: 0}
+  - {wall: [[300, 150], [900, 150]], thickness: 10, top: 0}
+start: {x: 0, y: 0, depth: 100, heading: 90}
+goal: {x: 1500, y: 0, depth: 100}
+duration: 2000
+expect:
+  supervised: {outcome: goal, min_clearance: 5}

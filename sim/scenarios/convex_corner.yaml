@@ -1,0 +1,11 @@
+name: convex_corner
+description: "the convex corner of a large block across the path"
+bounds: [-300, 1800, -900, 500]
+seabed: {flat: 250}
+obstacles:
+  - {box: [700, 1300, -600, 40], top: 0}
+start: {x: 0, y: 0, depth: 100, heading: 90}
+goal: {x: 1500, y: -300, depth: 100}
+duration: 2400
+expect:
+  supervised: {outcome: goal, min_clearance: 5}

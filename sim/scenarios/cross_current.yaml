@@ -1,0 +1,12 @@
+name: cross_current
+description: "a tall cube on the path and a 0.3 m/s current across it"
+bounds: [-300, 1800, -500, 500]
+seabed: {flat: 250}
+obstacles:
+  - {box: [700, 850, -75, 75], top: 20}
+start: {x: 0, y: 0, depth: 100, heading: 90}
+goal: {x: 1500, y: 0, depth: 100}
+current: [0, 0.3, 0]
+duration: 2000
+expect:
+  supervised: {outcome: goal, min_clearance: 5}

@@ -1,0 +1,11 @@
+name: cube_ahead
+description: "one tall cube straight ahead on the path"
+bounds: [-300, 1800, -500, 500]
+seabed: {flat: 250}
+obstacles:
+  - {box: [700, 850, -75, 75], top: 20}
+start: {x: 0, y: 0, depth: 100, heading: 90}
+goal: {x: 1500, y: 0, depth: 100}
+duration: 2000
+expect:
+  supervised: {outcome: goal, min_clearance: 5}

@@ -1,0 +1,16 @@
+name: double_u
+description: "a U-trap inside a larger U-trap, both opening towards the start"
+bounds: [-300, 2100, -900, 900]
+seabed: {flat: 250}
+obstacles:
+  - {wall: [[1300, -450], [1300, 450]], thickness: 10, top: 0}
+  - {wall: [[500, 450], [1300, 450]], thickness: 10, top: 0}
+  - {wall: [[500, -450], [1300, -450]], thickness: 10, top: 0}
+  - {wall: [[900, -180], [900, 180]], thickness: 10, top: 0}
+  - {wall: [[650, 180], [900, 180]], thickness: 10, top: 0}
+  - {wall: [[650, -180], [900, -180]], thickness: 10, top: 0}
+start: {x: 0, y: 0, depth: 100, heading: 90}
+goal: {x: 1700, y: 0, depth: 100}
+duration: 10000
+expect:
+  supervised: {outcome: goal, min_clearance: 5}

@@ -1,0 +1,11 @@
+name: goal_behind_obstacle
+description: "the goal 60 m behind a tall cube"
+bounds: [-300, 1410, -500, 500]
+seabed: {flat: 250}
+obstacles:
+  - {box: [900, 1050, -100, 100], top: 0}
+start: {x: 0, y: 0, depth: 100, heading: 90}
+goal: {x: 1110, y: 0, depth: 100}
+duration: 1600
+expect:
+  supervised: {outcome: goal, min_clearance: 5}

@@ -1,0 +1,12 @@
+name: two_cubes_narrow_gap
+description: "two tall cubes with a 40 m gap on the path: the side beams pass outside it, the vehicle threads it"
+bounds: [-300, 1800, -500, 500]
+seabed: {flat: 250}
+obstacles:
+  - {box: [700, 850, 20, 170], top: 20}
+  - {box: [700, 850, -170, -20], top: 20}
+start: {x: 0, y: 0, depth: 100, heading: 90}
+goal: {x: 1500, y: 0, depth: 100}
+duration: 2000
+expect:
+  supervised: {outcome: goal, min_clearance: 5}

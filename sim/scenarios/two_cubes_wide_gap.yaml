@@ -1,0 +1,12 @@
+name: two_cubes_wide_gap
+description: "two tall cubes with a 160 m gap on the path"
+bounds: [-300, 1800, -500, 500]
+seabed: {flat: 250}
+obstacles:
+  - {box: [700, 850, 80, 230], top: 20}
+  - {box: [700, 850, -230, -80], top: 20}
+start: {x: 0, y: 0, depth: 100, heading: 90}
+goal: {x: 1500, y: 0, depth: 100}
+duration: 2000
+expect:
+  supervised: {outcome: goal, min_clearance: 5}

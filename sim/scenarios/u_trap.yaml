@@ -1,0 +1,13 @@
+name: u_trap
+description: "a small U-trap (400 m × 500 m) opening towards the start"
+bounds: [-300, 1800, -500, 500]
+seabed: {flat: 250}
+obstacles:
+  - {wall: [[900, -250], [900, 250]], thickness: 10, top: 0}
+  - {wall: [[600, 250], [900, 250]], thickness: 10, top: 0}
+  - {wall: [[600, -250], [900, -250]], thickness: 10, top: 0}
+start: {x: 0, y: 0, depth: 100, heading: 90}
+goal: {x: 1500, y: 0, depth: 100}
+duration: 3000
+expect:
+  supervised: {outcome: goal, min_clearance: 5}

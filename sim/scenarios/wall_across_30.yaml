@@ -1,0 +1,11 @@
+name: wall_across_30
+description: "a 500 m wall across the path, 30° off square"
+bounds: [-300, 1800, -500, 500]
+seabed: {flat: 250}
+obstacles:
+  - {wall: [[675, -217], [925, 217]], thickness: 10, top: 0}
+start: {x: 0, y: 0, depth: 100, heading: 90}
+goal: {x: 1500, y: 0, depth: 100}
+duration: 2000
+expect:
+  supervised: {outcome: goal, min_clearance: 5}

@@ -1,0 +1,143 @@
+"""The scenario library as a test suite: run scenes (Gc under M, and G alone where a
+scene expects something of it) in parallel worker processes, compute each run's
+metrics and check them against the scene's expected outcome."""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+from collections.abc import Callable, Iterable
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, TextIO
+
+from .scenario import find_scenario, load_scenario
+
+__all__ = ["RunResult", "run_scene", "run_suite", "results_table"]
+
+
+@dataclass
+class RunResult:
+    scenario: str
+    supervised: bool
+    metrics: dict[str, Any]
+    missed: list[str] = field(default_factory=list)
+    expected: dict[str, Any] = field(default_factory=dict)
+    wall_time: float = 0.0
+    error: str = ""
+
+    @property
+    def ok(self) -> bool:
+        return not self.missed and not self.error
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"scenario": self.scenario, "supervised": self.supervised, "ok": self.ok,
+                "missed": self.missed, "expected": self.expected, "error": self.error,
+                "wall_time": round(self.wall_time, 3), **{
+                    k: v for k, v in self.metrics.items() if k not in ("scenario",
+                                                                      "supervised")}}
+
+
+def run_scene(name_or_path: str | Path, supervised: bool, seed: int = 0,
+              out_dir: str | Path | None = None) -> RunResult:
+    """One run of one scene, checked against its expectation for that run."""
+    from .closed_loop import run_closed_loop
+    from .metrics import check_expectation, run_metrics
+
+    sc = load_scenario(find_scenario(name_or_path))
+    kind = "supervised" if supervised else "unsupervised"
+    t0 = time.perf_counter()
+    try:
+        run = run_closed_loop(sc, sc.duration, supervised=supervised, seed=seed)
+    except Exception as exc:  # noqa: BLE001 - reported per scene, the suite goes on
+        return RunResult(sc.name, supervised, {}, [], sc.expect.get(kind, {}),
+                         time.perf_counter() - t0, f"{type(exc).__name__}: {exc}")
+    wall = time.perf_counter() - t0
+    m = run_metrics(run, sc)
+    exp = sc.expect.get(kind, {})
+    missed = check_expectation(m, exp, run.trace.state, run.event_string())
+    if out_dir is not None:
+        from .outputs import write_run
+
+        write_run(run, sc, m, Path(out_dir))
+    return RunResult(sc.name, supervised, m, missed, exp, wall)
+
+
+def _jobs_of(names: Iterable[str]) -> list[tuple[str, bool]]:
+    jobs = []
+    for n in names:
+        sc = load_scenario(find_scenario(n))
+        jobs.append((n, True))
+        if "unsupervised" in sc.expect:
+            jobs.append((n, False))
+    return jobs
+
+
+def _bar(done: int, total: int, width: int = 30) -> str:
+    k = int(width * done / total) if total else width
+    return f"[{'#' * k}{'.' * (width - k)}] {done}/{total}"
+
+
+def run_suite(names: Iterable[str], jobs: int = 2, seed: int = 0,
+              progress: TextIO | None = sys.stderr,
+              on_result: Callable[[RunResult], None] | None = None) -> list[RunResult]:
+    """Run every scene (and G alone where expected) in ``jobs`` worker processes."""
+    work = _jobs_of(names)
+    results: list[RunResult] = []
+    tty = progress is not None and progress.isatty()
+
+    def report(r: RunResult) -> None:
+        results.append(r)
+        if on_result:
+            on_result(r)
+        if progress is not None:
+            mark = "ok" if r.ok else "MISSED"
+            line = f"{_bar(len(results), len(work))} {r.scenario}" \
+                   f"{'' if r.supervised else ' (G alone)'}: {mark}"
+            progress.write(("\r\033[K" + line) if tty else line + "\n")
+            progress.flush()
+
+    if jobs <= 1 or len(work) <= 1:
+        for n, sup in work:
+            report(run_scene(n, sup, seed))
+    else:
+        with ProcessPoolExecutor(max_workers=min(jobs, os.cpu_count() or jobs)) as pool:
+            futs = [pool.submit(run_scene, n, sup, seed) for n, sup in work]
+            for f in as_completed(futs):
+                report(f.result())
+    if tty and progress is not None:
+        progress.write("\n")
+    order = {(n, s): i for i, (n, s) in enumerate(work)}
+    results.sort(key=lambda r: order.get((r.scenario, r.supervised), 0))
+    return results
+
+
+def _fmt(v: Any, spec: str = ".0f") -> str:
+    if v is None:
+        return "—"
+    if isinstance(v, float):
+        return format(v, spec)
+    return str(v)
+
+
+def results_table(results: list[RunResult]) -> str:
+    """A plain-text table (also valid Markdown) of the runs and their metrics."""
+    head = ["scenario", "run", "outcome", "time s", "path ratio", "min clear m",
+            "min alt m", "changes", "interv.", "trapped s", "expected"]
+    rows = []
+    for r in results:
+        m = r.metrics
+        rows.append([r.scenario, "Gc+M" if r.supervised else "G",
+                     m.get("outcome", "error"), _fmt(m.get("time")),
+                     _fmt(m.get("path_ratio"), ".2f"), _fmt(m.get("min_clearance"), ".1f"),
+                     _fmt(m.get("min_altitude"), ".1f"), _fmt(m.get("state_changes")),
+                     _fmt(m.get("interventions")), _fmt(m.get("time_trapped")),
+                     "met" if r.ok else "MISSED: " + "; ".join(r.missed or [r.error])])
+    widths = [max(len(str(x)) for x in col) for col in zip(head, *rows, strict=True)]
+    line = "| " + " | ".join(h.ljust(w) for h, w in zip(head, widths, strict=True)) + " |"
+    sep = "|" + "|".join("-" * (w + 2) for w in widths) + "|"
+    body = ["| " + " | ".join(str(c).ljust(w) for c, w in zip(row, widths, strict=True))
+            + " |" for row in rows]
+    return "\n".join([line, sep, *body])
