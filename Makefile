@@ -38,6 +38,12 @@ demo: $(STAMP) graphviz
 	@$(VENV)/bin/des-auv check specs/G.yaml || test $$? -eq 1  # exit 1: G fails, as the paper says
 	@echo
 	$(VENV)/bin/des-auv verify specs/Gc.yaml --supervisor specs/M.yaml
+	@echo
+	@echo "== closed loop: the paper's two scenarios, with and without the supervisor (figures in out/sim/)"
+	$(VENV)/bin/des-auv simulate paper_two_cubes -o out/sim/two_cubes
+	$(VENV)/bin/des-auv simulate paper_two_cubes --no-supervisor -o out/sim/two_cubes_G
+	$(VENV)/bin/des-auv simulate paper_semi_closed -o out/sim/semi_closed
+	$(VENV)/bin/des-auv simulate paper_semi_closed --no-supervisor -o out/sim/semi_closed_G
 
 test: $(STAMP) graphviz lint
 	$(PY) -m pytest

@@ -1,50 +1,155 @@
-"""``des-auv simulate``: run a scenario with one behaviour (or a schedule) and write the
-trace, as a plugin of the des-auv command line (registered through the
-``des_auv.commands`` entry point, so that des_auv never imports sim)."""
+"""``des-auv simulate`` and ``des-auv scenarios``: the simulator's commands, plugins of
+the des-auv command line (registered through the ``des_auv.commands`` entry point, so
+that des_auv never imports sim).
+
+Exit codes follow des-auv's: 0 the run met the scene's expected outcome, 1 it missed it
+(or collided), 2 bad input or usage.
+"""
 
 from __future__ import annotations
 
 import argparse
 import json
 import sys
+import time
 from pathlib import Path
+from typing import Any
+
+RAW = argparse.RawDescriptionHelpFormatter
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p = sub.add_parser(
         "simulate",
-        help="run a scenario with a behaviour and write the trace",
-        description="Run SCENARIO (sim/scenarios/*.yaml, or a path) with one behaviour, or "
-                    "a schedule 'T:behaviour,…', and write trace.csv, trace.json, "
-                    "metrics.json and trace.png to the output folder.",
-        epilog="example: des-auv simulate sim/scenarios/paper_two_cubes.yaml "
-               "--behaviour 'holding-distance + holding-altitude' --duration 300 -o out/run",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
+        help="run a scenario in closed loop (Gc under M, or G alone) and write the results",
+        description="Run SCENARIO (a file, or a name in sim/scenarios/) in closed loop: by "
+                    "default Gc under the supervisor M (specs/Gc.yaml, specs/M.yaml); with "
+                    "--no-supervisor G alone (specs/G.yaml); with --behaviour one behaviour "
+                    "or a schedule 'T:behaviour,…'.  Writes trace.csv, trace.json, "
+                    "events.csv, plans.json, metrics.json and the figures (track, states, "
+                    "motion, grid, view3d .png) to the output folder.  Exit 1 when the run "
+                    "misses the scene's expected outcome.",
+        epilog="examples:\n"
+               "  des-auv simulate paper_semi_closed -o out/semi\n"
+               "  des-auv simulate paper_semi_closed --no-supervisor -o out/semi_G\n"
+               "  des-auv simulate sim/scenarios/cube_ahead.yaml --seed 3 --json",
+        formatter_class=RAW,
     )
     p.add_argument("scenario", help="scenario file, or a name in sim/scenarios/")
-    p.add_argument("--behaviour", default="go-to-destination",
-                   help="a behaviour, or a schedule such as '0:go-to-destination,60:emergency-yaw'")
-    p.add_argument("--duration", type=float, default=1250.0, metavar="S",
-                   help="simulated seconds (default 1250)")
+    p.add_argument("--no-supervisor", action="store_true",
+                   help="run G alone (the paper's automaton without M)")
+    p.add_argument("--behaviour", metavar="NAME",
+                   help="run one behaviour, or a schedule '0:go-to-destination,60:…', "
+                        "instead of the automata")
+    p.add_argument("--duration", type=float, metavar="S",
+                   help="simulated seconds (default: the scene's duration)")
     p.add_argument("--mode", choices=("TCLC", "PCLC"), default="TCLC",
                    help="go-to-destination's heading mode (default TCLC)")
     p.add_argument("--seed", type=int, default=0, help="seed for sonar noise and dropouts")
-    p.add_argument("-o", "--output", metavar="DIR", help="folder for the trace and plots")
+    p.add_argument("-o", "--output", metavar="DIR", help="folder for the results and figures")
+    p.add_argument("--no-figures", action="store_true", help="write no figures")
     p.add_argument("--json", action="store_true", help="print the metrics as JSON")
     p.set_defaults(handler=run_command)
+
+
+def register_scenarios(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        "scenarios",
+        help="list the scenario library, or run it as a suite in parallel",
+        description="The scenario library (sim/scenarios/).  'list' shows the scenes and "
+                    "what each expects; 'run' runs scenes (Gc under M, and G alone where a "
+                    "scene expects something of it) in worker processes with a progress "
+                    "bar, prints a results table and exits 1 when a scene misses its "
+                    "expected outcome.",
+        epilog="examples:\n"
+               "  des-auv scenarios list\n"
+               "  des-auv scenarios run --all -j 2\n"
+               "  des-auv scenarios run u_trap box_canyon --json",
+        formatter_class=RAW,
+    )
+    ss = p.add_subparsers(dest="action", metavar="ACTION")
+    ss.required = True
+    ls = ss.add_parser("list", help="the scenes and their expected outcomes")
+    ls.add_argument("--json", action="store_true")
+    ls.set_defaults(handler=list_command)
+    r = ss.add_parser("run", help="run scenes and check their expected outcomes",
+                      epilog="example: des-auv scenarios run --all -j 2 -o out/suite",
+                      formatter_class=RAW)
+    r.add_argument("names", nargs="*", metavar="NAME", help="scene names or files")
+    r.add_argument("--all", action="store_true", help="every scene of the library")
+    r.add_argument("-j", "--jobs", type=int, default=2, metavar="N",
+                   help="worker processes (default 2)")
+    r.add_argument("--seed", type=int, default=0)
+    r.add_argument("-o", "--output", metavar="DIR",
+                   help="also write the results table (results.md) and JSON there")
+    r.add_argument("--json", action="store_true", help="print the results as JSON")
+    r.set_defaults(handler=suite_command)
+
+
+def _said(outcome: str) -> str:
+    return {"goal": "reached the goal", "collision": "COLLIDED",
+            "time": "time limit reached"}[outcome]
 
 
 def run_command(args: argparse.Namespace) -> int:
     from des_auv.errors import UsageError
 
+    from .scenario import find_scenario, load_scenario
+
+    sc = load_scenario(find_scenario(args.scenario))
+    duration = args.duration if args.duration is not None else sc.duration
+    if duration <= 0:
+        raise UsageError("--duration must be positive")
+    if args.behaviour:
+        return _behaviour_run(args, sc, duration)
+    from .closed_loop import run_closed_loop
+    from .metrics import check_expectation, run_metrics
+    from .outputs import json_safe, write_run
+
+    supervised = not args.no_supervisor
+    t0 = time.perf_counter()
+    run = run_closed_loop(sc, duration, supervised=supervised, seed=args.seed, mode=args.mode)
+    wall = time.perf_counter() - t0
+    m = run_metrics(run, sc)
+    kind = "supervised" if supervised else "unsupervised"
+    exp = sc.expect.get(kind, {})
+    missed = check_expectation(m, exp, run.trace.state, run.event_string())
+    m.update(expected=exp, missed=missed, wall_time=round(wall, 3),
+             speed_up=round(float(run.trace.t[-1]) / wall, 1) if wall > 0 else None)
+    if args.output:
+        write_run(run, sc, m, Path(args.output), figures=not args.no_figures)
+    if args.json:
+        sys.stdout.write(json.dumps(json_safe(m)) + "\n")
+    else:
+        who = "Gc under M" if supervised else "G alone"
+        ev = run.event_string()
+        shown = " ".join(ev[:24]) + (" …" if len(ev) > 24 else "")
+        sys.stdout.write(
+            f"{sc.name} ({who}): {_said(run.trace.outcome)} after {m['time']:.1f} s — "
+            f"path {m['path_length']:.0f} m, min clearance {m['min_clearance']:.1f} m, "
+            f"min altitude {m['min_altitude']:.1f} m, {m['state_changes']} state changes, "
+            f"{m['interventions']} interventions, trapped {m['time_trapped']:.0f} s\n"
+            f"  events: {shown or '(none)'}\n")
+        for p in run.plans:
+            path = p["path"] or []
+            shown_pts = [*path[:-1:max(1, len(path) // 5)], *path[-1:]]
+            pts = " → ".join(f"({x:.0f}, {y:.0f})" for x, y in shown_pts)
+            sys.stdout.write(f"  planned at t = {p['time']:.1f} s: {pts or 'no path'}\n")
+        if exp:
+            sys.stdout.write("  expected outcome: " + ("met" if not missed else
+                                                       "MISSED — " + "; ".join(missed))
+                             + "\n")
+        if args.output:
+            sys.stdout.write(f"  written to {args.output}/\n")
+    return 1 if missed or run.trace.outcome == "collision" else 0
+
+
+def _behaviour_run(args: argparse.Namespace, sc: Any, duration: float) -> int:
+    from des_auv.errors import UsageError
+
     from .behaviours import BEHAVIOURS
     from .run import simulate
-    from .scenario import SCENARIO_DIR, load_scenario
 
-    path = Path(args.scenario)
-    if not path.exists() and (SCENARIO_DIR / f"{args.scenario}.yaml").exists():
-        path = SCENARIO_DIR / f"{args.scenario}.yaml"
-    sc = load_scenario(path)
     spec = args.behaviour
     schedule: str | list[tuple[float, str]]
     if ":" in spec:
@@ -61,34 +166,96 @@ def run_command(args: argparse.Namespace) -> int:
         if name not in BEHAVIOURS:
             raise UsageError(f"--behaviour: unknown behaviour {name!r} (known: "
                              f"{', '.join(BEHAVIOURS)})")
-    tr = simulate(sc, schedule, args.duration, seed=args.seed, mode=args.mode)
+    tr = simulate(sc, schedule, duration, seed=args.seed, mode=args.mode)
     clear = min(sc.world.clearance(x, y, z) for x, y, z in
                 zip(tr.x[::4], tr.y[::4], tr.depth[::4], strict=True))
     metrics = {
-        "scenario": sc.name, "outcome": tr.outcome, "time": float(tr.t[-1]),
+        "scenario": sc.name, "behaviour": spec, "outcome": tr.outcome,
+        "time": float(tr.t[-1]),
         "path_length": float(sum(((tr.x[1:] - tr.x[:-1]) ** 2 + (tr.y[1:] - tr.y[:-1]) ** 2)
                                  ** 0.5)),
         "min_clearance": float(clear), "min_altitude": float(tr.altitude.min()),
-        "expected": sc.expect,
     }
     if args.output:
+        from .outputs import json_safe
+
         out = Path(args.output)
         out.mkdir(parents=True, exist_ok=True)
         tr.to_csv(out / "trace.csv")
         tr.to_json(out / "trace.json")
-        (out / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
-        try:
-            tr.plot(out / "trace.png", sc)
-        except Exception as exc:  # noqa: BLE001 - plots are optional (matplotlib extra)
-            sys.stderr.write(f"note: no plot ({exc})\n")
+        (out / "metrics.json").write_text(json.dumps(json_safe(metrics), indent=2) + "\n")
+        if not args.no_figures:
+            try:
+                tr.plot(out / "trace.png", sc)
+            except Exception as exc:  # noqa: BLE001 - plots are optional (matplotlib extra)
+                sys.stderr.write(f"note: no plot ({exc})\n")
     if args.json:
-        sys.stdout.write(json.dumps(metrics) + "\n")
+        from .outputs import json_safe
+
+        sys.stdout.write(json.dumps(json_safe(metrics)) + "\n")
     else:
-        said = {"goal": "reached the goal", "collision": "COLLIDED",
-                "time": "time limit reached"}[tr.outcome]
-        sys.stdout.write(f"{sc.name}: {said} after {metrics['time']:.1f} s, path "
-                         f"{metrics['path_length']:.0f} m, min clearance "
-                         f"{metrics['min_clearance']:.1f} m, min altitude "
+        sys.stdout.write(f"{sc.name} ({spec}): {_said(tr.outcome)} after "
+                         f"{metrics['time']:.1f} s, path {metrics['path_length']:.0f} m, min "
+                         f"clearance {metrics['min_clearance']:.1f} m, min altitude "
                          f"{metrics['min_altitude']:.1f} m"
                          + (f"; written to {args.output}/" if args.output else "") + "\n")
     return 1 if tr.outcome == "collision" else 0
+
+
+def list_command(args: argparse.Namespace) -> int:
+    from .scenario import SCENARIO_DIR, load_scenario, scenario_names
+
+    rows = []
+    for n in scenario_names():
+        sc = load_scenario(SCENARIO_DIR / f"{n}.yaml")
+        rows.append({"name": n, "description": sc.description, "duration": sc.duration,
+                     "expect": sc.expect})
+    if args.json:
+        sys.stdout.write(json.dumps(rows) + "\n")
+        return 0
+    w = max(len(r["name"]) for r in rows)
+    for r in rows:
+        runs = " + G alone" if "unsupervised" in r["expect"] else ""
+        sys.stdout.write(f"{r['name'].ljust(w)}  {r['description']} "
+                         f"[{r['duration']:.0f} s, Gc+M{runs}]\n")
+    sys.stdout.write(f"{len(rows)} scenarios in {SCENARIO_DIR}\n")
+    return 0
+
+
+def suite_command(args: argparse.Namespace) -> int:
+    from des_auv.errors import UsageError
+
+    from .outputs import json_safe
+    from .scenario import find_scenario, scenario_names
+    from .suite import results_table, run_suite
+
+    if args.all and args.names:
+        raise UsageError("scenarios run: give --all or names, not both")
+    names = scenario_names() if args.all else list(args.names)
+    if not names:
+        raise UsageError("scenarios run: name the scenes to run, or --all")
+    if args.jobs < 1:
+        raise UsageError("-j must be at least 1")
+    for n in names:
+        find_scenario(n)  # unknown names fail before any work starts
+    t0 = time.perf_counter()
+    res = run_suite(names, jobs=args.jobs, seed=args.seed,
+                    progress=None if args.json else sys.stderr)
+    wall = time.perf_counter() - t0
+    failed = [r for r in res if not r.ok]
+    data = {"wall_time": round(wall, 2), "runs": len(res), "missed": len(failed),
+            "results": [json_safe(r.as_dict()) for r in res]}
+    table = results_table(res)
+    summary = (f"{len(res) - len(failed)}/{len(res)} runs met their expected outcome "
+               f"({len(names)} scenes, {wall:.1f} s with {args.jobs} worker"
+               f"{'s' if args.jobs != 1 else ''})")
+    if args.output:
+        out = Path(args.output)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "results.md").write_text(table + "\n\n" + summary + "\n", encoding="utf-8")
+        (out / "results.json").write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
+    if args.json:
+        sys.stdout.write(json.dumps(data) + "\n")
+    else:
+        sys.stdout.write(table + "\n" + summary + "\n")
+    return 1 if failed else 0

@@ -34,13 +34,13 @@ from des_auv import closed_loop as compose_closed_loop
 from des_auv.algorithms.compose import component_states
 
 from .behaviours import BEHAVIOURS, Mission, Perception, course
-from .vehicle import wrap_angle
 from .guards import GUARDS, SENSORS, Guard, GuardContext, GuardParams, SensorHistory
 from .planner import OccupancyGrid, plan
 from .run import Trace, simulate
 from .runtime import LogEntry, RuntimeAutomaton, replay
 from .scenario import Scenario
 from .sonar import PAPER_SONARS
+from .vehicle import wrap_angle
 
 __all__ = ["AutomatonRun", "AutomatonDriver", "SupervisorParams", "run_automaton",
            "run_closed_loop", "SPEC_G", "SPEC_GC", "SPEC_M", "feedback_guards"]

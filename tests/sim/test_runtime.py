@@ -76,18 +76,3 @@ def test_G_drives_the_simulator_and_its_log_replays():
     g = des_auv.load(SPECS / "G.yaml")
     labels = dict(zip(g.states, g.state_labels, strict=True))
     assert all(labels[s] == b for s, b in zip(run.states, run.trace.behaviour, strict=True))
-
-
-def test_G_alone_circles_in_the_semi_closed_area():
-    """§5.2 with G alone: the vehicle never reaches B and its event log settles into a
-    cycle through S1, S2 and S4 (the paper's Σ12 Σ24 Σ41 with, under the present guards,
-    one S2 ↔ S4 hand-back inside it; issue 6 tunes the guards to the paper's string)."""
-    sc = load_scenario(SCENARIO_DIR / "paper_semi_closed.yaml")
-    run = run_automaton(sc, 2500)
-    assert run.trace.outcome == "time"  # neither the goal nor a collision
-    ev = run.event_string()
-    tail = ev[-15:]
-    period = next(p for p in range(1, 8) if tail[:-p] == tail[p:])  # a repeating cycle
-    cycle = tail[-period:]
-    assert period >= 3 and {"s12", "s24", "s41"} <= set(cycle)
-    assert all(e in {"s12", "s24", "s41", "s42"} for e in cycle)

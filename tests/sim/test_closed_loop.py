@@ -1,0 +1,282 @@
+"""Closed-loop confirmation tests: the declared automata (and the supervisor) drive the
+simulator, and the paper's two results come out of the simulation (issue 6, §5)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import des_auv
+from sim.closed_loop import AutomatonDriver, SupervisorParams, feedback_guards, run_closed_loop
+from sim.guards import GUARDS, SENSORS, GuardContext, GuardParams, SensorHistory
+from sim.metrics import check_expectation, max_repeats, run_metrics, time_trapped
+from sim.runtime import LogEntry, RuntimeAutomaton, RuntimeVerificationError, replay
+from sim.scenario import SCENARIO_DIR, load_scenario
+from tests.conftest import SPECS
+
+LIVELOCK = ["s12", "s24", "s41"]
+
+
+@pytest.fixture(scope="module")
+def two_cubes():
+    sc = load_scenario(SCENARIO_DIR / "paper_two_cubes.yaml")
+    return sc, run_closed_loop(sc, sc.duration, supervised=True)
+
+
+@pytest.fixture(scope="module")
+def semi_G():
+    sc = load_scenario(SCENARIO_DIR / "paper_semi_closed.yaml")
+    return sc, run_closed_loop(sc, sc.duration, supervised=False)
+
+
+@pytest.fixture(scope="module")
+def semi_M():
+    sc = load_scenario(SCENARIO_DIR / "paper_semi_closed.yaml")
+    return sc, run_closed_loop(sc, sc.duration, supervised=True)
+
+
+def changes(states):
+    return [s for i, s in enumerate(states) if i == 0 or s != states[i - 1]]
+
+
+# --------------------------------------------------------------------------- §5.1
+def test_two_cubes_visits_S2_S4_S6_in_order_and_arrives_safely(two_cubes):
+    sc, run = two_cubes
+    tr = run.trace
+    assert tr.outcome == "goal"
+    seq = changes(tr.state)
+    i2 = seq.index("S2")
+    i4 = seq.index("S4", i2)
+    i6 = seq.index("S6", i4)  # holding-distance + emergency-ascend, after S2 then S4
+    assert i2 < i4 < i6
+    m = run_metrics(run, sc)
+    assert m["min_clearance"] > 20.0  # well above the 10 m abeam that counts "too close"
+    assert m["min_altitude"] > 10.0  # over the low cube, too
+    assert not any(sc.world.collides(x, y, z) for x, y, z in zip(tr.x, tr.y, tr.depth,
+                                                                strict=True))
+    # the behaviour of every step is the label of Gc's state
+    gc = des_auv.load(SPECS / "Gc.yaml")
+    labels = dict(zip(gc.states, gc.state_labels, strict=True))
+    assert all(labels[s] == b for s, b in zip(tr.state, tr.behaviour, strict=True))
+
+
+def test_two_cubes_first_events_are_the_papers(two_cubes):
+    _, run = two_cubes
+    assert run.event_string()[:3] == ["s12", "s24", "s46"]  # S1 → S2 → S4 → S6
+
+
+# --------------------------------------------------------------------------- §5.2
+def test_G_alone_repeats_the_livelock_witness_and_never_arrives(semi_G):
+    sc, run = semi_G
+    assert run.trace.outcome == "time"  # neither B nor a collision within the limit
+    ev = run.event_string()
+    k = load_supervisor_bound()
+    assert max_repeats(ev, LIVELOCK) >= k + 1
+    # the repeated string is the livelock witness that `des-auv check` reports for G
+    g = des_auv.load(SPECS / "G.yaml")
+    lassos = [lk.to_json(g) for lk in des_auv.check(g).livelock.livelocks]
+    witness = next(lk for lk in lassos if lk["states"] == ["S1", "S2", "S4", "S1"])
+    assert witness["cycle"] == LIVELOCK
+    start = ev.index("s12")
+    assert ev[start:start + 3 * (k + 1)] == witness["cycle"] * (k + 1)
+    assert run.interventions == [] and run.plans == []
+
+
+def load_supervisor_bound() -> int:
+    return des_auv.load_supervisor(SPECS / "M.yaml").livelock_bound
+
+
+def test_Gc_under_M_plans_near_the_trap_and_reaches_B(semi_M):
+    sc, run = semi_M
+    tr = run.trace
+    assert tr.outcome == "goal"
+    assert not any(sc.world.collides(x, y, z) for x, y, z in zip(tr.x, tr.y, tr.depth,
+                                                                strict=True))
+    ev = run.event_string()
+    k = load_supervisor_bound()
+    # the trap detector fired after exactly k cycles: σm13, then planning (S0) and Σ01
+    assert ev[:3 * k] == LIVELOCK * k and ev[3 * k:3 * k + 2] == ["s10", "s01"]
+    assert [e.event for e in run.interventions] == ["sm13"]
+    alarm = run.interventions[0]
+    plan = run.plans[0]
+    i = int(round(alarm.time / 0.5))
+    assert math.hypot(plan["start"][0] - tr.x[i], plan["start"][1] - tr.y[i]) < 50
+    # planning started near the trap, inside the U's mouth ...
+    assert 650 <= plan["start"][0] <= 1100
+    # ... and the new path leads out round an arm, clear of every wall, to B
+    path = np.asarray(plan["path"])
+    assert tuple(path[-1]) == pytest.approx(sc.goal[:2])
+    assert path[:, 1].max() > 1510 or path[:, 1].min() < 690
+    clear = min(sc.world.clearance(x, y, sc.goal[2]) for x, y in path)
+    assert clear > 20
+    m = run_metrics(run, sc)
+    assert m["min_clearance"] > 20 and m["plans"] == 1
+
+
+def test_supervised_log_replays_on_a_fresh_closed_loop_and_on_Gc(semi_M):
+    """The runtime executes the verified M/Gc: its log replays on a closed loop composed
+    afresh from the specs, and its projection replays on Gc."""
+    _, run = semi_M
+    gc = des_auv.load(SPECS / "Gc.yaml")
+    loop = des_auv.closed_loop(gc, des_auv.load_supervisor(SPECS / "M.yaml"))
+    end = replay(loop, run.log)
+    assert loop.states[end].split(".")[1] == "X1"  # F idle again after the reset
+    replay(gc, run.plant_log)
+    assert {"sm13", "s10", "s01", "sm41"} <= {e.event for e in run.log}
+
+
+def test_a_step_the_closed_loop_does_not_allow_stops_the_replay():
+    gc = des_auv.load(SPECS / "Gc.yaml")
+    loop = des_auv.closed_loop(gc, des_auv.load_supervisor(SPECS / "M.yaml"))
+    q0 = loop.states[loop.initial_index]
+    # Σ10 is the supervisor's order: M withholds it while F is idle (X1)
+    bad = [LogEntry(4.5, q0, "s10", "S0.X1.trap0.wander0")]
+    with pytest.raises(RuntimeVerificationError, match=r"t = 4.5 s: M/Gc has no transition "
+                                                       r"S1.X1.trap0.wander0 --s10-->"):
+        replay(loop, bad)
+
+
+def test_emergency_reverse_then_planning_when_too_close():
+    sc = load_scenario(SCENARIO_DIR / "concave_corner.yaml")
+    run = run_closed_loop(sc, sc.duration, supervised=True)
+    assert run.trace.outcome == "goal"
+    seq = changes(run.trace.state)
+    i9 = seq.index("S9")
+    assert seq[i9 + 1] == "S0" and seq[i9 + 2] == "S1"  # S9 -Σ90-> S0 -Σ01-> S1
+    assert [e.event for e in run.interventions] == ["sm12"]
+    # it backed off: the vehicle moved astern while in S9
+    k = [i for i, s in enumerate(run.trace.state) if s == "S9"]
+    assert run.trace.speed[k].min() < 0
+
+
+def test_planning_time_and_reverse_distance_are_parameters():
+    sc = load_scenario(SCENARIO_DIR / "concave_corner.yaml")
+    run = run_closed_loop(sc, sc.duration, supervised=True,
+                          sup_params=SupervisorParams(planning_time=30.0))
+    t = run.trace.t
+    s0 = [t[i] for i, s in enumerate(run.trace.state) if s == "S0"]
+    assert s0 and max(s0) - min(s0) >= 29.5
+
+
+# --------------------------------------------------------------------------- guards
+def test_every_event_of_the_closed_loop_has_a_guard():
+    gc = des_auv.load(SPECS / "Gc.yaml")
+    sup = des_auv.load_supervisor(SPECS / "M.yaml")
+    loop = des_auv.closed_loop(gc, sup)
+    guards = {**GUARDS, **feedback_guards(sup)}
+    assert set(loop.events) <= set(guards)
+    assert set(guards) <= set(gc.events) | set(sup.automaton.events)
+
+
+def test_an_unknown_sensor_in_the_supervisor_spec_is_named(tmp_path):
+    text = (SPECS / "M.yaml").read_text().replace("sensor: too_close", "sensor: too_near")
+    for name in ("Gc.yaml", "F.yaml"):
+        (tmp_path / name).write_text((SPECS / name).read_text())
+    (tmp_path / "M.yaml").write_text(text)
+    sup = des_auv.load_supervisor(tmp_path / "M.yaml")
+    with pytest.raises(des_auv.DesError, match="sensor 'too_near', which the simulator "
+                                               "does not know"):
+        feedback_guards(sup)
+
+
+def test_sensor_alternative_raises_the_wander_alarm_early():
+    sup = des_auv.load_supervisor(SPECS / "M.yaml")
+    g = feedback_guards(sup)["sm12"][0]
+    far = GuardContext(np.full(5, 100.0), GuardParams())
+    near = GuardContext(np.array([100.0, 20.0, 100.0, 100.0, 100.0]), GuardParams())
+    alarm = GuardContext(np.full(5, 100.0), GuardParams(), {"alarm:wander": True})
+    assert not g(far) and g(near) and g(alarm)
+    assert SENSORS["too_close"][0](near)
+
+
+def test_reduced_sonar_range_keeps_clear_reachable():
+    ctx = GuardContext(np.array([70.0, 70.0, 70.0, 70.0, 100.0]), GuardParams(),
+                       max_ranges=np.array([70.0, 70.0, 70.0, 70.0, 100.0]))
+    assert ctx.fwd_clear() and ctx.side_clear() and ctx.fd_clear()
+    seen = GuardContext(np.array([50.0, 50.0, 50.0, 50.0, 100.0]), GuardParams(),
+                        max_ranges=np.array([70.0, 70.0, 70.0, 70.0, 100.0]))
+    assert seen.fwd_sees() and seen.side_sees() and not seen.fwd_clear()
+
+
+def test_a_full_height_face_is_not_a_low_obstacle():
+    """The forward-down beam hits a face reaching above the vehicle at R_F / cos 30°."""
+    face = GuardContext(np.array([100, 50.0, 100, 50 / math.cos(math.radians(30)), 100]),
+                        GuardParams())
+    low = GuardContext(np.array([100, 100.0, 100, 45.0, 100]), GuardParams())
+    assert face.fd_sees() and not face.fd_low()
+    assert low.fd_low()
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.lists(st.floats(5.0, 100.0), min_size=5, max_size=5), min_size=1,
+                max_size=80),
+       st.lists(st.booleans(), min_size=4, max_size=4))
+def test_runtime_on_random_sensor_streams_fires_at_most_one_allowed_event(stream, flags):
+    """Whatever the sonars say, each step fires at most one event, every fired event is
+    enabled in the state it left, and the log replays on the closed loop."""
+    loop, sup = _loop()
+    rt = RuntimeAutomaton(loop, {**GUARDS, **feedback_guards(sup)})
+    hist = SensorHistory()
+    names = ("plan", "reverse", "path_ready", "backed_off")
+    for k, ranges in enumerate(stream):
+        r = np.asarray(ranges)
+        hist.update(r, GuardParams(), 1.0)
+        before = len(rt.log)
+        rt.step(0.5 * k, GuardContext(r, GuardParams(), dict(zip(names, flags, strict=True)),
+                                      hist))
+        assert len(rt.log) - before <= 1
+    replay(loop, rt.log)
+
+
+_CACHE: dict[str, object] = {}
+
+
+def _gc():
+    if "gc" not in _CACHE:
+        _CACHE["gc"] = des_auv.load(SPECS / "Gc.yaml")
+    return _CACHE["gc"]
+
+
+def _loop():
+    if "loop" not in _CACHE:
+        sup = des_auv.load_supervisor(SPECS / "M.yaml")
+        _CACHE["loop"] = (des_auv.closed_loop(_gc(), sup), sup)
+    return _CACHE["loop"]
+
+
+# --------------------------------------------------------------------------- metrics
+def test_max_repeats_and_time_trapped():
+    ev = ["s13", "s12", "s24", "s41", "s12", "s24", "s41", "s12", "s24", "s42"]
+    assert max_repeats(ev, LIVELOCK) == 2
+    times = [float(i * 10) for i in range(len(ev))]
+    # the run of two cycles starts at t = 10 and ends with the next event (t = 70)
+    assert time_trapped(times, ev, 200.0) == 60.0
+    assert time_trapped(times[:7], ev[:7], 200.0) == 190.0  # still cycling at the end
+    assert max_repeats([], LIVELOCK) == 0
+
+
+def test_check_expectation_names_what_was_missed():
+    m = {"outcome": "time", "min_clearance": 3.0, "min_altitude": 50.0, "interventions": 0,
+         "time": 900.0}
+    missed = check_expectation(m, {"outcome": "goal", "visits": ["S2", "S6"],
+                                   "min_clearance": 5, "interventions": 1,
+                                   "repeats": {"pattern": LIVELOCK, "at_least": 2}},
+                               ["S1", "S2", "S4"], ["s12", "s24"])
+    assert missed == ["outcome time, expected the goal", "did not visit S2 → S6 in this order",
+                      "min clearance 3.0 m < 5 m", "0 interventions, expected at least 1",
+                      "s12 s24 s41 repeats 0× in a row, expected at least 2"]
+    assert check_expectation(m, {"outcome": "time"}, [], []) == []
+    assert check_expectation({**m, "outcome": "collision"}, {"outcome": "safe"}, [], []) \
+        == ["collided, expected a safe run"]
+
+
+def test_driver_components_are_read_from_the_composition():
+    sc = load_scenario(SCENARIO_DIR / "open_water.yaml")
+    drv = AutomatonDriver(sc, supervised=True, guards=GuardParams(),
+                          sup_params=SupervisorParams())
+    assert drv.plant.states[drv.plant_state()] == "S1"
+    assert drv.sup.automaton.states[drv.f_state()] == "X1"
