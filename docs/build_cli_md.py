@@ -6,6 +6,7 @@ reference cannot drift from the program.
 
 from __future__ import annotations
 
+import re
 import shlex
 import subprocess
 import sys
@@ -69,14 +70,27 @@ SECTIONS: list[tuple[str, str, list[str]]] = [
     ("des-auv info", "Sizes, the alphabet with its partition, the initial and marked states.",
      ["des-auv info specs/Gc.yaml",
       "des-auv info tests/data/supremica_machine.wmod#at_most_one_break --json"]),
-    ("des-auv simulate", "Run a scenario of `sim/scenarios/` (or any scenario file) with one "
-     "behaviour or a schedule, and write the trace (CSV, JSON), the metrics and a plot.  The "
-     "closed loop under the declared automata is issue 6.",
+    ("des-auv simulate", "Run a scenario of `sim/scenarios/` (or any scenario file) in "
+     "closed loop — Gc under the supervisor M by default, G alone with `--no-supervisor`, "
+     "one behaviour or a schedule with `--behaviour` — and write the trace (CSV, JSON), the "
+     "event logs, the planned paths, the metrics and the figures.  Exit 1 when the run "
+     "misses the scene's expected outcome.",
      ["des-auv simulate --help",
+      "des-auv simulate paper_semi_closed -o /tmp/semi",
+      "des-auv simulate paper_semi_closed --no-supervisor --no-figures -o /tmp/semi_G",
+      "des-auv simulate paper_two_cubes --no-figures",
+      "des-auv simulate cube_ahead --json",
       "des-auv simulate paper_two_cubes --behaviour 'holding-distance + holding-altitude' "
       "--duration 300 -o /tmp/run",
-      "des-auv simulate paper_two_cubes --behaviour go-to-destination --json",
       "des-auv simulate tests/data/bad_scene.yaml"]),
+    ("des-auv scenarios", "The scenario library: `list` shows each scene and its expected "
+     "outcome; `run` runs scenes in worker processes (a progress bar on stderr), prints the "
+     "results table and exits 1 if any scene misses its expected outcome.  The table of the "
+     "whole library is in [simulator.md](simulator.md#results-of-the-scenario-library).",
+     ["des-auv scenarios --help",
+      "des-auv scenarios list",
+      "des-auv scenarios run cube_ahead u_trap wall_across_30 concave_corner -j 1",
+      "des-auv scenarios run nope"]),
     ("Machine-readable output", "`--json` prints one object; `ok`, `unreachable`, "
      "`blocking`, `deadlocks`, `sccs` and `livelocks` are always present (event names are "
      "the declared ids).",
@@ -92,13 +106,19 @@ SECTIONS: list[tuple[str, str, list[str]]] = [
 ]
 
 
+def stable(text: str) -> str:
+    """Wall-clock figures vary from run to run; the page shows them as ‹t›."""
+    text = re.sub(r"\d+(\.\d+)? s with (\d+) worker", r"‹t› s with \2 worker", text)
+    return re.sub(r'"(wall_time|speed_up)": [\d.]+', r'"\1": ‹t›', text)
+
+
 def run(cmd: str) -> tuple[int, str]:
     argv = shlex.split(cmd)
     assert argv[0] == "des-auv"
     proc = subprocess.run([sys.executable, "-m", "des_auv", *argv[1:]], cwd=ROOT,
                           capture_output=True, text=True, env={"COLUMNS": "100",
                                                                "PATH": "/usr/bin:/bin"})
-    return proc.returncode, proc.stdout + proc.stderr
+    return proc.returncode, stable(proc.stdout + proc.stderr)
 
 
 def render() -> str:

@@ -29,10 +29,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                     "events.csv, plans.json, metrics.json and the figures (track, states, "
                     "motion, grid, view3d .png) to the output folder.  Exit 1 when the run "
                     "misses the scene's expected outcome.",
-        epilog="examples:\n"
-               "  des-auv simulate paper_semi_closed -o out/semi\n"
-               "  des-auv simulate paper_semi_closed --no-supervisor -o out/semi_G\n"
-               "  des-auv simulate sim/scenarios/cube_ahead.yaml --seed 3 --json",
+        epilog="example: des-auv simulate paper_semi_closed -o out/semi\n"
+               "example: des-auv simulate paper_semi_closed --no-supervisor -o out/semi_G\n"
+               "example: des-auv simulate sim/scenarios/cube_ahead.yaml --seed 3 --json",
         formatter_class=RAW,
     )
     p.add_argument("scenario", help="scenario file, or a name in sim/scenarios/")
@@ -61,10 +60,9 @@ def register_scenarios(sub: argparse._SubParsersAction) -> None:  # type: ignore
                     "scene expects something of it) in worker processes with a progress "
                     "bar, prints a results table and exits 1 when a scene misses its "
                     "expected outcome.",
-        epilog="examples:\n"
-               "  des-auv scenarios list\n"
-               "  des-auv scenarios run --all -j 2\n"
-               "  des-auv scenarios run u_trap box_canyon --json",
+        epilog="example: des-auv scenarios list\n"
+               "example: des-auv scenarios run --all -j 2\n"
+               "example: des-auv scenarios run u_trap box_canyon --json",
         formatter_class=RAW,
     )
     ss = p.add_subparsers(dest="action", metavar="ACTION")
@@ -205,7 +203,7 @@ def _behaviour_run(args: argparse.Namespace, sc: Any, duration: float) -> int:
 def list_command(args: argparse.Namespace) -> int:
     from .scenario import SCENARIO_DIR, load_scenario, scenario_names
 
-    rows = []
+    rows: list[dict[str, Any]] = []
     for n in scenario_names():
         sc = load_scenario(SCENARIO_DIR / f"{n}.yaml")
         rows.append({"name": n, "description": sc.description, "duration": sc.duration,

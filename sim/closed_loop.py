@@ -72,6 +72,13 @@ def _sensor(sup: SupervisorSpec, name: str, ev: str) -> Guard:
     return SENSORS[name][0]
 
 
+def _alarm_or(key: str, sensor: Guard | None) -> Guard:
+    def guard(c: GuardContext) -> bool:
+        return c.flag(key) or (sensor is not None and sensor(c))
+
+    return guard
+
+
 def feedback_guards(sup: SupervisorSpec) -> dict[str, tuple[Guard, str]]:
     """Guards of F's own events.  A detector's alarm and F's internal moves fire as soon
     as F can take them (the closed loop decides when that is); a sensor condition fires
@@ -87,12 +94,11 @@ def feedback_guards(sup: SupervisorSpec) -> dict[str, tuple[Guard, str]]:
         elif fb.kind == "detector":
             key = f"alarm:{fb.source}"
             if fb.sensor:
-                sense = _sensor(sup, fb.sensor, ev)
-                out[ev] = ((lambda c, k=key, g=sense: c.flag(k) or g(c)),
+                out[ev] = (_alarm_or(key, _sensor(sup, fb.sensor, ev)),
                            f"the {fb.source} detector's alarm, or sensor {fb.sensor}: "
                            f"{SENSORS[fb.sensor][1]}")
             else:
-                out[ev] = ((lambda c, k=key: c.flag(k)), f"the {fb.source} detector's alarm")
+                out[ev] = (_alarm_or(key, None), f"the {fb.source} detector's alarm")
     return out
 
 

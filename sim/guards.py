@@ -84,10 +84,12 @@ class GuardContext:
         return bool(self.ranges[F] > self._lim(F, self.params.forward_clear, True))
 
     def side_sees(self) -> bool:
-        return bool(min(self.ranges[FL], self.ranges[FR]) < self._lim(FL, self.params.side_detect, False))
+        side = min(self.ranges[FL], self.ranges[FR])
+        return bool(side < self._lim(FL, self.params.side_detect, False))
 
     def side_clear(self) -> bool:
-        return bool(min(self.ranges[FL], self.ranges[FR]) > self._lim(FL, self.params.side_clear, True))
+        side = min(self.ranges[FL], self.ranges[FR])
+        return bool(side > self._lim(FL, self.params.side_clear, True))
 
     def fwd_close(self) -> bool:
         return bool(self.ranges[F] < self.params.forward_close)

@@ -202,7 +202,7 @@ def test_synth_empty_exits_1(capsys, tmp_path: Path):
 
 
 @pytest.mark.parametrize("cmd", ["check", "verify", "synth", "render", "convert", "info",
-                                 "simulate"])
+                                 "simulate", "scenarios"])
 def test_every_command_has_help_with_an_example(capsys, cmd):
     assert main([cmd, "--help"]) == 0
     assert "example: des-auv " + cmd in capsys.readouterr().out

@@ -113,7 +113,7 @@ def test_admissibility_catches_a_disabled_uncontrollable_event(Gc):
      "uncontrollable in Gc"),
     ("sm41: {internal: true,", "sm99: {internal: true,", "feedback names 'sm99', which is not "
      "an event of F"),
-    ("sm12: {detector: wander,", "sm12: {detector: wobble,", "feedback of sm12 names unknown "
+    ("detector: wander\n", "detector: wobble\n", "feedback of sm12 names unknown "
      "detector 'wobble'"),
     ("    bound: 3\n", "    bound: zero\n", "detector wander: bound must be a whole number >= "
      "1, not 'zero'"),

@@ -78,7 +78,8 @@ def test_simulate_command(tmp_path, capsys):
     rc = main(["simulate", "paper_two_cubes", "--behaviour",
                "holding-distance + holding-altitude", "--duration", "60", "-o", str(tmp_path)])
     out = capsys.readouterr().out
-    assert rc == 0 and out.startswith("paper_two_cubes: time limit reached after 60.0 s")
+    assert rc == 0 and out.startswith("paper_two_cubes (holding-distance + holding-altitude): "
+                                      "time limit reached after 60.0 s")
     for f in ("trace.csv", "trace.json", "metrics.json", "trace.png"):
         assert (tmp_path / f).exists()
     from tests.conftest import DATA
