@@ -241,12 +241,53 @@ def bench_sim() -> dict[str, Any]:
     return {"rows": rows}
 
 
+def bench_closed_loop() -> dict[str, Any]:
+    """Issue 6: the paper's two scenes in closed loop — sonars, guards, the runtime
+    automaton (G, or the verified M/Gc), the online grid and the planner every step —
+    against real time (best of three)."""
+    from sim.closed_loop import run_closed_loop
+    from sim.scenario import SCENARIO_DIR, load_scenario
+
+    rows = []
+    for scene in ("paper_two_cubes", "paper_semi_closed"):
+        sc = load_scenario(SCENARIO_DIR / f"{scene}.yaml")
+        for supervised in (True, False):
+            best, simulated, outcome = float("inf"), 0.0, ""
+            for _ in range(3):
+                t = time.perf_counter()
+                run = run_closed_loop(sc, sc.duration, supervised=supervised)
+                best = min(best, time.perf_counter() - t)
+                simulated, outcome = float(run.trace.t[-1]), run.trace.outcome
+            rows.append({"scene": scene, "run": "Gc+M" if supervised else "G",
+                         "outcome": outcome, "simulated_s": simulated, "wall_s": best,
+                         "x_real_time": simulated / best})
+    return {"rows": rows}
+
+
+def bench_library(jobs: int = 2) -> dict[str, Any]:
+    """Issue 6: the whole scenario library (every scene under Gc+M, and G alone where a
+    scene expects something of it) with two worker processes, wall clock."""
+    from sim.scenario import scenario_names
+    from sim.suite import run_suite
+
+    names = scenario_names()
+    t = time.perf_counter()
+    res = run_suite(names, jobs=jobs, progress=None)
+    wall = time.perf_counter() - t
+    simulated = sum(r.metrics.get("time", 0.0) for r in res)
+    return {"scenes": len(names), "runs": len(res), "met": sum(r.ok for r in res),
+            "jobs": jobs, "wall_s": wall, "simulated_s": simulated,
+            "slowest": sorted(((r.wall_time, r.scenario) for r in res), reverse=True)[:3]}
+
+
 BENCHMARKS = {
     "trim": (lambda quick: bench_trim(50_000 if quick else 1_000_000)),
     "supcon": (lambda quick: bench_supcon([6, 8] if quick else [8, 9, 10, 11, 12],
                                           [6, 8] if quick else [9, 10, 11])),
     "fuzzy": (lambda quick: bench_fuzzy(1000 if quick else 10000)),
     "sim": (lambda quick: bench_sim()),
+    "closed_loop": (lambda quick: bench_closed_loop()),
+    "library": (lambda quick: bench_library()),
 }
 
 

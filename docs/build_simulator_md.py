@@ -21,8 +21,10 @@ behaviours and the combinations of S6, S7, S8 (`sim/behaviours.py`), and a run l
 (`sim/run.py`) that runs one behaviour or a fixed schedule of behaviours at the paper's
 0.5 s control step and returns a `Trace` (time series of pose, speed, sonar ranges,
 danger levels, commands and the active behaviour; `.to_csv()`, `.to_json()`, `.plot()`
-through `sim/plotting.py`).  Running the declared automata and the supervisor — the
-closed loop — is issue 6.
+through `sim/plotting.py`).  In closed loop (`sim/closed_loop.py`) the declared automata
+choose each step's behaviour: G alone, or Gc under the supervisor M, executed as the
+verified closed loop M/Gc — see the sections on guards, the runtime and the results
+below, and [cli.md](cli.md) for `des-auv simulate` and `des-auv scenarios`.
 
 ## The vehicle (`sim/vehicle.py`)
 
@@ -144,40 +146,147 @@ def table(c) -> str:  # type: ignore[no-untyped-def]
 def guards_section() -> str:
     from dataclasses import fields
 
-    from sim.guards import GUARDS, GuardParams
+    from sim.closed_loop import SupervisorParams
+    from sim.guards import GUARDS, SENSORS, GuardParams
 
     gp = GuardParams()
-    lines = ["\n## Events from sensors and the runtime automaton (groundwork of issue 6)\n\n"
-             "Every event of G and Gc has a guard (`sim/guards.py`), keyed by its id; "
-             "`tests/sim/test_runtime.py` fails if a spec event has none or a guard names "
-             "no event.  The runtime (`sim/runtime.py`) fires at most one event per "
-             "control step — uncontrollable events first, then controllable ones, each "
-             "in the spec's order — runs the behaviour named by the current state's "
-             "label, and every event log is replayed on the spec "
-             "(`sim/closed_loop.py`).  Two thresholds per sonar give hysteresis:\n\n"
-             "| threshold | metres |\n|---|---|\n"]
-    lines += [f"| {f.name} | {getattr(gp, f.name):g} |\n" for f in fields(gp)]
+    why = {
+        "forward_detect": "a new obstacle ahead: room to yaw away at the 20 m turning radius",
+        "forward_clear": "20 m of hysteresis against chattering at the edge",
+        "side_detect": "35 m abeam along the 30° side beams",
+        "side_clear": "hysteresis for the side beams",
+        "down_detect": "forward-down (−30°): something ahead-below within 30 m of depth",
+        "down_clear": "hysteresis",
+        "bottom_detect": "the downward sonar: the bottom within twice the safety altitude",
+        "bottom_clear": "hysteresis",
+        "forward_close": "while following a contour, holding-distance turns concave bends by "
+                         "its side beam; only this close ahead is a new obstacle (Σ42)",
+        "low_margin": "a face above the vehicle returns on F at R_FD·cos 30°; a low obstacle "
+                      "leaves F this much longer",
+        "fd_pitch_deg": "the forward-down sonar's depression",
+        "pass_distance": "the side beams look 30° ahead and lose a convex corner ~52 m before "
+                         "the vehicle is past it",
+        "on_course_deg": "a contour followed round to the course back to the path no longer "
+                         "stands in the way (else S4 circles an obstacle for ever)",
+        "too_close_forward": "the supervisor's \"too close\": room to stop and back off",
+        "too_close_side": "10 m abeam along a side beam",
+    }
+    lines = ["\n## Events from sensors (`sim/guards.py`)\n\n"
+             "Every event of G and Gc has a guard — a named predicate on the sonar ranges, "
+             "the pose and the history — keyed by its id; `tests/sim/test_runtime.py` and "
+             "`tests/sim/test_closed_loop.py` fail if an event of G, Gc or the closed loop "
+             "has none or a guard names no event.  Thresholds are parameters "
+             "(`GuardParams`); with a reduced sonar range a *clear* threshold becomes \"no "
+             "echo\" and a *sees* threshold keeps its ratio to R_max, so hysteresis "
+             "remains:\n\n"
+             "| parameter | value | why |\n|---|---|---|\n"]
+    lines += [f"| {f.name} | {getattr(gp, f.name):g} | {why.get(f.name, '')} |\n"
+              for f in fields(gp)]
     lines.append("\n| event | guard |\n|---|---|\n")
     lines += [f"| {e} | {desc} |\n" for e, (_, desc) in GUARDS.items()]
+    lines += ["\nSensor conditions a supervisor spec may name in its feedback:\n\n"
+              "| sensor | condition |\n|---|---|\n"]
+    lines += [f"| {n} | {desc} |\n" for n, (_, desc) in SENSORS.items()]
+    sp = SupervisorParams()
+    lines.append(
+        "\n## The runtime automata and the supervisor (`sim/runtime.py`, "
+        "`sim/closed_loop.py`)\n\n"
+        "The simulator loads the specs and starts in their initial state.  Each 0.5 s "
+        "control step the runtime fires **at most one** event whose guard holds, by a "
+        "documented priority — uncontrollable events first (a new detection must not "
+        "wait), then controllable ones, each group in the spec's order — and runs the "
+        "behaviour named by the current state's label (`S4` → holding-distance).\n\n"
+        "* **Without a supervisor** it executes G (`specs/G.yaml`).\n"
+        "* **With the supervisor** it executes the closed loop M/Gc itself — "
+        "`des_auv.closed_loop(Gc, M)`, the composition Gc ‖ F_φ ‖ trap ‖ wander that "
+        "`des-auv verify` proves (admissible, nonblocking, deadlock-free, livelock "
+        "bounded, reset).  So F's state, the control pattern φ(x) and the history "
+        "detectors at runtime *are* the verified automata: same patterns, same k.  F's "
+        "state tells the guards what M orders (X2 → emergency reverse, X3 → planning); a "
+        "detector in its alarm state raises σm12/σm13; σm12 is raised also by the "
+        "`too_close` sensor (declared in `specs/M.yaml` and in the verified model: the "
+        "detector may raise its alarm at any time while awake).\n"
+        "* **Runtime verification**: after every run the log is replayed on the executed "
+        "automaton (M/Gc or G) and, for supervised runs, its projection on Gc; a step the "
+        "specs do not allow stops with `RuntimeVerificationError` naming the time, the "
+        "state and the event.\n\n"
+        "The supervisor's actions (`SupervisorParams`):\n\n"
+        "| parameter | value | meaning |\n|---|---|---|\n"
+        f"| planning_time | {sp.planning_time:g} s | time in S0 (slow ahead) before the new "
+        "path is handed over (Σ01) |\n"
+        f"| reverse_distance | {sp.reverse_distance:g} m | S9 backs off this far astern, "
+        "then Σ90 hands over to planning |\n"
+        f"| reverse_time | {sp.reverse_time:g} s | S9 ends after this in any case |\n"
+        f"| cell | {sp.cell:g} m | cells of the online occupancy grid |\n"
+        f"| safety | {sp.safety:g} m | planned paths keep this far from every return "
+        "(half of it if no path exists otherwise) |\n"
+        f"| min_radius | {sp.min_radius:g} m | the vehicle's minimum turning radius, for "
+        "smoothing |\n\n"
+        "*Emergency reverse* (S9) is ordered when the vehicle **wanders** in front of an "
+        "obstacle — the history Σ24 Σ42 three times in a row (S2 ↔ S4 without getting "
+        "past) — or comes **too close** to one.  *Real-time path planning* (S0) is "
+        "ordered after the trap Σ12 Σ24 Σ41 has repeated k = 2 times, or after a reverse; "
+        "the new path (the paper's C M N B) replaces the desired path; Σ01 wakes the "
+        "detectors with their history cleared and F resets (σm41).\n")
     lines.append("\n### The real-time planner (`sim/planner.py`)\n\n"
                  "For S0 (Fig. 15): an online occupancy grid (10 m cells) marks every cell "
-                 "a horizontal sonar return hits; planning inflates the marked cells by "
-                 "the safety distance, runs A* on the 8-connected grid (octile heuristic, "
-                 "no squeezing between diagonal cells; checked against networkx's "
-                 "`astar_path` on random grids), shortcuts the cell path by line of "
-                 "sight, and replaces every corner by an arc of the minimum turning "
-                 "radius, dropping corners too tight for one.  On the semi-closed area, "
-                 "from inside the U to B beyond its bottom, the planned path leaves "
-                 "through the open side and keeps more than 15 m from every wall.\n")
-    lines.append("\nWith these guards, G alone on the two-cube scene of §5.1 reaches the "
-                 "goal but goes round the tall cube through S1 → S2 → S4 → S1 four times "
-                 "and comes within 6 m of it; tuning the guards and the behaviours so "
-                 "that the trace follows the paper's S2, S4, S6 is issue 6's work.  In the semi-closed "
-                 "area of Fig. 6, G alone never reaches B (4,000 s simulated): its log "
-                 "settles into the cycle Σ12 Σ24 Σ42 Σ24 Σ41 — the paper's endless cycle "
-                 "through S1, S2, S4 with one S2 ↔ S4 hand-back inside it "
-                 "(`tests/sim/test_runtime.py`).\n")
+                 "a horizontal sonar return hits, every step of the run; planning inflates "
+                 "the marked cells by the safety distance, runs A* on the 8-connected grid "
+                 "(octile heuristic, no squeezing between diagonal cells; checked against "
+                 "networkx's `astar_path` on random grids), shortcuts the cell path by line "
+                 "of sight, and replaces every corner by an arc of the minimum turning "
+                 "radius, dropping corners too tight for one.  Unknown cells count as "
+                 "free, so a plan made before the area is explored may run into an unseen "
+                 "wall; the detectors then catch the vehicle again and it plans anew with "
+                 "what it has seen (deep_u_goal_behind, double_u).\n")
     return "".join(lines)
+
+
+def results_section() -> str:
+    """The library's results (this runs every scene: about 30 s on two cores)."""
+    from sim.scenario import scenario_names
+    from sim.suite import results_table, run_suite
+
+    res = run_suite(scenario_names(), jobs=2, progress=None)
+    met = sum(r.ok for r in res)
+    return ("\n## Results of the scenario library\n\n"
+            f"`des-auv scenarios run --all -j 2` — {len(scenario_names())} scenes, "
+            f"{len(res)} runs, {met} met their expected outcome.  *path ratio* is the "
+            "length flown over the length of the planner's path on the true map; *min "
+            "clear* the horizontal clearance to any obstacle; *min alt* the distance to "
+            "whatever lies below; *changes* the state changes of Gc (or G); *interv.* the "
+            "supervisor's interventions (σm12, σm13); *trapped* the time inside runs of "
+            "Σ12 Σ24 Σ41 repeated at least twice.  Each scene's expected outcome is in "
+            "its file (`expect:`); `tools/make_library.py` writes all but the paper's two.\n\n"
+            + results_table(res) + "\n")
+
+
+PAPER_RUNS = [("paper_two_cubes", True, "two_cubes"),
+              ("paper_semi_closed", False, "semi_closed_G"),
+              ("paper_semi_closed", True, "semi_closed")]
+
+
+def paper_section() -> str:
+    from sim.closed_loop import run_closed_loop
+    from sim.figures import write_figures
+    from sim.scenario import SCENARIO_DIR, load_scenario
+
+    out = ["\n## The paper's two results in closed loop\n\n"
+           "Confirmed by `tests/sim/test_closed_loop.py`; `make demo` writes these figures "
+           "(and the traces, logs and metrics) to `out/sim/`.\n"]
+    figdir = ROOT / "docs" / "figures"
+    for scene, sup, tag in PAPER_RUNS:
+        sc = load_scenario(SCENARIO_DIR / f"{scene}.yaml")
+        run = run_closed_loop(sc, sc.duration, supervised=sup)
+        which = ("track", "states", "motion", "view3d") if scene == "paper_two_cubes" else (
+            ("track", "grid") if sup else ("track",))
+        write_figures(run, sc, figdir, which, prefix=f"{tag}_")
+        ev = " ".join(run.event_string())
+        who = "Gc under M" if sup else "G alone"
+        out.append(f"\n### {scene}, {who}: {run.trace.outcome} at {run.trace.t[-1]:.0f} s"
+                   f"\n\nEvents: `{ev}`\n\n")
+        out += [f"![{scene} {w}](figures/{tag}_{w}.png)\n" for w in which]
+    return "".join(out)
 
 
 def main() -> int:
@@ -208,8 +317,10 @@ def main() -> int:
         plt.close(fig)
         out.append(f"\n![{name} control surface](figures/fuzzy_{name}.png)\n")
     out.append(guards_section())
+    out.append(paper_section())
+    out.append(results_section())
     (ROOT / "docs" / "simulator.md").write_text("".join(out))
-    print("wrote docs/simulator.md and docs/figures/fuzzy_*.png")
+    print("wrote docs/simulator.md and docs/figures/*.png")
     return 0
 
 
