@@ -216,7 +216,12 @@ def list_command(args: argparse.Namespace) -> int:
         runs = " + G alone" if "unsupervised" in r["expect"] else ""
         sys.stdout.write(f"{r['name'].ljust(w)}  {r['description']} "
                          f"[{r['duration']:.0f} s, Gc+M{runs}]\n")
-    sys.stdout.write(f"{len(rows)} scenarios in {SCENARIO_DIR}\n")
+    where = SCENARIO_DIR
+    try:
+        where = SCENARIO_DIR.relative_to(Path.cwd())
+    except ValueError:
+        pass  # outside the working folder: the absolute path
+    sys.stdout.write(f"{len(rows)} scenarios in {where}/\n")
     return 0
 
 

@@ -111,4 +111,5 @@ def test_scenarios_list(capsys):
     assert main(["scenarios", "list"]) == 0
     out = capsys.readouterr().out
     assert "paper_semi_closed" in out and "Gc+M + G alone" in out
-    assert out.rstrip().endswith(f"{len(scenario_names())} scenarios in {SCENARIO_DIR}")
+    assert f"{len(scenario_names())} scenarios in " in out.splitlines()[-1]
+    assert out.rstrip().endswith("sim/scenarios/")
