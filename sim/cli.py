@@ -9,6 +9,7 @@ Exit codes follow des-auv's: 0 the run met the scene's expected outcome, 1 it mi
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import sys
 import time
@@ -216,11 +217,9 @@ def list_command(args: argparse.Namespace) -> int:
         runs = " + G alone" if "unsupervised" in r["expect"] else ""
         sys.stdout.write(f"{r['name'].ljust(w)}  {r['description']} "
                          f"[{r['duration']:.0f} s, Gc+M{runs}]\n")
-    where = SCENARIO_DIR
-    try:
+    where = SCENARIO_DIR  # outside the working folder: the absolute path
+    with contextlib.suppress(ValueError):
         where = SCENARIO_DIR.relative_to(Path.cwd())
-    except ValueError:
-        pass  # outside the working folder: the absolute path
     sys.stdout.write(f"{len(rows)} scenarios in {where}/\n")
     return 0
 
