@@ -166,8 +166,9 @@ def _behaviour_run(args: argparse.Namespace, sc: Any, duration: float) -> int:
             raise UsageError(f"--behaviour: unknown behaviour {name!r} (known: "
                              f"{', '.join(BEHAVIOURS)})")
     tr = simulate(sc, schedule, duration, seed=args.seed, mode=args.mode)
-    clear = min(sc.world.clearance(x, y, z) for x, y, z in
-                zip(tr.x[::4], tr.y[::4], tr.depth[::4], strict=True))
+    from .metrics import clearances
+
+    clear = float(clearances(sc, tr.x[::4], tr.y[::4], tr.depth[::4]).min())
     metrics = {
         "scenario": sc.name, "behaviour": spec, "outcome": tr.outcome,
         "time": float(tr.t[-1]),

@@ -116,9 +116,6 @@ class AutomatonRun:
     def event_string(self) -> list[str]:
         return [e.event for e in self.plant_log]
 
-    def plant_states(self) -> list[str]:
-        return self.trace.state
-
 
 class AutomatonDriver:
     """A :class:`sim.run.Driver` that executes G, or the closed loop M/Gc."""

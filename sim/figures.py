@@ -41,7 +41,7 @@ def _plt() -> Any:
     return plt
 
 
-def _obstacles(ax: Any, sc: Scenario) -> None:
+def draw_obstacles(ax: Any, sc: Scenario) -> None:
     from matplotlib.patches import Circle
 
     from .world import Cylinder, Prism
@@ -55,9 +55,20 @@ def _obstacles(ax: Any, sc: Scenario) -> None:
             ax.add_patch(Circle((ob.cx, ob.cy), ob.radius, color=shade))
 
 
+def _plan_view(ax: Any, sc: Scenario) -> None:
+    """The horizontal projection's frame: the scene's bounds, metres east and north."""
+    x0, x1, y0, y1 = sc.world.bounds
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+    ax.set_aspect("equal")
+    ax.set_xlabel("East (m)")
+    ax.set_ylabel("North (m)")
+    ax.legend(loc="best", fontsize=7)
+
+
 def track(run: AutomatonRun, sc: Scenario, ax: Any) -> None:
     tr = run.trace
-    _obstacles(ax, sc)
+    draw_obstacles(ax, sc)
     px, py = zip(*sc.path, strict=True)
     ax.plot(px, py, "r-", lw=1.2, label="desired path A→B")
     for k, p in enumerate(run.plans):
@@ -75,13 +86,7 @@ def track(run: AutomatonRun, sc: Scenario, ax: Any) -> None:
     ax.annotate("A", (px[0], py[0]), textcoords="offset points", xytext=(-12, -12))
     ax.plot(*sc.goal[:2], "r*", ms=10)
     ax.annotate("B", sc.goal[:2], textcoords="offset points", xytext=(6, -12))
-    x0, x1, y0, y1 = sc.world.bounds
-    ax.set_xlim(x0, x1)
-    ax.set_ylim(y0, y1)
-    ax.set_aspect("equal")
-    ax.set_xlabel("East (m)")
-    ax.set_ylabel("North (m)")
-    ax.legend(loc="best", fontsize=7)
+    _plan_view(ax, sc)
     who = "Gc under M" if run.supervised else "G alone"
     ax.set_title(f"{sc.name} — {who}: {tr.outcome} at {tr.t[-1]:.0f} s", fontsize=9)
 
@@ -135,13 +140,7 @@ def grid(run: AutomatonRun, sc: Scenario, ax: Any) -> None:
             ax.plot(*p["start"], "mo", ms=4)
     ax.plot(run.trace.x, run.trace.y, "b-", lw=0.6, alpha=0.6, label="trajectory")
     ax.plot(*sc.goal[:2], "r*", ms=10)
-    x0, x1, y0, y1 = sc.world.bounds
-    ax.set_xlim(x0, x1)
-    ax.set_ylim(y0, y1)
-    ax.set_aspect("equal")
-    ax.set_xlabel("East (m)")
-    ax.set_ylabel("North (m)")
-    ax.legend(loc="best", fontsize=7)
+    _plan_view(ax, sc)
     n = len(run.plans)
     ax.set_title(f"{sc.name}: online detected obstacle cells, {n} planned path"
                  f"{'' if n == 1 else 's'}", fontsize=9)

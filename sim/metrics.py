@@ -26,7 +26,7 @@ from .planner import OccupancyGrid, plan
 from .scenario import Scenario
 
 __all__ = ["run_metrics", "check_expectation", "max_repeats", "time_trapped",
-           "reference_path", "LIVELOCK"]
+           "reference_path", "clearances", "LIVELOCK"]
 
 LIVELOCK = ("s12", "s24", "s41")
 SAMPLE = 2  # metrics look at every second control step (1 s)
@@ -63,7 +63,7 @@ def time_trapped(times: Sequence[float], events: Sequence[str], end: float,
     return total
 
 
-def _clearances(sc: Scenario, x: np.ndarray, y: np.ndarray, z: np.ndarray,
+def clearances(sc: Scenario, x: np.ndarray, y: np.ndarray, z: np.ndarray,
                 rays: int = 24) -> np.ndarray:
     """Horizontal distance to the nearest obstacle at each point (a ring of rays)."""
     if not sc.world.obstacles:
@@ -132,7 +132,7 @@ def run_metrics(run: AutomatonRun, sc: Scenario) -> dict[str, Any]:
     ev = [e.event for e in run.plant_log]
     times = [e.time for e in run.plant_log]
     end = float(tr.t[-1])
-    clear = _clearances(sc, x, y, z)
+    clear = clearances(sc, x, y, z)
     return {
         "scenario": sc.name,
         "supervised": run.supervised,

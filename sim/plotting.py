@@ -7,8 +7,6 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
 if TYPE_CHECKING:
     from .run import Trace
     from .scenario import Scenario
@@ -26,19 +24,12 @@ def plot_trace(trace: Trace, path: str | Path | None = None,
         from des_auv.errors import DesError
 
         raise DesError("plots need matplotlib: pip install 'des-auv[plots]'") from None
-    from .world import Cylinder, Prism
+    from .figures import draw_obstacles
 
     fig, axes = plt.subplots(3, 1, figsize=(8, 9))
     ax = axes[0]
     if scenario is not None:
-        for ob in scenario.world.obstacles:
-            if isinstance(ob, Prism):
-                v = np.vstack([ob.xy, ob.xy[:1]])
-                ax.fill(v[:, 0], v[:, 1], color="#7fbf7f", alpha=0.7)
-            elif isinstance(ob, Cylinder):
-                from matplotlib.patches import Circle
-
-                ax.add_patch(Circle((ob.cx, ob.cy), ob.radius, color="#7fbf7f"))
+        draw_obstacles(ax, scenario)
         px, py = zip(*scenario.path, strict=True)
         ax.plot(px, py, "r--", lw=1, label="desired path")
         ax.plot(*scenario.goal[:2], "r*", ms=10, label="goal")
