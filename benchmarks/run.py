@@ -194,7 +194,7 @@ def bench_fuzzy(n: int) -> dict[str, Any]:
     controllers, same inputs, in the same run."""
     import numpy as np
 
-    from sim.fuzzy import load_controllers
+    from sim.control.fuzzy import load_controllers
     from tests.sim.skfuzzy_oracle import skfuzzy_eval, to_skfuzzy
 
     rows = []
@@ -223,8 +223,8 @@ def bench_fuzzy(n: int) -> dict[str, Any]:
 def bench_sim() -> dict[str, Any]:
     """Issue 5: a 1,250 s simulated run — 2,500 control steps, five sonars cast and fuzzy
     inference every step — against real time."""
-    from sim.run import simulate
-    from sim.scenario import SCENARIO_DIR, load_scenario
+    from sim.control.loop import simulate
+    from sim.experiment.scenario import SCENARIO_DIR, load_scenario
 
     sc = load_scenario(SCENARIO_DIR / "paper_two_cubes.yaml")
     rows = []
@@ -245,8 +245,8 @@ def bench_closed_loop() -> dict[str, Any]:
     """Issue 6: the paper's two scenes in closed loop — sonars, guards, the runtime
     automaton (G, or the verified M/Gc), the online grid and the planner every step —
     against real time (best of three)."""
-    from sim.closed_loop import run_closed_loop
-    from sim.scenario import SCENARIO_DIR, load_scenario
+    from sim.experiment.scenario import SCENARIO_DIR, load_scenario
+    from sim.supervision.closed_loop import run_closed_loop
 
     rows = []
     for scene in ("paper_two_cubes", "paper_semi_closed"):
@@ -267,8 +267,8 @@ def bench_closed_loop() -> dict[str, Any]:
 def bench_library(jobs: int = 2) -> dict[str, Any]:
     """Issue 6: the whole scenario library (every scene under Gc+M, and G alone where a
     scene expects something of it) with two worker processes, wall clock."""
-    from sim.scenario import scenario_names
-    from sim.suite import run_suite
+    from sim.experiment.scenario import scenario_names
+    from sim.experiment.suite import run_suite
 
     names = scenario_names()
     t = time.perf_counter()

@@ -1,13 +1,15 @@
 """des-auv: a formal discrete-event-systems toolkit for the behaviour-switching logic of
 an under-actuated AUV (Xu & Feng, OCEANS 2009).
 
-Quick tour::
+Quick tour:
 
-    import des_auv
-    G = des_auv.load("specs/G.yaml")
-    report = des_auv.check(G)
-    report.ok                       # False: G has the livelock (Σ12 Σ24 Σ41)^ω
-    des_auv.trim(G)                 # an Automaton
+>>> import des_auv
+>>> G = des_auv.load("G")           # the paper's G, packaged (or a path: specs/G.yaml)
+>>> report = des_auv.check(G)
+>>> report.ok                       # G has the livelock (Σ12 Σ24 Σ41)^ω
+False
+>>> des_auv.trim(G)
+<Automaton 'G': 8 states, 19 events, 19 transitions>
 """
 
 from __future__ import annotations
@@ -22,8 +24,14 @@ from .algorithms.control import (
     supcon,
     synthesize,
 )
-from .algorithms.cycles import elementary_cycles, livelocks, strongly_connected_components
-from .algorithms.language import language_equal, language_included, minimize, project
+from .algorithms.cycles import (
+    condensation,
+    elementary_cycles,
+    livelocks,
+    simple_cycles,
+    strongly_connected_components,
+)
+from .algorithms.language import determinize, language_equal, language_included, minimize, project
 from .algorithms.reach import (
     accessible,
     blocking_states,
@@ -32,16 +40,23 @@ from .algorithms.reach import (
     is_trim,
     trim,
 )
-from .automaton import Automaton, Event, Progress, State
+from .automaton import Automaton, Event, NondeterminismError, Progress, State
 from .check import CheckReport, check
 from .errors import DesError, SpecError, UsageError, ValidationError
-from .io import load, save
+from .io import load, load_components, save
+from .resources import load_packaged
 from .supervisor import SupervisorSpec, closed_loop, load_supervisor
 from .verify import VerifyReport, verify
 
 __all__ = [
     "Automaton",
     "CheckReport",
+    "NondeterminismError",
+    "condensation",
+    "determinize",
+    "load_components",
+    "load_packaged",
+    "simple_cycles",
     "DesError",
     "Event",
     "Progress",

@@ -9,7 +9,12 @@ transition relation is three parallel numpy arrays ``src``, ``ev``, ``dst`` sort
 by ``(src, ev)`` with a CSR row pointer ``indptr`` (transitions of state ``q`` are
 ``indptr[q]:indptr[q+1]``).  Every algorithm in :mod:`des_auv.algorithms` runs on
 that integer form.  Validation happens once, in the constructor; every operation
-returns a new value.
+returns a new value.  Data derived from the value (the reachable mask, a BFS tree, the
+reverse CSR …) is kept in named slots of :class:`Derived`, filled on first use.
+
+An automaton may have no initial state (``initial_index == -1``): its languages are
+empty.  The *empty automaton* (no states at all) is what trim and synthesis give when
+nothing is left.
 """
 
 from __future__ import annotations
@@ -22,9 +27,11 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from .errors import ValidationError
+from .errors import DesError, ValidationError
+from .limits import MAX_NAME_LENGTH
 
-__all__ = ["Automaton", "Event", "State", "Progress", "LazyNames"]
+__all__ = ["Automaton", "Event", "State", "Progress", "LazyNames", "Derived", "csr_indptr",
+           "counting_sort", "NondeterminismError", "require_deterministic", "nondeterminism"]
 
 IntArray = npt.NDArray[np.int32]
 BoolArray = npt.NDArray[np.bool_]
@@ -79,8 +86,29 @@ def _readonly(a: np.ndarray[Any, Any]) -> np.ndarray[Any, Any]:
     return a
 
 
+class Derived:
+    """Data derived from an automaton once and kept with it.
+
+    The value is immutable, so derived data never goes stale; each slot is filled by the
+    one function that owns it (named in the comment) and read through that function.
+    """
+
+    __slots__ = ("state_index", "event_index", "reverse_csr", "forward_graph",
+                 "reachable", "coreachable", "bfs_tree", "delta")
+
+    def __init__(self) -> None:
+        self.state_index: dict[str, int] | None = None  # Automaton.state_index
+        self.event_index: dict[str, int] | None = None  # Automaton.event_index
+        self.reverse_csr: tuple[npt.NDArray[np.int64], IntArray] | None = None  # reverse_csr
+        self.forward_graph: Any = None  # algorithms._graph.forward_graph
+        self.reachable: BoolArray | None = None  # algorithms.reach.reachable_mask
+        self.coreachable: BoolArray | None = None  # algorithms.reach.coreachable_mask
+        self.bfs_tree: Any = None  # algorithms.reach.shortest_paths
+        self.delta: Any = None  # Automaton.delta_table
+
+
 class Automaton:
-    """A deterministic automaton with one initial state.
+    """A finite automaton (generator): deterministic unless declared otherwise.
 
     Build it from names::
 
@@ -88,10 +116,29 @@ class Automaton:
                   transitions=[("idle", "a", "busy"), ("busy", "b", "idle")],
                   initial="idle", marked=["idle"])
 
-    or from integer arrays with :meth:`from_arrays` (what algorithms and fast loaders
-    use).  Either way it is validated: duplicate names, unknown states or events,
-    nondeterminism and duplicate transitions raise :class:`ValidationError` naming the
-    culprit.
+    or from integer arrays with :meth:`from_arrays` (what fast loaders use).  Either way
+    it is validated: duplicate names, unknown states or events, nondeterminism and
+    duplicate transitions raise :class:`ValidationError` naming the culprit.
+
+    ``initial=None`` (no initial state) gives an automaton whose languages are empty;
+    :meth:`empty` is the automaton with no states at all — what trim and synthesis
+    return when nothing is left (as libFAUDES and TCT do).  ``deterministic=False``
+    admits several transitions on one event from one state and several initial states
+    (``initial`` a list), as libFAUDES's generators may have: graph analyses (reach,
+    trim, blocking, SCCs, livelocks, projection) take such automata; operations that
+    need a deterministic one (composition, synthesis, minimisation, language
+    comparison) refuse them with :class:`NondeterminismError` — determinise first
+    (:func:`des_auv.determinize`).
+
+    >>> m = Automaton(["idle", "busy"], [Event("a", controllable=True), "b"],
+    ...               [("idle", "a", "busy"), ("busy", "b", "idle")], "idle", ["idle"],
+    ...               name="machine")
+    >>> m
+    <Automaton 'machine': 2 states, 2 events, 2 transitions>
+    >>> m.run(["a", "b"]) == m.state_index("idle")
+    True
+    >>> sorted(m.controllable)
+    ['a']
     """
 
     __slots__ = (
@@ -103,13 +150,15 @@ class Automaton:
         "ev",
         "dst",
         "indptr",
-        "initial_index",
+        "initial_states",
+        "_initial",
+        "deterministic",
         "marked_mask",
         "controllable_mask",
         "observable_mask",
         "progress",
         "meta",
-        "_cache",
+        "derived",
     )
 
     name: str
@@ -120,25 +169,28 @@ class Automaton:
     ev: IntArray
     dst: IntArray
     indptr: npt.NDArray[np.int64]
-    initial_index: int
+    initial_states: IntArray  # sorted; at most one when deterministic
+    _initial: int  # the initial state, -1 for none, -2 for several
+    deterministic: bool
     marked_mask: BoolArray
     controllable_mask: BoolArray
     observable_mask: BoolArray
     progress: Progress | None
     meta: Mapping[str, Any]
-    _cache: dict[str, Any]
+    derived: Derived
 
     def __init__(
         self,
         states: Iterable[str | State],
         events: Iterable[str | Event],
         transitions: Iterable[Sequence[str]],
-        initial: str,
+        initial: str | Sequence[str] | None,
         marked: Iterable[str] = (),
         *,
         name: str = "",
         progress: Progress | None = None,
         meta: Mapping[str, Any] | None = None,
+        deterministic: bool = True,
     ) -> None:
         state_objs = [s if isinstance(s, State) else State(str(s)) for s in states]
         event_objs = [e if isinstance(e, Event) else Event(str(e)) for e in events]
@@ -168,28 +220,29 @@ class Automaton:
                         i,
                     )
             src[i], ev[i], dst[i] = sidx[s], eidx[e], sidx[d]
-        if initial not in sidx:
-            raise ValidationError(f"initial state {initial!r} is not a declared state", "initial")
+        inits = [] if initial is None else [initial] if isinstance(initial, str) \
+            else list(initial)
+        for nm in inits:
+            if nm not in sidx:
+                raise ValidationError(f"initial state {nm!r} is not a declared state",
+                                      "initial")
+        if deterministic and len(inits) > 1:
+            raise ValidationError(f"{len(inits)} initial states {inits} (exactly one is "
+                                  f"allowed in a deterministic automaton)", "initial")
         marked_mask = np.zeros(len(names), dtype=bool)
         for i, m in enumerate(marked):
             if m not in sidx:
                 raise ValidationError(f"marked state {m!r} is not a declared state", "marked", i)
             marked_mask[sidx[m]] = True
         labels = [s.label for s in state_objs]
-        self._init_arrays(
-            name=name,
-            state_names=tuple(names),
-            state_labels=tuple(labels) if any(lb is not None for lb in labels) else None,
-            events=tuple(event_objs),
-            src=src,
-            ev=ev,
-            dst=dst,
-            initial=sidx[initial],
-            marked_mask=marked_mask,
-            progress=progress,
-            meta=meta,
-            state_index=sidx,
-        )
+        src, ev, dst, det = _sort_and_check(src, ev, dst, names, event_objs, deterministic)
+        _check_progress(progress, event_objs, sidx)
+        init_arr = np.unique(np.array([sidx[nm] for nm in inits], dtype=np.int32))
+        self._assign(name, tuple(names),
+                     tuple(labels) if any(lb is not None for lb in labels) else None,
+                     tuple(event_objs), src, ev, dst, init_arr, det and init_arr.size <= 1,
+                     marked_mask, progress, meta)
+        self.derived.state_index = sidx
 
     # ------------------------------------------------------------------ construction
     @classmethod
@@ -200,105 +253,96 @@ class Automaton:
         src: npt.ArrayLike,
         ev: npt.ArrayLike,
         dst: npt.ArrayLike,
-        initial: int,
+        initial: int | Sequence[int] | npt.NDArray[np.integer] | None,
         marked: npt.ArrayLike,
         *,
         name: str = "",
         state_labels: Sequence[str | None] | None = None,
         progress: Progress | None = None,
         meta: Mapping[str, Any] | None = None,
-        check_names: bool = True,
-        trusted: bool = False,
+        deterministic: bool = True,
     ) -> Automaton:
-        """Build from integer arrays; ``marked`` is a boolean mask or an index array.
-
-        ``check_names=False`` skips the duplicate-name check, for algorithms whose
-        output names are unique by construction.  ``trusted=True`` also skips the
-        transition checks: for algorithms whose output is sorted by (source, event),
-        deterministic and in range by construction, with arrays nobody else holds.
-        """
-        self = cls.__new__(cls)
+        """Build from integer arrays, validated; ``marked`` is a boolean mask or an index
+        array; ``initial`` an index (or several, when not deterministic), or None (or -1)
+        for no initial state."""
         n = len(state_names)
-        m = np.asarray(marked)
-        if m.dtype == bool:
-            if m.shape != (n,):
-                raise ValidationError("marked mask has the wrong length", "marked")
-            marked_mask = m.copy()
-        else:
-            marked_mask = np.zeros(n, dtype=bool)
-            if m.size and (m.min() < 0 or m.max() >= n):
-                raise ValidationError("marked state index out of range", "marked")
-            marked_mask[m.astype(np.int64)] = True
+        init = _initial_array(initial, n)
+        if deterministic and init.size > 1:
+            raise ValidationError(f"{init.size} initial states (exactly one is allowed in a "
+                                  f"deterministic automaton)", "initial")
         names = state_names if isinstance(state_names, (tuple, LazyNames)) else tuple(state_names)
-        sidx = _index_names(names, "state") if check_names else None
-        _index_names([e.name for e in events], "event", list(events))
-        self._init_arrays(
-            name=name,
-            state_names=names,
-            state_labels=(None if state_labels is None else state_labels
-                          if isinstance(state_labels, (tuple, LazyNames)) else tuple(state_labels)),
-            events=tuple(events),
-            src=np.asarray(src, dtype=np.int32),
-            ev=np.asarray(ev, dtype=np.int32),
-            dst=np.asarray(dst, dtype=np.int32),
-            initial=int(initial),
-            marked_mask=marked_mask,
-            progress=progress,
-            meta=meta,
-            state_index=sidx,
-            trusted=trusted,
-        )
-        return self
-
-    def _init_arrays(
-        self,
-        *,
-        name: str,
-        state_names: Sequence[str],
-        state_labels: Sequence[str | None] | None,
-        events: tuple[Event, ...],
-        src: IntArray,
-        ev: IntArray,
-        dst: IntArray,
-        initial: int,
-        marked_mask: BoolArray,
-        progress: Progress | None,
-        meta: Mapping[str, Any] | None,
-        state_index: dict[str, int] | None,
-        trusted: bool = False,
-    ) -> None:
-        n, k = len(state_names), len(events)
-        if n == 0:
-            raise ValidationError("an automaton needs at least one state (its initial state)",
-                                  "initial")
-        if not 0 <= initial < n:
-            raise ValidationError("initial state index out of range", "initial")
-        if state_labels is not None and len(state_labels) != n:
-            raise ValidationError("state labels and state names differ in length", "state")
-        if not (src.shape == ev.shape == dst.shape and src.ndim == 1):
+        sidx = _index_names(names, "state")
+        evs = tuple(events)
+        _index_names([e.name for e in evs], "event", list(evs))
+        s, e, d = (np.asarray(a, dtype=np.int64) for a in (src, ev, dst))
+        if not (s.shape == e.shape == d.shape and s.ndim == 1):
             raise ValidationError("transition arrays differ in shape", "transition")
-        for arr, bound, what in (() if trusted else
-                                 ((src, n, "source state"), (dst, n, "target state"),
-                                  (ev, k, "event"))):
+        for arr, bound, what in ((s, n, "source state"), (d, n, "target state"),
+                                 (e, len(evs), "event")):
             if arr.size and (int(arr.min()) < 0 or int(arr.max()) >= bound):
                 bad = int(np.flatnonzero((arr < 0) | (arr >= bound))[0])
                 raise ValidationError(f"transition {bad + 1} has an out-of-range {what} index",
                                       "transition", bad)
-        if not trusted:
-            src, ev, dst = _sort_and_check(src, ev, dst, state_names, events)
-        if progress is not None:
-            eset = {e.name for e in events}
-            sset = state_index if state_index is not None else set(state_names)
-            for i, pe in enumerate(sorted(progress.events)):
-                if pe not in eset:
-                    raise ValidationError(f"progress event {pe!r} is not a declared event",
-                                          "progress", i)
-            for i, ps in enumerate(sorted(progress.states)):
-                if ps not in sset:
-                    raise ValidationError(f"progress state {ps!r} is not a declared state",
-                                          "progress", i)
-        indptr = np.zeros(n + 1, dtype=np.int64)
-        np.cumsum(np.bincount(src, minlength=n), out=indptr[1:])
+        s32, e32, d32, det = _sort_and_check(s.astype(np.int32), e.astype(np.int32),
+                                             d.astype(np.int32), names, evs, deterministic)
+        _check_progress(progress, evs, sidx)
+        labels = _labels(state_labels, n)
+        self = cls.__new__(cls)
+        self._assign(name, names, labels, evs, s32, e32, d32, init, det and init.size <= 1,
+                     _marked(marked, n), progress, meta)
+        self.derived.state_index = sidx
+        return self
+
+    @classmethod
+    def trusted(
+        cls,
+        state_names: Sequence[str],
+        events: Sequence[Event],
+        src: npt.ArrayLike,
+        ev: npt.ArrayLike,
+        dst: npt.ArrayLike,
+        initial: int | Sequence[int] | npt.NDArray[np.integer] | None,
+        marked: npt.ArrayLike,
+        *,
+        name: str = "",
+        state_labels: Sequence[str | None] | None = None,
+        progress: Progress | None = None,
+        meta: Mapping[str, Any] | None = None,
+        deterministic: bool = True,
+    ) -> Automaton:
+        """Build from arrays that are valid by construction: the output of an algorithm,
+        sorted by (source, event, target), in range, with unique names, held by nobody
+        else, and deterministic unless said otherwise.  Nothing but the shapes is checked
+        — use :meth:`from_arrays` for anything read or given."""
+        n = len(state_names)
+        s, e, d = (np.asarray(a, dtype=np.int32) for a in (src, ev, dst))
+        init = _initial_array(initial, n)
+        if not (s.shape == e.shape == d.shape and s.ndim == 1):
+            raise ValidationError("inconsistent arrays for a trusted automaton", "transition")
+        names = state_names if isinstance(state_names, (tuple, LazyNames)) else tuple(state_names)
+        self = cls.__new__(cls)
+        self._assign(name, names, _labels(state_labels, n), tuple(events), s, e, d, init,
+                     deterministic and init.size <= 1, _marked(marked, n), progress, meta)
+        return self
+
+    @classmethod
+    def empty(cls, events: Sequence[Event] = (), name: str = "",
+              meta: Mapping[str, Any] | None = None) -> Automaton:
+        """The automaton with no states: its generated and marked languages are empty.
+
+        >>> Automaton.empty(name="nothing")
+        <Automaton 'nothing': 0 states, 0 events, 0 transitions>
+        """
+        z = np.empty(0, dtype=np.int32)
+        return cls.trusted((), tuple(events), z, z, z, None, np.zeros(0, dtype=bool),
+                           name=name, meta=meta)
+
+    def _assign(self, name: str, state_names: Sequence[str],
+                state_labels: Sequence[str | None] | None, events: tuple[Event, ...],
+                src: IntArray, ev: IntArray, dst: IntArray, initial: IntArray,
+                deterministic: bool, marked_mask: BoolArray, progress: Progress | None,
+                meta: Mapping[str, Any] | None) -> None:
+        n = len(state_names)
         set_ = object.__setattr__
         set_(self, "name", name)
         set_(self, "_state_names", state_names)
@@ -307,8 +351,11 @@ class Automaton:
         set_(self, "src", _readonly(src))
         set_(self, "ev", _readonly(ev))
         set_(self, "dst", _readonly(dst))
-        set_(self, "indptr", _readonly(indptr))
-        set_(self, "initial_index", initial)
+        set_(self, "indptr", _readonly(csr_indptr(src, n)))
+        set_(self, "initial_states", _readonly(initial))
+        set_(self, "_initial", int(initial[0]) if initial.size == 1 else -1 if initial.size == 0
+             else -2)
+        set_(self, "deterministic", bool(deterministic))
         set_(self, "marked_mask", _readonly(marked_mask.astype(bool, copy=False)))
         set_(self, "controllable_mask",
              _readonly(np.array([e.controllable for e in events], dtype=bool)))
@@ -316,7 +363,7 @@ class Automaton:
              _readonly(np.array([e.observable for e in events], dtype=bool)))
         set_(self, "progress", progress)
         set_(self, "meta", MappingProxyType(dict(meta or {})))
-        set_(self, "_cache", {} if state_index is None else {"state_index": state_index})
+        set_(self, "derived", Derived())
 
     def __setattr__(self, key: str, value: object) -> None:
         raise AttributeError("Automaton is immutable; build a new one instead")
@@ -336,6 +383,21 @@ class Automaton:
     @property
     def n_transitions(self) -> int:
         return int(self.src.size)
+
+    @property
+    def is_empty(self) -> bool:
+        """No initial state: the generated (and so the marked) language is empty."""
+        return self.initial_states.size == 0
+
+    @property
+    def initial_index(self) -> int:
+        """The initial state's index; -1 when there is none.  An automaton with several
+        initial states has no single one: NondeterminismError."""
+        if self._initial == -2:
+            raise NondeterminismError(
+                f"{self.name or 'the automaton'} has {self.initial_states.size} initial "
+                f"states; this needs a deterministic automaton (determinise it first)")
+        return self._initial
 
     # ------------------------------------------------------------------ names at the edge
     @property
@@ -366,8 +428,16 @@ class Automaton:
                 zip(self.src.tolist(), self.ev.tolist(), self.dst.tolist(), strict=True)]
 
     @property
-    def initial(self) -> str:
-        return self._state_names[self.initial_index]
+    def initial(self) -> str | None:
+        """The initial state's name (None when there is none; NondeterminismError when
+        there are several — see :attr:`initial_names`)."""
+        i = self.initial_index
+        return None if i < 0 else self._state_names[i]
+
+    @property
+    def initial_names(self) -> list[str]:
+        """Every initial state's name (none, one, or — when nondeterministic — several)."""
+        return [self._state_names[i] for i in self.initial_states.tolist()]
 
     @property
     def marked(self) -> frozenset[str]:
@@ -384,10 +454,10 @@ class Automaton:
 
     def state_index(self, name: str) -> int:
         """Index of the state called ``name`` (KeyError if there is none)."""
-        table = self._cache.get("state_index")
+        table = self.derived.state_index
         if table is None:
             table = {s: i for i, s in enumerate(self._state_names)}
-            self._cache["state_index"] = table
+            self.derived.state_index = table
         return int(table[name])
 
     def has_state(self, name: str) -> bool:
@@ -399,10 +469,10 @@ class Automaton:
 
     def event_index(self, name: str) -> int:
         """Index of the event called ``name`` (KeyError if there is none)."""
-        table = self._cache.get("event_index")
+        table = self.derived.event_index
         if table is None:
             table = {e.name: i for i, e in enumerate(self._events)}
-            self._cache["event_index"] = table
+            self.derived.event_index = table
         return int(table[name])
 
     def event(self, name: str) -> Event:
@@ -419,7 +489,8 @@ class Automaton:
         return list(zip(self.ev[a:b].tolist(), self.dst[a:b].tolist(), strict=True))
 
     def step(self, state: int, event: int) -> int | None:
-        """δ(state, event) or None where undefined (binary search in the state's row)."""
+        """δ(state, event) or None where undefined (binary search in the state's row);
+        for a nondeterministic automaton, the first target (see :meth:`successors`)."""
         a, b = int(self.indptr[state]), int(self.indptr[state + 1])
         row = self.ev[a:b]
         j = int(np.searchsorted(row, event))
@@ -428,55 +499,60 @@ class Automaton:
         return None
 
     def run(self, events: Iterable[str]) -> int | None:
-        """The state reached from the initial state by a string of event names, or None."""
-        q: int | None = self.initial_index
+        """The state reached from the initial state by a string of event names, or None
+        (deterministic automata)."""
+        require_deterministic(self, "run a string")
+        q: int | None = self.initial_index if self.initial_index >= 0 else None
         for name in events:
+            if q is None:
+                return None
             try:
                 e = self.event_index(name)
             except KeyError:
                 return None
-            q = self.step(q, e) if q is not None else None
-            if q is None:
-                return None
+            q = self.step(q, e)
         return q
 
     def reverse_csr(self) -> tuple[npt.NDArray[np.int64], IntArray]:
         """(indptr, transition ids) of the transitions grouped by target state (cached)."""
-        cached = self._cache.get("reverse_csr")
+        cached = self.derived.reverse_csr
         if cached is None:
-            # A counting sort by target: scipy's CSR -> CSC conversion, in C and stable.
-            import scipy.sparse as sp
-
-            n, m = self.n_states, self.n_transitions
-            ids = np.arange(1, m + 1, dtype=np.int64)  # +1: explicit zeros would be dropped
-            csc = sp.csr_matrix((ids, self.dst, self.indptr), shape=(n, n)).tocsc()
-            order = (csc.data - 1).astype(np.int32)
-            rptr = csc.indptr.astype(np.int64)
-            cached = (_readonly(rptr), _readonly(order))
-            self._cache["reverse_csr"] = cached
+            order = counting_sort(self.dst, self.n_states)
+            cached = (_readonly(csr_indptr(self.dst, self.n_states)), _readonly(order))
+            self.derived.reverse_csr = cached
         return cached
+
+    def delta_table(self) -> npt.NDArray[np.int32]:
+        """The dense transition table δ as an (n, |Σ|) array, -1 where undefined (cached;
+        for the small automata — components, specifications — that compositions index).
+        Needs a deterministic automaton."""
+        cached = self.derived.delta
+        if cached is None:
+            require_deterministic(self, "tabulate δ")
+            cached = np.full((self.n_states, max(self.n_events, 1)), -1, dtype=np.int32)
+            cached[self.src, self.ev] = self.dst
+            self.derived.delta = _readonly(cached)
+        return cached  # type: ignore[no-any-return]
 
     # ------------------------------------------------------------------ derived values
     def with_changes(self, **changes: Any) -> Automaton:
-        """A copy with ``name``, ``progress``, ``meta`` or ``events`` replaced."""
+        """A copy with ``name``, ``progress``, ``meta`` or ``events`` replaced (events
+        keep their names and order; their attributes may change)."""
         allowed = {"name", "progress", "meta", "events"}
         bad = set(changes) - allowed
         if bad:
             raise TypeError(f"with_changes() cannot change {sorted(bad)}")
-        return Automaton.from_arrays(
-            self._state_names,
-            changes.get("events", self._events),
-            self.src,
-            self.ev,
-            self.dst,
-            self.initial_index,
-            self.marked_mask,
-            name=changes.get("name", self.name),
-            state_labels=self._state_labels,
-            progress=changes.get("progress", self.progress),
-            meta=changes.get("meta", self.meta),
-            check_names=False,
-        )
+        events = tuple(changes.get("events", self._events))
+        if [e.name for e in events] != list(self.events):
+            raise ValueError("with_changes(events=…) must keep the events' names and order")
+        progress = changes.get("progress", self.progress)
+        if "progress" in changes:
+            _check_progress(progress, events, {s: i for i, s in enumerate(self._state_names)})
+        return Automaton.trusted(
+            self._state_names, events, self.src, self.ev, self.dst, self.initial_states,
+            self.marked_mask, name=changes.get("name", self.name),
+            state_labels=self._state_labels, progress=progress,
+            meta=changes.get("meta", self.meta), deterministic=self.deterministic)
 
     def __eq__(self, other: object) -> bool:
         """Structural equality: same names, attributes, transitions, marking, progress."""
@@ -487,7 +563,8 @@ class Automaton:
             and self._state_names == other._state_names
             and self.state_labels == other.state_labels
             and self._events == other._events
-            and self.initial_index == other.initial_index
+            and np.array_equal(self.initial_states, other.initial_states)
+            and self.deterministic == other.deterministic
             and np.array_equal(self.marked_mask, other.marked_mask)
             and np.array_equal(self.src, other.src)
             and np.array_equal(self.ev, other.ev)
@@ -500,17 +577,124 @@ class Automaton:
 
     def __repr__(self) -> str:
         nm = f" {self.name!r}" if self.name else ""
+        nd = "" if self.deterministic else ", nondeterministic"
         return (f"<Automaton{nm}: {self.n_states} states, {self.n_events} events, "
-                f"{self.n_transitions} transitions>")
+                f"{self.n_transitions} transitions{nd}>")
+
+
+class NondeterminismError(DesError):
+    """An operation that needs a deterministic automaton was given a nondeterministic one."""
+
+
+def nondeterminism(aut: Automaton) -> str:
+    """Where an automaton is nondeterministic, in words ("" when it is deterministic)."""
+    if aut.initial_states.size > 1:
+        names = aut.initial_names
+        more = ", …" if len(names) > 3 else ""
+        return f"{len(names)} initial states ({', '.join(names[:3])}{more})"
+    if aut.n_transitions > 1:
+        key = aut.src.astype(np.int64) * max(aut.n_events, 1) + aut.ev
+        same = np.flatnonzero(key[1:] == key[:-1])
+        if same.size:
+            j = int(same[0])
+            return (f"state {aut.states[int(aut.src[j])]!r} has two transitions on event "
+                    f"{aut.events[int(aut.ev[j])]!r} (to {aut.states[int(aut.dst[j])]!r} and "
+                    f"to {aut.states[int(aut.dst[j + 1])]!r})")
+    return ""
+
+
+def require_deterministic(aut: Automaton, operation: str) -> None:
+    """Raise NondeterminismError, saying where, when ``aut`` is not deterministic."""
+    if not aut.deterministic:
+        raise NondeterminismError(
+            f"{aut.name or 'the automaton'} is nondeterministic ({nondeterminism(aut)}); "
+            f"to {operation} it must be deterministic: determinise it first "
+            f"(des_auv.determinize, or des-auv convert --determinize)")
+
+
+def _initial_array(initial: int | Sequence[int] | npt.NDArray[np.integer] | None,
+                   n: int) -> IntArray:
+    if initial is None:
+        arr = np.empty(0, dtype=np.int64)
+    elif isinstance(initial, (int, np.integer)):
+        arr = np.empty(0, dtype=np.int64) if int(initial) < 0 else np.array([int(initial)])
+    else:
+        arr = np.asarray(initial, dtype=np.int64).ravel()
+    if arr.size and (int(arr.min()) < 0 or int(arr.max()) >= n):
+        raise ValidationError("initial state index out of range", "initial")
+    return np.unique(arr).astype(np.int32)
+
+
+def csr_indptr(rows: npt.NDArray[Any], n: int) -> npt.NDArray[np.int64]:
+    """The CSR row pointer of entries grouped by ``rows`` (values in 0..n-1): entries of
+    row q are ``indptr[q]:indptr[q+1]`` once the entries are sorted by row."""
+    indptr = np.zeros(n + 1, dtype=np.int64)
+    if n:
+        np.cumsum(np.bincount(rows, minlength=n), out=indptr[1:])
+    return indptr
+
+
+def counting_sort(keys: npt.NDArray[Any], n: int) -> IntArray:
+    """The stable order of ``keys`` (values in 0..n-1), in O(len + n): scipy's CSR → CSC
+    conversion, which is a counting sort in C."""
+    import scipy.sparse as sp
+
+    m = keys.size
+    if m == 0:
+        return np.empty(0, dtype=np.int32)
+    ids = np.arange(1, m + 1, dtype=np.int64)  # +1: explicit zeros would be dropped
+    csr = sp.csr_matrix((ids, keys, np.array([0, m], dtype=np.int64)), shape=(1, n))
+    out: IntArray = (csr.tocsc().data - 1).astype(np.int32)
+    return out
+
+
+def _labels(labels: Sequence[str | None] | None, n: int) -> Sequence[str | None] | None:
+    if labels is None:
+        return None
+    out = labels if isinstance(labels, (tuple, LazyNames)) else tuple(labels)
+    if len(out) != n:
+        raise ValidationError("state labels and state names differ in length", "state")
+    return out
+
+
+def _marked(marked: npt.ArrayLike, n: int) -> BoolArray:
+    m = np.asarray(marked)
+    if m.dtype == bool:
+        if m.shape != (n,):
+            raise ValidationError("marked mask has the wrong length", "marked")
+        out: BoolArray = m.copy()
+        return out
+    mask = np.zeros(n, dtype=bool)
+    if m.size and (m.min() < 0 or m.max() >= n):
+        raise ValidationError("marked state index out of range", "marked")
+    mask[m.astype(np.int64)] = True
+    return mask
+
+
+def _check_progress(progress: Progress | None, events: Sequence[Event],
+                    state_index: Mapping[str, int] | None) -> None:
+    if progress is None:
+        return
+    eset = {e.name for e in events}
+    for i, pe in enumerate(sorted(progress.events)):
+        if pe not in eset:
+            raise ValidationError(f"progress event {pe!r} is not a declared event",
+                                  "progress", i)
+    for i, ps in enumerate(sorted(progress.states)):
+        if state_index is None or ps not in state_index:
+            raise ValidationError(f"progress state {ps!r} is not a declared state",
+                                  "progress", i)
 
 
 def _sort_and_check(
     src: IntArray, ev: IntArray, dst: IntArray, state_names: Sequence[str],
-    events: Sequence[Event],
-) -> tuple[IntArray, IntArray, IntArray]:
-    """Transitions sorted by (source, event), as fresh arrays; duplicates and
-    nondeterminism show up as equal neighbours of the sort key and are rejected."""
-    key = src.astype(np.int64) * max(len(events), 1) + ev
+    events: Sequence[Event], deterministic: bool = True,
+) -> tuple[IntArray, IntArray, IntArray, bool]:
+    """Transitions sorted by (source, event, target), as fresh arrays, and whether they
+    are deterministic.  A transition listed twice is rejected; so is nondeterminism (two
+    targets on one event) unless ``deterministic`` is False."""
+    n = max(len(state_names), 1)
+    key = (src.astype(np.int64) * max(len(events), 1) + ev) * n + dst
     if key.size > 1 and not bool((key[1:] >= key[:-1]).all()):
         order = np.argsort(key, kind="stable")
         key = key[order]
@@ -518,31 +702,45 @@ def _sort_and_check(
     else:  # already in order (files we and libFAUDES write are); never freeze the caller's
         order = np.arange(key.size)
         src, ev, dst = src.copy(), ev.copy(), dst.copy()
-    same = np.flatnonzero(key[1:] == key[:-1]) if key.size > 1 else key[:0]
-    if same.size:
+    if key.size < 2:
+        return src, ev, dst, True
+    twice = np.flatnonzero(key[1:] == key[:-1])
+    if twice.size:
+        j = int(twice[0])
+        s, e, d = state_names[int(src[j])], events[int(ev[j])].name, state_names[int(dst[j])]
+        raise ValidationError(f"transition ({s}, {e}, {d}) is listed twice", "transition",
+                              int(order[j + 1]))
+    pair = key // n
+    same = np.flatnonzero(pair[1:] == pair[:-1])
+    if same.size and deterministic:
         j = int(same[0])
         s, e = state_names[int(src[j])], events[int(ev[j])].name
-        d1, d2 = state_names[int(dst[j])], state_names[int(dst[j + 1])]
-        where = int(order[j + 1])
-        if d1 == d2:
-            raise ValidationError(f"transition ({s}, {e}, {d1}) is listed twice",
-                                  "transition", where)
+        first, second = (j, j + 1) if order[j] < order[j + 1] else (j + 1, j)  # file order
+        d1, d2 = state_names[int(dst[first])], state_names[int(dst[second])]
         raise ValidationError(
             f"nondeterministic: state {s!r} has two transitions on event {e!r} "
             f"(to {d1!r} and to {d2!r})",
             "transition",
-            where,
+            int(max(order[j], order[j + 1])),
         )
-    return src, ev, dst
+    return src, ev, dst, not bool(same.size)
 
 
 def _index_names(
     names: Sequence[str], what: str, events: Sequence[Event] | None = None
 ) -> dict[str, int]:
-    table: dict[str, int] = {}
+    """name -> index; a missing, over-long or duplicate name is a ValidationError."""
+    table: dict[str, int] = dict(zip(names, range(len(names)), strict=True))
+    if len(table) == len(names) and all(type(nm) is str for nm in table) and \
+            "" not in table and max(map(len, table), default=0) <= MAX_NAME_LENGTH:
+        return table
+    table = {}
     for i, nm in enumerate(names):
         if not isinstance(nm, str) or not nm:
             raise ValidationError(f"{what} {i + 1} has no name", what, i)
+        if len(nm) > MAX_NAME_LENGTH:
+            raise ValidationError(f"{what} {i + 1} has a name of {len(nm):,} characters "
+                                  f"(at most {MAX_NAME_LENGTH:,})", what, i)
         if nm in table:
             if events is not None:
                 first, again = events[table[nm]], events[i]

@@ -1,5 +1,11 @@
 """The ``des-auv`` command line: a thin shell over the library.
 
+Each command registers itself the way a plugin does — a function that adds a subparser
+with a ``handler`` — so the built-in ``check``, ``verify``, ``synth``, ``render``,
+``convert`` and ``info`` and the commands other packages contribute (entry point group
+``des_auv.commands``; ``sim`` adds ``simulate``, ``scenarios``, ``campaign``) are built and
+dispatched alike.  Reports are written by :mod:`des_auv.report`.
+
 Exit codes (ESCET's convention, documented in docs/cli.md): 0 the property holds,
 1 a property fails, 2 bad input or usage (one line ``error: FILE:LINE: …``, never a
 traceback), 3 internal error.
@@ -11,15 +17,19 @@ import argparse
 import json
 import sys
 import traceback
-from collections.abc import Sequence
-from typing import NoReturn
+import warnings
+from collections.abc import Callable, Sequence
+from typing import Any, NoReturn
 
 from . import __version__
+from .algorithms.cycles import DEFAULT_MAX_CYCLES
 from .check import DEFAULT_WITNESSES, check
 from .errors import DesError, UsageError
 from .io import load, save
+from .outputs import check_output_file
 
 EXIT_OK, EXIT_FAIL, EXIT_USAGE, EXIT_INTERNAL = 0, 1, 2, 3
+RAW = argparse.RawDescriptionHelpFormatter
 
 
 class _Parser(argparse.ArgumentParser):
@@ -29,76 +39,157 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(EXIT_USAGE)
 
 
-def _parser() -> argparse.ArgumentParser:
-    p = _Parser(
-        prog="des-auv",
-        description="Check, verify and synthesise discrete-event models: blocking, "
-                    "deadlock, livelock, supervisors.",
-        epilog="exit codes: 0 holds, 1 a property fails, 2 bad input or usage, "
-               "3 internal error",
-    )
-    p.add_argument("--version", action="version", version=f"des-auv {__version__}")
-    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+def _json(obj: Any) -> None:
+    # One write: json.dump's many small writes are slow on large reports.
+    sys.stdout.write(json.dumps(obj, ensure_ascii=False) + "\n")
+
+
+def _names(arg: str | None) -> list[str] | None:
+    return None if arg is None else [x.strip() for x in arg.split(",") if x.strip()]
+
+
+def _output(path: str | None) -> None:
+    """Refuse a bad output path before any work is done ('-' is standard output)."""
+    if path and path != "-":
+        check_output_file(path)
+
+
+# --------------------------------------------------------------------------- check
+def _register_check(sub: Any) -> None:
     c = sub.add_parser(
-        "check",
-        help="reachability, blocking, deadlock, SCCs and livelocks, with witnesses",
+        "check", help="reachability, blocking, deadlock, SCCs and livelocks, with witnesses",
         description="Check an automaton: unreachable, blocking and deadlock states, "
                     "strongly connected components and livelocks (non-progress cycles), "
                     "each with a witness string.",
         epilog="example: des-auv check specs/G.yaml --json\n"
                "         des-auv check specs/G.yaml --progress s41   # Σ41 counts as progress",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    c.add_argument("file", help="automaton file (.yaml .yml .json .gen .wmod .fsm .ads; "
-                               "'-' for standard input)")
+        formatter_class=RAW)
+    c.add_argument("file", help="automaton file (.yaml .yml .json .gen .wmod .fsm .ads .cif "
+                                ".xml; FILE.wmod#component; '-' for standard input)")
     c.add_argument("--progress", metavar="NAMES",
                    help="comma-separated events and/or states that count as progress "
                         "(overrides the spec; an empty string means nothing does)")
     c.add_argument("--json", action="store_true", help="print one JSON object")
     c.add_argument("--max-witnesses", type=int, default=DEFAULT_WITNESSES, metavar="N",
                    help=f"list at most N blocking/deadlock states (default {DEFAULT_WITNESSES})")
-    c.add_argument("--max-cycles", type=int, default=1000, metavar="N",
-                   help="stop enumerating elementary cycles after N (default 1000)")
+    c.add_argument("--max-cycles", type=int, default=DEFAULT_MAX_CYCLES, metavar="N",
+                   help=f"stop enumerating elementary cycles after N (default "
+                        f"{DEFAULT_MAX_CYCLES})")
+    c.set_defaults(handler=_cmd_check)
+
+
+def _cmd_check(args: argparse.Namespace) -> int:
+    from .report import format_check
+
+    aut = load(args.file)
+    progress = None if args.progress is None else args.progress.split(",")
+    if args.max_witnesses < 0 or args.max_cycles < 0:
+        raise UsageError("--max-witnesses and --max-cycles must not be negative")
+    rep = check(aut, progress, max_witnesses=args.max_witnesses, max_cycles=args.max_cycles)
+    if args.json:
+        _json(rep.to_json())
+    else:
+        sys.stdout.write(format_check(rep, args.file))
+    return EXIT_OK if rep.ok else EXIT_FAIL
+
+
+# --------------------------------------------------------------------------- verify
+def _register_verify(sub: Any) -> None:
     v = sub.add_parser(
-        "verify",
-        help="verify a supervisor on its plant: admissible, nonblocking, deadlock-free, "
-             "livelock bounded, reset",
+        "verify", help="verify a supervisor on its plant: admissible, nonblocking, "
+                       "deadlock-free, livelock bounded, reset",
         description="Build the closed loop of a supervisor spec on its plant and verify it "
                     "property by property, each failure with a witness string.  Without "
                     "--supervisor, check the plant alone for --pattern repeated more than "
                     "--bound times.",
         epilog="example: des-auv verify specs/Gc.yaml --supervisor specs/M.yaml\n"
                "         des-auv verify specs/G.yaml --pattern s12,s24,s41 --bound 2 --json",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
+        formatter_class=RAW)
     v.add_argument("plant", help="the plant automaton (e.g. specs/Gc.yaml)")
     v.add_argument("--supervisor", metavar="SUP", help="supervisor spec (e.g. specs/M.yaml)")
     v.add_argument("--pattern", metavar="EVENTS", help="comma-separated event pattern")
     v.add_argument("--bound", type=int, metavar="K", help="the pattern may repeat K times")
     v.add_argument("--json", action="store_true", help="print one JSON object")
     v.add_argument("--loop", metavar="OUT", help="also write the closed loop (any format)")
+    v.set_defaults(handler=_cmd_verify)
+
+
+def _cmd_verify(args: argparse.Namespace) -> int:
+    from .report import format_verify
+    from .supervisor import load_supervisor
+    from .verify import verify
+
+    _output(args.loop)
+    plant = load(args.plant)
+    sup = load_supervisor(args.supervisor) if args.supervisor else None
+    if sup is None and (args.pattern is None or args.bound is None):
+        raise UsageError("verify without --supervisor needs --pattern and --bound")
+    if args.bound is not None and args.bound < 1:
+        raise UsageError("--bound must be at least 1")
+    rep = verify(plant, sup, pattern=_names(args.pattern), bound=args.bound)
+    if args.loop:
+        save(rep.subject, args.loop)
+    if args.json:
+        _json(rep.to_json())
+    else:
+        sys.stdout.write(format_verify(rep))
+    return EXIT_OK if rep.ok else EXIT_FAIL
+
+
+# --------------------------------------------------------------------------- synth
+def _register_synth(sub: Any) -> None:
     y = sub.add_parser(
-        "synth",
-        help="supremal controllable nonblocking supervisor (supcon) of a plant and a spec",
+        "synth", help="supremal controllable nonblocking supervisor (supcon) of a plant and "
+                      "a spec",
         description="Synthesise the supremal controllable nonblocking supervisor of PLANT "
                     "for the specification SPEC (a file, or --pattern/--bound for 'the "
-                    "pattern repeats at most K times in a row') and write it to OUT.  Exit 1 "
-                    "when the supervisor is empty.",
+                    "pattern repeats at most K times in a row') and write it to OUT.  "
+                    "Controllability is the plant's.  Exit 1 when the supervisor is empty.",
         epilog="example: des-auv synth specs/G.yaml --pattern s12,s24,s41 --bound 2 "
                "-o out/sup.yaml",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
+        formatter_class=RAW)
     y.add_argument("plant", help="the plant automaton")
     y.add_argument("spec", nargs="?", help="the specification automaton")
     y.add_argument("--pattern", metavar="EVENTS", help="comma-separated event pattern")
     y.add_argument("--bound", type=int, metavar="K", help="the pattern may repeat K times")
-    y.add_argument("-o", "--output", metavar="OUT", help="write the supervisor here "
-                   "(.yaml, .yml, .json or .gen; '-' for YAML on stdout)")
+    y.add_argument("-o", "--output", metavar="OUT", help="write the supervisor here (any "
+                   "format by extension; '-' for YAML on stdout)")
     y.add_argument("--json", action="store_true", help="print the outcome as JSON")
+    y.set_defaults(handler=_cmd_synth)
 
+
+def _cmd_synth(args: argparse.Namespace) -> int:
+    from .algorithms.control import synthesize
+    from .algorithms.patterns import pattern_spec
+    from .io.spec import generate_spec
+    from .report import format_synth
+
+    _output(args.output)
+    plant = load(args.plant)
+    if args.spec is not None:
+        spec = load(args.spec)
+    elif args.pattern is not None and args.bound is not None:
+        spec = pattern_spec(plant.event_objects, _names(args.pattern) or [], args.bound)
+    else:
+        raise UsageError("synth needs a SPEC file, or --pattern and --bound")
+    syn = synthesize(plant, spec)
+    if args.output == "-":
+        sys.stdout.write(generate_spec(syn.supervisor))
+    elif args.output:
+        save(syn.supervisor, args.output)
+    if args.json:
+        _json({"empty": syn.empty, "reason": syn.reason, "states": syn.supervisor.n_states,
+               "transitions": syn.supervisor.n_transitions, "explored": syn.product_states,
+               "removed": syn.removed, "notes": syn.notes, "output": args.output})
+    elif args.output != "-":
+        sys.stdout.write(format_synth(plant, spec, syn, args.output))
+    return EXIT_FAIL if syn.empty else EXIT_OK
+
+
+# --------------------------------------------------------------------------- render
+def _register_render(sub: Any) -> None:
     r = sub.add_parser(
-        "render",
-        help="draw an automaton (or a closed loop) with Graphviz",
+        "render", help="draw an automaton (or a closed loop) with Graphviz",
         description="Draw FILE as a diagram: marked states double, an entry arrow on the "
                     "initial state, controllable events solid with a tick, uncontrollable "
                     "dashed.  --highlight draws a witness in colour.  With --supervisor, "
@@ -107,8 +198,7 @@ def _parser() -> argparse.ArgumentParser:
         epilog="example: des-auv render specs/G.yaml -o G.svg --highlight livelock\n"
                "         des-auv render specs/G.yaml -o G.png --highlight cycle=s12,s24,s41\n"
                "         des-auv render specs/Gc.yaml --supervisor specs/M.yaml -o loop.svg",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
+        formatter_class=RAW)
     r.add_argument("file", help="automaton file ('-' for standard input)")
     r.add_argument("-o", "--output", required=True, metavar="OUT",
                    help="diagram to write: .svg, .png, .pdf or .dot ('-' for DOT on stdout)")
@@ -123,107 +213,24 @@ def _parser() -> argparse.ArgumentParser:
                    help="refuse diagrams with more states (default 300)")
     r.add_argument("--condense", action="store_true",
                    help="draw the SCC condensation instead of every state")
-
-    c2 = sub.add_parser(
-        "convert",
-        help="convert between formats (.yaml .json .gen .wmod .fsm .ads .cif .xml; .dot out)",
-        description="Read IN and write OUT, each format by its extension (or --from/--to; "
-                    "'-' for stdin/stdout).  What OUT's format cannot carry is said on "
-                    "stderr.",
-        epilog="example: des-auv convert specs/G.yaml G.wmod\n"
-               "         des-auv convert model.wmod#plant - --to fsm",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    c2.add_argument("input", help="input file; FILE.wmod#component picks a Waters component")
-    c2.add_argument("output", help="output file")
-    c2.add_argument("--from", dest="from_fmt", metavar="FMT", help="input format")
-    c2.add_argument("--to", dest="to_fmt", metavar="FMT", help="output format")
-
-    inf = sub.add_parser(
-        "info", help="sizes, alphabet with its partition, initial and marked states",
-        description="Summarise an automaton: sizes, the alphabet with the controllable/"
-                    "uncontrollable partition, the initial and the marked states.",
-        epilog="example: des-auv info specs/Gc.yaml --json")
-    inf.add_argument("file", help="automaton file ('-' for standard input)")
-    inf.add_argument("--json", action="store_true", help="print one JSON object")
-    _plugins(sub)
-    return p
-
-
-def _plugins(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
-    """Commands other installed packages contribute (entry point group
-    ``des_auv.commands``: a function that adds a subparser with a ``handler``)."""
-    from importlib.metadata import entry_points
-
-    for ep in entry_points(group="des_auv.commands"):
-        try:
-            ep.load()(sub)
-        except ImportError:  # a plugin whose package is broken: leave it out
-            continue
-
-
-def _pattern(arg: str | None) -> list[str] | None:
-    return None if arg is None else [x.strip() for x in arg.split(",") if x.strip()]
-
-
-def _cmd_verify(args: argparse.Namespace) -> int:
-    from .report import format_verify
-    from .supervisor import load_supervisor
-    from .verify import verify
-
-    plant = load(args.plant)
-    sup = load_supervisor(args.supervisor) if args.supervisor else None
-    if sup is None and (args.pattern is None or args.bound is None):
-        raise UsageError("verify without --supervisor needs --pattern and --bound")
-    rep = verify(plant, sup, pattern=_pattern(args.pattern), bound=args.bound)
-    if args.loop:
-        save(rep.subject, args.loop)
-    if args.json:
-        sys.stdout.write(json.dumps(rep.to_json(), ensure_ascii=False) + "\n")
-    else:
-        sys.stdout.write(format_verify(rep))
-    return EXIT_OK if rep.ok else EXIT_FAIL
-
-
-def _cmd_synth(args: argparse.Namespace) -> int:
-    from .algorithms.control import synthesize
-    from .algorithms.patterns import pattern_spec
-    from .io.spec import generate_spec
-
-    plant = load(args.plant)
-    if args.spec is not None:
-        spec = load(args.spec)
-    elif args.pattern is not None and args.bound is not None:
-        spec = pattern_spec(plant.event_objects, _pattern(args.pattern) or [], args.bound)
-    else:
-        raise UsageError("synth needs a SPEC file, or --pattern and --bound")
-    syn = synthesize(plant, spec)
-    if args.output == "-":
-        sys.stdout.write(generate_spec(syn.supervisor))
-    elif args.output:
-        save(syn.supervisor, args.output)
-    out = {"empty": syn.empty, "reason": syn.reason, "states": syn.supervisor.n_states,
-           "transitions": syn.supervisor.n_transitions, "explored": syn.product_states,
-           "removed": syn.removed, "output": args.output}
-    if args.json:
-        sys.stdout.write(json.dumps(out, ensure_ascii=False) + "\n")
-    elif args.output != "-":
-        sys.stdout.write(f"supcon({plant.name}, {spec.name}): {syn.reason}\n")
-        for cause, n in sorted(syn.removed.items()):
-            sys.stdout.write(f"  removed {n} state(s): {cause}\n")
-        if args.output:
-            sys.stdout.write(f"  written to {args.output}\n")
-    return EXIT_FAIL if syn.empty else EXIT_OK
+    r.set_defaults(handler=_cmd_render)
 
 
 def _cmd_render(args: argparse.Namespace) -> int:
-    from .render import condensation, disabled_events, highlight_from, render, to_dot
+    from .algorithms.cycles import condensation
+    from .highlight import highlight_from, needs_report
+    from .render import FORMATS, render, to_dot
+    from .supervisor import closed_loop, disabled_events, load_supervisor
 
+    if args.output != "-":
+        ext = args.output.rsplit(".", 1)[-1].lower() if "." in args.output else ""
+        if ext not in FORMATS:
+            raise UsageError(f"{args.output}: render writes .svg, .png, .pdf or .dot, not "
+                             f"{'.' + ext if ext else '(no extension)'!r}")
+        _output(args.output)
     aut = load(args.file)
     plant = None
     if args.supervisor:
-        from .supervisor import closed_loop, load_supervisor
-
         plant = aut
         aut = closed_loop(plant, load_supervisor(args.supervisor))
     if args.condense:
@@ -231,7 +238,8 @@ def _cmd_render(args: argparse.Namespace) -> int:
     hl = None
     if args.highlight:
         progress = None if args.progress is None else args.progress.split(",")
-        hl = highlight_from(aut, args.highlight, progress)
+        source = check(aut, progress) if needs_report(args.highlight) else aut
+        hl = highlight_from(source, args.highlight)
     disabled = (disabled_events(plant, aut) if plant is not None and not args.no_disabled
                 and not args.condense else None)
     dot = to_dot(aut, hl, disabled, plant, max_states=args.max_states)
@@ -244,95 +252,110 @@ def _cmd_render(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _cmd_convert(args: argparse.Namespace) -> int:
-    from .io import LOST_IN, format_of
+# --------------------------------------------------------------------------- convert
+def _register_convert(sub: Any) -> None:
+    c = sub.add_parser(
+        "convert", help="convert between formats (.yaml .json .gen .wmod .fsm .ads .cif .xml; "
+                        ".dot out)",
+        description="Read IN and write OUT, each format by its extension (or --from/--to; "
+                    "'-' for stdin/stdout).  What OUT's format cannot carry is said on "
+                    "stderr; a model it cannot hold at all is refused.",
+        epilog="example: des-auv convert specs/G.yaml G.wmod\n"
+               "         des-auv convert model.wmod#plant - --to fsm",
+        formatter_class=RAW)
+    c.add_argument("input", help="input file; FILE.wmod#component picks a Waters component")
+    c.add_argument("output", help="output file")
+    c.add_argument("--from", dest="from_fmt", metavar="FMT", help="input format")
+    c.add_argument("--to", dest="to_fmt", metavar="FMT", help="output format")
+    c.add_argument("--determinize", action="store_true",
+                   help="determinise a nondeterministic automaton first (subset construction)")
+    c.set_defaults(handler=_cmd_convert)
 
-    aut = load(args.input, args.from_fmt)
+
+def _cmd_convert(args: argparse.Namespace) -> int:
+    from .io import REGISTRY, format_of
+
     to = format_of(args.output, args.to_fmt, writing=True) if (
         args.output != "-" or args.to_fmt) else "yaml"
+    _output(args.output)
+    aut = load(args.input, args.from_fmt)
+    if args.determinize and not aut.deterministic:
+        from .algorithms.language import determinize
+
+        aut = determinize(aut)
     save(aut, args.output, to)
-    lost = [what for what in LOST_IN.get(to, []) if _carries(aut, what)]
+    fmt = REGISTRY[to]
+    lost = fmt.lost(aut)
     if lost:
         sys.stderr.write(f"note: {to} cannot carry " + "; ".join(lost) + "\n")
+    if fmt.note:
+        sys.stderr.write(f"note: {fmt.note}\n")
     return EXIT_OK
 
 
-def _carries(aut: object, what: str) -> bool:
-    """Whether the automaton has something of the kind ``what`` that would be lost."""
-    from .automaton import Automaton
-
-    assert isinstance(aut, Automaton)
-    if what == "state labels":
-        return any(lb is not None for lb in aut.state_labels)
-    if what.startswith("event labels"):
-        return any(e.label or e.reason for e in aut.event_objects)
-    if what == "progress declarations":
-        return aut.progress is not None
-    if what == "observability":
-        return any(not e.observable for e in aut.event_objects)
-    if what == "the name":
-        return bool(aut.name)
-    if what.startswith("the order of the states"):
-        return aut.initial_index != 0
-    return True
+# --------------------------------------------------------------------------- info
+def _register_info(sub: Any) -> None:
+    inf = sub.add_parser(
+        "info", help="sizes, alphabet with its partition, initial and marked states",
+        description="Summarise an automaton: sizes, the alphabet with the controllable/"
+                    "uncontrollable partition, the initial and the marked states.  A "
+                    "module or CIF file with several automata lists each.",
+        epilog="example: des-auv info specs/Gc.yaml --json")
+    inf.add_argument("file", help="automaton file ('-' for standard input)")
+    inf.add_argument("--json", action="store_true", help="print one JSON object")
+    inf.set_defaults(handler=_cmd_info)
 
 
 def _cmd_info(args: argparse.Namespace) -> int:
-    aut = load(args.file)
-    info = {
-        "name": aut.name, "states": aut.n_states, "events": aut.n_events,
-        "transitions": aut.n_transitions, "initial": aut.initial,
-        "marked": [s for s in aut.states if s in aut.marked] if aut.n_states <= 10000
-        else int(aut.marked_mask.sum()),
-        "controllable": [e for e in aut.events if e in aut.controllable],
-        "uncontrollable": [e for e in aut.events if e not in aut.controllable],
-        "unobservable": [e.name for e in aut.event_objects if not e.observable],
-        "progress": None if aut.progress is None else {
-            "events": sorted(aut.progress.events), "states": sorted(aut.progress.states)},
-    }
+    from .io import load_components
+    from .report import format_info, info_dict
+
+    comps = {"": ("", load(args.file))} if "#" in args.file else load_components(args.file)
+    infos = [info_dict(aut, kind) for kind, aut in comps.values()]
     if args.json:
-        sys.stdout.write(json.dumps(info, ensure_ascii=False) + "\n")
-        return EXIT_OK
-    from .report import event_text
-
-    def names(xs: list[str], events: bool = False) -> str:
-        shown = [event_text(aut, x) if events else x for x in xs[:30]]
-        return (", ".join(shown) + (f", … ({len(xs) - 30} more)" if len(xs) > 30 else "")
-                ) or "none"
-
-    marked = info["marked"] if isinstance(info["marked"], list) else []
-    lines = [f"{aut.name}: {aut.n_states} states, {aut.n_events} events, "
-             f"{aut.n_transitions} transitions",
-             f"  initial         {aut.initial}",
-             f"  marked          {names(marked) if marked else info['marked']}",
-             f"  controllable    {names(info['controllable'], True)}",  # type: ignore[arg-type]
-             f"  uncontrollable  {names(info['uncontrollable'], True)}"]  # type: ignore[arg-type]
-    if info["unobservable"]:
-        lines.append(f"  unobservable    {names(info['unobservable'], True)}")  # type: ignore[arg-type]
-    if aut.progress is not None:
-        p = aut.progress
-        lines.append("  progress        " + (", ".join(sorted(p.events) + sorted(p.states))
-                                             or "nothing (declared)"))
-    sys.stdout.write("\n".join(lines) + "\n")
+        _json(infos[0] if len(infos) == 1 else {"components": infos})
+    else:
+        sys.stdout.write("".join(format_info(aut, kind if len(comps) > 1 else "")
+                                 for kind, aut in comps.values()))
     return EXIT_OK
 
 
-def _cmd_check(args: argparse.Namespace) -> int:
-    aut = load(args.file)
-    progress = None if args.progress is None else args.progress.split(",")
-    rep = check(aut, progress, max_witnesses=args.max_witnesses, max_cycles=args.max_cycles)
-    if args.json:
-        # One write: json.dump's many small writes are slow on large reports.
-        sys.stdout.write(json.dumps(rep.to_json(), ensure_ascii=False) + "\n")
-    else:
-        from .report import format_check
+BUILTINS: list[Callable[[Any], None]] = [_register_check, _register_verify, _register_synth,
+                                          _register_render, _register_convert, _register_info]
 
-        sys.stdout.write(format_check(rep, args.file))
-    return EXIT_OK if rep.ok else EXIT_FAIL
+
+def _plugins(sub: Any) -> None:
+    """Commands other installed packages contribute (entry point group
+    ``des_auv.commands``); one that fails to load is left out with a warning."""
+    from importlib.metadata import entry_points
+
+    for ep in entry_points(group="des_auv.commands"):
+        try:
+            ep.load()(sub)
+        except Exception as exc:  # noqa: BLE001 - a broken plugin must not break the CLI
+            warnings.warn(f"des-auv: the command {ep.name!r} ({ep.value}) could not be "
+                          f"loaded: {type(exc).__name__}: {exc}", stacklevel=1)
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="des-auv",
+                description="Check, verify and synthesise discrete-event models: blocking, "
+                            "deadlock, livelock, supervisors.",
+                epilog="exit codes: 0 holds, 1 a property fails, 2 bad input or usage, "
+                       "3 internal error")
+    p.add_argument("--version", action="version", version=f"des-auv {__version__}")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for register in BUILTINS:
+        register(sub)
+    _plugins(sub)
+    return p
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = _parser()
+    with warnings.catch_warnings():
+        warnings.simplefilter("always")
+        warnings.showwarning = _warn
+        parser = _parser()
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:
@@ -341,12 +364,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help(sys.stderr)
         return EXIT_USAGE
     try:
-        handler = getattr(args, "handler", None)
-        if handler is not None:  # a plugin's command
-            return int(handler(args))
-        return {"check": _cmd_check, "verify": _cmd_verify, "synth": _cmd_synth,
-                "render": _cmd_render, "convert": _cmd_convert,
-                "info": _cmd_info}[args.command](args)
+        return int(args.handler(args))
     except DesError as exc:
         sys.stderr.write(f"error: {exc}\n")
         return EXIT_USAGE
@@ -354,10 +372,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_OK
     except KeyboardInterrupt:
         return 130
+    except MemoryError:
+        sys.stderr.write("error: out of memory (the model is too large for this machine)\n")
+        return EXIT_USAGE
     except Exception:  # noqa: BLE001 - the CLI's last line of defence
         sys.stderr.write("internal error (please report it with the command you ran):\n")
         traceback.print_exc()
         return EXIT_INTERNAL
+
+
+def _warn(message: Warning | str, category: type[Warning], filename: str, lineno: int,
+          file: Any = None, line: str | None = None) -> None:
+    sys.stderr.write(f"warning: {message}\n")
 
 
 if __name__ == "__main__":

@@ -4,12 +4,16 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+import numpy as np
+
+from .algorithms.control import Synthesis
 from .algorithms.reach import Witness
 from .automaton import Automaton
 from .check import CheckReport
 from .verify import VerifyReport
 
-__all__ = ["format_check", "format_verify", "format_string", "event_text"]
+__all__ = ["format_check", "format_verify", "format_string", "event_text", "format_synth",
+           "format_info", "info_dict"]
 
 LIST_LIMIT = 10
 
@@ -36,7 +40,7 @@ def format_check(rep: CheckReport, source: str | None = None) -> str:
         f"des-auv check: {a.name}" + (f" ({source})" if source else ""),
         f"  {a.n_states} states, {a.n_events} events ({n_ctrl} controllable, "
         f"{a.n_events - n_ctrl} uncontrollable), {a.n_transitions} transitions",
-        f"  initial {a.initial}; marked "
+        f"  initial {_names(a.initial_names) if a.initial_names else 'none'}; marked "
         + (_names(sorted(a.marked)) if a.marked else "none"),
     ]
     if rep.progress is None:
@@ -61,7 +65,14 @@ def format_check(rep: CheckReport, source: str | None = None) -> str:
             + _names(rep.unreachable))
     else:
         row("reachable", f"all {a.n_states} states")
-    row("deterministic", "yes")
+    if a.deterministic:
+        row("deterministic", "yes")
+    else:
+        from .automaton import nondeterminism
+
+        row("deterministic", f"no: {nondeterminism(a)}")
+    if a.is_empty:
+        row("language", "empty: no initial state")
     def witnesses(key: str, count: int, found: Sequence[Witness], fail: str,
                   fine: str) -> None:
         if not count:
@@ -140,3 +151,63 @@ def format_verify(rep: VerifyReport) -> str:
 def _witness_text(aut: Automaton, names: Sequence[str]) -> str:
     known = set(aut.events)
     return " ".join(event_text(aut, n) if n in known else n for n in names) or "ε"
+
+
+def format_synth(plant: Automaton, spec: Automaton, syn: Synthesis, output: str | None) -> str:
+    lines = [f"supcon({plant.name}, {spec.name}): {syn.reason}"]
+    lines += [f"  note: {n}" for n in syn.notes]
+    for cause, n in sorted(syn.removed.items()):
+        lines.append(f"  removed {n} state(s): {cause}")
+    if output:
+        lines.append(f"  written to {output}")
+    return "\n".join(lines) + "\n"
+
+
+def info_dict(aut: Automaton, kind: str = "") -> dict[str, object]:
+    """``des-auv info --json``: sizes, partition, initial and marked states (linear in
+    the alphabet and the states)."""
+    events = aut.event_objects
+    ctrl = aut.controllable_mask.tolist()
+    out: dict[str, object] = {
+        "name": aut.name, "states": aut.n_states, "events": aut.n_events,
+        "transitions": aut.n_transitions, "deterministic": aut.deterministic,
+        "initial": aut.initial_names,
+        "marked": [aut.states[i] for i in np.flatnonzero(aut.marked_mask).tolist()]
+        if aut.n_states <= 10000 else int(aut.marked_mask.sum()),
+        "controllable": [e.name for e, c in zip(events, ctrl, strict=True) if c],
+        "uncontrollable": [e.name for e, c in zip(events, ctrl, strict=True) if not c],
+        "unobservable": [e.name for e in events if not e.observable],
+        "progress": None if aut.progress is None else {
+            "events": sorted(aut.progress.events), "states": sorted(aut.progress.states)},
+    }
+    if kind:
+        out["kind"] = kind
+    return out
+
+
+def format_info(aut: Automaton, kind: str = "") -> str:
+    info = info_dict(aut, kind)
+    labels = {e.name: e.label for e in aut.event_objects if e.label}
+
+    def names(xs: object, events: bool = False) -> str:
+        seq = list(xs) if isinstance(xs, list) else []
+        shown = [labels.get(x, x) if events else x for x in seq[:30]]
+        return (", ".join(shown) + (f", … ({len(seq) - 30} more)" if len(seq) > 30 else "")
+                ) or "none"
+
+    marked = info["marked"]
+    head = f"{aut.name}: " + (f"{kind.lower()}, " if kind else "")
+    lines = [f"{head}{aut.n_states} states, {aut.n_events} events, "
+             f"{aut.n_transitions} transitions"
+             + ("" if aut.deterministic else ", nondeterministic"),
+             f"  initial         {names(info['initial'])}",
+             f"  marked          {names(marked) if isinstance(marked, list) else marked}",
+             f"  controllable    {names(info['controllable'], True)}",
+             f"  uncontrollable  {names(info['uncontrollable'], True)}"]
+    if info["unobservable"]:
+        lines.append(f"  unobservable    {names(info['unobservable'], True)}")
+    if aut.progress is not None:
+        p = aut.progress
+        lines.append("  progress        " + (", ".join(sorted(p.events) + sorted(p.states))
+                                             or "nothing (declared)"))
+    return "\n".join(lines) + "\n"

@@ -28,16 +28,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
-from .algorithms.compose import parallel
+from .algorithms.compose import component_states, parallel
 from .algorithms.patterns import kmp_delta
 from .automaton import Automaton, Event, State
-from .errors import DesError, SpecError
-from .io.spec import _line_of, _Map, load_located
+from .errors import DesError
+from .io.located import Checker, LocatedMap, line_of, load_located, read_text
+from .limits import MAX_PATTERN_WORD, MAX_YAML_BYTES
 
 __all__ = ["Detector", "Feedback", "SupervisorSpec", "load_supervisor", "detector_automaton",
-           "closed_loop", "supervised_plant"]
+           "closed_loop", "supervised_plant", "disabled_events"]
 
 
 @dataclass(frozen=True)
@@ -83,132 +83,130 @@ class SupervisorSpec:
 # --------------------------------------------------------------------------- loading
 _TOP = ("name", "description", "plant", "automaton", "control", "feedback", "detectors",
         "livelock", "interventions", "reset", "wake")
+FEEDBACK_KINDS = ("event", "detector", "internal", "sensor")
 
 
-def load_supervisor(path: str | Path) -> SupervisorSpec:
-    """Read a supervisor spec (YAML); ``automaton`` and ``plant`` are paths relative to it."""
-    p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise SpecError(str(path), None, f"cannot read: {exc.strerror}") from None
-
-    def fail(line: int | None, msg: str) -> SpecError:
-        return SpecError(str(path), line, msg)
-
-    doc = load_located(text, str(path), "the supervisor spec", _TOP,
-                       ("automaton", "control", "feedback", "livelock"))
-    from .io import load
-
-    fpath = p.parent / str(doc["automaton"])
-    F = load(fpath)
-    lines: dict[str, int] = {k: doc.lines[k] for k in doc}
-
-    def names(v: Any, key: str, line: int | None) -> tuple[str, ...]:
-        if not isinstance(v, list) or not all(isinstance(x, (str, int)) for x in v):
-            raise fail(line, f"{key} must be a list of names")
-        return tuple(str(x) for x in v)
-
-    def mapping(v: Any, key: str, line: int | None) -> _Map:
-        if not isinstance(v, _Map):
-            raise fail(line, f"{key} must be a mapping")
-        return v
-
+def _control(ck: Checker, doc: LocatedMap, F: Automaton, lines: dict[str, int],
+             reasons: dict[str, str]) -> dict[str, frozenset[str]]:
+    """φ: per state of F, the controllable events it enables (every state needs one)."""
+    cmap = ck.mapping(doc, "control", "control")
     control: dict[str, frozenset[str]] = {}
-    reasons: dict[str, str] = {}
-    cmap = mapping(doc["control"], "control", doc.lines["control"])
     for x, v in cmap.items():
-        if not F.has_state(str(x)):
-            raise fail(cmap.lines[x], f"control names {x!r}, which is not a state of {F.name}")
-        line = cmap.lines[x]
-        if isinstance(v, _Map):
-            if "enable" not in v:
-                raise fail(line, f"control of {x} needs 'enable'")
-            control[str(x)] = frozenset(names(v["enable"], f"control.{x}.enable", line))
+        if not F.has_state(x):
+            raise ck.fail(cmap, f"control names {x!r}, which is not a state of {F.name}", x)
+        if isinstance(v, LocatedMap):
+            ck.keys(v, ("enable", "reason"), ("enable",), f"control of {x}")
+            control[x] = frozenset(ck.names(v, "enable", f"control.{x}.enable"))
             if "reason" in v:
-                reasons[f"control.{x}"] = str(v["reason"])
+                reasons[f"control.{x}"] = ck.string(v, "reason", f"control.{x}.reason")
         else:
-            control[str(x)] = frozenset(names(v, f"control.{x}", line))
-        lines[f"control.{x}"] = line
+            control[x] = frozenset(ck.names(cmap, x, f"control.{x}"))
+        lines[f"control.{x}"] = line_of(cmap, x) or cmap.line
     for x in F.states:
         if x not in control:
-            raise fail(cmap.line, f"control has no entry for state {x!r} of {F.name}")
+            raise ck.fail(cmap.line, f"control has no entry for state {x!r} of {F.name}")
+    return control
 
+
+def _feedback(ck: Checker, doc: LocatedMap, F: Automaton, lines: dict[str, int]
+              ) -> dict[str, Feedback]:
+    """What raises each event of F: a plant event, a detector (maybe with a sensor), a
+    sensor, or F itself."""
+    fmap = ck.mapping(doc, "feedback", "feedback")
     feedback: dict[str, Feedback] = {}
-    fmap = mapping(doc["feedback"], "feedback", doc.lines["feedback"])
     for ev, v in fmap.items():
-        line = fmap.lines[ev]
-        if str(ev) not in F.events:
-            raise fail(line, f"feedback names {ev!r}, which is not an event of {F.name}")
-        v = mapping(v, f"feedback.{ev}", line)
+        if ev not in F.events:
+            raise ck.fail(fmap, f"feedback names {ev!r}, which is not an event of {F.name}", ev)
+        v = ck.mapping(fmap, ev, f"feedback.{ev}", (*FEEDBACK_KINDS, "reason"))
         kinds = [k for k in ("event", "detector", "internal") if k in v]
-        also = str(v["sensor"]) if "sensor" in v else ""
+        also = ck.string(v, "sensor", f"feedback.{ev}.sensor") if "sensor" in v else ""
         if not kinds and also:
             kinds = ["sensor"]
         elif also and kinds != ["detector"]:
-            raise fail(line, f"feedback of {ev}: a sensor may only accompany a detector")
+            raise ck.fail(fmap, f"feedback of {ev}: a sensor may only accompany a detector", ev)
         if len(kinds) != 1:
-            raise fail(line, f"feedback of {ev} needs exactly one of event, detector, sensor, "
-                             "internal")
-        unknown = [k for k in v if k not in ("event", "detector", "internal", "sensor",
-                                             "reason")]
-        if unknown:
-            raise fail(line, f"feedback of {ev}: unknown key {unknown[0]!r}")
-        src = "" if kinds[0] == "internal" else (also if kinds[0] == "sensor"
-                                                 else str(v[kinds[0]]))
-        feedback[str(ev)] = Feedback(kinds[0], src, str(v.get("reason", "")),
-                                     also if kinds[0] == "detector" else "")
-        lines[f"feedback.{ev}"] = line
+            raise ck.fail(fmap, f"feedback of {ev} needs exactly one of event, detector, "
+                                f"sensor, internal", ev)
+        kind = kinds[0]
+        src = "" if kind == "internal" else also if kind == "sensor" else \
+            ck.string(v, kind, f"feedback.{ev}.{kind}")
+        reason = ck.string(v, "reason", f"feedback.{ev}.reason") if "reason" in v else ""
+        feedback[ev] = Feedback(kind, src, reason, also if kind == "detector" else "")
+        lines[f"feedback.{ev}"] = line_of(fmap, ev) or fmap.line
     for ev in F.events:
         if ev not in feedback:
-            raise fail(fmap.line, f"feedback does not say what raises {ev!r}")
+            raise ck.fail(fmap.line, f"feedback does not say what raises {ev!r}")
+    return feedback
 
-    detectors: dict[str, Detector] = {}
-    if "detectors" in doc:
-        dmap = mapping(doc["detectors"], "detectors", doc.lines["detectors"])
-        for dn, v in dmap.items():
-            line = dmap.lines[dn]
-            v = mapping(v, f"detectors.{dn}", line)
-            if "pattern" not in v or "bound" not in v:
-                raise fail(line, f"detector {dn} needs a pattern and a bound")
-            b = v["bound"]
-            if not isinstance(b, int) or isinstance(b, bool) or b < 1:
-                raise fail(_line_of(v, "bound"), f"detector {dn}: bound must be a whole "
-                                                 f"number >= 1, not {b!r}")
-            detectors[str(dn)] = Detector(str(dn), names(v["pattern"], "pattern", line), b,
-                                          str(v.get("reason", "")))
-            lines[f"detectors.{dn}"] = line
+
+def _pattern_bound(ck: Checker, m: LocatedMap, what: str) -> tuple[tuple[str, ...], int]:
+    ck.keys(m, ("pattern", "bound", "reason"), ("pattern", "bound"), what)
+    pattern = tuple(ck.names(m, "pattern", f"{what}: pattern"))
+    if not pattern:
+        raise ck.fail(m, f"{what}: the pattern is empty", "pattern")
+    bound = ck.integer(m, "bound", f"{what}: bound", lo=1)
+    if len(pattern) * (bound + 1) > MAX_PATTERN_WORD:
+        raise ck.fail(m, f"{what}: a pattern of {len(pattern)} events repeated {bound} times "
+                         f"is longer than the limit of {MAX_PATTERN_WORD:,} events", "bound")
+    return pattern, bound
+
+
+def _detectors(ck: Checker, doc: LocatedMap, lines: dict[str, int]) -> dict[str, Detector]:
+    out: dict[str, Detector] = {}
+    if "detectors" not in doc:
+        return out
+    dmap = ck.mapping(doc, "detectors", "detectors")
+    for dn, v in dmap.items():
+        v = ck.mapping(dmap, dn, f"detector {dn}")
+        pattern, bound = _pattern_bound(ck, v, f"detector {dn}")
+        reason = ck.string(v, "reason", f"detector {dn} reason") if "reason" in v else ""
+        out[dn] = Detector(dn, pattern, bound, reason)
+        lines[f"detectors.{dn}"] = line_of(dmap, dn) or dmap.line
+    return out
+
+
+def load_supervisor(path: str | Path) -> SupervisorSpec:
+    """Read a supervisor spec (YAML); ``automaton`` and ``plant`` are paths relative to it
+    (a bare name such as ``M`` is the packaged spec)."""
+    from .io import load
+    from .resources import resolve_input
+
+    p = Path(resolve_input(str(path)))
+    text = read_text(p, MAX_YAML_BYTES)
+    doc = load_located(text, str(p), "the supervisor spec", _TOP,
+                       ("automaton", "control", "feedback", "livelock"))
+    ck = Checker(str(p))
+    F = load(p.parent / ck.string(doc, "automaton", "automaton"))
+    lines: dict[str, int] = {k: doc.lines[k] for k in doc}
+    reasons: dict[str, str] = {}
+    control = _control(ck, doc, F, lines, reasons)
+    feedback = _feedback(ck, doc, F, lines)
+    detectors = _detectors(ck, doc, lines)
     for ev, fb in feedback.items():
         if fb.kind == "detector" and fb.source not in detectors:
-            raise fail(lines[f"feedback.{ev}"], f"feedback of {ev} names unknown detector "
-                                                f"{fb.source!r}")
-
-    lv = mapping(doc["livelock"], "livelock", doc.lines["livelock"])
-    if "pattern" not in lv or "bound" not in lv:
-        raise fail(doc.lines["livelock"], "livelock needs a pattern and a bound")
-    bound = lv["bound"]
-    if not isinstance(bound, int) or isinstance(bound, bool) or bound < 1:
-        raise fail(_line_of(lv, "bound"), f"livelock bound must be a whole number >= 1, "
-                                          f"not {bound!r}")
-    interventions = (names(doc["interventions"], "interventions", doc.lines["interventions"])
+            raise ck.fail(lines[f"feedback.{ev}"], f"feedback of {ev} names unknown detector "
+                                                   f"{fb.source!r}")
+    lv = ck.mapping(doc, "livelock", "livelock")
+    pattern, bound = _pattern_bound(ck, lv, "livelock")
+    interventions = (tuple(ck.names(doc, "interventions", "interventions"))
                      if "interventions" in doc else
                      tuple(e for e, fb in feedback.items() if fb.kind == "detector"))
     for e in interventions:
         if e not in F.events:
-            raise fail(doc.lines.get("interventions"), f"intervention {e!r} is not an event "
-                                                      f"of {F.name}")
+            raise ck.fail(doc, f"intervention {e!r} is not an event of {F.name}",
+                          "interventions")
     internal = [e for e, fb in feedback.items() if fb.kind == "internal"]
-    reset = str(doc["reset"]) if "reset" in doc else (internal[0] if internal else "")
+    reset = ck.string(doc, "reset", "reset") if "reset" in doc else (
+        internal[0] if internal else "")
     if reset and reset not in F.events:
-        raise fail(doc.lines.get("reset"), f"reset event {reset!r} is not an event of {F.name}")
-    wake = str(doc["wake"]) if "wake" in doc else ""
-    plant_path = p.parent / str(doc["plant"]) if "plant" in doc else None
+        raise ck.fail(doc, f"reset event {reset!r} is not an event of {F.name}", "reset")
+    wake = ck.string(doc, "wake", "wake") if "wake" in doc else ""
+    plant_path = p.parent / ck.string(doc, "plant", "plant") if "plant" in doc else None
     return SupervisorSpec(
-        name=str(doc.get("name", p.stem)), automaton=F, control=control, feedback=feedback,
-        detectors=detectors, livelock_pattern=names(lv["pattern"], "pattern",
-                                                    doc.lines["livelock"]),
-        livelock_bound=bound, interventions=interventions, reset_event=reset, wake_event=wake,
-        plant_path=plant_path, path=p, reasons=reasons, lines=lines,
+        name=ck.string(doc, "name", "name") if "name" in doc else p.stem, automaton=F,
+        control=control, feedback=feedback, detectors=detectors, livelock_pattern=pattern,
+        livelock_bound=bound, interventions=interventions, reset_event=reset,
+        wake_event=wake, plant_path=plant_path, path=p, reasons=reasons, lines=lines,
     )
 
 
@@ -330,3 +328,19 @@ def closed_loop(plant: Automaton, supervisor: SupervisorSpec) -> Automaton:
             for d in supervisor.detectors.values() if d.name in outputs]
     loop = parallel(plant, fphi, *dets, name=f"{supervisor.name}/{plant.name}")
     return loop
+
+
+def disabled_events(plant: Automaton, loop: Automaton) -> dict[int, list[int]]:
+    """For each closed-loop state, the plant events its plant state allows and the loop
+    does not: what the supervisor disables there (plant event indices)."""
+    _, digits = component_states(loop)
+    out: dict[int, list[int]] = {}
+    lev = {e: i for i, e in enumerate(loop.events)}
+    for q in range(loop.n_states):
+        g = int(digits[q, 0])
+        here = {loop.events[e] for e, _ in loop.successors(q)}
+        off = [e for e, _ in plant.successors(g) if plant.events[e] in lev
+               and plant.events[e] not in here]
+        if off:
+            out[q] = off
+    return out

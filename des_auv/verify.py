@@ -28,6 +28,7 @@ from typing import Any
 import numpy as np
 
 from .algorithms.compose import component_states, parallel
+from .algorithms.control import first_refused_uncontrollable
 from .algorithms.patterns import pattern_monitor
 from .algorithms.reach import blocking_states, deadlock_states, shortest_paths
 from .automaton import Automaton
@@ -72,27 +73,18 @@ class VerifyReport:
 
 def _admissible(plant: Automaton, loop: Automaton) -> PropertyResult:
     _, digits = component_states(loop)
-    g = digits[:, 0]
-    # Uncontrollable plant events enabled at each loop state's plant component ...
-    unc = [e for e in range(plant.n_events) if not plant.controllable_mask[e]]
-    ptab = np.full((plant.n_states, max(plant.n_events, 1)), -1, dtype=np.int64)
-    ptab[plant.src, plant.ev] = plant.dst
-    ltab = np.full((loop.n_states, max(loop.n_events, 1)), -1, dtype=np.int64)
-    ltab[loop.src, loop.ev] = loop.dst
-    col = {e: i for i, e in enumerate(loop.events)}
+    col = np.array([loop.event_index(e) for e in plant.events], dtype=np.int64)
+    ltab = loop.delta_table()
+    # The same rule that makes a state bad in supcon: an uncontrollable event the plant
+    # enables at the loop state's plant component and the loop does not.
+    first = first_refused_uncontrollable(plant, digits[:, 0],
+                                         lambda u: ltab[:, col[u]] >= 0)
     paths = shortest_paths(loop)
-    worst: tuple[int, int] | None = None
-    for u in unc:
-        off = (ptab[g, u] >= 0) & (ltab[:, col[plant.events[u]]] < 0)
-        off &= paths.rank >= 0
-        if off.any():
-            q = np.flatnonzero(off)
-            q0 = int(q[np.argmin(paths.rank[q])])
-            if worst is None or paths.rank[q0] < paths.rank[worst[0]]:
-                worst = (q0, u)
-    if worst is None:
+    bad = np.flatnonzero((first >= 0) & (paths.rank >= 0))
+    if bad.size == 0:
         return PropertyResult(True)
-    qw, u = worst
+    qw = int(bad[np.argmin(paths.rank[bad])])
+    u = int(first[qw])
     return PropertyResult(False, (*paths.names(qw), plant.events[u]),
                           f"the supervisor disables the uncontrollable {plant.events[u]}",
                           loop.states[qw])

@@ -9,7 +9,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from sim.fuzzy import load_controllers  # noqa: E402
+from sim.control.fuzzy import load_controllers  # noqa: E402
 
 HEAD = """# The simulator
 
@@ -146,8 +146,8 @@ def table(c) -> str:  # type: ignore[no-untyped-def]
 def guards_section() -> str:
     from dataclasses import fields
 
-    from sim.closed_loop import SupervisorParams
-    from sim.guards import GUARDS, SENSORS, GuardParams
+    from sim.supervision.closed_loop import SupervisorParams
+    from sim.supervision.guards import GUARDS, SENSORS, GuardParams
 
     gp = GuardParams()
     why = {
@@ -244,8 +244,8 @@ def guards_section() -> str:
 
 def results_section() -> str:
     """The library's results (this runs every scene: about 30 s on two cores)."""
-    from sim.scenario import scenario_names
-    from sim.suite import results_table, run_suite
+    from sim.experiment.scenario import scenario_names
+    from sim.experiment.suite import results_table, run_suite
 
     res = run_suite(scenario_names(), jobs=2, progress=None)
     met = sum(r.ok for r in res)
@@ -267,9 +267,9 @@ PAPER_RUNS = [("paper_two_cubes", True, "two_cubes"),
 
 
 def paper_section() -> str:
-    from sim.closed_loop import run_closed_loop
-    from sim.figures import write_figures
-    from sim.scenario import SCENARIO_DIR, load_scenario
+    from sim.experiment.scenario import SCENARIO_DIR, load_scenario
+    from sim.output.figures import write_figures
+    from sim.supervision.closed_loop import run_closed_loop
 
     out = ["\n## The paper's two results in closed loop\n\n"
            "Confirmed by `tests/sim/test_closed_loop.py`; `make demo` writes these figures "

@@ -155,7 +155,9 @@ def write_reports(out: Path) -> None:
 
 def write_diagrams(out: Path, loop: des_auv.Automaton) -> None:
     """G, Gc, F and the closed loop as SVG and PNG; G with its livelock highlighted."""
-    from des_auv.render import disabled_events, highlight_from, render, to_dot
+    from des_auv.highlight import highlight_from
+    from des_auv.render import render, to_dot
+    from des_auv.supervisor import disabled_events
 
     G, Gc = _load("G"), _load("Gc")
     dots = {

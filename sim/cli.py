@@ -93,7 +93,7 @@ def _said(outcome: str) -> str:
 def run_command(args: argparse.Namespace) -> int:
     from des_auv.errors import UsageError
 
-    from .scenario import find_scenario, load_scenario
+    from .experiment.scenario import find_scenario, load_scenario
 
     sc = load_scenario(find_scenario(args.scenario))
     duration = args.duration if args.duration is not None else sc.duration
@@ -101,9 +101,9 @@ def run_command(args: argparse.Namespace) -> int:
         raise UsageError("--duration must be positive")
     if args.behaviour:
         return _behaviour_run(args, sc, duration)
-    from .closed_loop import run_closed_loop
-    from .metrics import check_expectation, run_metrics
-    from .outputs import json_safe, write_run
+    from .experiment.metrics import check_expectation, run_metrics
+    from .output.files import json_safe, write_run
+    from .supervision.closed_loop import run_closed_loop
 
     supervised = not args.no_supervisor
     t0 = time.perf_counter()
@@ -146,8 +146,8 @@ def run_command(args: argparse.Namespace) -> int:
 def _behaviour_run(args: argparse.Namespace, sc: Any, duration: float) -> int:
     from des_auv.errors import UsageError
 
-    from .behaviours import BEHAVIOURS
-    from .run import simulate
+    from .control.behaviours import BEHAVIOURS
+    from .control.loop import simulate
 
     spec = args.behaviour
     schedule: str | list[tuple[float, str]]
@@ -166,7 +166,7 @@ def _behaviour_run(args: argparse.Namespace, sc: Any, duration: float) -> int:
             raise UsageError(f"--behaviour: unknown behaviour {name!r} (known: "
                              f"{', '.join(BEHAVIOURS)})")
     tr = simulate(sc, schedule, duration, seed=args.seed, mode=args.mode)
-    from .metrics import clearances
+    from .experiment.metrics import clearances
 
     clear = float(clearances(sc, tr.x[::4], tr.y[::4], tr.depth[::4]).min())
     metrics = {
@@ -177,7 +177,7 @@ def _behaviour_run(args: argparse.Namespace, sc: Any, duration: float) -> int:
         "min_clearance": float(clear), "min_altitude": float(tr.altitude.min()),
     }
     if args.output:
-        from .outputs import json_safe
+        from .output.files import json_safe
 
         out = Path(args.output)
         out.mkdir(parents=True, exist_ok=True)
@@ -185,12 +185,14 @@ def _behaviour_run(args: argparse.Namespace, sc: Any, duration: float) -> int:
         tr.to_json(out / "trace.json")
         (out / "metrics.json").write_text(json.dumps(json_safe(metrics), indent=2) + "\n")
         if not args.no_figures:
+            from .output.figures import plot_trace
+
             try:
-                tr.plot(out / "trace.png", sc)
+                plot_trace(tr, out / "trace.png", sc)
             except Exception as exc:  # noqa: BLE001 - plots are optional (matplotlib extra)
                 sys.stderr.write(f"note: no plot ({exc})\n")
     if args.json:
-        from .outputs import json_safe
+        from .output.files import json_safe
 
         sys.stdout.write(json.dumps(json_safe(metrics)) + "\n")
     else:
@@ -203,7 +205,7 @@ def _behaviour_run(args: argparse.Namespace, sc: Any, duration: float) -> int:
 
 
 def list_command(args: argparse.Namespace) -> int:
-    from .scenario import SCENARIO_DIR, load_scenario, scenario_names
+    from .experiment.scenario import SCENARIO_DIR, load_scenario, scenario_names
 
     rows: list[dict[str, Any]] = []
     for n in scenario_names():
@@ -228,9 +230,9 @@ def list_command(args: argparse.Namespace) -> int:
 def suite_command(args: argparse.Namespace) -> int:
     from des_auv.errors import UsageError
 
-    from .outputs import json_safe
-    from .scenario import find_scenario, scenario_names
-    from .suite import results_table, run_suite
+    from .experiment.scenario import find_scenario, scenario_names
+    from .experiment.suite import results_table, run_suite
+    from .output.files import json_safe
 
     if args.all and args.names:
         raise UsageError("scenarios run: give --all or names, not both")

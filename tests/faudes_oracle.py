@@ -20,7 +20,8 @@ def to_faudes(a: des_auv.Automaton) -> Any:
         (g.InsControllableEvent if e.controllable else g.InsUncontrollableEvent)(e.name)
     for s in a.states:
         g.InsState(s)
-    g.SetInitState(a.initial)
+    for s in a.initial_names:
+        g.SetInitState(s)
     for s in a.marked:
         g.SetMarkedState(s)
     for s, e, d in a.transitions:

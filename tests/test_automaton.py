@@ -88,9 +88,33 @@ def test_validation_names_the_culprit(kwargs, message, kind, index):
     assert ei.value.kind == kind and ei.value.index == index
 
 
-def test_no_states_rejected():
-    with pytest.raises(ValidationError, match="at least one state"):
+def test_the_empty_automaton_is_a_value():
+    e = Automaton.empty([Event("a")], name="nothing")
+    assert (e.n_states, e.initial, e.initial_names, e.is_empty) == (0, None, [], True)
+    assert Automaton.from_arrays([], [Event("a")], [], [], [], None, np.zeros(0, bool),
+                                 name="nothing") == e
+    with pytest.raises(ValidationError, match="initial state index out of range"):
         Automaton.from_arrays([], [], [], [], [], 0, np.zeros(0, bool))
+    no_init = Automaton(["p", "q"], ["a"], [("p", "a", "q")], None)
+    assert no_init.is_empty and no_init.initial is None and no_init.run(["a"]) is None
+
+
+def test_nondeterminism_is_declared_and_carried():
+    with pytest.raises(ValidationError, match="nondeterministic: state 'p' has two"):
+        Automaton(["p", "q"], ["a"], [("p", "a", "q"), ("p", "a", "p")], "p")
+    n = Automaton(["p", "q"], ["a"], [("p", "a", "q"), ("p", "a", "p")], ["p", "q"],
+                  deterministic=False)
+    assert not n.deterministic and n.initial_names == ["p", "q"]
+    from des_auv import NondeterminismError
+
+    with pytest.raises(NondeterminismError, match="2 initial states"):
+        n.initial_index  # noqa: B018
+    with pytest.raises(NondeterminismError, match="has two transitions on event 'a'"):
+        Automaton(["p", "q"], ["a"], [("p", "a", "q"), ("p", "a", "p")], "p",
+                  deterministic=False).delta_table()
+    # Declared nondeterministic but deterministic in fact: it is deterministic.
+    d = Automaton(["p"], ["a"], [("p", "a", "p")], "p", deterministic=False)
+    assert d.deterministic
 
 
 def test_from_arrays_range_checked():

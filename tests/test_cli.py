@@ -70,17 +70,18 @@ BAD_INPUTS = [
      "attrs.yaml:6: event 'b' declared twice with different attributes (controllable false vs "
      "true, observable true vs true)"),
     ("no_init.yaml", GOOD.replace("initial: idle\n", ""),
-     "no_init.yaml:1: no initial state (give exactly one with 'initial:')"),
+     "no_init.yaml:1: no initial state (give exactly one with 'initial:', or 'initial: null' "
+     "for none)"),
     ("two_init.yaml", GOOD.replace("initial: idle", "initial: [idle, busy]"),
      "two_init.yaml:9: 2 initial states ['idle', 'busy'] (exactly one is allowed)"),
     ("malformed.yaml", GOOD.replace("marked: [idle]", "marked: [idle"),
-     "malformed.yaml:11: invalid YAML: expected ',' or ']', but got '<stream end>'"),
+     "malformed.yaml:11: invalid YAML: did not find expected ',' or ']'"),
     ("types.yaml", GOOD.replace("[idle, busy]", "{idle: 1}"),
      "types.yaml:2: states must be a list, not a mapping"),
     ("unbalanced.gen", GEN.replace("</TransRel>", ""),
-     "unbalanced.gen:30: expected </TransRel>, found <InitStates>"),
-    ("attr.gen", GEN.replace("+C+", "+Z+", 1),
-     "attr.gen:15: unknown event attribute '+Z+' (known flags: C c O o F f A a)"),
+     "unbalanced.gen:39: expected </TransRel>, found </Generator>"),
+    ("attr.gen", GEN.replace("<States>", "<States>\n\"a#b\""),
+     "attr.gen:20: state 'a#b': the part after '#' must be an index"),
     ("gen_unknown.gen", GEN.replace("down           c              idle",
                                     "down           c              nowhere"),
      "gen_unknown.gen:27: transition uses unknown state 'nowhere'"),
@@ -222,7 +223,7 @@ def test_info(capsys):
     assert "controllable    Σ41, Σ51, Σ63, Σ81, Σ84, Σ85" in out
     rc, out, _ = run(capsys, "info", str(SPECS / "G.yaml"), "--json")
     j = json.loads(out)
-    assert j["initial"] == "S1" and j["marked"] == ["S1"] and len(j["uncontrollable"]) == 13
+    assert j["initial"] == ["S1"] and j["marked"] == ["S1"] and len(j["uncontrollable"]) == 13
 
 
 def test_convert_notes_what_is_lost(capsys, tmp_path: Path):

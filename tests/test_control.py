@@ -105,6 +105,8 @@ def test_supcon_equals_libfaudes(case):
     faudes.SupCon(fg, fk, r)
     ours = des_auv.supcon(g, k)
     assert faudes.LanguageEquality(r, to_faudes(ours))
+    if ours.n_states == 0:  # the empty supervisor is the empty automaton, as libFAUDES's
+        assert r.Size() == 0
     rc = faudes.System(r)
     faudes.PrefixClosure(rc)
     oc = to_faudes(ours)

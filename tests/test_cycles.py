@@ -50,7 +50,7 @@ def test_elementary_cycles_equal_networkx(a):
 
 @given(automata(max_states=8), st.integers(1, 4))
 def test_length_bounded_cycles_equal_networkx(a, bound):
-    enum = elementary_cycles(a, max_cycles=None, budget=None, max_length=bound)
+    enum = elementary_cycles(a, max_cycles=None, budget=None, length_bound=bound)
     ours = {canon(c.states) for c in enum.cycles}
     assert ours == {canon(c) for c in nx.simple_cycles(nxgraph(a), length_bound=bound)}
 

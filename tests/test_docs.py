@@ -28,7 +28,7 @@ def test_paper_map_names_existing_files():
 def test_simulator_md_rule_tables_are_current():
     import build_simulator_md
 
-    from sim.fuzzy import load_controllers
+    from sim.control.fuzzy import load_controllers
 
     text = (ROOT / "docs" / "simulator.md").read_text()
     for name, c in load_controllers().items():

@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import pytest
@@ -8,7 +9,7 @@ from hypothesis import given
 import des_auv
 from des_auv import DesError, SpecError
 from des_auv.io.gen import generate_gen, parse_gen
-from tests.conftest import DATA
+from tests.conftest import DATA, ROOT
 from tests.faudes_oracle import closure, lists, to_faudes
 from tests.strategies import automata
 
@@ -67,30 +68,59 @@ def test_indices_consecutive_and_old_style_name():
 
 
 BAD = [
-    (GEN.replace("</TransRel>", ""), "m.gen:13: expected </TransRel>, found <InitStates>"),
-    (GEN.replace("</Generator>", ""), "m.gen:1: <Generator> is never closed"),
+    # libFAUDES skips sections it meets after a transition (as attributes), so a missing
+    # </TransRel> is noticed at the end of the generator.
+    (GEN.replace("</TransRel>", ""), "m.gen:17: expected </TransRel>, found </Generator>"),
+    (GEN.replace("</Generator>", ""), "m.gen:18: </Generator> expected, found the end of "
+     "the file"),
     (GEN.replace("x u idle", "x u nowhere"), "m.gen:11: transition uses unknown state 'nowhere'"),
     (GEN.replace("x u idle", "x s99 idle"), "m.gen:11: transition uses unknown event 's99'"),
-    (GEN.replace("x u idle", "x u"), "m.gen:12: malformed transition: expected a name, found "
-     "</TransRel> (a transition is 'source event target')"),
-    (GEN.replace("idle a \"5\"", "idle a \"5\"\nidle a x"),
-     "m.gen:8: nondeterministic: state 'idle' has two transitions on event 'a' (to '5' and to "
-     "'x') (transition 2 of <TransRel>)"),
-    (GEN.replace("+o+", "+Q+"), "m.gen:3: unknown event attribute '+Q+' (known flags: C c O o F "
-     "f A a)"),
-    (GEN.replace("<InitStates>\nidle\n</InitStates>", "<InitStates>\n</InitStates>"),
-     "m.gen:15: no initial state (<InitStates> is empty)"),
-    (GEN.replace("<InitStates>\nidle\n", "<InitStates>\nidle x\n"),
-     "m.gen:13: 2 initial states ['idle', 'x'] (exactly one is allowed)"),
-    (GEN.replace("a +C+ b", "a +C+ b a"), "m.gen:3: event 'a' declared twice with different "
-     "attributes"),
-    (GEN.replace("idle \"5\" x", "idle \"5\" x idle"), "m.gen:5: duplicate state name 'idle' in "
-     "<States>"),
-    (GEN.replace("<Alphabet>", "<Alfabet>"), "m.gen:2: expected <Alphabet>, found <Alfabet>"),
-    ("", "m.gen:1: expected <Generator>, found the end of the file"),
+    (GEN.replace("x u idle", "x u"), "m.gen:12: malformed transition: expected a state, found "
+     "</TransRel>"),
+    (GEN.replace("idle \"5\" x", "idle \"5\" x idle"), "m.gen:6: state 'idle' (index 4) "
+     "appears twice in <States>"),
+    (GEN.replace("<Alphabet>", "<Alfabet>"), "m.gen:2: expected <States> or <TransRel>, found "
+     "<Alfabet>"),
+    ("", "m.gen:1: section <Generator> expected, found the end of the file"),
     (GEN.replace('idle "5" x', 'idle "5 x'), "m.gen:6: unterminated quoted string"),
-    (GEN + "junk", "m.gen:18: unexpected 'junk' after </Generator>"),
+    (GEN.replace("<InitStates>\nidle", "<InitStates>\nidle#2"), "m.gen:14: <InitStates>: "
+     "'idle#2' — no '#index' suffix is allowed here"),
+    (GEN.replace("<States>\nidle", "<States>\nidle#9"), "m.gen:6: <States> mixes names with "
+     "and without '#index'"),
 ]
+
+# Files libFAUDES reads — and so do we, the same way (tests/test_io_gen_libfaudes checks
+# each against libFAUDES itself).
+ACCEPTED = {
+    "nondeterministic": GEN.replace("idle a \"5\"", "idle a \"5\"\nidle a x"),
+    "unknown flags are ignored": GEN.replace("+o+", "+Qo+"),
+    "hex flags": GEN.replace("u +o+", "u 0x01 v 0x03"),
+    "no initial state": GEN.replace("<InitStates>\nidle\n</InitStates>",
+                                    "<InitStates>\n</InitStates>"),
+    "two initial states": GEN.replace("<InitStates>\nidle\n", "<InitStates>\nidle x\n"),
+    "an event declared twice": GEN.replace("a +C+ b", "a +C+ b a"),
+    "trailing text": GEN + "junk",
+    "a bare integer is an index": GEN.replace("x u idle", "3 u 1"),
+    "short section names": GEN.replace("Alphabet>", "A>").replace("TransRel>", "T>")
+    .replace("InitStates>", "I>").replace("MarkedStates/", "M/"),
+    "name#index": GEN.replace("idle \"5\" x", "idle#7 \"5#3\" x#1"),
+    "consecutive": GEN.replace("idle \"5\" x", "idle \"5\" x <Consecutive> 4 6 "
+                                                "</Consecutive>"),
+    "unquoted generator name": GEN.replace('<Generator name="m" ftype="System">',
+                                           "<Generator> m"),
+    "states from the transitions": GEN.replace("<States>\nidle \"5\" x\n</States>\n", ""),
+    "attributes skipped": GEN.replace("idle \"5\" x", "idle +Q+ \"5\" 0x07 x"),
+    "xml flavour": """<?xml version="1.0" encoding="ISO-8859-1"?>
+<Generator name="m" ftype="System">
+<Alphabet><Event name="a"><Controllable/></Event><Event name="u"><Observable value="false"/>
+</Event></Alphabet>
+<StateSet><State id="1" name="idle"><Initial/><Marked/></State><State id="2" name="q"/>
+<State id="3"/></StateSet>
+<TransitionRelation><Transition x1="1" event="a" x2="2"/><Transition x1="2" event="u"
+x2="3"/></TransitionRelation>
+</Generator>
+""",
+}
 
 
 @pytest.mark.parametrize(("text", "message"), BAD)
@@ -130,9 +160,34 @@ def test_gen_round_trip_is_exact(a):
 
 
 def test_unwritable_names_are_refused(tmp_path: Path):
-    a = des_auv.Automaton(["x y"], ["a"], [], "x y")
-    with pytest.raises(DesError, match="state name 'x y' cannot be written to .gen"):
-        des_auv.save(a, tmp_path / "a.gen")
+    for name, why in (("a#1", "index suffix"), ("a\tb", "control character")):
+        a = des_auv.Automaton([name], ["a"], [], name)
+        with pytest.raises(DesError, match=f"state name .* cannot be written to .gen: .*{why}"):
+            des_auv.save(a, tmp_path / "a.gen")
+    assert not (tmp_path / "a.gen").exists()
+
+
+@pytest.mark.parametrize("case", sorted(ACCEPTED))
+def test_files_libfaudes_reads_are_read_the_same_way(tmp_path: Path, case):
+    sys.path.insert(0, str(ROOT / "tools"))
+    import survey_gen
+
+    path = tmp_path / "m.gen"
+    path.write_text(ACCEPTED[case])
+    got = survey_gen.compare(path)
+    assert got == {"status": "same"}, got
+
+
+def test_the_papers_example_of_indices():
+    # libFAUDES's tutorial/data/parallel_g1.gen: states "1" "3" "2" are indices 1, 2, 3;
+    # the transition 1 g 3 goes to the state named "2".
+    text = """<Generator> "G1" <Alphabet> "b" "g" "a" </Alphabet>
+<States> "1" "3" "2" </States>
+<TransRel> 1 "g" 3 1 "a" 1 2 "b" 2 2 "a" 1 3 "b" 3 3 "g" 2 3 "a" 2 </TransRel>
+<InitStates> "1" </InitStates> <MarkedStates> "1" "2" </MarkedStates> </Generator>"""
+    a = parse_gen(text, "parallel_g1.gen")
+    assert ("1", "g", "2") in a.transitions and ("2", "g", "3") in a.transitions
+    assert a.marked == {"1", "2"}
 
 
 @given(automata(labels=True))

@@ -41,7 +41,8 @@ def test_parse_good():
          "m.yaml:6: event 'a' declared twice with different attributes (controllable true vs "
          "false, observable true vs true)"),
         (GOOD.replace("initial: idle\n", ""),
-         "m.yaml:1: no initial state (give exactly one with 'initial:')"),
+         "m.yaml:1: no initial state (give exactly one with 'initial:', or 'initial: null' "
+         "for none)"),
         (GOOD.replace("initial: idle", "initial: [idle, busy]"),
          "m.yaml:9: 2 initial states ['idle', 'busy'] (exactly one is allowed)"),
         (GOOD.replace("initial: idle", "initial: nowhere"),
@@ -49,7 +50,7 @@ def test_parse_good():
         (GOOD.replace("marked: [idle]", "marked: [zz]"),
          "m.yaml:10: marked state 'zz' is not a declared state"),
         (GOOD.replace("  - [busy, b, idle]", "  - [busy, b, idle\n"),
-         "m.yaml:10: invalid YAML: expected ',' or ']', but got ':'"),
+         "m.yaml:10: invalid YAML: did not find expected ',' or ']'"),
         (GOOD.replace("{id: a, controllable: true}", "{id: a, controllable: yes please}"),
          "m.yaml:4: controllable must be true or false, not 'yes please'"),
         (GOOD.replace("[idle, a, busy]", "[idle, a]"),

@@ -31,7 +31,7 @@ def test_accessible_and_coaccessible_match_graph_search(a):
     assert {a.states[i] for i in np.flatnonzero(reachable_mask(a))} == reach
     assert {a.states[i] for i in np.flatnonzero(coreachable_mask(a))} == co
     assert set(des_auv.accessible(a).states) == reach
-    assert set(des_auv.coaccessible(a).states) == co | {a.initial}
+    assert set(des_auv.coaccessible(a).states) == co
 
 
 @given(automata())
@@ -46,8 +46,8 @@ def test_trim_is_idempotent_and_trim(a):
 def test_trim_keeps_transitions_between_kept_states(a):
     t = des_auv.trim(a)
     kept = set(t.states)
-    if not t.marked:  # empty language: q0 alone
-        assert t.states == (a.initial,) and t.n_transitions == 0
+    if not t.marked:  # empty marked language: the empty automaton
+        assert t.n_states == 0 and t.n_transitions == 0 and t.is_empty
         return
     assert set(t.transitions) == {x for x in a.transitions if x[0] in kept and x[2] in kept}
     assert t.controllable == a.controllable and t.events == a.events

@@ -13,14 +13,11 @@ import pytest
 
 import des_auv
 from des_auv import DesError, UsageError
-from des_auv.render import (
-    HIGHLIGHT,
-    condensation,
-    disabled_events,
-    highlight_from,
-    render,
-    to_dot,
-)
+from des_auv.algorithms.cycles import condensation
+from des_auv.check import check
+from des_auv.highlight import highlight_from
+from des_auv.render import HIGHLIGHT, render, to_dot
+from des_auv.supervisor import disabled_events
 from tests.conftest import ROOT, SPECS
 
 
@@ -50,13 +47,14 @@ def test_highlight_the_papers_cycle(G):
 
 
 def test_highlight_livelock_and_blocking(G):
-    assert "livelock 1: Σ12 · (Σ24 Σ42)^ω" in to_dot(G, highlight_from(G, "livelock"))
+    rep = check(G)
+    assert "livelock 1: Σ12 · (Σ24 Σ42)^ω" in to_dot(G, highlight_from(rep, "livelock"))
     with pytest.raises(UsageError, match="there are 21 livelocks"):
-        highlight_from(G, "livelock=99")
+        highlight_from(rep, "livelock=99")
     with pytest.raises(DesError, match="no blocking state"):
-        highlight_from(G, "blocking")
+        highlight_from(rep, "blocking")
     a = des_auv.Automaton(["q0", "q1"], ["a"], [("q0", "a", "q1")], "q0", ["q0"])
-    dot = to_dot(a, highlight_from(a, "blocking"))
+    dot = to_dot(a, highlight_from(check(a), "blocking"))
     assert f's1 [label="q1", color="{HIGHLIGHT}"' in dot
     with pytest.raises(DesError, match="no reachable cycle with the events s41,s12"):
         highlight_from(G, "cycle=s41,s12")
@@ -94,7 +92,7 @@ def test_too_large_is_refused_and_condensation_helps():
 @pytest.mark.parametrize("ext", ["svg", "png", "pdf", "dot"])
 def test_render_files(tmp_path: Path, G, ext):
     out = tmp_path / f"G.{ext}"
-    render(to_dot(G, highlight_from(G, "livelock=5")), out)
+    render(to_dot(G, highlight_from(check(G), "livelock=5")), out)
     data = out.read_bytes()
     assert data[:4] in {b"<?xm", b"<svg", b"\x89PNG", b"%PDF", b"digr"}
     if ext == "svg":

@@ -115,8 +115,11 @@ def test_admissibility_catches_a_disabled_uncontrollable_event(Gc):
      "an event of F"),
     ("detector: wander\n", "detector: wobble\n", "feedback of sm12 names unknown "
      "detector 'wobble'"),
-    ("    bound: 3\n", "    bound: zero\n", "detector wander: bound must be a whole number >= "
-     "1, not 'zero'"),
+    ("    bound: 3\n", "    bound: zero\n", "detector wander: bound must be a whole number, "
+     "not a string 'zero'"),
+    ("    bound: 3\n", "    bound: 0\n", "detector wander: bound must be >= 1, not 0"),
+    ("    bound: 3\n", "    bound: 100000000\n", "detector wander: a pattern of 2 events "
+     "repeated 100000000 times is longer than the limit"),
 ])
 def test_bad_supervisor_specs(tmp_path, Gc, old, new, message):
     path = _variant(tmp_path, old, new)

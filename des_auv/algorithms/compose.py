@@ -23,10 +23,13 @@ from typing import overload
 import numpy as np
 import numpy.typing as npt
 
-from ..automaton import Automaton, Event, LazyNames
+from ..automaton import Automaton, Event, LazyNames, require_deterministic
 from ..errors import DesError
+from ..limits import MAX_COMPOSITE_STATES
+from ._graph import component_tables
 
-__all__ = ["parallel", "product", "selfloop", "component_states", "CompositeNames", "explore"]
+__all__ = ["parallel", "product", "selfloop", "component_states", "CompositeNames", "explore",
+           "Exploration", "build_composition", "event_kind"]
 
 DENSE_LIMIT = 1 << 26  # composite spaces up to this size index states with one array
 
@@ -86,7 +89,8 @@ class CompositeNames(LazyNames):
         return f"CompositeNames({len(self)} states)"
 
 
-def _kind(e: Event) -> str:
+def event_kind(e: Event) -> str:
+    """``controllable`` / ``uncontrollable, unobservable`` …: an event's attributes in words."""
     return ("controllable" if e.controllable else "uncontrollable") + (
         "" if e.observable else ", unobservable")
 
@@ -101,8 +105,8 @@ def _merge_alphabets(automata: Sequence[Automaton]) -> list[Event]:
                 first, owner = seen[e.name]
                 if not first.same_attributes(e):
                     raise DesError(
-                        f"event {e.name!r} is {_kind(first)} in "
-                        f"{owner or 'the first automaton'} but {_kind(e)} in "
+                        f"event {e.name!r} is {event_kind(first)} in "
+                        f"{owner or 'the first automaton'} but {event_kind(e)} in "
                         f"{a.name or 'another'}")
                 continue
             seen[e.name] = (e, a.name)
@@ -122,23 +126,6 @@ class Exploration:
     stopped: npt.NDArray[np.bool_]  # states the stop rule kept from being expanded
 
 
-def _tables(automata: Sequence[Automaton], events: Sequence[Event]
-            ) -> list[tuple[npt.NDArray[np.int32], npt.NDArray[np.int64]]]:
-    """Per component: a dense (n_j, |Σ_j|) target table (-1 undefined) and, per global
-    event, its local column (-1 when the event is not in the component's alphabet)."""
-    out = []
-    gidx = {e.name: i for i, e in enumerate(events)}
-    for a in automata:
-        table = np.full((a.n_states, max(a.n_events, 1)), -1, dtype=np.int32)
-        table[a.src, a.ev] = a.dst
-        col = np.full(len(events), -1, dtype=np.int64)
-        for j, e in enumerate(a.events):
-            if e in gidx:  # a component event outside the global alphabet never occurs
-                col[gidx[e]] = j
-        out.append((table, col))
-    return out
-
-
 def explore(
     automata: Sequence[Automaton],
     events: Sequence[Event] | None = None,
@@ -153,17 +140,23 @@ def explore(
     does for states that disable an uncontrollable event).
     """
     evs = list(events) if events is not None else _merge_alphabets(automata)
+    for a in automata:
+        require_deterministic(a, "compose")
     k = len(automata)
     sizes = np.array([a.n_states for a in automata], dtype=np.int64)
     total = 1
     for s in sizes.tolist():
         total *= int(s)
-    if total >= 1 << 62:
+    if total >= MAX_COMPOSITE_STATES:
         raise DesError(f"composite state space too large to index ({total} states)")
+    if any(a.initial_index < 0 for a in automata):  # a component with an empty language
+        z = np.empty(0, dtype=np.int32)
+        return Exploration(np.zeros((0, k), dtype=np.int32), z, z, z, evs,
+                           np.zeros(0, dtype=bool))
     radix = np.ones(k, dtype=np.int64)
     for j in range(1, k):
         radix[j] = radix[j - 1] * sizes[j - 1]
-    tables = _tables(automata, evs)
+    tables = component_tables(automata, evs)
     n_ev = len(evs)
     participating = [[j for j in range(k) if tables[j][1][e] >= 0] for e in range(n_ev)]
     init_digits = np.array([a.initial_index for a in automata], dtype=np.int64)
@@ -255,8 +248,10 @@ def explore(
     )
 
 
-def _build(automata: Sequence[Automaton], ex: Exploration, name: str,
-           events: Sequence[Event]) -> Automaton:
+def build_composition(automata: Sequence[Automaton], ex: Exploration, name: str,
+                      events: Sequence[Event]) -> Automaton:
+    """The Automaton of an :class:`Exploration`: composite names made lazily, marked
+    where every component is, components recoverable (:func:`component_states`)."""
     marked = np.ones(ex.digits.shape[0], dtype=bool)
     for j, a in enumerate(automata):
         marked &= a.marked_mask[ex.digits[:, j]]
@@ -266,11 +261,10 @@ def _build(automata: Sequence[Automaton], ex: Exploration, name: str,
         labels = CompositeNames([[lb or s for s, lb in zip(a.states, a.state_labels,
                                                            strict=True)]
                                  for a in automata], ex.digits, " / ")
-    return Automaton.from_arrays(
-        names, list(events), ex.src, ex.ev, ex.dst, 0, marked, name=name,
-        state_labels=labels,
+    return Automaton.trusted(
+        names, list(events), ex.src, ex.ev, ex.dst, 0 if ex.digits.shape[0] else -1,
+        marked, name=name, state_labels=labels,
         meta={"components": tuple(a.name for a in automata), "component_states": ex.digits},
-        check_names=False, trusted=True,
     )
 
 
@@ -285,7 +279,8 @@ def parallel(*automata: Automaton, name: str | None = None) -> Automaton:
         raise DesError("parallel() needs at least one automaton")
     events = _merge_alphabets(automata)
     ex = explore(automata, events)
-    return _build(automata, ex, name or "||".join(a.name or "?" for a in automata), events)
+    return build_composition(automata, ex, name or "||".join(a.name or "?" for a in automata),
+                             events)
 
 
 def product(*automata: Automaton, name: str | None = None) -> Automaton:
@@ -297,7 +292,8 @@ def product(*automata: Automaton, name: str | None = None) -> Automaton:
         common &= set(a.events)
     events = [e for e in _merge_alphabets(automata) if e.name in common]
     ex = explore(automata, events)
-    return _build(automata, ex, name or "x".join(a.name or "?" for a in automata), events)
+    return build_composition(automata, ex, name or "x".join(a.name or "?" for a in automata),
+                             events)
 
 
 def selfloop(aut: Automaton, events: Sequence[Event | str]) -> Automaton:
@@ -323,10 +319,11 @@ def selfloop(aut: Automaton, events: Sequence[Event | str]) -> Automaton:
     src = np.concatenate((aut.src, new_src))
     ev = np.concatenate((aut.ev, new_ev))
     dst = np.concatenate((aut.dst, new_src))
-    return Automaton.from_arrays(
-        aut.states, list(aut.event_objects) + add, src, ev, dst, aut.initial_index,
-        aut.marked_mask, name=aut.name, state_labels=aut._state_labels,
-        progress=aut.progress, meta=aut.meta, check_names=False,
+    order = np.lexsort((ev, src))  # keep the (source, event) order of the arrays
+    return Automaton.trusted(
+        aut.states, list(aut.event_objects) + add, src[order], ev[order], dst[order],
+        aut.initial_states, aut.marked_mask, name=aut.name, state_labels=aut._state_labels,
+        progress=aut.progress, meta=aut.meta, deterministic=aut.deterministic,
     )
 
 

@@ -6,63 +6,97 @@ Event Systems* (2019), §3.5 and §3.7 (the fixpoint computation of supcon).
 
 A specification is an automaton over (a subset of) the plant's alphabet; events the
 plant has and the specification does not are self-looped (inverse projection), the
-usual convention.  K = Lm(plant ‖ spec) is controllable when no string of its prefix
-closure can be followed by an uncontrollable event the plant allows and K does not.
+usual convention.  Controllability and observability are the *plant's*: a
+specification only says which strings are legal (libFAUDES's SupCon reads the attributes
+from the plant likewise), so a specification file that declares none, or others, is
+taken with the plant's partition — and :class:`Synthesis` says so in its notes.
+K = Lm(plant ‖ spec) is controllable when no string of its prefix closure can be
+followed by an uncontrollable event the plant allows and K does not.
 
 supcon explores plant ‖ spec breadth-first and prunes on the fly: a state where the
 plant enables an uncontrollable event that the specification disables is *bad* and
 is not expanded.  Then, until nothing changes: remove the states that cannot reach a
 marked state (blocking) and the states with an uncontrollable transition into a
-removed state.  The accessible part of what is left is the supervisor.
+removed state.  The accessible part of what is left is the supervisor; when nothing is
+left it is the empty automaton.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
 
-from ..automaton import Automaton
+from ..automaton import Automaton, BoolArray
 from ..errors import DesError
-from .compose import _build, _kind, _tables, explore, selfloop
-from .reach import _graph, _search_from, shortest_paths, subautomaton
+from ._graph import component_tables, restricted, search_from
+from .compose import build_composition, event_kind, explore, selfloop
+from .reach import shortest_paths, subautomaton
 
 __all__ = ["Controllability", "controllability", "is_controllable", "Synthesis",
-           "synthesize", "supcon", "is_nonblocking"]
+           "synthesize", "supcon", "is_nonblocking", "align_spec",
+           "first_refused_uncontrollable"]
 
 
-def _aligned(plant: Automaton, spec: Automaton) -> Automaton:
+def align_spec(plant: Automaton, spec: Automaton) -> tuple[Automaton, list[str]]:
+    """The specification over the plant's alphabet with the plant's attributes, and notes
+    on what was taken from the plant.
+
+    Events of the spec the plant lacks are an error (the spec would constrain nothing
+    the plant can do); events the plant has and the spec does not are self-looped.
+    """
     extra = set(spec.events) - set(plant.events)
     if extra:
         raise DesError(f"specification {spec.name!r} uses events the plant does not have: "
                        + ", ".join(sorted(extra)))
-    for e in spec.event_objects:
-        if not plant.event(e.name).same_attributes(e):
-            raise DesError(f"event {e.name!r} is {_kind(plant.event(e.name))} in the plant "
-                           f"{plant.name!r} but {_kind(e)} in the specification")
-    return selfloop(spec, [e for e in plant.event_objects if e.name not in set(spec.events)])
+    notes: list[str] = []
+    differ = [e for e in spec.event_objects if not plant.event(e.name).same_attributes(e)]
+    if differ:
+        if not any(e.controllable for e in spec.event_objects):
+            notes.append(f"the specification {spec.name!r} declares no controllable event: "
+                         f"controllability is taken from the plant {plant.name!r}")
+        else:
+            shown = ", ".join(f"{e.name} ({event_kind(e)} in the spec, "
+                              f"{event_kind(plant.event(e.name))} in the plant)"
+                              for e in differ[:5])
+            more = f" and {len(differ) - 5} more" if len(differ) > 5 else ""
+            notes.append(f"attributes are the plant's: {shown}{more}")
+        spec = spec.with_changes(events=[plant.event(e.name) for e in spec.event_objects])
+    missing = [e for e in plant.event_objects if e.name not in set(spec.events)]
+    return selfloop(spec, missing), notes
 
 
-def _bad_rule(plant: Automaton, spec: Automaton):  # type: ignore[no-untyped-def]
-    """A stop rule for :func:`explore`: composite states (plant g, spec k) where some
-    uncontrollable event is enabled at g and not at k; also returns, per state, the
-    first such event (or -1)."""
-    (tp, colp), (ts, cols) = _tables([plant, spec], plant.event_objects)
-    unc = [e for e in range(plant.n_events) if not plant.controllable_mask[e]]
+def first_refused_uncontrollable(plant: Automaton, plant_states: npt.NDArray[np.integer],
+                                 allows: Callable[[int], BoolArray]) -> npt.NDArray[np.int64]:
+    """Per row i: the first uncontrollable event u (by index) that the plant enables at
+    ``plant_states[i]`` while ``allows(u)[i]`` is False — the disabled uncontrollable
+    event that makes a state bad; -1 where there is none."""
+    table = plant.delta_table()
+    which = np.full(plant_states.shape[0], -1, dtype=np.int64)
+    for u in reversed(np.flatnonzero(~plant.controllable_mask).tolist()):
+        off = (table[plant_states, u] >= 0) & ~allows(u)
+        which[off] = u
+    return which
 
-    def first_disabled(digits: npt.NDArray[np.int32]) -> npt.NDArray[np.int64]:
-        g, k = digits[:, 0], digits[:, 1]
-        which = np.full(digits.shape[0], -1, dtype=np.int64)
-        for u in reversed(unc):
-            off = (tp[g, colp[u]] >= 0) & (ts[k, cols[u]] < 0)
-            which[off] = u
-        return which
 
-    def stop(digits: npt.NDArray[np.int32]) -> npt.NDArray[np.bool_]:
-        return first_disabled(digits) >= 0
+def _bad_rule(plant: Automaton, spec: Automaton
+              ) -> tuple[Callable[[npt.NDArray[np.int32]], BoolArray],
+                         Callable[[npt.NDArray[np.int32]], npt.NDArray[np.int64]]]:
+    """A stop rule for :func:`explore` on (plant, spec) and, per composite state, the
+    first uncontrollable event the plant allows and the spec refuses (or -1)."""
+    (_, _), (ts, cols) = component_tables([plant, spec], plant.event_objects)
 
-    return stop, first_disabled
+    def first(digits: npt.NDArray[np.int32]) -> npt.NDArray[np.int64]:
+        k = digits[:, 1]
+        return first_refused_uncontrollable(plant, digits[:, 0],
+                                            lambda u: ts[k, cols[u]] >= 0)
+
+    def stop(digits: npt.NDArray[np.int32]) -> BoolArray:
+        return first(digits) >= 0
+
+    return stop, first
 
 
 @dataclass(frozen=True)
@@ -81,14 +115,24 @@ class Controllability:
 
 
 def controllability(plant: Automaton, spec: Automaton) -> Controllability:
-    """Decide controllability of the specification with respect to the plant."""
-    sp = _aligned(plant, spec)
+    """Decide controllability of the specification with respect to the plant.
+
+    >>> from des_auv import Automaton, Event
+    >>> plant = Automaton(["i", "w"], [Event("start", controllable=True), "done"],
+    ...                   [("i", "start", "w"), ("w", "done", "i")], "i", ["i"])
+    >>> never_done = Automaton(["i", "w"], plant.event_objects, [("i", "start", "w")],
+    ...                        "i", ["i", "w"])
+    >>> c = controllability(plant, never_done)
+    >>> c.holds, c.string, c.event
+    (False, ('start',), 'done')
+    """
+    sp, _ = align_spec(plant, spec)
     stop, first = _bad_rule(plant, sp)
     ex = explore([plant, sp], plant.event_objects, stop=stop)
     bad = np.flatnonzero(ex.stopped)
     if bad.size == 0:
         return Controllability(True)
-    h = _build([plant, sp], ex, f"{plant.name}||{spec.name}", plant.event_objects)
+    h = build_composition([plant, sp], ex, f"{plant.name}||{spec.name}", plant.event_objects)
     paths = shortest_paths(h)
     q = int(bad[np.argmin(paths.rank[bad])])
     u = int(first(ex.digits[q:q + 1])[0])
@@ -116,6 +160,7 @@ class Synthesis:
     removed: dict[str, int] = field(default_factory=dict)  # cause -> number of states
     removed_examples: list[tuple[str, str]] = field(default_factory=list)  # (state, cause)
     iterations: int = 0
+    notes: list[str] = field(default_factory=list)  # what was taken from the plant
 
     @property
     def reason(self) -> str:
@@ -124,34 +169,31 @@ class Synthesis:
                     f"({self.product_states} explored, "
                     f"{sum(self.removed.values())} removed)")
         causes = ", ".join(f"{n} for {c}" for c, n in sorted(self.removed.items()))
+        if not causes:
+            causes = "nothing is marked"
         return (f"the supervisor is empty: the initial state was removed ({causes}); no "
                 f"controllable, nonblocking sublanguage of the specification exists")
 
 
-def _coreach_within(src: npt.NDArray[np.int32], dst: npt.NDArray[np.int32],
-                    alive: npt.NDArray[np.bool_], marked: npt.NDArray[np.bool_]
-                    ) -> npt.NDArray[np.bool_]:
-    n = alive.size
-    keep = alive[src] & alive[dst]
-    s, d = src[keep], dst[keep]
-    order = np.argsort(d, kind="stable")
-    rptr = np.zeros(n + 1, dtype=np.int64)
-    np.cumsum(np.bincount(d, minlength=n), out=rptr[1:])
-    back = _graph(rptr, s[order].astype(np.int32), n)
-    return _search_from(back, np.flatnonzero(marked & alive).astype(np.int32), n)
+def _coreachable_within(h: Automaton, alive: BoolArray) -> BoolArray:
+    keep = alive[h.src] & alive[h.dst]
+    back = restricted(h.src, h.dst, h.n_states, keep, reverse=True)
+    return search_from(back, np.flatnonzero(h.marked_mask & alive).astype(np.int32),
+                       h.n_states)
 
 
 def synthesize(plant: Automaton, spec: Automaton, *, examples: int = 20) -> Synthesis:
     """The supremal controllable nonblocking sublanguage of Lm(plant ‖ spec) (supcon).
 
     The supervisor is trim and its states are named ``plantstate.specstate``.  When it
-    is empty the result says so, with the causes of the removals.
+    is empty (the empty automaton) the result says so, with the causes of the removals.
     """
-    sp = _aligned(plant, spec)
+    sp, notes = align_spec(plant, spec)
     stop, first = _bad_rule(plant, sp)
     ex = explore([plant, sp], plant.event_objects, stop=stop)
     n = ex.digits.shape[0]
-    h = _build([plant, sp], ex, f"supcon({plant.name},{spec.name})", plant.event_objects)
+    h = build_composition([plant, sp], ex, f"supcon({plant.name},{spec.name})",
+                          plant.event_objects)
     cause = np.full(n, -1, dtype=np.int64)  # -1 kept; 0..E-1 uncontrollable event; E blocking
     E = plant.n_events
     bad = np.flatnonzero(ex.stopped)
@@ -159,9 +201,9 @@ def synthesize(plant: Automaton, spec: Automaton, *, examples: int = 20) -> Synt
     alive = ~ex.stopped
     unc_edge = ~plant.controllable_mask[h.ev]
     iterations = 0
-    while True:
+    while n:
         iterations += 1
-        co = _coreach_within(h.src, h.dst, alive, h.marked_mask)
+        co = _coreachable_within(h, alive)
         blocked = alive & ~co
         cause[blocked] = E
         alive &= co
@@ -181,29 +223,19 @@ def synthesize(plant: Automaton, spec: Automaton, *, examples: int = 20) -> Synt
     gone = np.flatnonzero(cause >= 0)[:examples]
     ex_list = [(h.states[int(q)], "blocking" if cause[q] == E
                 else f"uncontrollable {plant.events[int(cause[q])]}") for q in gone]
-    if not alive[0]:
-        empty = Automaton.from_arrays([h.states[0]], h.event_objects, [], [], [], 0,
-                                      np.zeros(1, dtype=bool), name=h.name,
-                                      check_names=False, trusted=True)
-        return Synthesis(empty, True, n, removed, ex_list, iterations)
-    reach = _search_from(_graph(*_restricted_csr(h, alive), n),
-                         np.array([0], dtype=np.int32), n)
+    if n == 0 or not alive[0]:
+        return Synthesis(Automaton.empty(plant.event_objects, h.name), True, n, removed,
+                         ex_list, iterations, notes)
+    graph = restricted(h.src, h.dst, n, alive[h.src] & alive[h.dst])
+    reach = search_from(graph, np.array([0], dtype=np.int32), n)
     sup = subautomaton(h, alive & reach)
-    return Synthesis(sup, False, n, removed, ex_list, iterations)
-
-
-def _restricted_csr(h: Automaton, alive: npt.NDArray[np.bool_]
-                    ) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int32]]:
-    keep = alive[h.src] & alive[h.dst]
-    indptr = np.zeros(h.n_states + 1, dtype=np.int64)
-    np.cumsum(np.bincount(h.src[keep], minlength=h.n_states), out=indptr[1:])
-    return indptr, h.dst[keep]
+    return Synthesis(sup, False, n, removed, ex_list, iterations, notes)
 
 
 def supcon(plant: Automaton, spec: Automaton) -> Automaton:
     """The supremal controllable nonblocking supervisor (trim); see :func:`synthesize`.
 
-    An empty result is an automaton with the initial state alone, no transitions and no
-    marking; :func:`synthesize` says why.
+    An empty result is the empty automaton (no states); :func:`synthesize` says why.
     """
     return synthesize(plant, spec).supervisor
+

@@ -4,7 +4,10 @@
   Tarjan's algorithm, Tarjan 1972) on the CSR arrays.
 * Elementary cycles: Johnson, "Finding all the elementary circuits of a directed
   graph", SIAM J. Comput. 4(1), 1975 — the iterative formulation networkx uses —
-  bounded by a cycle count and a work budget, with the bound reported when hit.
+  or, with a ``length_bound``, a depth-bounded search (as networkx's
+  ``simple_cycles(G, length_bound)``); :func:`simple_cycles` yields them lazily,
+  :func:`elementary_cycles` collects them bounded by a cycle count and a work budget,
+  with the bound reported when hit.
   Cycles are cycles of *states*; where parallel transitions join two states the
   cycle carries one representative event per hop (an uncontrollable one if any,
   since that decides whether a disabling supervisor could break it) and the number
@@ -15,6 +18,8 @@
   of what is left); each such SCC gets a shortest cycle through the state nearest the
   initial state as a witness, and the elementary cycles of what is left are listed up
   to the enumeration bound.
+* The SCC condensation (:func:`condensation`): one state per component, as networkx's
+  ``condensation``.
 """
 
 from __future__ import annotations
@@ -29,7 +34,8 @@ import numpy.typing as npt
 import scipy.sparse as sp
 from scipy.sparse import csgraph
 
-from ..automaton import Automaton, BoolArray, IntArray, Progress
+from ..automaton import Automaton, BoolArray, Event, IntArray, Progress, State
+from ._graph import restricted
 from .reach import reachable_mask, shortest_paths
 
 __all__ = [
@@ -39,9 +45,11 @@ __all__ = [
     "LivelockReport",
     "strongly_connected_components",
     "nontrivial_sccs",
+    "simple_cycles",
     "elementary_cycles",
     "livelocks",
     "progress_masks",
+    "condensation",
 ]
 
 DEFAULT_MAX_CYCLES = 1000
@@ -75,14 +83,8 @@ class CycleEnumeration:
 
 
 def _edge_graph(aut: Automaton, edge_mask: BoolArray | None) -> sp.csr_matrix:
-    n = aut.n_states
-    if edge_mask is None:
-        src, dst = aut.src, aut.dst
-    else:
-        src, dst = aut.src[edge_mask], aut.dst[edge_mask]
-    indptr = np.zeros(n + 1, dtype=np.int64)
-    np.cumsum(np.bincount(src, minlength=n), out=indptr[1:])
-    return sp.csr_matrix((np.ones(dst.size, dtype=np.int8), dst, indptr), shape=(n, n))
+    # The transitions are sorted by source, so a mask keeps them grouped.
+    return restricted(aut.src, aut.dst, aut.n_states, edge_mask)
 
 
 def strongly_connected_components(
@@ -93,6 +95,8 @@ def strongly_connected_components(
     ``edge_mask`` restricts the transitions considered.  Components are ordered by
     their smallest state.
     """
+    if aut.n_states == 0:
+        return []
     g = _edge_graph(aut, edge_mask)
     ncomp, labels = csgraph.connected_components(g, directed=True, connection="strong")
     order = np.argsort(labels, kind="stable")
@@ -119,6 +123,8 @@ def nontrivial_sccs(
     ``within`` keeps only components inside that state mask.  Only these components
     are materialised, so a large automaton with many trivial components stays cheap.
     """
+    if aut.n_states == 0:
+        return []
     g = _edge_graph(aut, edge_mask)
     _, labels = csgraph.connected_components(g, directed=True, connection="strong")
     sizes = np.bincount(labels)
@@ -286,28 +292,98 @@ def _bounded(
             on_path.discard(path.pop())
 
 
+def simple_cycles(
+    aut: Automaton,
+    *,
+    length_bound: int | None = None,
+    node_mask: BoolArray | None = None,
+    edge_mask: BoolArray | None = None,
+) -> Iterator[Cycle]:
+    """Each elementary cycle of the automaton's graph once, lazily.
+
+    ``length_bound`` keeps the cycles of at most that many states (a depth-bounded
+    search, as networkx's ``simple_cycles(G, length_bound)``); ``node_mask`` and
+    ``edge_mask`` restrict the states and transitions considered.  Unbounded: Johnson
+    (1975).  Each cycle carries one representative event per hop (an uncontrollable one
+    where the hop has one) and the number of event-string variants.
+
+    >>> from des_auv import Automaton
+    >>> a = Automaton(["p", "q"], ["x", "y"], [("p", "x", "q"), ("q", "y", "p"),
+    ...               ("q", "x", "q")], "p")
+    >>> sorted(len(c.states) for c in simple_cycles(a))
+    [1, 2]
+    >>> [c.states for c in simple_cycles(a, length_bound=1)]
+    [(1,)]
+    """
+    for c in _enumerate(aut, node_mask, edge_mask, length_bound=length_bound,
+                        budget=_Budget(1 << 62)):
+        assert c is not None
+        yield c
+
+
 def elementary_cycles(
     aut: Automaton,
     *,
+    length_bound: int | None = None,
     node_mask: BoolArray | None = None,
     edge_mask: BoolArray | None = None,
     max_cycles: int | None = DEFAULT_MAX_CYCLES,
     budget: int | None = DEFAULT_BUDGET,
-    max_length: int | None = None,
-    rank: npt.NDArray[np.integer[Any]] | None = None,
-    components: list[IntArray] | None = None,
-    hops: _Hops | None = None,
 ) -> CycleEnumeration:
-    """Elementary cycles of the automaton's graph, each listed once.
+    """The elementary cycles (see :func:`simple_cycles`), collected under bounds.
 
-    ``node_mask``/``edge_mask`` restrict the states and transitions considered;
-    ``max_cycles`` and ``budget`` (edge visits) bound the enumeration — the result says
-    whether it is complete and, if not, which bound stopped it.  With ``max_length``
-    only cycles of at most that many states are enumerated (shortest-first in spirit:
-    a depth-bounded search from each state in ``rank`` order, default index order),
-    which keeps large graphs to short, readable cycles; without it, Johnson (1975).
-    ``components``: the non-trivial SCCs of the restricted graph, when already known;
-    ``hops``: a :class:`_Hops` index of the same restricted transitions.
+    ``max_cycles`` and ``budget`` (edge visits) bound the work; the result says whether
+    the list is complete and, if not, which bound stopped it.  Cycles come sorted by
+    length.
+    """
+    return _collect(aut, node_mask, edge_mask, length_bound=length_bound,
+                    max_cycles=max_cycles, budget=budget)
+
+
+def _collect(
+    aut: Automaton, node_mask: BoolArray | None, edge_mask: BoolArray | None, *,
+    length_bound: int | None, max_cycles: int | None, budget: int | None,
+    rank: npt.NDArray[np.integer[Any]] | None = None,
+    components: list[IntArray] | None = None, hops: _Hops | None = None,
+) -> CycleEnumeration:
+    bud = _Budget(budget if budget is not None else 1 << 62)
+    found: list[Cycle] = []
+    bound: str | None = None
+    complete = True
+    gen = _enumerate(aut, node_mask, edge_mask, length_bound=length_bound, budget=bud,
+                     rank=rank, components=components, hops=hops)
+    for c in gen:
+        if c is None:
+            complete, bound = False, f"work budget of {budget} edge visits"
+            break
+        found.append(c)
+        if max_cycles is not None and len(found) >= max_cycles:
+            more = next(gen, _END)
+            if more is not _END:
+                complete, bound = False, (f"work budget of {budget} edge visits"
+                                          if more is None else f"{max_cycles} cycles")
+            break
+    else:
+        if length_bound is not None and length_bound < aut.n_states:
+            complete, bound = False, f"cycles of at most {length_bound} states"
+    found.sort(key=lambda c: (len(c.states), c.key()))
+    return CycleEnumeration(found, complete, bound)
+
+
+_END = object()
+
+
+def _enumerate(
+    aut: Automaton, node_mask: BoolArray | None, edge_mask: BoolArray | None, *,
+    length_bound: int | None, budget: _Budget,
+    rank: npt.NDArray[np.integer[Any]] | None = None,
+    components: list[IntArray] | None = None, hops: _Hops | None = None,
+) -> Iterator[Cycle | None]:
+    """Elementary cycles of the restricted graph; None once when the budget runs out.
+
+    ``rank`` orders the roots of the bounded search (default: index order);
+    ``components`` are the restricted graph's non-trivial SCCs and ``hops`` its
+    :class:`_Hops` index, when the caller has them.
     """
     n = aut.n_states
     nmask = np.ones(n, dtype=bool) if node_mask is None else node_mask
@@ -317,54 +393,34 @@ def elementary_cycles(
     nbrs = _Neighbours(aut, nmask, emask)
     if hops is None:
         hops = _Hops(aut, emask)
-    bud = _Budget(budget if budget is not None else 1 << 62)
-    found: list[Cycle] = []
-
-    def done(complete: bool, bound: str | None) -> CycleEnumeration:
-        found.sort(key=lambda c: (len(c.states), c.key()))
-        return CycleEnumeration(found, complete, bound)
-
-    out_of_budget = f"work budget of {budget} edge visits"
     comps = nontrivial_sccs(aut, emask) if components is None else components
-    if max_length is not None:
+    if length_bound is not None:
         order = np.arange(n) if rank is None else rank
-        for ci, comp_arr in enumerate(comps):
+        for comp_arr in comps:
             comp = set(comp_arr.tolist())
             roots = comp_arr[np.argsort(order[comp_arr], kind="stable")].tolist()
-            for ri, root in enumerate(roots):
-                for cyc in _bounded(root, nbrs, comp, order, max_length, bud):
+            for root in roots:
+                for cyc in _bounded(root, nbrs, comp, order, length_bound, budget):
                     if cyc is None:
-                        return done(False, out_of_budget)
-                    found.append(hops.cycle(cyc))
-                    if max_cycles is not None and len(found) >= max_cycles:
-                        last = ci == len(comps) - 1 and ri == len(roots) - 1
-                        return done(last, None if last else f"{max_cycles} cycles")
-        return done(True, None) if max_length >= n else done(
-            False, f"cycles of at most {max_length} states")
+                        yield None
+                        return
+                    yield hops.cycle(cyc)
+        return
     pending = [set(c.tolist()) for c in comps]
     while pending:
         comp = pending.pop()
         start = min(comp)
-        for cyc in _johnson(start, nbrs, comp, bud):
+        for cyc in _johnson(start, nbrs, comp, budget):
             if cyc is None:
-                return done(False, out_of_budget)
-            found.append(hops.cycle(cyc))
-            if max_cycles is not None and len(found) >= max_cycles:
-                more = _has_more(pending, comp, start, nbrs)
-                return done(not more, f"{max_cycles} cycles" if more else None)
+                yield None
+                return
+            yield hops.cycle(cyc)
         comp.discard(start)
-        subs = _sub_sccs(comp, nbrs, bud)
+        subs = _sub_sccs(comp, nbrs, budget)
         if subs is None:
-            return done(False, out_of_budget)
+            yield None
+            return
         pending.extend(subs)
-    return done(True, None)
-
-
-def _has_more(pending: list[set[int]], comp: set[int], start: int,
-              nbrs: Callable[[int], list[int]]) -> bool:
-    # Conservative: anything left to search may hold more cycles.
-    rest = set(comp) - {start}
-    return bool(pending) or _sub_sccs(rest, nbrs, _Budget(1 << 62)) != []
 
 
 def _sub_sccs(nodes: set[int], nbrs: Callable[[int], list[int]],
@@ -525,7 +581,10 @@ def _shortest_cycle_through(aut: Automaton, v: int, emask: BoolArray,
 
 
 AUTO_JOHNSON_LIMIT = 2000  # states in livelock regions up to which Johnson lists all cycles
-AUTO_MAX_LENGTH = 16  # beyond that, cycles of at most this many states are listed
+AUTO_LENGTH_BOUND = 16  # beyond that, cycles of at most this many states are listed
+# A region of more states than this gets its shortest witness cycle from scipy's BFS in C
+# (building the restricted CSR once) instead of a Python BFS over the CSR rows.
+C_SEARCH_ABOVE = 5000
 
 
 def livelocks(
@@ -535,17 +594,25 @@ def livelocks(
     reachable_sccs: list[IntArray] | None = None,
     max_cycles: int | None = DEFAULT_MAX_CYCLES,
     budget: int | None = DEFAULT_BUDGET,
-    max_length: int | None | str = "auto",
+    length_bound: int | None = None,
+    exhaustive: bool = False,
 ) -> LivelockReport:
     """Reachable non-progress cycles (livelocks), each as a lasso with its attributes.
 
     ``progress=None`` uses what the automaton declares; if it declares nothing, visiting
     a marked state counts as progress, and the report counts the reachable cycles that
     were therefore not flagged.  Existence is exact; the listing is bounded by
-    ``max_cycles``, ``budget`` and ``max_length`` (``"auto"``: every elementary cycle
-    when the livelock regions hold at most 2,000 states, else cycles of at most 16
-    states, nearest to the initial state first).  ``reachable_sccs``: the non-trivial
-    SCCs of the reachable part, when the caller has them.
+    ``max_cycles``, ``budget`` and ``length_bound``.  Without a ``length_bound`` every
+    elementary cycle is listed when the livelock regions hold at most
+    :data:`AUTO_JOHNSON_LIMIT` states (or ``exhaustive``), else the cycles of at most
+    :data:`AUTO_LENGTH_BOUND` states, nearest to the initial state first.
+    ``reachable_sccs``: the non-trivial SCCs of the reachable part, when known.
+
+    >>> import des_auv
+    >>> G = des_auv.load_packaged("G")
+    >>> rep = livelocks(G)
+    >>> [G.events[e] for e in rep.livelocks[4].cycle.events]
+    ['s12', 's24', 's41']
     """
     pstate, pevent, source = progress_masks(aut, progress)
     reach = reachable_mask(aut)
@@ -555,9 +622,8 @@ def livelocks(
     paths = shortest_paths(aut)
     rank = paths.rank
     region_states = sum(int(c.size) for c in regions)
-    if max_length == "auto":
-        max_length = None if region_states <= AUTO_JOHNSON_LIMIT else AUTO_MAX_LENGTH
-    assert max_length is None or isinstance(max_length, int)
+    if length_bound is None and not exhaustive and region_states > AUTO_JOHNSON_LIMIT:
+        length_bound = AUTO_LENGTH_BOUND
 
     def lasso(c: Cycle) -> Livelock:
         st = np.asarray(c.states)
@@ -576,14 +642,13 @@ def livelocks(
     witness_regions = regions if max_cycles is None else regions[:max_cycles]
     for comp in witness_regions:
         entry = int(comp[np.argmin(rank[comp])])
-        if comp.size > 5000 and graph is None:
+        big = comp.size > C_SEARCH_ABOVE
+        if big and graph is None:
             graph = _edge_graph(aut, emask)
-        cyc = hops.cycle(_shortest_cycle_through(aut, entry, emask,
-                                                 graph if comp.size > 5000 else None))
+        cyc = hops.cycle(_shortest_cycle_through(aut, entry, emask, graph if big else None))
         found.setdefault(cyc.key(), lasso(cyc))
-    enum = elementary_cycles(aut, node_mask=nodes, edge_mask=emask, max_cycles=max_cycles,
-                             budget=budget, max_length=max_length, rank=rank,
-                             components=regions, hops=hops)
+    enum = _collect(aut, nodes, emask, length_bound=length_bound, max_cycles=max_cycles,
+                    budget=budget, rank=rank, components=regions, hops=hops)
     for c in enum.cycles:
         found.setdefault(c.key(), lasso(c))
     ordered = sorted(found.values(),
@@ -593,9 +658,8 @@ def livelocks(
     # Cycles that were not flagged because they make progress.
     excluded, excl_complete, excl_bound = 0, True, None
     if pstate.any() or pevent.any():
-        full = elementary_cycles(aut, node_mask=reach, max_cycles=max_cycles, budget=budget,
-                                 max_length=max_length, rank=rank,
-                                 components=reachable_sccs)
+        full = _collect(aut, reach, None, length_bound=length_bound, max_cycles=max_cycles,
+                        budget=budget, rank=rank, components=reachable_sccs)
         excluded = sum(1 for c in full.cycles
                        if not (nodes[list(c.states)].all() and hops.has_cycle(c.states)))
         excl_complete, excl_bound = full.complete, full.bound
@@ -609,3 +673,39 @@ def livelocks(
         excluded_complete=excl_complete,
         excluded_bound=excl_bound,
     )
+
+
+def condensation(aut: Automaton) -> Automaton:
+    """The SCC condensation: one state ``C<i>`` per strongly connected component
+    (labelled with its size and first state), one arrow per pair of components.
+
+    >>> from des_auv import Automaton
+    >>> a = Automaton(["p", "q", "r"], ["x"], [("p", "x", "q"), ("q", "x", "p")], "p")
+    >>> condensation(a).states
+    ('C0', 'C1')
+    """
+    comps = strongly_connected_components(aut)
+    label = np.empty(aut.n_states, dtype=np.int64)
+    for i, c in enumerate(comps):
+        label[c] = i
+    names = [f"C{i}" for i in range(len(comps))]
+    labels = [f"{c.size} state(s): {aut.states[int(c[0])]}" + (" …" if c.size > 1 else "")
+              for c in comps]
+    # One arrow per pair of components, and (to stay deterministic) per source and event.
+    pairs: set[tuple[int, int]] = set()
+    by_event: dict[tuple[int, str], tuple[str, str, str]] = {}
+    events: dict[str, Event] = {}
+    for s, e, d in zip(aut.src.tolist(), aut.ev.tolist(), aut.dst.tolist(), strict=True):
+        a, b = int(label[s]), int(label[d])
+        ev = aut.event_objects[e]
+        if a == b or (a, b) in pairs or (a, ev.name) in by_event:
+            continue
+        pairs.add((a, b))
+        events.setdefault(ev.name, ev)
+        by_event[(a, ev.name)] = (names[a], ev.name, names[b])
+    marked = sorted({names[int(label[q])] for q in np.flatnonzero(aut.marked_mask).tolist()})
+    inits = sorted({names[int(label[q])] for q in aut.initial_states.tolist()})
+    return Automaton([State(n, lb) for n, lb in zip(names, labels, strict=True)],
+                     list(events.values()), list(by_event.values()),
+                     inits[0] if len(inits) == 1 else inits, marked,
+                     name=f"{aut.name} (SCC condensation)", deterministic=len(inits) <= 1)

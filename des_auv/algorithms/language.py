@@ -20,11 +20,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..automaton import Automaton
+from ..automaton import Automaton, require_deterministic
 from ..errors import DesError
 from .reach import accessible
 
-__all__ = ["Inclusion", "language_included", "language_equal", "project", "minimize"]
+__all__ = ["Inclusion", "language_included", "language_equal", "project", "minimize",
+           "determinize"]
 
 
 @dataclass(frozen=True)
@@ -54,10 +55,14 @@ def _completed_table(b: Automaton, events: list[str]) -> tuple[np.ndarray, int]:
 
 def language_included(a: Automaton, b: Automaton, *, marked: bool = True) -> Inclusion:
     """Lm(a) ⊆ Lm(b) (``marked=False``: L(a) ⊆ L(b)), with a shortest counterexample."""
+    require_deterministic(a, "compare languages")
+    require_deterministic(b, "compare languages")
     events = list(a.events)
     table, dead = _completed_table(b, events)
     bmarked = np.concatenate((b.marked_mask, [False]))
-    start = (a.initial_index, b.initial_index)
+    if a.initial_index < 0:
+        return Inclusion(True)  # the empty language is in every language
+    start = (a.initial_index, b.initial_index if b.initial_index >= 0 else dead)
     parent: dict[tuple[int, int], tuple[tuple[int, int], int] | None] = {start: None}
     queue = deque([start])
 
@@ -108,6 +113,9 @@ def project(aut: Automaton, keep: Iterable[str], name: str | None = None) -> Aut
     if unknown:
         raise DesError(f"project: {sorted(unknown)} are not events of {aut.name}")
     kept_idx = [i for i, e in enumerate(aut.events) if e in keep_set]
+    if aut.initial_states.size == 0:
+        return Automaton.empty([aut.event_objects[j] for j in kept_idx],
+                               name or f"P({aut.name})")
     erased = np.array([e not in keep_set for e in aut.events], dtype=bool)
 
     def closure(states: Iterable[int]) -> frozenset[int]:
@@ -121,7 +129,7 @@ def project(aut: Automaton, keep: Iterable[str], name: str | None = None) -> Aut
                     stack.append(d)
         return frozenset(seen)
 
-    start = closure([aut.initial_index])
+    start = closure(aut.initial_states.tolist())
     index = {start: 0}
     order = [start]
     src: list[int] = []
@@ -148,8 +156,23 @@ def project(aut: Automaton, keep: Iterable[str], name: str | None = None) -> Aut
     names = ["{" + ",".join(aut.states[q] for q in sorted(s)) + "}" for s in order]
     marked = np.array([bool(aut.marked_mask[list(s)].any()) for s in order], dtype=bool)
     events = [aut.event_objects[j] for j in kept_idx]
-    return Automaton.from_arrays(names, events, src, ev, dst, 0, marked,
-                                 name=name or f"P({aut.name})", check_names=False)
+    return Automaton.trusted(names, events, src, ev, dst, 0, marked,
+                             name=name or f"P({aut.name})")
+
+
+def determinize(aut: Automaton, name: str | None = None) -> Automaton:
+    """A deterministic automaton with the same generated and marked languages (the
+    subset construction from all initial states; a set is marked when one of its states
+    is) — the projection onto every event.
+
+    >>> from des_auv import Automaton
+    >>> n = Automaton(["p", "q", "r"], ["a"], [("p", "a", "q"), ("p", "a", "r")], "p",
+    ...               ["r"], deterministic=False)
+    >>> d = determinize(n)
+    >>> d.deterministic, d.states, sorted(d.marked)
+    (True, ('{p}', '{q,r}'), ['{q,r}'])
+    """
+    return project(aut, aut.events, name=name or aut.name)
 
 
 def minimize(aut: Automaton, name: str | None = None) -> Automaton:
@@ -157,7 +180,10 @@ def minimize(aut: Automaton, name: str | None = None) -> Automaton:
 
     Each state of the result is named after the first state of its class.
     """
+    require_deterministic(aut, "minimise")
     a = accessible(aut)
+    if a.initial_index < 0:
+        return Automaton.empty(a.event_objects, name or a.name)
     n, k = a.n_states, a.n_events
     dead = n
     table = np.full((n + 1, max(k, 1)), dead, dtype=np.int64)
@@ -219,7 +245,6 @@ def minimize(aut: Automaton, name: str | None = None) -> Automaton:
                 dst.append(new[tb])
     names = [a.states[reps[b]] for b in live]
     mk = np.array([bool(marked[reps[b]]) for b in live], dtype=bool)
-    return Automaton.from_arrays(names, list(a.event_objects), src, ev, dst,
-                                 new[int(block_of[a.initial_index])], mk,
-                                 name=name or a.name, check_names=False)
+    return Automaton.trusted(names, list(a.event_objects), src, ev, dst,
+                             new[int(block_of[a.initial_index])], mk, name=name or a.name)
 

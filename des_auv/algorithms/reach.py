@@ -23,6 +23,7 @@ import scipy.sparse as sp
 from scipy.sparse import csgraph
 
 from ..automaton import Automaton, BoolArray, IntArray, Progress
+from ._graph import backward_graph, forward_graph, search_from
 
 __all__ = [
     "Witness",
@@ -51,72 +52,43 @@ class Witness:
         return {"state": self.state, "path": list(self.path)}
 
 
-def _graph(indptr: npt.NDArray[np.int64], targets: IntArray, n: int) -> sp.csr_matrix:
-    data = np.ones(targets.size, dtype=np.int8)
-    return sp.csr_matrix((data, targets, indptr), shape=(n, n))
-
-
-def _forward_graph(aut: Automaton) -> sp.csr_matrix:
-    g = aut._cache.get("forward_graph")
-    if g is None:
-        g = _graph(aut.indptr, aut.dst, aut.n_states)
-        aut._cache["forward_graph"] = g
-    return g
-
-
-def _search_from(graph: sp.csr_matrix, starts: IntArray, n: int) -> BoolArray:
-    """States reachable in ``graph`` from any state in ``starts``."""
-    mask = np.zeros(n, dtype=bool)
-    if starts.size == 0:
-        return mask
-    if starts.size == 1:
-        order = csgraph.breadth_first_order(graph, int(starts[0]), directed=True,
-                                            return_predecessors=False)
-    else:
-        # One virtual source n with an edge to every start state.
-        indptr = np.concatenate([graph.indptr, [graph.indptr[-1] + starts.size]])
-        indices = np.concatenate([graph.indices, starts.astype(graph.indices.dtype)])
-        data = np.ones(indices.size, dtype=np.int8)
-        g2 = sp.csr_matrix((data, indices, indptr), shape=(n + 1, n + 1))
-        order = csgraph.breadth_first_order(g2, n, directed=True, return_predecessors=False)
-        order = order[order < n]
-    mask[order] = True
-    return mask
-
-
 def reachable_mask(aut: Automaton) -> BoolArray:
-    """Boolean mask of the states reachable from the initial state (cached)."""
-    mask = aut._cache.get("reachable")
+    """Boolean mask of the states reachable from the initial state (cached; all False
+    when there is no initial state).
+
+    >>> from des_auv import Automaton
+    >>> a = Automaton(["p", "q", "r"], ["x"], [("p", "x", "q")], "p")
+    >>> reachable_mask(a).tolist()
+    [True, True, False]
+    """
+    mask = aut.derived.reachable
     if mask is None:
-        mask = _search_from(_forward_graph(aut), np.array([aut.initial_index], dtype=np.int32),
-                            aut.n_states)
+        mask = search_from(forward_graph(aut), aut.initial_states, aut.n_states)
         mask.setflags(write=False)
-        aut._cache["reachable"] = mask
+        aut.derived.reachable = mask
     return mask
 
 
 def coreachable_mask(aut: Automaton, targets: BoolArray | None = None) -> BoolArray:
     """Mask of the states from which a state in ``targets`` (default: marked) is reachable."""
     use_cache = targets is None
-    if use_cache and "coreachable" in aut._cache:
-        return aut._cache["coreachable"]  # type: ignore[no-any-return]
+    if use_cache and aut.derived.coreachable is not None:
+        return aut.derived.coreachable
     tmask = aut.marked_mask if targets is None else targets
-    rptr, order = aut.reverse_csr()
-    back = _graph(rptr, aut.src[order], aut.n_states)
-    mask = _search_from(back, np.flatnonzero(tmask).astype(np.int32), aut.n_states)
+    mask = search_from(backward_graph(aut), np.flatnonzero(tmask).astype(np.int32),
+                       aut.n_states)
     if use_cache:
         mask.setflags(write=False)
-        aut._cache["coreachable"] = mask
+        aut.derived.coreachable = mask
     return mask
 
 
 def subautomaton(aut: Automaton, keep: BoolArray, name: str | None = None) -> Automaton:
-    """The automaton restricted to the states in ``keep`` (which must hold q0).
+    """The automaton restricted to the states in ``keep``.
 
     State indices are renumbered in their old order, so names and order are preserved.
+    When ``keep`` drops the initial state the result has no initial state.
     """
-    if not keep[aut.initial_index]:
-        raise ValueError("subautomaton must keep the initial state")
     newidx = np.cumsum(keep, dtype=np.int64) - 1
     tkeep = keep[aut.src] & keep[aut.dst]
     names = aut.states
@@ -128,20 +100,20 @@ def subautomaton(aut: Automaton, keep: BoolArray, name: str | None = None) -> Au
         new_names = [names[i] for i in kept.tolist()]
         labels = (None if aut._state_labels is None
                   else [aut._state_labels[i] for i in kept.tolist()])
-    return Automaton.from_arrays(
+    # A renumbering that keeps order: still sorted and deterministic.
+    return Automaton.trusted(
         new_names,
         aut.event_objects,
         newidx[aut.src[tkeep]].astype(np.int32),
         aut.ev[tkeep],
         newidx[aut.dst[tkeep]].astype(np.int32),
-        int(newidx[aut.initial_index]),
+        newidx[aut.initial_states[keep[aut.initial_states]]],
         aut.marked_mask[keep],
         name=aut.name if name is None else name,
         state_labels=labels,
         progress=_restrict_progress(aut, keep),
         meta=aut.meta,
-        check_names=False,
-        trusted=True,  # a renumbering that keeps order: still sorted and deterministic
+        deterministic=aut.deterministic,
     )
 
 
@@ -154,36 +126,36 @@ def _restrict_progress(aut: Automaton, keep: BoolArray) -> Progress | None:
 
 
 def accessible(aut: Automaton) -> Automaton:
-    """Ac(G): the states reachable from the initial state."""
+    """Ac(G): the states reachable from the initial state (none when there is none)."""
     return subautomaton(aut, reachable_mask(aut))
 
 
 def coaccessible(aut: Automaton) -> Automaton:
     """CoAc(G): the states that can reach a marked state.
 
-    The initial state is always kept (an automaton needs one); if it cannot reach a
-    marked state the result has it alone, with no transitions.
+    When the initial state cannot reach a marked state it is dropped with the rest, and
+    the result has no initial state.
     """
-    keep = coreachable_mask(aut).copy()
-    keep[aut.initial_index] = True
-    return subautomaton(aut, keep)
+    return subautomaton(aut, coreachable_mask(aut))
 
 
 def trim(aut: Automaton) -> Automaton:
     """Trim(G): accessible and coaccessible.
 
-    When no marked state is reachable the trim language is empty; the result then holds
-    the initial state alone (an Automaton needs one) with no transitions and no marking.
+    When no marked state is reachable the marked language is empty and so is the result:
+    the automaton with no states (as libFAUDES's Trim and TCT's trim give).
+
+    >>> from des_auv import Automaton
+    >>> a = Automaton(["p", "q", "r"], ["x", "y"], [("p", "x", "q"), ("p", "y", "r")],
+    ...               "p", ["q"])
+    >>> trim(a).states
+    ('p', 'q')
+    >>> trim(Automaton(["p"], ["x"], [], "p")).n_states   # nothing marked: empty
+    0
     """
     keep = reachable_mask(aut) & coreachable_mask(aut)
-    if not keep[aut.initial_index]:
+    if not keep[aut.initial_states].any():
         keep = np.zeros(aut.n_states, dtype=bool)
-        keep[aut.initial_index] = True
-        sub = subautomaton(aut, keep)
-        return Automaton.from_arrays(sub.states, sub.event_objects, [], [], [], 0,
-                                     np.zeros(1, dtype=bool), name=sub.name,
-                                     state_labels=sub._state_labels, progress=sub.progress,
-                                     meta=sub.meta, check_names=False)
     return subautomaton(aut, keep)
 
 
@@ -194,13 +166,29 @@ def is_trim(aut: Automaton) -> bool:
 # ---------------------------------------------------------------------------- witnesses
 def shortest_paths(aut: Automaton) -> ShortestPaths:
     """A breadth-first tree from q0 (cached on the automaton)."""
-    cached = aut._cache.get("bfs_tree")
+    cached = aut.derived.bfs_tree
     if cached is None:
-        order, pred = csgraph.breadth_first_order(_forward_graph(aut), aut.initial_index,
-                                                  directed=True, return_predecessors=True)
+        n, roots = aut.n_states, aut.initial_states
+        if roots.size == 0:
+            order = np.empty(0, dtype=np.int64)
+            pred = np.full(n, -1, dtype=np.int64)
+        elif roots.size == 1:
+            order, pred = csgraph.breadth_first_order(forward_graph(aut), int(roots[0]),
+                                                      directed=True, return_predecessors=True)
+            pred = np.where(pred < 0, -1, pred)
+        else:  # several initial states: one virtual root n before them all
+            g = forward_graph(aut)
+            indptr = np.concatenate([g.indptr, [g.indptr[-1] + roots.size]])
+            indices = np.concatenate([g.indices, roots.astype(g.indices.dtype)])
+            g2 = sp.csr_matrix((np.ones(indices.size, dtype=np.int8), indices, indptr),
+                               shape=(n + 1, n + 1))
+            order, pred = csgraph.breadth_first_order(g2, n, directed=True,
+                                                      return_predecessors=True)
+            order, pred = order[1:], pred[:n]
+            pred = np.where((pred < 0) | (pred == n), -1, pred)
         cached = ShortestPaths(aut, order.astype(np.int64), pred.astype(np.int64))
-        aut._cache["bfs_tree"] = cached
-    return cached
+        aut.derived.bfs_tree = cached
+    return cached  # type: ignore[no-any-return]
 
 
 class ShortestPaths:
@@ -210,7 +198,7 @@ class ShortestPaths:
                  pred: npt.NDArray[np.int64]) -> None:
         self.aut = aut
         self.order = order  # states in BFS order: depth is non-decreasing
-        self.pred = pred  # predecessor state, -9999 at the root and where unreachable
+        self.pred = pred  # predecessor state, -1 at the roots and where unreachable
         rank = np.full(aut.n_states, -1, dtype=np.int64)
         rank[order] = np.arange(order.size)
         self.rank = rank
@@ -224,7 +212,7 @@ class ShortestPaths:
             raise ValueError(f"state {self.aut.states[state]!r} is unreachable")
         seq = [state]
         q = state
-        while q != self.aut.initial_index:
+        while self.pred[q] >= 0:
             q = int(self.pred[q])
             seq.append(q)
         seq.reverse()

@@ -1,5 +1,15 @@
 """Reading and writing automata, one module per format; :func:`load`/:func:`save` pick
-the format by file extension (or sniff standard input)."""
+the format by file extension (or sniff standard input).
+
+Each format module declares itself once (``FORMAT``, a :class:`~des_auv.io.format.Format`:
+extensions, what it can carry, parser, generator); :data:`REGISTRY` is built from those
+declarations, and so are ``des-auv convert``'s notes on what a target cannot carry.
+
+>>> sorted(REGISTRY)
+['ads', 'cif', 'dot', 'fsm', 'gen', 'json', 'wmod', 'xml', 'yaml']
+>>> REGISTRY["fsm"].lost(load("G"))
+['the name', 'state labels', 'event labels and reasons', 'progress declarations']
+"""
 
 from __future__ import annotations
 
@@ -7,61 +17,42 @@ import sys
 from pathlib import Path
 
 from ..automaton import Automaton
-from ..errors import UsageError
-from .ads import generate_ads, parse_ads
-from .fsm import generate_fsm, parse_fsm
-from .gen import generate_gen, parse_gen
-from .spec import generate_spec, parse_spec
-from .wmod import generate_wmod, parse_wmod
+from ..errors import DesError, UsageError
+from ..limits import MAX_FILE_BYTES
+from ..resources import resolve_input
+from . import ads, cif, dot, fsm, gen, spec, wmod, xml_formats
+from .format import Carry, Components, Format, pick_component
+from .located import decode, read_bytes
 
-__all__ = ["load", "save", "loads", "dumps", "FORMATS", "WRITE_ONLY", "LOST_IN"]
+__all__ = ["load", "save", "loads", "dumps", "load_components", "REGISTRY", "Format",
+           "Carry", "format_of", "sniff"]
 
-FORMATS = {
-    "yaml": "des-auv spec (YAML)",
-    "json": "des-auv spec (JSON)",
-    "gen": "libFAUDES token format",
-    "wmod": "Waters/Supremica module",
-    "fsm": "UMDES/DESUMA/DESops .fsm",
-    "ads": "TCT ASCII input (.ADS)",
-    "cif": "Eclipse ESCET CIF (explicit automata)",
-    "xml": "UltraDES automaton XML",
-}
-WRITE_ONLY = {"dot": "Graphviz DOT (write only; see des-auv render)"}
-EXTENSIONS = {".yaml": "yaml", ".yml": "yaml", ".json": "json", ".gen": "gen",
-              ".wmod": "wmod", ".fsm": "fsm", ".ads": "ads", ".cif": "cif", ".xml": "xml",
-              ".dot": "dot"}
-
-# What each format cannot carry (said when converting into it).
-LOST_IN = {
-    "gen": ["state labels", "event labels and reasons", "progress declarations"],
-    "wmod": ["state labels", "event labels and reasons", "progress declarations"],
-    "fsm": ["the name", "state labels", "event labels and reasons", "progress declarations",
-            "the order of the states (the initial state is written first)"],
-    "ads": ["observability", "state labels", "event labels and reasons",
-            "progress declarations", "the order of the states (the initial state is written "
-            "first; names survive in des-auv comments)"],
-    "cif": ["observability", "state labels", "event labels and reasons",
-            "progress declarations"],
-    "xml": ["observability", "state labels", "event labels and reasons",
-            "progress declarations", "the order of the states (the initial state is written "
-            "first)"],
-    "dot": ["everything but the drawing: DOT is not read back"],
-}
+REGISTRY: dict[str, Format] = {f.name: f for f in (
+    spec.FORMAT, spec.JSON_FORMAT, gen.FORMAT, wmod.FORMAT, fsm.FORMAT, ads.FORMAT,
+    cif.FORMAT, xml_formats.FORMAT, dot.FORMAT)}
+EXTENSIONS: dict[str, str] = {ext: f.name for f in REGISTRY.values() for ext in f.extensions}
+# Sniffing standard input: the most specific formats first; YAML takes the rest.
+_SNIFF_ORDER = ("wmod", "xml", "gen", "ads", "fsm", "json", "cif")
 
 
 def format_of(path: str | Path, fmt: str | None = None, *, writing: bool = False) -> str:
+    """The format named by ``fmt`` (a name or an extension) or by the path's extension."""
+    def usable(f: str) -> bool:
+        return REGISTRY[f].writable if writing else REGISTRY[f].readable
+
     if fmt is not None:
         f = fmt.lower().lstrip(".")
         f = EXTENSIONS.get("." + f, f)
-        if f not in FORMATS and not (writing and f in WRITE_ONLY):
-            raise UsageError(f"unknown format {fmt!r} (known: {', '.join(sorted(FORMATS))})")
+        if f not in REGISTRY or not usable(f):
+            known = ", ".join(sorted(k for k in REGISTRY if usable(k)))
+            raise UsageError(f"unknown format {fmt!r} for {'writing' if writing else 'reading'}"
+                             f" (known: {known})")
         return f
     p = str(path).split("#", 1)[0]
     suffix = Path(p).suffix.lower()
     got = EXTENSIONS.get(suffix)
-    if got is None or (got in WRITE_ONLY and not writing):
-        known = ", ".join(sorted(k for k, v in EXTENSIONS.items()
-                                 if writing or v not in WRITE_ONLY))
+    if got is None or not usable(got):
+        known = ", ".join(sorted(ext for ext, f in EXTENSIONS.items() if usable(f)))
         raise UsageError(f"{p}: unknown file format {suffix or '(no extension)'!r} "
                          f"(known: {known})")
     return got
@@ -69,97 +60,89 @@ def format_of(path: str | Path, fmt: str | None = None, *, writing: bool = False
 
 def sniff(text: str) -> str:
     """The format of text read from standard input."""
-    head = text.lstrip()[:2000]
-    if "<Module" in head:
-        return "wmod"
-    if "<Automaton" in head:
-        return "xml"
-    if "<Generator" in head:
-        return "gen"
-    if "State size" in head:
-        return "ads"
-    lines = [ln.strip() for ln in head.splitlines() if ln.strip()]
-    first = lines[0] if lines else ""
-    if first.isdigit():
-        return "fsm"
-    if first.startswith("{"):
-        return "json"
-    code = [ln for ln in lines if not ln.startswith(("#", "//"))]
-    if first.startswith("//") or (code and code[0].split(" ", 1)[0] in (
-            "controllable", "uncontrollable", "event", "plant", "requirement", "supervisor",
-            "automaton")):
-        return "cif"
+    for name in _SNIFF_ORDER:
+        test = REGISTRY[name].sniff
+        if test is not None and test(text):
+            return name
     return "yaml"
+
+
+def _parse(text: str, fmt: str, path: str) -> Automaton | Components:
+    f = REGISTRY[fmt]
+    if f.parse is None:
+        raise UsageError(f"{f.description} cannot be read")
+    return f.parse(text, path)
 
 
 def loads(text: str, fmt: str, path: str = "<stdin>", component: str | None = None
           ) -> Automaton:
-    """Parse text in the given format."""
-    if fmt == "gen":
-        return parse_gen(text, path)
-    if fmt == "wmod":
-        comps = parse_wmod(text, path)
-        from .wmod import _pick
+    """Parse text in the given format (``FILE#component`` picks from a multi-automaton
+    format)."""
+    got = _parse(text, fmt, path)
+    return got if isinstance(got, Automaton) else pick_component(got, path, component)
 
-        return _pick(comps, path, component)
-    if fmt == "fsm":
-        return parse_fsm(text, path)
-    if fmt == "ads":
-        return parse_ads(text, path)
-    if fmt == "cif":
-        from .cif import parse_cif
-        from .wmod import _pick
 
-        return _pick(parse_cif(text, path), path, component)
-    if fmt == "xml":
-        from .xml_formats import parse_ultrades
+def _read(path: str, fmt: str) -> Automaton | Components:
+    f = REGISTRY[fmt]
+    data = read_bytes(path, f.text_limit or MAX_FILE_BYTES)
+    if f.read_bytes is not None:
+        return f.read_bytes(data, path)
+    return _parse(decode(data, path), fmt, path)
 
-        return parse_ultrades(text, path)
-    return parse_spec(text, path)
+
+def _stdin() -> tuple[str, str]:
+    data = sys.stdin.buffer.read(MAX_FILE_BYTES + 1) if hasattr(sys.stdin, "buffer") \
+        else sys.stdin.read().encode("utf-8")
+    if len(data) > MAX_FILE_BYTES:
+        raise UsageError(f"standard input is more than {MAX_FILE_BYTES:,} bytes")
+    text = decode(data, "-")
+    return text, sniff(text)
+
+
+def load_components(path: str | Path, fmt: str | None = None) -> Components:
+    """Every automaton of a file, by name: (kind, automaton).  A single-automaton format
+    gives one entry, named after the automaton (kind PLANT)."""
+    p = resolve_input(str(path))
+    if p == "-":
+        text, sniffed = _stdin()
+        got = _parse(text, format_of("-", fmt) if fmt else sniffed, "-")
+    else:
+        got = _read(p.partition("#")[0], format_of(p, fmt))
+    if isinstance(got, Automaton):
+        return {got.name or "automaton": (str(got.meta.get("kind", "PLANT")), got)}
+    return got
 
 
 def load(path: str | Path, fmt: str | None = None) -> Automaton:
     """Read an automaton; the format follows from the extension (.yaml/.yml/.json/.gen/
     .wmod/.fsm/.ads/.cif/.xml), or ``fmt``.  ``-`` reads standard input (format sniffed).
-    A Waters module or CIF file with several automata takes ``FILE#name``."""
-    p = str(path)
+    A Waters module or CIF file with several automata takes ``FILE#name``.  A bare name
+    (``G``) or ``specs/…`` missing from the working folder is the packaged spec.
+
+    >>> load("G")
+    <Automaton 'G': 8 states, 19 events, 19 transitions>
+    """
+    p = resolve_input(str(path))
     if p == "-" or p.startswith("-#"):
-        text = sys.stdin.read()
-        return loads(text, format_of("-", fmt) if fmt else sniff(text), "-",
-                     p[2:] or None)
+        text, sniffed = _stdin()
+        return loads(text, format_of("-", fmt) if fmt else sniffed, "-", p[2:] or None)
     base, _, component = p.partition("#")
-    f = format_of(base, fmt)
-    if f == "gen":
-        from .gen import read_gen
-
-        return read_gen(base)
-    from .spec import _read_text
-
-    return loads(_read_text(base), f, base, component or None)
+    got = _read(base, format_of(base, fmt))
+    return got if isinstance(got, Automaton) else pick_component(got, base, component or None)
 
 
 def dumps(automaton: Automaton, fmt: str) -> str:
-    if fmt == "gen":
-        return generate_gen(automaton)
-    if fmt == "wmod":
-        return generate_wmod(automaton)
-    if fmt == "fsm":
-        return generate_fsm(automaton)
-    if fmt == "ads":
-        return generate_ads(automaton)
-    if fmt == "cif":
-        from .cif import generate_cif
-
-        return generate_cif(automaton)
-    if fmt == "xml":
-        from .xml_formats import generate_ultrades
-
-        return generate_ultrades(automaton)
-    if fmt == "dot":
-        from ..render import to_dot
-
-        return to_dot(automaton)
-    return generate_spec(automaton, "json" if fmt == "json" else "yaml")
+    """Text of the automaton in format ``fmt`` (refused, DesError, when a name cannot be
+    represented in it)."""
+    f = REGISTRY[fmt]
+    if f.generate is None:
+        raise UsageError(f"{f.description} cannot be written")
+    why = f.refusal(automaton)
+    if why:
+        raise DesError(f"{automaton.name or 'the automaton'}: {why}"
+                       + ("; determinise it first (des-auv convert --determinize)"
+                          if not automaton.deterministic else ""))
+    return f.generate(automaton)
 
 
 def save(automaton: Automaton, path: str | Path, fmt: str | None = None) -> None:
@@ -171,5 +154,7 @@ def save(automaton: Automaton, path: str | Path, fmt: str | None = None) -> None
     text = dumps(automaton, f)
     if p == "-":
         sys.stdout.write(text)
-    else:
-        Path(p).write_text(text, encoding="utf-8")
+        return
+    from ..outputs import write_text
+
+    write_text(p, text)

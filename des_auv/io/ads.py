@@ -4,26 +4,29 @@ TCT (Wonham's toolbox) names nothing: states are 0 … size−1 with 0 initial, 
 integers 0 … 999 with odd = controllable, even = uncontrollable.  The file holds a name
 line, ``State size …`` with the size, ``Marker states:`` (one per line, ``*`` for all,
 ended by a blank line), ``Vocal states:`` (ignored) and ``Transitions:`` triples
-``source event target``.  ``#`` starts a comment.
+``source event target``.  ``#`` starts a comment.  A state size of 0 is the empty DES.
 
 Writing an automaton with names, we number the states with the initial state first and
 give each event an integer of the right parity (its own name when that is already such
-an integer), and record the names in comments — ``# des-auv state 3 = S4``, ``# des-auv
-event 11 = s41`` — which TCT ignores and our reader uses, so our own files round-trip
-with their names.  Observability cannot be carried: TCT has none (we say so on writing).
+an integer), and record the names in comments — ``# des-auv state 3 = "S4"``,
+``# des-auv event 11 = "s41"`` (JSON strings, so any name survives) — which TCT ignores
+and our reader uses, so our own files round-trip with their names.  Observability cannot
+be carried (TCT has none), nor nondeterminism.
 """
 
 from __future__ import annotations
 
+import json
 import re
-from pathlib import Path
 
 from ..automaton import Automaton, Event
 from ..errors import DesError, SpecError, ValidationError
+from .format import Carry, Format
 
-__all__ = ["parse_ads", "read_ads", "generate_ads", "write_ads"]
+__all__ = ["parse_ads", "generate_ads", "FORMAT"]
 
-_NAME_NOTE = re.compile(r"#\s*des-auv\s+(state|event)\s+(\d+)\s*=\s*(\S+)\s*$")
+_NAME_NOTE = re.compile(r'#\s*des-auv\s+(state|event)\s+(\d+)\s*=\s*("(?:[^"\\]|\\.)*"|\S+)\s*$')
+MAX_TCT_STATES = 2_000_000_000
 
 
 def parse_ads(text: str, path: str = "<ads>") -> Automaton:
@@ -34,8 +37,13 @@ def parse_ads(text: str, path: str = "<ads>") -> Automaton:
     for i, ln in enumerate(raw, 1):
         m = _NAME_NOTE.match(ln.strip())
         if m:
-            (state_names if m.group(1) == "state" else event_names)[int(m.group(2))] = \
-                m.group(3)
+            value = m.group(3)
+            if value.startswith('"'):
+                try:
+                    value = json.loads(value)
+                except json.JSONDecodeError:
+                    raise SpecError(path, i, "malformed des-auv name comment") from None
+            (state_names if m.group(1) == "state" else event_names)[int(m.group(2))] = value
             continue
         if ln.lstrip().startswith("#"):
             continue  # a comment line is not a blank line (blank lines end lists)
@@ -78,14 +86,15 @@ def parse_ads(text: str, path: str = "<ads>") -> Automaton:
                 section = "after"
             continue
         if section == "size":
-            if not s.isdigit():
-                raise fail(i, f"the state size must be a whole number, not {s!r}")
+            if not s.isdigit() or int(s) > MAX_TCT_STATES:
+                raise fail(i, f"the state size must be a whole number up to "
+                              f"{MAX_TCT_STATES:,}, not {s!r}")
             size = int(s)
             section = "after"
         elif section == "marker":
             if s == "*":
                 all_marked = True
-            elif s.isdigit():
+            elif s.isdigit() and len(s) <= 10:
                 marked.append(int(s))
             else:
                 raise fail(i, f"a marker state must be a state number or *, not {s!r}")
@@ -93,7 +102,7 @@ def parse_ads(text: str, path: str = "<ads>") -> Automaton:
             continue
         elif section == "trans":
             parts = s.split()
-            if len(parts) != 3 or not all(p.isdigit() for p in parts):
+            if len(parts) != 3 or not all(p.isdigit() and len(p) <= 10 for p in parts):
                 raise fail(i, f"a transition is 'source event target' (three numbers), "
                               f"got {s!r}")
             a, e, b = (int(p) for p in parts)
@@ -104,8 +113,6 @@ def parse_ads(text: str, path: str = "<ads>") -> Automaton:
             raise fail(i, f"unexpected line {s!r} (expected a section heading)")
     if size is None:
         raise fail(None, "no 'State size' section")
-    if size < 1:
-        raise fail(None, "state size 0: an automaton needs its initial state")
     for a, _, b, i in trans:
         for q in (a, b):
             if q >= size:
@@ -115,6 +122,10 @@ def parse_ads(text: str, path: str = "<ads>") -> Automaton:
             raise fail(None, f"marker state {q} is not below the state size {size}")
     evs = sorted({e for _, e, _, _ in trans} | set(event_names))
     events = [Event(event_names.get(e, str(e)), controllable=e % 2 == 1) for e in evs]
+    if size == 0:
+        return Automaton.empty(events, name)
+    if len(trans) > 50 * size + 1000 and len(trans) > 10_000_000:
+        raise fail(None, "more transitions than a deterministic DES of this size can have")
     sname = [state_names.get(q, str(q)) for q in range(size)]
     emap = {e: event_names.get(e, str(e)) for e in evs}
     try:
@@ -127,19 +138,14 @@ def parse_ads(text: str, path: str = "<ads>") -> Automaton:
         raise fail(line, exc.message) from None
 
 
-def read_ads(path: str | Path) -> Automaton:
-    from .spec import _read_text
-
-    return parse_ads(_read_text(path), str(path))
-
-
 def _event_numbers(aut: Automaton) -> list[int]:
     """An integer per event with TCT's parity: its own name if that fits, else the next
     free number of the right parity."""
     nums: list[int | None] = []
     used: set[int] = set()
     for e in aut.event_objects:
-        n = int(e.name) if e.name.isdigit() else None
+        n = int(e.name) if e.name.isdigit() and len(e.name) <= 3 and str(int(e.name)) == \
+            e.name else None
         if n is not None and n <= 999 and n % 2 == int(e.controllable) and n not in used:
             nums.append(n)
             used.add(n)
@@ -162,17 +168,21 @@ def _event_numbers(aut: Automaton) -> list[int]:
 
 
 def generate_ads(aut: Automaton) -> str:
-    order = [aut.initial_index] + [q for q in range(aut.n_states) if q != aut.initial_index]
+    if aut.n_states == 0:
+        order: list[int] = []
+    else:
+        init = aut.initial_index
+        order = [init] + [q for q in range(aut.n_states) if q != init]
     num = {q: i for i, q in enumerate(order)}
     ev = _event_numbers(aut)
     name = re.sub(r"\s+", "_", aut.name or "AUTOMATON")
     out = [name, "# written by des-auv: names are kept in the des-auv comments below"]
     for q in order:
         if aut.states[q] != str(num[q]):
-            out.append(f"# des-auv state {num[q]} = {aut.states[q]}")
+            out.append(f"# des-auv state {num[q]} = {json.dumps(aut.states[q])}")
     for i, e in enumerate(aut.events):
         if e != str(ev[i]):
-            out.append(f"# des-auv event {ev[i]} = {e}")
+            out.append(f"# des-auv event {ev[i]} = {json.dumps(e)}")
     out += ["", "State size (State set will be (0,1....,size-1)):", str(aut.n_states), "",
             "Marker states:"]
     out += [str(num[q]) for q in order if aut.marked_mask[q]]
@@ -182,5 +192,12 @@ def generate_ads(aut: Automaton) -> str:
     return "\n".join(out) + "\n"
 
 
-def write_ads(aut: Automaton, path: str | Path) -> None:
-    Path(path).write_text(generate_ads(aut), encoding="utf-8")
+def _sniff(text: str) -> bool:
+    return "State size" in text.lstrip()[:2000]
+
+
+FORMAT = Format(
+    "ads", "TCT ASCII input (.ADS)", (".ads",),
+    frozenset({Carry.NAME, Carry.UNUSED_EVENTS}), parse_ads, generate_ads, _sniff,
+    kept_otherwise={Carry.STATE_ORDER: "the initial state is written first; names survive "
+                                       "in des-auv comments"})

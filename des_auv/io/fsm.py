@@ -4,19 +4,22 @@ Layout: the first line is the number of states; then, one block per state, a lin
 ``name<TAB>marked(0|1)<TAB>number_of_transitions`` followed by that many lines
 ``event<TAB>target<TAB>c|uc<TAB>o|uo``.  The first state is the initial state.  Blocks
 are separated by blank lines.  An event's attributes come from its transitions, so an
-event with no transition cannot be carried — except by the optional trailing block
-``EVENTS`` (one ``event<TAB>c|uc<TAB>o|uo`` line each), which we write when needed and
-read when present.
+event on no transition cannot be carried (said when converting).  Two transitions on
+one event from one state are read as a nondeterministic automaton, as UMDES allows; a
+file with ``0`` states is the empty automaton.  An old des-auv trailing ``EVENTS`` block
+is still read, never written (other readers reject it).
+
+Names are whitespace-separated fields: a name with white space, or starting with ``#``
+(a comment here), cannot be written and is refused.
 """
 
 from __future__ import annotations
 
-from pathlib import Path
-
 from ..automaton import Automaton, Event
-from ..errors import SpecError, ValidationError
+from ..errors import DesError, SpecError, ValidationError
+from .format import Carry, Format
 
-__all__ = ["parse_fsm", "read_fsm", "generate_fsm", "write_fsm"]
+__all__ = ["parse_fsm", "generate_fsm", "FORMAT"]
 
 
 def parse_fsm(text: str, path: str = "<fsm>") -> Automaton:
@@ -31,7 +34,12 @@ def parse_fsm(text: str, path: str = "<fsm>") -> Automaton:
     first_line, first = body[0]
     if not first.isdigit():
         raise fail(first_line, f"the first line must be the number of states, not {first!r}")
+    if len(first) > 10:
+        raise fail(first_line, f"{first} states is too many")
     n = int(first)
+    if n > len(body):
+        raise fail(first_line, f"the file declares {n} states but has only {len(body) - 1} "
+                               f"more lines")
     pos = 1
     states: list[str] = []
     marked: list[str] = []
@@ -61,17 +69,17 @@ def parse_fsm(text: str, path: str = "<fsm>") -> Automaton:
         name, mk, count = parts
         if mk not in ("0", "1"):
             raise fail(line, f"marked must be 0 or 1, not {mk!r}")
-        if not count.isdigit():
+        if not count.isdigit() or len(count) > 10:
             raise fail(line, f"the number of transitions must be a whole number, "
                              f"not {count!r}")
+        if int(count) > len(body) - pos:
+            raise fail(line, f"state {name!r} announces {count} transitions; the file ends "
+                             f"first")
         states.append(name)
         if mk == "1":
             marked.append(name)
         pos += 1
         for _ in range(int(count)):
-            if pos >= len(body):
-                raise fail(line, f"state {name!r} announces {count} transitions; the file "
-                                 f"ends first")
             tl, t = body[pos]
             tp = t.split()
             if len(tp) != 4:
@@ -93,30 +101,39 @@ def parse_fsm(text: str, path: str = "<fsm>") -> Automaton:
             pos += 1
     if pos < len(body):
         raise fail(body[pos][0], f"unexpected line after the {n} states: {body[pos][1]!r}")
-    if not states:
-        raise fail(first_line, "no states: an automaton needs its initial state")
+    from pathlib import Path
+
+    name = Path(path).stem
     # The EVENTS block, when present, gives the alphabet's order; otherwise first use.
     rank = {e: i for i, e in enumerate(block)}
     events = [Event(e, controllable=c, observable=o) for e, (c, o, _) in
               sorted(attrs.items(), key=lambda kv: (rank.get(kv[0], len(rank)), kv[1][2]))]
+    if not states:
+        return Automaton.empty(events, name)
+    det = len({(s, e) for s, e, _ in trans}) == len(trans)
     try:
-        return Automaton(states, events, trans, states[0], marked, name=Path(path).stem)
+        return Automaton(states, events, trans, states[0], marked, name=name,
+                         deterministic=det)
     except ValidationError as exc:
         at = tline[exc.index] if exc.kind == "transition" and exc.index is not None else None
         raise fail(at, exc.message) from None
 
 
-def read_fsm(path: str | Path) -> Automaton:
-    from .spec import _read_text
-
-    return parse_fsm(_read_text(path), str(path))
+def _field(name: str, kind: str) -> str:
+    if not name or any(ch.isspace() for ch in name) or name.startswith("#") or \
+            (kind == "state" and name == "EVENTS"):
+        raise DesError(f"{kind} name {name!r} cannot be written to .fsm: fields are "
+                       f"separated by white space (and '#' starts a comment)")
+    return name
 
 
 def generate_fsm(aut: Automaton) -> str:
     """``.fsm`` text; the initial state is written first, as the format requires."""
-    order = [aut.initial_index] + [q for q in range(aut.n_states) if q != aut.initial_index]
+    init = aut.initial_states.tolist()
+    order = init + [q for q in range(aut.n_states) if q not in set(init)]
     out = [str(aut.n_states), ""]
-    en, sn = aut.events, aut.states
+    en = [_field(e, "event") for e in aut.events]
+    sn = [_field(s, "state") for s in aut.states]
     for q in order:
         succ = aut.successors(q)
         out.append(f"{sn[q]}\t{int(bool(aut.marked_mask[q]))}\t{len(succ)}")
@@ -125,20 +142,18 @@ def generate_fsm(aut: Automaton) -> str:
             out.append(f"{en[k]}\t{sn[d]}\t{'c' if ev.controllable else 'uc'}\t"
                        f"{'o' if ev.observable else 'uo'}")
         out.append("")
-    # The events in first-use order, as the reader will see them; list them all when that
-    # order or the alphabet would differ from the automaton's.
-    seen: list[int] = []
-    for q in order:
-        for k, _ in aut.successors(q):
-            if k not in seen:
-                seen.append(k)
-    if seen != list(range(aut.n_events)):
-        out.append("EVENTS")
-        for obj in aut.event_objects:
-            out.append(f"{obj.name}\t{'c' if obj.controllable else 'uc'}\t"
-                       f"{'o' if obj.observable else 'uo'}")
     return "\n".join(out) + "\n"
 
 
-def write_fsm(aut: Automaton, path: str | Path) -> None:
-    Path(path).write_text(generate_fsm(aut), encoding="utf-8")
+def _sniff(text: str) -> bool:
+    for ln in text[:2000].splitlines():
+        s = ln.strip()
+        if s and not s.startswith("#"):
+            return s.isdigit()
+    return False
+
+
+FORMAT = Format(
+    "fsm", "UMDES/DESUMA/DESops .fsm", (".fsm",),
+    frozenset({Carry.OBSERVABILITY, Carry.NONDETERMINISM}), parse_fsm, generate_fsm, _sniff,
+    kept_otherwise={Carry.STATE_ORDER: "the initial state is written first"})

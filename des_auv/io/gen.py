@@ -1,17 +1,45 @@
-"""libFAUDES token format (.gen), as ``faudes.System.Write`` produces it.
+"""libFAUDES .gen files, read as libFAUDES reads them and written so that it reads them
+back identically.
 
-Grammar (libFAUDES reference, "Token IO"): a ``<Generator name="..." ftype="System">``
-element (older files: ``<Generator> "name"``) holding the sections ``<Alphabet>``,
-``<States>``, ``<TransRel>``, ``<InitStates>``, ``<MarkedStates>``.  Tokens are
-separated by white space; ``%`` starts a comment; names may be quoted; a bare integer
-in a state position is a state *index* (we name such a state by its decimal index);
-``<Consecutive> a b </Consecutive>`` declares the index range a..b.  An event may be
-followed by its attribute token ``+C+`` (controllable), ``+o+`` (unobservable),
-``+Co+`` and so on; ``F``/``A`` (forcible, high-level) flags are read and dropped.
+Reading follows ``vGenerator::DoRead`` (libFAUDES ``cfl_generator.cpp``) on the token
+stream of :mod:`des_auv.io.gen_tokens`:
 
-Large files are the point of this module: the ``<States>`` and ``<TransRel>``
-sections, when they hold plain names only, are split in one call and mapped to
-integers through a dict, which keeps a million-state file to a few seconds.
+* ``<Generator>`` with the name as an attribute or a following string (quoted or not);
+  ``<Alphabet>``/``<A>``, ``<States>``/``<S>`` optional, ``<TransRel>``/``<T>`` required
+  (without it the file is read in the XML flavour — see below), then ``<InitStates>``/
+  ``<I>`` and ``<MarkedStates>``/``<M>`` in this order; anything else in the generator
+  is skipped, as libFAUDES skips it.
+* States: a bare integer is a state *index*; a string is a state *name*, which gets the
+  next index in the order of the section (``name#7`` gives it index 7);
+  ``<Consecutive> a b </Consecutive>`` declares the anonymous indices a…b.  Anywhere else
+  — transitions, initial and marked states — an integer is an index and a string a name.
+  An anonymous state is named here by its index (``7``; ``#7`` if a named state is
+  already called ``7``).  States come in index order.
+* Events: a name, optionally followed by its flags — an option ``+CO+`` (letters C/c
+  controllable or not, O/o observable or not; F/f, P/p and any other letter are read and
+  not carried) or a hex integer (``0x01``: bit 0 controllable, bit 1 observable; default
+  ``0x02``).  Tokens libFAUDES skips after an element (other options, hex or float
+  numbers, attribute sections) are skipped.  An event listed twice is one event (its
+  last flags count); a transition listed twice is one transition.
+* A generator with no ``<States>`` takes its states from ``<TransRel>``, one without
+  ``<Alphabet>`` its events, as libFAUDES does.
+* Several initial states, or two transitions on one event from one state, make a
+  nondeterministic automaton (``Automaton.deterministic`` is False), as the generator is.
+
+The XML flavour (``System.XWrite``, read when the file starts with ``<?xml`` or has no
+``<TransRel>``): ``<Alphabet>`` of ``<Event name=…>`` with ``<Controllable/>``,
+``<Observable value="false"/>`` (or ``<Flags value=…/>``); ``<StateSet>`` of
+``<State id=… name=…>`` with ``<Initial/>``, ``<Marked/>``; ``<TransitionRelation>`` of
+``<Transition x1=… event=… x2=…/>`` (ids, or names).
+
+Writing quotes every name that is not a plain identifier — and the words libFAUDES reads
+as numbers (``true``, ``inf`` …) — escapes ``& " < >`` as entities, and refuses names it
+cannot represent (control characters; ``#`` in a state name, which libFAUDES reads as an
+index suffix).
+
+Large files take a vectorised path: ``<States>`` and ``<TransRel>`` sections of plain
+tokens are split with numpy and resolved through an open-addressing hash table of the
+names (and integer parsing for indices), a million states in about a second.
 """
 
 from __future__ import annotations
@@ -20,335 +48,611 @@ import os
 import re
 from collections.abc import Iterator
 from concurrent.futures import ThreadPoolExecutor
-from pathlib import Path
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..automaton import Automaton, Event
 from ..errors import DesError, SpecError, ValidationError
+from .format import Carry, Format
+from .gen_tokens import BEGIN, END, INTEGER, STRING, Tok, TokenReader
 
-__all__ = ["parse_gen", "read_gen", "generate_gen", "write_gen", "faudes_symbol_ok"]
+__all__ = ["parse_gen", "read_gen_bytes", "generate_gen", "FORMAT", "gen_name_problem"]
 
-_TOKEN = re.compile(
-    r"""(?P<ws>\s+)
-      |(?P<comment>%[^\n]*)
-      |"(?P<str>[^"\n]*)"
-      |(?P<bad_str>"[^"\n]*)
-      |<(?P<close>/)?(?P<tag>[A-Za-z_][\w.]*)(?P<attrs>(?:\s+[\w.]+\s*=\s*"[^"]*")*)\s*(?P<empty>/)?>
-      |(?P<word>[^\s"<]+)
-      |(?P<other><)
-    """,
-    re.VERBOSE,
-)
-_ATTR = re.compile(r'([\w.]+)\s*=\s*"([^"]*)"')
-_SYMBOL_OK = re.compile(r"[!-~]+")  # printable ASCII, no space
+CONTROLLABLE, OBSERVABLE = 0x01, 0x02
+DEFAULT_FLAGS = OBSERVABLE
 
 
-class _Tok:
-    __slots__ = ("kind", "value", "attrs", "pos")
+@dataclass
+class _Generator:
+    """A libFAUDES generator as it is being read: states by index."""
 
-    def __init__(self, kind: str, value: str, pos: int, attrs: dict[str, str] | None = None):
-        self.kind = kind  # begin, end, empty, str, word, opt, eof
-        self.value = value
-        self.pos = pos
-        self.attrs = attrs or {}
+    name: str = "generator"
+    events: dict[str, int] = field(default_factory=dict)  # name -> flags, in order
+    state_name: dict[int, str | None] = field(default_factory=dict)  # index -> name
+    by_name: dict[str, int] = field(default_factory=dict)
+    src: list[int] = field(default_factory=list)
+    ev: list[str] = field(default_factory=list)
+    dst: list[int] = field(default_factory=list)
+    arrays: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None  # fast path: idx, ev, idx
+    event_index_order: list[str] | None = None
+    init: set[int] = field(default_factory=set)
+    marked: set[int] = field(default_factory=set)
 
-    def describe(self) -> str:
-        return {
-            "begin": f"<{self.value}>",
-            "end": f"</{self.value}>",
-            "empty": f"<{self.value}/>",
-            "eof": "the end of the file",
-        }.get(self.kind, repr(self.value))
+    def ins_state(self, index: int | None, name: str | None) -> int:
+        if index is None:
+            index = max(self.state_name, default=0) + 1
+        self.state_name[index] = name
+        if name:
+            self.by_name[name] = index
+        return index
 
 
-class _Scanner:
-    def __init__(self, text: str, path: str, raw: bytes | None = None) -> None:
-        self.text = text
-        self.path = path
-        # For ASCII text, character and byte offsets agree: sections can be sliced as bytes.
-        if raw is None and text.isascii():
-            raw = text.encode("ascii")
-        self.raw = raw
-        self.pos = 0
-        self._peeked: _Tok | None = None
-
-    def line_at(self, pos: int) -> int:
-        return self.text.count("\n", 0, pos) + 1
-
-    def fail(self, pos: int, msg: str) -> SpecError:
-        return SpecError(self.path, self.line_at(pos), msg)
-
-    def peek(self) -> _Tok:
-        if self._peeked is None:
-            self._peeked = self._scan()
-        return self._peeked
-
-    def next(self) -> _Tok:
-        t = self.peek()
-        self._peeked = None
-        return t
-
-    def _scan(self) -> _Tok:
-        text = self.text
-        while True:
-            if self.pos >= len(text):
-                return _Tok("eof", "", self.pos)
-            m = _TOKEN.match(text, self.pos)
-            assert m is not None  # the last alternatives match any character
-            start, self.pos = self.pos, m.end()
-            kind = m.lastgroup
-            if kind in ("ws", "comment"):
-                continue
-            if kind == "str":
-                return _Tok("str", m.group("str"), start)
-            if kind == "bad_str":
-                raise self.fail(start, "unterminated quoted string")
-            if kind == "tag" or m.group("tag"):
-                name = m.group("tag")
-                attrs = dict(_ATTR.findall(m.group("attrs") or ""))
-                if m.group("close"):
-                    return _Tok("end", name, start)
-                return _Tok("empty" if m.group("empty") else "begin", name, start, attrs)
-            if kind == "word":
-                w = m.group("word")
-                if len(w) >= 2 and w[0] == "+" and w[-1] == "+":
-                    return _Tok("opt", w[1:-1], start)
-                return _Tok("word", w, start)
-            raise self.fail(start, "malformed tag")
-
-    def expect_begin(self, name: str) -> _Tok:
-        t = self.next()
-        if t.kind not in ("begin", "empty") or t.value != name:
-            raise self.fail(t.pos, f"expected <{name}>, found {t.describe()}")
-        return t
-
-    def section_bytes(self, name: str) -> tuple[bytes, int] | None:
-        """Like :meth:`section_text`, as UTF-8 bytes (sliced without a copy of the text)."""
-        got = self.section_text(name)
+# --------------------------------------------------------------------------- reading
+def _attr_flags(tr: TokenReader, default: int) -> int:
+    """AttributeCFlags::DoRead: an option, a hex integer, or XML flag tags."""
+    t = tr.peek()
+    if t.is_integer16 and t.number is not None:
+        tr.get()
+        return int(t.number)
+    if t.is_option:
+        tr.get()
+        flags = default
+        for ch, bit, on in (("C", CONTROLLABLE, True), ("c", CONTROLLABLE, False),
+                            ("O", OBSERVABLE, True), ("o", OBSERVABLE, False)):
+            if ch in t.value:
+                flags = flags | bit if on else flags & ~bit
+        return flags
+    flags = default
+    while True:
+        t = tr.peek()
+        if t.is_begin("Flags"):
+            tr.get()
+            v = t.attr_int("value")
+            flags = v if v is not None else flags
+            tr.read_end("Flags")
+            continue
+        got = next(((label, bit) for label, bit in (("Controllable", CONTROLLABLE),
+                                                   ("Observable", OBSERVABLE))
+                    if t.is_begin(label)), None)
         if got is None:
-            return None
-        body, start = got
-        if self.raw is not None:
-            return self.raw[start:start + len(body)], start
-        return body.encode("utf-8"), start
-
-    def section_text(self, name: str) -> tuple[str, int] | None:
-        """If the open section ``name`` holds plain tokens only, consume it whole."""
-        assert self._peeked is None
-        end = self.text.find(f"</{name}>", self.pos)
-        if end < 0:
-            return None
-        body = self.text[self.pos:end]
-        if any(ch in body for ch in '"%<+'):
-            return None
-        start = self.pos
-        self.pos = end + len(name) + 3
-        return body, start
+            if t.is_begin("Forcible") or t.is_begin("Preemptible"):
+                tr.get()
+                tr.read_end(t.value)
+                continue
+            return flags
+        label, bit = got
+        tr.get()
+        v = t.attr_int("value")
+        flags = flags & ~bit if v == 0 else flags | bit
+        tr.read_end(label)
 
 
-def _state_name(t: _Tok, sc: _Scanner) -> str:
-    if t.kind == "str":
-        return t.value
-    if t.kind == "word":
-        return str(int(t.value)) if t.value.isdigit() else t.value
-    raise sc.fail(t.pos, f"expected a state, found {t.describe()}")
+def _skip_attributes(tr: TokenReader) -> None:
+    """AttrType::Skip: skip what is not the next element, the end, or a Consecutive."""
+    while True:
+        t = tr.peek()
+        if not t.bits or t.kind in (STRING, INTEGER) or t.is_end():
+            return
+        if t.is_begin("Consecutive"):
+            return
+        if t.is_begin():
+            tr.get()
+            tr.read_end(t.value)
+            continue
+        tr.get()
+
+
+def _read_alphabet(tr: TokenReader, g: _Generator) -> None:
+    t = tr.peek()
+    label = "Alphabet" if t.is_begin("Alphabet") else "A" if t.is_begin("A") else ""
+    if not label:
+        return
+    tr.read_begin(label)
+    while not tr.eos(label):
+        t = tr.peek()
+        if not t.bits:
+            raise tr.fail(t.pos, f"<{label}> is never closed")
+        if t.is_string:
+            tr.get()
+            flags = _attr_flags(tr, DEFAULT_FLAGS)
+            _skip_attributes(tr)
+            g.events.pop(t.value, None)
+            g.events[t.value] = flags
+            continue
+        if t.is_begin("Event"):
+            tr.get()
+            name = t.attrs.get("name", "")
+            flags = _attr_flags(tr, DEFAULT_FLAGS)
+            tr.read_end("Event")
+            g.events.pop(name, None)
+            g.events[name] = flags
+            continue
+        raise tr.fail(t.pos, f"expected an event in <{label}>, found {t.describe()}")
+    tr.read_end(label)
+
+
+def _read_states(tr: TokenReader, g: _Generator) -> None:
+    t = tr.peek()
+    label = "States" if t.is_begin("States") else "S" if t.is_begin("S") else ""
+    if not label:
+        return
+    tr.read_begin(label)
+    if _fast_states(tr, g, label):
+        return
+    symnext = 1
+    implicit = explicit = False
+    while not tr.eos(label):
+        t = tr.peek()
+        if not t.bits:
+            raise tr.fail(t.pos, f"<{label}> is never closed")
+        if t.is_integer:
+            tr.get()
+            idx = int(t.number or 0)
+            if idx in g.state_name:
+                raise tr.fail(t.pos, f"state index {idx} appears twice in <{label}>")
+            _skip_attributes(tr)
+            g.ins_state(idx, None)
+            symnext += 1
+            continue
+        if t.is_string:
+            tr.get()
+            name, idx = t.value, symnext
+            pos = name.find("#")
+            if pos < 0:
+                implicit = True
+            else:
+                explicit = True
+                if pos < len(name) - 1:
+                    suffix = name[pos + 1:]
+                    if not suffix.isdigit():
+                        raise tr.fail(t.pos, f"state {name!r}: the part after '#' must be "
+                                             f"an index")
+                    idx, name = int(suffix), name[:pos]
+            if name in g.by_name or idx in g.state_name:
+                raise tr.fail(t.pos, f"state {name!r} (index {idx}) appears twice in "
+                                     f"<{label}>")
+            _skip_attributes(tr)
+            g.ins_state(idx, name)
+            symnext += 1
+            continue
+        if t.is_begin("Consecutive"):
+            tr.get()
+            a, b = tr.get(), tr.get()
+            if not (a.is_integer and b.is_integer):
+                raise tr.fail(a.pos, "<Consecutive> needs two state indices")
+            for idx in range(int(a.number or 0), int(b.number or 0) + 1):
+                if idx in g.state_name:
+                    raise tr.fail(a.pos, f"state index {idx} appears twice in <{label}>")
+                g.ins_state(idx, None)
+                symnext += 1
+            tr.read_end("Consecutive")
+            continue
+        raise tr.fail(t.pos, f"unexpected {t.describe()} in <{label}>")
+    tr.read_end(label)
+    if implicit and explicit:
+        raise tr.fail(t.pos, f"<{label}> mixes names with and without '#index'")
+
+
+def _state_ref(tr: TokenReader, g: _Generator, t: Tok, adding: list[bool]) -> int:
+    """A state in <TransRel>: an index or a name; new ones are added while the generator
+    declared no states (libFAUDES 2.24e's relaxed reading)."""
+    isx, isn = adding
+    if t.is_integer:
+        idx = int(t.number or 0)
+        if idx not in g.state_name and isx:
+            g.ins_state(idx, None)
+            adding[1] = False
+        if idx not in g.state_name:
+            raise tr.fail(t.pos, f"transition uses unknown state index {idx}")
+        return idx
+    if t.is_string:
+        idx = g.by_name.get(t.value, 0)
+        if not idx and isn:
+            idx = g.ins_state(None, t.value)
+            adding[0] = False
+        if not idx:
+            raise tr.fail(t.pos, f"transition uses unknown state {t.value!r}")
+        return idx
+    raise tr.fail(t.pos, f"malformed transition: expected a state, found {t.describe()}")
+
+
+def _read_transrel(tr: TokenReader, g: _Generator, label: str) -> None:
+    tr.read_begin(label)
+    if _fast_transitions(tr, g, label):
+        return
+    adding = [not g.state_name, not g.state_name]
+    new_events = not g.events
+    while not tr.eos(label):
+        x1t = tr.get()
+        if not x1t.bits:
+            raise tr.fail(x1t.pos, f"<{label}> is never closed")
+        if not (x1t.is_integer or x1t.is_string) or x1t.bits & (BEGIN | END):
+            raise tr.fail(x1t.pos, f"expected </{label}>, found {x1t.describe()}")
+        x1 = _state_ref(tr, g, x1t, adding)
+        evt = tr.get()
+        if not evt.is_string or evt.bits & (BEGIN | END):
+            raise tr.fail(evt.pos, f"malformed transition: expected an event, found "
+                                   f"{evt.describe()} (a transition is 'source event "
+                                   f"target')")
+        if evt.value not in g.events:
+            if not new_events:
+                raise tr.fail(evt.pos, f"transition uses unknown event {evt.value!r}")
+            g.events[evt.value] = DEFAULT_FLAGS
+        x2t = tr.get()
+        if not (x2t.is_integer or x2t.is_string) or x2t.bits & (BEGIN | END):
+            raise tr.fail(x2t.pos, f"malformed transition: expected a state, found "
+                                   f"{x2t.describe()}")
+        x2 = _state_ref(tr, g, x2t, adding)
+        _skip_attributes(tr)
+        g.src.append(x1)
+        g.ev.append(evt.value)
+        g.dst.append(x2)
+    tr.read_end(label)
+
+
+def _read_state_set(tr: TokenReader, g: _Generator, label: str) -> set[int]:
+    tr.read_begin(label)
+    out: set[int] = set()
+    while not tr.eos(label):
+        t = tr.peek()
+        if not t.bits:
+            raise tr.fail(t.pos, f"<{label}> is never closed")
+        if t.is_integer:
+            tr.get()
+            idx = int(t.number or 0)
+            if idx not in g.state_name:
+                raise tr.fail(t.pos, f"<{label}> names state index {idx}, which is not a "
+                                     f"state")
+            _skip_attributes(tr)
+            out.add(idx)
+            continue
+        if t.is_string:
+            tr.get()
+            if "#" in t.value:
+                raise tr.fail(t.pos, f"<{label}>: {t.value!r} — no '#index' suffix is "
+                                     f"allowed here")
+            idx = g.by_name.get(t.value, 0)
+            if not idx:
+                raise tr.fail(t.pos, f"<{label}> names unknown state {t.value!r}")
+            _skip_attributes(tr)
+            out.add(idx)
+            continue
+        if t.is_begin("State"):
+            tr.get()
+            idx = t.attr_int("id") or g.by_name.get(t.attrs.get("name", ""), 0)
+            if not idx or idx not in g.state_name:
+                raise tr.fail(t.pos, f"<{label}>: cannot tell which state {t.attrs} is")
+            out.add(idx)
+            tr.read_end("State")
+            continue
+        if t.is_begin("Consecutive"):
+            tr.get()
+            a = t.attr_int("from")
+            b = t.attr_int("to")
+            if tr.peek().is_integer:
+                a, b = tr.get().number, tr.get().number
+            if not a or b is None or b < a:
+                raise tr.fail(t.pos, "invalid range of consecutive states")
+            for idx in range(a, b + 1):
+                if idx not in g.state_name:
+                    raise tr.fail(t.pos, f"<Consecutive> {a} {b}: index {idx} is not a "
+                                         f"state")
+                out.add(idx)
+            tr.read_end("Consecutive")
+            continue
+        if t.is_begin():
+            tr.get()
+            tr.read_end(t.value)
+            continue
+        raise tr.fail(t.pos, f"unexpected {t.describe()} in <{label}>")
+    tr.read_end(label)
+    return out
+
+
+def _read_xml(tr: TokenReader, g: _Generator) -> None:
+    """The strict XML flavour (``XWrite``), from the token stream."""
+    if tr.peek().is_begin("Alphabet"):
+        _read_alphabet(tr, g)
+    else:
+        tr.read_begin("Alphabet")
+    tr.read_begin("StateSet")
+    while not tr.eos("StateSet"):
+        t = tr.get()
+        if not t.bits:
+            raise tr.fail(t.pos, "<StateSet> is never closed")
+        if t.is_begin("Consecutive"):
+            a, b = t.attr_int("from"), t.attr_int("to")
+            if not a or b is None or b < a:
+                raise tr.fail(t.pos, "invalid range of consecutive states")
+            for idx in range(a, b + 1):
+                if idx in g.state_name:
+                    raise tr.fail(t.pos, f"state index {idx} appears twice")
+                g.ins_state(idx, None)
+            tr.read_end("Consecutive")
+            continue
+        if not t.is_begin("State"):
+            if t.is_begin():
+                tr.read_end(t.value)
+            continue
+        name = t.attrs.get("name") or None
+        idx = t.attr_int("id") or (g.by_name.get(name, 0) if name else 0)
+        if not idx:
+            raise tr.fail(t.pos, f"cannot tell the index of the state {t.attrs}")
+        if idx in g.state_name:
+            raise tr.fail(t.pos, f"state index {idx} appears twice in <StateSet>")
+        g.ins_state(idx, name)
+        while not tr.eos("State"):
+            u = tr.peek()
+            if u.is_begin("Initial") or u.is_begin("Marked"):
+                tr.get()
+                if u.attr_int("value") != 0:
+                    (g.init if u.value == "Initial" else g.marked).add(idx)
+                tr.read_end(u.value)
+                continue
+            break
+        tr.read_end("State")
+    tr.read_end("StateSet")
+    tr.read_begin("TransitionRelation")
+    while not tr.eos("TransitionRelation"):
+        t = tr.get()
+        if not t.bits:
+            raise tr.fail(t.pos, "<TransitionRelation> is never closed")
+        if not t.is_begin("Transition"):
+            if t.is_begin():
+                tr.read_end(t.value)
+            continue
+        x1 = t.attr_int("x1") or g.by_name.get(t.attrs.get("x1", ""), 0)
+        x2 = t.attr_int("x2") or g.by_name.get(t.attrs.get("x2", ""), 0)
+        ev = t.attrs.get("event", "")
+        if not x1 or not x2 or x1 not in g.state_name or x2 not in g.state_name:
+            raise tr.fail(t.pos, f"transition {t.attrs} names an unknown state")
+        if ev not in g.events:
+            raise tr.fail(t.pos, f"transition uses unknown event {ev!r}")
+        g.src.append(x1)
+        g.ev.append(ev)
+        g.dst.append(x2)
+        tr.read_end("Transition")
+    tr.read_end("TransitionRelation")
+
+
+def _read_generator(text: str, path: str, raw: bytes | None) -> _Generator:
+    tr = TokenReader(text, path)
+    tr.raw = raw  # type: ignore[attr-defined]  # for the fast path's byte slices
+    head = tr.read_begin("Generator")
+    g = _Generator(name=head.attrs.get("name", "generator"))
+    if tr.peek().is_string and not tr.peek().bits & BEGIN:
+        g.name = tr.get().value
+    mark = (tr.lex.pos, tr._peek, tr._pending_end, tr.level)
+    _read_alphabet(tr, g)
+    _read_states(tr, g)
+    t = tr.peek()
+    if t.is_begin("TransRel") or t.is_begin("T"):
+        _read_transrel(tr, g, t.value)
+        t = tr.peek()
+        if t.is_begin("InitStates") or t.is_begin("I"):
+            g.init = _read_state_set(tr, g, t.value)
+        t = tr.peek()
+        if t.is_begin("MarkedStates") or t.is_begin("M"):
+            g.marked = _read_state_set(tr, g, t.value)
+    else:  # no <TransRel>: libFAUDES reads the strict XML flavour
+        if "<StateSet" not in text and "<TransitionRelation" not in text:
+            raise tr.fail(t.pos, f"expected <States> or <TransRel>, found {t.describe()}")
+        tr.lex.pos, tr._peek, tr._pending_end, tr.level = mark
+        name = g.name
+        g = _Generator(name=head.attrs.get("name", name))
+        _read_xml(tr, g)
+    tr.read_end("Generator")
+    return g
+
+
+def _names(g: _Generator) -> tuple[list[int], list[str]]:
+    """The states in index order and their names here (an anonymous state by its index;
+    ``#index`` where a named state already has that name)."""
+    order = sorted(g.state_name)
+    taken = {nm for nm in g.state_name.values() if nm}
+    out = []
+    for i in order:
+        nm = g.state_name[i]
+        if not nm:
+            nm = str(i)
+            while nm in taken:
+                nm = "#" + nm
+            taken.add(nm)
+        out.append(nm)
+    return order, out
+
+
+def _automaton(g: _Generator, path: str) -> Automaton:
+    order, names = _names(g)
+    pos = np.full(max(order, default=0) + 1, -1, dtype=np.int64)
+    pos[order] = np.arange(len(order))
+    events = [Event(nm, controllable=bool(f & CONTROLLABLE), observable=bool(f & OBSERVABLE))
+              for nm, f in g.events.items()]
+    eidx = {e.name: i for i, e in enumerate(events)}
+    if g.arrays is not None:
+        s_idx, ev_local, d_idx = g.arrays
+        assert g.event_index_order is not None
+        remap = np.array([eidx[nm] for nm in g.event_index_order], dtype=np.int64)
+        src, ev, dst = pos[s_idx], remap[ev_local], pos[d_idx]
+    else:
+        src = pos[np.asarray(g.src, dtype=np.int64)]
+        ev = np.array([eidx[e] for e in g.ev], dtype=np.int64)
+        dst = pos[np.asarray(g.dst, dtype=np.int64)]
+    # A transition listed twice is one transition (libFAUDES's TransSet is a set).
+    n, k = max(len(names), 1), max(len(events), 1)
+    key = (src * k + ev) * n + dst
+    if key.size > 1 and not bool((key[1:] > key[:-1]).all()):
+        key = np.unique(key)
+        dst, rest = key % n, key // n
+        src, ev = rest // k, rest % k
+    init = pos[sorted(g.init)] if g.init else np.empty(0, dtype=np.int64)
+    pair = src * k + ev
+    deterministic = init.size <= 1 and not bool((pair[1:] == pair[:-1]).any()) \
+        if pair.size > 1 else init.size <= 1
+    marked = pos[sorted(g.marked)] if g.marked else np.empty(0, dtype=np.int64)
+    try:
+        return Automaton.from_arrays(names, events, src, ev, dst, init, marked, name=g.name,
+                                     deterministic=deterministic)
+    except ValidationError as exc:
+        raise SpecError(path, None, exc.message) from None
 
 
 def parse_gen(text: str, path: str = "<gen>", raw: bytes | None = None) -> Automaton:
-    """Parse libFAUDES token-format text into an :class:`Automaton`.
+    """Parse libFAUDES .gen text (token or XML flavour) into an :class:`Automaton`.
 
-    ``raw``: the same text as ASCII bytes, when the caller has them (saves a copy).
+    >>> a = parse_gen('<Generator> "G" <Alphabet> a +C+ b </Alphabet> '
+    ...               '<States> "1" "3" "2" </States> <TransRel> 1 a 3 3 b 1 </TransRel>'
+    ...               '<InitStates> "1" </InitStates> <MarkedStates> 2 </MarkedStates>'
+    ...               '</Generator>')
+    >>> a.transitions        # a bare 3 is the third state, the one named "2"
+    [('1', 'a', '2'), ('2', 'b', '1')]
+    >>> sorted(a.marked), sorted(a.controllable)
+    (['3'], ['a'])
     """
     try:
-        return _parse_gen(text, path, raw)
+        return _automaton(_read_generator(text, path, raw), path)
     finally:
         _KEY_CACHE.clear()
         _TABLE_CACHE.clear()
 
 
-def _parse_gen(text: str, path: str, raw: bytes | None) -> Automaton:
-    if text.lstrip().startswith("<?xml"):  # libFAUDES's XML flavour (System.XWrite)
-        from .xml_formats import parse_faudes_xml
-
-        return parse_faudes_xml(text, path)
-    sc = _Scanner(text, path, raw)
-    head = sc.expect_begin("Generator")
-    if head.kind == "empty":
-        raise sc.fail(head.pos, "empty <Generator/>: no states")
-    name = head.attrs.get("name", "")
-    if sc.peek().kind == "str":
-        name = sc.next().value
-    if not name:
-        name = Path(path).stem
-
-    # Alphabet
-    alpha = sc.expect_begin("Alphabet")
-    events: list[Event] = []
-    eline: list[int] = []
-    if alpha.kind == "begin":
-        while True:
-            t = sc.next()
-            if t.kind == "end":
-                if t.value != "Alphabet":
-                    raise sc.fail(t.pos, f"expected </Alphabet>, found {t.describe()}")
-                break
-            if t.kind == "eof":
-                raise sc.fail(alpha.pos, "<Alphabet> is never closed")
-            if t.kind not in ("word", "str"):
-                raise sc.fail(t.pos, f"expected an event name in <Alphabet>, found {t.describe()}")
-            ctrl, obs = False, True
-            if sc.peek().kind == "opt":
-                o = sc.next()
-                for ch in o.value:
-                    if ch in "Cc":
-                        ctrl = ch == "C"
-                    elif ch in "Oo":
-                        obs = ch == "O"
-                    elif ch in "FfAa":
-                        pass  # forcible / high-level: not carried
-                    else:
-                        raise sc.fail(o.pos, f"unknown event attribute '+{o.value}+' "
-                                             f"(known flags: C c O o F f A a)")
-            events.append(Event(t.value, controllable=ctrl, observable=obs))
-            eline.append(t.pos)
-    eidx: dict[str, int] = {}
-    for i, e in enumerate(events):
-        if e.name in eidx:
-            first = events[eidx[e.name]]
-            what = ("with different attributes" if not first.same_attributes(e) else "")
-            raise sc.fail(eline[i], f"event {e.name!r} declared twice {what}".rstrip())
-        eidx[e.name] = i
-
-    # States
-    st = sc.expect_begin("States")
-    names: list[str] = []
-    if st.kind == "begin":
-        plain = sc.section_text("States")
-        if plain is not None:
-            names = plain[0].split()
-            if any(map(str.isdigit, names)):
-                names = [str(int(w)) if w.isdigit() else w for w in names]
-        else:
-            while True:
-                t = sc.next()
-                if t.kind == "end":
-                    if t.value != "States":
-                        raise sc.fail(t.pos, f"expected </States>, found {t.describe()}")
-                    break
-                if t.kind == "eof":
-                    raise sc.fail(st.pos, "<States> is never closed")
-                if t.kind == "begin" and t.value == "Consecutive":
-                    a, b = sc.next(), sc.next()
-                    if not (a.kind == b.kind == "word" and a.value.isdigit() and b.value.isdigit()):
-                        raise sc.fail(a.pos, "<Consecutive> needs two state indices")
-                    names.extend(str(i) for i in range(int(a.value), int(b.value) + 1))
-                    c = sc.next()
-                    if c.kind != "end" or c.value != "Consecutive":
-                        raise sc.fail(c.pos, f"expected </Consecutive>, found {c.describe()}")
-                    continue
-                if t.kind == "opt" or t.kind == "begin":
-                    raise sc.fail(t.pos, f"state attributes are not supported ({t.describe()})")
-                names.append(_state_name(t, sc))
-    if len(set(names)) != len(names):
-        seen: set[str] = set()
-        for nm in names:
-            if nm in seen:
-                raise sc.fail(st.pos, f"duplicate state name {nm!r} in <States>")
-            seen.add(nm)
-    lazy: dict[str, dict[str, int]] = {}
-
-    def state_index() -> dict[str, int]:
-        if "s" not in lazy:
-            lazy["s"] = {nm: i for i, nm in enumerate(names)}
-        return lazy["s"]
-
-    # Transitions
-    tr = sc.expect_begin("TransRel")
-    src = dst = ev = np.empty(0, dtype=np.int32)
-    if tr.kind == "begin":
-        fast = _fast_transitions(sc, names, events)
-        if fast is not None:
-            src, ev, dst = fast
-        else:
-            src, ev, dst = _slow_transitions(sc, state_index(), eidx)
-
-    def state_list(section: str) -> list[tuple[int, int]]:
-        s = sc.expect_begin(section)
-        out: list[tuple[int, int]] = []
-        if s.kind == "empty":
-            return out
-        plain = sc.section_text(section)
-        if plain is not None:
-            toks = [str(int(w)) if w.isdigit() else w for w in plain[0].split()]
-            if len(toks) <= 16:  # a handful (the initial state): list.index runs in C
-                try:
-                    return [(names.index(t), plain[1]) for t in toks]
-                except ValueError:
-                    pass
-            else:
-                keys, qkeys = _keys_for(names), _keys_for(toks)
-                found = (_table_for(keys).find(qkeys) if keys is not None and qkeys is not None
-                         else None)
-                if found is not None:
-                    return [(i, plain[1]) for i in found.tolist()]
-            sc.pos = plain[1]  # unknown name: read token by token to name it
-        sidx = state_index()
-        while True:
-            t = sc.next()
-            if t.kind == "end":
-                if t.value != section:
-                    raise sc.fail(t.pos, f"expected </{section}>, found {t.describe()}")
-                return out
-            if t.kind == "eof":
-                raise sc.fail(s.pos, f"<{section}> is never closed")
-            nm = _state_name(t, sc)
-            if nm not in sidx:
-                raise sc.fail(t.pos, f"{section} names unknown state {nm!r}")
-            out.append((sidx[nm], t.pos))
-
-    inits = state_list("InitStates")
-    marked = state_list("MarkedStates")
-    if not inits:
-        raise sc.fail(sc.pos, "no initial state (<InitStates> is empty)")
-    if len(inits) > 1:
-        raise sc.fail(inits[1][1], f"{len(inits)} initial states "
-                                   f"{[names[i] for i, _ in inits]} (exactly one is allowed)")
-    # Skip further sections we do not carry (e.g. attribute maps), then the end tag.
-    while True:
-        t = sc.next()
-        if t.kind == "end" and t.value == "Generator":
-            break
-        if t.kind == "eof":
-            raise sc.fail(head.pos, "<Generator> is never closed")
-        if t.kind == "begin":
-            _skip_section(sc, t)
-        elif t.kind != "empty":
-            raise sc.fail(t.pos, f"unexpected {t.describe()} in <Generator>")
-    tail = sc.next()
-    if tail.kind != "eof":
-        raise sc.fail(tail.pos, f"unexpected {tail.describe()} after </Generator>")
+def read_gen_bytes(data: bytes, path: str) -> Automaton:
+    """A .gen file's bytes (UTF-8; bytes that are not are read as Latin-1, as libFAUDES
+    reads bytes)."""
     try:
-        return Automaton.from_arrays(names, events, src, ev, dst, inits[0][0],
-                                     np.array([i for i, _ in marked], dtype=np.int64),
-                                     name=name, check_names=False)
-    except ValidationError as exc:
-        if exc.kind == "transition" and exc.index is not None:
-            raise sc.fail(tr.pos, f"{exc.message} (transition {exc.index + 1} of <TransRel>)"
-                          ) from None
-        raise sc.fail(head.pos, exc.message) from None
+        text = data.decode("utf-8")
+    except UnicodeDecodeError:
+        text = data.decode("latin-1")
+    return parse_gen(text, path, raw=data if data.isascii() else None)
 
 
-def _skip_section(sc: _Scanner, begin: _Tok) -> None:
-    depth = 1
-    while depth:
-        t = sc.next()
-        if t.kind == "eof":
-            raise sc.fail(begin.pos, f"<{begin.value}> is never closed")
-        if t.kind == "begin":
-            depth += 1
-        elif t.kind == "end":
-            depth -= 1
+# --------------------------------------------------------------------------- fast path
+_PLAIN_BAD = re.compile(r"[\"'%<>+&=#]")
+_FAST_MIN = 20_000  # characters: smaller sections are read token by token
+_RESERVED = {"true", "True", "false", "False", "inf"}
+
+
+def _plain_section(tr: TokenReader, label: str) -> tuple[str, int] | None:
+    """The body of the section just entered when it holds plain tokens only (then it is
+    consumed whole), else None."""
+    if tr._peek is not None or tr._pending_end is not None:
+        return None
+    text = tr.lex.text
+    start = tr.lex.pos
+    end = text.find(f"</{label}>", start)
+    if end < 0 or end - start < _FAST_MIN:
+        return None
+    body = text[start:end]
+    if _PLAIN_BAD.search(body):
+        return None
+    return body, start
+
+
+def _leave(tr: TokenReader, label: str, start: int, body: str) -> None:
+    tr.lex.pos = start + len(body) + len(label) + 3
+    tr.level -= 1
+
+
+def _section_bytes(tr: TokenReader, body: str, start: int) -> bytes:
+    raw: bytes | None = getattr(tr, "raw", None)
+    if raw is not None:
+        return raw[start:start + len(body)]
+    return body.encode("utf-8")
+
+
+def _fast_states(tr: TokenReader, g: _Generator, label: str) -> bool:
+    got = _plain_section(tr, label)
+    if got is None:
+        return False
+    body, start = got
+    toks = _tokens(_section_bytes(tr, body, start))
+    if toks is None:
+        return False
+    words, lens, first, digits = toks
+    if digits.all():
+        idx = _parse_ints(words, lens)
+        if idx is None or np.unique(idx).size != idx.size:
+            return False
+        for i in idx.tolist():
+            g.state_name[i] = None
+    else:
+        names = body.split()
+        if not _all_plain_names(first, digits) or any(w in _RESERVED for w in names) or \
+                len(set(names)) != len(names) or len(names) != lens.size:
+            return False
+        g.state_name.update(zip(range(1, len(names) + 1), names, strict=True))
+        g.by_name.update(zip(names, range(1, len(names) + 1), strict=True))
+    _leave(tr, label, start, body)
+    return True
+
+
+def _all_plain_names(first: np.ndarray, digits: np.ndarray) -> bool:
+    letter = ((first >= 65) & (first <= 90)) | ((first >= 97) & (first <= 122)) | (first == 95)
+    return bool((letter & ~digits).all())
+
+
+def _fast_transitions(tr: TokenReader, g: _Generator, label: str) -> bool:
+    """<TransRel> of plain tokens: states as indices or names, events by name."""
+    if not g.state_name or not g.events:
+        return False
+    got = _plain_section(tr, label)
+    if got is None:
+        return False
+    body, start = got
+    buf = _section_bytes(tr, body, start)
+    named = [nm for nm in g.state_name.values() if nm]
+    if named and len(named) != len(g.state_name):
+        return False  # mixed anonymous and named states: token by token
+    event_names = list(g.events)
+    with ThreadPoolExecutor(max_workers=_WORKERS) as pool:
+        chunks = list(pool.map(_chunk_tokens, _chunk_views(buf)))
+    if any(c is None for c in chunks):
+        return False
+    # Regroup the tokens into whole triples across chunk borders.
+    width = max(c[0].shape[1] for c in chunks if c is not None) if chunks else 1
+    words = np.concatenate([_widen(c[0], width) for c in chunks if c is not None]) \
+        if chunks else np.empty((0, 1), dtype="<u8")
+    lens = np.concatenate([c[1] for c in chunks if c is not None]) if chunks else \
+        np.empty(0, dtype=np.int64)
+    first = np.concatenate([c[2] for c in chunks if c is not None]) if chunks else \
+        np.empty(0, dtype=np.uint8)
+    digits = np.concatenate([c[3] for c in chunks if c is not None]) if chunks else \
+        np.empty(0, dtype=bool)
+    if lens.size % 3:
+        return False
+    state_cols = [np.arange(0, lens.size, 3), np.arange(2, lens.size, 3)]
+    ev_rows = np.arange(1, lens.size, 3)
+    evs = _lookup(_table_for(_keys_for(event_names)), words[ev_rows])
+    if evs is None:
+        return False
+    cols: list[np.ndarray] = []
+    for rows in state_cols:
+        if named:
+            if not _all_plain_names(first[rows], digits[rows]):
+                return False
+            keys = _keys_for(named)
+            found = _lookup(_table_for(keys), words[rows], runs=True)
+            if found is None:
+                return False
+            idx_of = np.fromiter((g.by_name[nm] for nm in named), dtype=np.int64,
+                                 count=len(named))
+            cols.append(idx_of[found])
+        else:
+            if not digits[rows].all():
+                return False
+            vals = _parse_ints(words[rows], lens[rows])
+            if vals is None:
+                return False
+            known = np.zeros(max(g.state_name) + 1, dtype=bool)
+            known[list(g.state_name)] = True
+            if int(vals.max(initial=0)) >= known.size or not known[vals].all():
+                return False
+            cols.append(vals)
+    g.arrays = (cols[0], evs.astype(np.int64), cols[1])
+    g.event_index_order = event_names
+    _leave(tr, label, start, body)
+    return True
 
 
 _CHUNK = 1 << 22  # 4 MiB: temporaries stay in cache and need no fresh pages
@@ -368,36 +672,20 @@ def _chunk_views(buf: bytes) -> Iterator[np.ndarray]:
         pos = end
 
 
-def _iter_token_keys(buf: bytes) -> Iterator[np.ndarray | None]:
-    """The tokens of ``buf``, chunk by chunk, as rows of uint64 words (see
-    :func:`_chunk_keys`); None for a chunk with stray control characters."""
-    for view in _chunk_views(buf):
-        yield _chunk_keys(view)
-
-
 def _widen(rows: np.ndarray, width: int) -> np.ndarray:
     if rows.shape[1] >= width:
         return rows
     return np.pad(rows, ((0, 0), (0, width - rows.shape[1])))
 
 
-def _token_keys(buf: bytes) -> np.ndarray | None:
-    """Each white-space separated token of ``buf`` as a row of little-endian uint64 words."""
-    parts: list[np.ndarray] = []
-    for part in _iter_token_keys(buf):
-        if part is None:
-            return None
-        parts.append(part)
-    if not parts:
-        return np.empty((0, 1), dtype="<u8")
-    width = max(p.shape[1] for p in parts)
-    return np.concatenate([_widen(p, width) for p in parts])
-
-
-def _chunk_keys(u: np.ndarray) -> np.ndarray | None:
+def _chunk_tokens(u: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray,
+                                          np.ndarray] | None:
+    """The white-space separated tokens of a chunk: (rows of little-endian uint64 words,
+    lengths, first bytes, all-digits); None with control characters other than white
+    space."""
     ws = u <= 32
-    # Control characters other than white space: (u - 14) wraps below 18 for 14..31.
-    if np.count_nonzero(u < 9) or np.count_nonzero((u - np.uint8(14)) < 18):
+    if np.count_nonzero(u < 9) or np.count_nonzero((u - np.uint8(14)) < 18) or \
+            np.count_nonzero(u == 127):
         return None
     edges = np.flatnonzero(ws[1:] != ws[:-1])
     starts = edges[ws[edges]] + 1  # white space followed by a token
@@ -407,19 +695,32 @@ def _chunk_keys(u: np.ndarray) -> np.ndarray | None:
     if u.size and not ws[-1]:
         ends = np.concatenate((ends, [u.size]))
     if starts.size == 0:
-        return np.empty((0, 1), dtype="<u8")
-    lens = ends - starts
+        return (np.empty((0, 1), dtype="<u8"), np.empty(0, dtype=np.int64),
+                np.empty(0, dtype=np.uint8), np.empty(0, dtype=bool))
+    lens = (ends - starts).astype(np.int64)
     width = ((int(lens.max()) + 7) // 8) * 8
     padded = np.concatenate((u, np.zeros(width, dtype=np.uint8)))
-    rows = np.lib.stride_tricks.sliding_window_view(padded, width)[starts]
-    words = np.ascontiguousarray(rows).view("<u8")
-    # Zero the bytes past each token's end (little-endian: low bytes come first).
-    for k in range(words.shape[1]):
-        words[:, k] &= _BYTE_MASKS[np.clip(lens - 8 * k, 0, 8)]
-    return words
+    rows = np.ascontiguousarray(np.lib.stride_tricks.sliding_window_view(padded, width)[starts])
+    inside = np.arange(width)[None, :] < lens[:, None]
+    rows[~inside] = 0
+    isdig = (rows >= 48) & (rows <= 57)
+    digits = (isdig | ~inside).all(axis=1)
+    words = rows.view("<u8")
+    return words, lens, rows[:, 0].copy(), np.asarray(digits, dtype=bool)
 
 
-_BYTE_MASKS = np.array([(1 << (8 * i)) - 1 for i in range(9)], dtype="<u8")
+def _parse_ints(words: np.ndarray, lens: np.ndarray) -> np.ndarray | None:
+    """Decimal tokens (all digits) as integers; None beyond 18 digits."""
+    if lens.size == 0:
+        return np.empty(0, dtype=np.int64)
+    if int(lens.max()) > 18:
+        return None
+    rows = np.ascontiguousarray(words).view(np.uint8)[:, :int(lens.max())]
+    val = np.zeros(lens.size, dtype=np.int64)
+    for j in range(rows.shape[1]):
+        live = lens > j
+        val[live] = val[live] * 10 + (rows[live, j].astype(np.int64) - 48)
+    return val
 
 
 _MIX = np.uint64(0x9E3779B97F4A7C15)
@@ -500,7 +801,22 @@ class _KeyTable:
         return out
 
 
+def _lookup(table: _KeyTable, query: np.ndarray, runs: bool = False) -> np.ndarray | None:
+    """:meth:`_KeyTable.find`; with ``runs``, each run of equal rows looked up once
+    (sources come grouped in the files libFAUDES and we write)."""
+    if not runs or query.shape[0] < 2:
+        return table.find(query)
+    head = np.ones(query.shape[0], dtype=bool)
+    head[1:] = (query[1:] != query[:-1]).any(axis=1)
+    found = table.find(query[head])
+    if found is None:
+        return None
+    out: np.ndarray = found[np.cumsum(head) - 1]
+    return out
+
+
 _TABLE_CACHE: dict[int, tuple[np.ndarray, _KeyTable]] = {}
+_KEY_CACHE: dict[int, tuple[list[str], np.ndarray]] = {}
 
 
 def _table_for(keys: np.ndarray) -> _KeyTable:
@@ -513,182 +829,102 @@ def _table_for(keys: np.ndarray) -> _KeyTable:
     return table
 
 
-_KEY_CACHE: dict[int, tuple[list[str], np.ndarray | None]] = {}
-
-
-def _keys_for(names: list[str]) -> np.ndarray | None:
-    """Token keys of a list of names, remembered while one file is parsed."""
+def _keys_for(names: list[str]) -> np.ndarray:
+    """Token keys of a list of plain names, remembered while one file is parsed."""
     hit = _KEY_CACHE.get(id(names))
     if hit is not None and hit[0] is names:
         return hit[1]
-    keys = _token_keys(" ".join(names).encode("utf-8"))
+    got = _tokens(" ".join(names).encode("utf-8"))
+    keys = got[0] if got is not None else np.empty((0, 1), dtype="<u8")
     _KEY_CACHE[id(names)] = (names, keys)  # cleared when the parse ends
     return keys
 
 
-def _fast_transitions(
-    sc: _Scanner, names: list[str], events: list[Event]
-) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
-    """<TransRel> without a Python object per token: chunks of token keys are looked up
-    in hash tables of the state and event names as they come."""
-    saved = sc.pos
-    plain = sc.section_bytes("TransRel")
-    if plain is None:
+def _tokens(buf: bytes) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
+    parts = [_chunk_tokens(v) for v in _chunk_views(buf)]
+    if any(p is None for p in parts):
         return None
-    state_keys = _keys_for(names) if names else None
-    event_keys = _keys_for([e.name for e in events]) if events else None
-    if state_keys is None or event_keys is None:
-        sc.pos = saved
-        return None
-    states, evs = _table_for(state_keys), _table_for(event_keys)
-    # Two passes over the chunks, each spread over the cores (numpy releases the GIL in
-    # the long gathers): token keys per chunk, then lookups per block of whole triples.
-    with ThreadPoolExecutor(max_workers=_WORKERS) as pool:
-        chunks = list(pool.map(_chunk_keys, _chunk_views(plain[0])))
-        if any(c is None for c in chunks):
-            sc.pos = saved
-            return None
-        blocks: list[np.ndarray] = []
-        carry = np.empty((0, 1), dtype="<u8")
-        for keys in chunks:
-            assert keys is not None
-            if carry.shape[0]:
-                w = max(carry.shape[1], keys.shape[1])
-                keys = np.concatenate((_widen(carry, w), _widen(keys, w)))
-            usable = keys.shape[0] // 3 * 3
-            carry = keys[usable:]
-            blocks.append(keys[:usable].reshape(-1, 3, keys.shape[1]))
-        if carry.shape[0]:
-            sc.pos = saved  # a dangling part of a transition
-            return None
-
-        def lookup(tri: np.ndarray) -> tuple[np.ndarray, ...] | None:
-            src = _find_runs(states, tri[:, 0])
-            ev = evs.find(tri[:, 1])
-            dst = states.find(tri[:, 2])
-            return None if src is None or ev is None or dst is None else (src, ev, dst)
-
-        out = list(pool.map(lookup, blocks))
-    if any(o is None for o in out):
-        sc.pos = saved  # let the token-by-token reader find and name the culprit
-        return None
-    if not out:
-        return _empty3()
-    return (np.concatenate([o[0] for o in out if o is not None]),
-            np.concatenate([o[1] for o in out if o is not None]),
-            np.concatenate([o[2] for o in out if o is not None]))
+    ok = [p for p in parts if p is not None]
+    if not ok:
+        return (np.empty((0, 1), dtype="<u8"), np.empty(0, dtype=np.int64),
+                np.empty(0, dtype=np.uint8), np.empty(0, dtype=bool))
+    width = max(p[0].shape[1] for p in ok)
+    return (np.concatenate([_widen(p[0], width) for p in ok]),
+            np.concatenate([p[1] for p in ok]), np.concatenate([p[2] for p in ok]),
+            np.concatenate([p[3] for p in ok]))
 
 
-def _find_runs(table: _KeyTable, query: np.ndarray) -> np.ndarray | None:
-    """:meth:`_KeyTable.find`, looking up each run of equal rows once (sources come
-    grouped in the files libFAUDES and we write)."""
-    if query.shape[0] < 2:
-        return table.find(query)
-    head = np.ones(query.shape[0], dtype=bool)
-    head[1:] = (query[1:] != query[:-1]).any(axis=1)
-    found = table.find(query[head])
-    if found is None:
-        return None
-    out: np.ndarray = found[np.cumsum(head) - 1]
-    return out
+# --------------------------------------------------------------------------- writing
+_PLAIN_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_.\-]*")
+_CONTROL = re.compile(r"[\x00-\x1f\x7f]")
 
 
-def _empty3() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    e = np.empty(0, dtype=np.int32)
-    return e, e, e
-
-
-def _slow_transitions(
-    sc: _Scanner, sidx: dict[str, int], eidx: dict[str, int]
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    s_l: list[int] = []
-    e_l: list[int] = []
-    d_l: list[int] = []
-    open_pos = sc.pos
-    while True:
-        t = sc.next()
-        if t.kind == "end":
-            if t.value != "TransRel":
-                raise sc.fail(t.pos, f"expected </TransRel>, found {t.describe()}")
-            break
-        if t.kind == "eof":
-            raise sc.fail(open_pos, "<TransRel> is never closed")
-        if t.kind == "opt":
-            continue  # a transition attribute: not carried
-        if t.kind in ("begin", "empty"):
-            raise sc.fail(t.pos, f"expected </TransRel>, found {t.describe()}")
-        e, d = sc.next(), sc.next()
-        for tok in (e, d):
-            if tok.kind not in ("word", "str"):
-                raise sc.fail(tok.pos, f"malformed transition: expected a name, found "
-                                       f"{tok.describe()} (a transition is 'source event target')")
-        s_nm, d_nm = _state_name(t, sc), _state_name(d, sc)
-        if s_nm not in sidx:
-            raise sc.fail(t.pos, f"transition uses unknown state {s_nm!r}")
-        if e.value not in eidx:
-            raise sc.fail(e.pos, f"transition uses unknown event {e.value!r}")
-        if d_nm not in sidx:
-            raise sc.fail(d.pos, f"transition uses unknown state {d_nm!r}")
-        s_l.append(sidx[s_nm])
-        e_l.append(eidx[e.value])
-        d_l.append(sidx[d_nm])
-    return (np.array(s_l, dtype=np.int32), np.array(e_l, dtype=np.int32),
-            np.array(d_l, dtype=np.int32))
-
-
-def read_gen(path: str | Path) -> Automaton:
-    p = Path(path)
-    try:
-        data = p.read_bytes()
-        text = data.decode("utf-8")
-    except OSError as exc:
-        raise SpecError(str(path), None, f"cannot read: {exc.strerror}") from None
-    except UnicodeDecodeError:
-        raise SpecError(str(path), None, "not UTF-8 text") from None
-    return parse_gen(text, str(path), raw=data if data.isascii() else None)
-
-
-def faudes_symbol_ok(name: str) -> bool:
-    """Whether libFAUDES accepts ``name`` as a symbol (printable ASCII, no '#' or '\"')."""
-    return bool(_SYMBOL_OK.fullmatch(name)) and "#" not in name and '"' not in name
+def gen_name_problem(name: str, kind: str) -> str | None:
+    """Why libFAUDES could not read ``name`` back as written (None: it can)."""
+    if _CONTROL.search(name):
+        return "it holds a control character, which libFAUDES reads as a blank"
+    if kind == "state" and "#" in name:
+        return "libFAUDES reads '#' in a state name as an index suffix"
+    return None
 
 
 def _quote(name: str) -> str:
-    if name.isdigit() or name[0] in "+<%" or name.endswith("+"):
-        return f'"{name}"'
-    return name
+    if _PLAIN_NAME.fullmatch(name) and name not in _RESERVED:
+        return name
+    esc = (name.replace("&", "&amp;").replace('"', "&quot;").replace("<", "&lt;")
+           .replace(">", "&gt;"))
+    return f'"{esc}"'
 
 
 def generate_gen(aut: Automaton) -> str:
-    """Token-format text that libFAUDES reads back with the same language and partition.
+    """Token-format text that libFAUDES reads back with the same states, events, flags,
+    transitions and so the same languages.  Labels, reasons and progress declarations
+    have no place in .gen and are not written.
 
-    Labels, reasons and progress declarations have no place in .gen and are not written.
+    >>> from des_auv import Automaton, Event
+    >>> print(generate_gen(Automaton(["0.0", "a b"], [Event("go", controllable=True)],
+    ...                              [("0.0", "go", "a b")], "0.0", ["a b"], name="m")))
+    ... # doctest: +NORMALIZE_WHITESPACE
+    <Generator name="m" ftype="System">
+    <Alphabet> go +C+ </Alphabet>
+    <States> "0.0" "a b" </States>
+    <TransRel> "0.0" go "a b" </TransRel>
+    <InitStates> "0.0" </InitStates>
+    <MarkedStates> "a b" </MarkedStates>
+    </Generator>
     """
     for kind, names in (("state", aut.states), ("event", aut.events)):
         for nm in names:
-            if not faudes_symbol_ok(nm):
-                raise DesError(f"{kind} name {nm!r} cannot be written to .gen: libFAUDES "
-                               "symbols are printable ASCII without spaces, '#' or '\"'")
+            why = gen_name_problem(nm, kind)
+            if why:
+                raise DesError(f"{kind} name {nm!r} cannot be written to .gen: {why}")
     sn = [_quote(s) for s in aut.states]
     en = [_quote(e) for e in aut.events]
     alpha = []
     for q, e in zip(en, aut.event_objects, strict=True):
         flags = ("C" if e.controllable else "") + ("" if e.observable else "o")
         alpha.append(f"{q} +{flags}+" if flags else q)
-    out = [f'<Generator name="{aut.name or "generator"}" ftype="System">', "",
-           "<Alphabet>", *alpha, "</Alphabet>", "", "<States>", *sn, "</States>", "",
-           "<TransRel>"]
+    gname = (aut.name or "generator").replace("&", "&amp;").replace('"', "&quot;") \
+        .replace("<", "&lt;").replace(">", "&gt;")
+    out = [f'<Generator name="{gname}" ftype="System">', "<Alphabet>", *alpha, "</Alphabet>",
+           "<States>", *sn, "</States>", "<TransRel>"]
     out.extend(f"{sn[s]} {en[e]} {sn[d]}" for s, e, d in
                zip(aut.src.tolist(), aut.ev.tolist(), aut.dst.tolist(), strict=True))
-    out += ["</TransRel>", "", "<InitStates>", sn[aut.initial_index], "</InitStates>", ""]
-    marked = np.flatnonzero(aut.marked_mask).tolist()
-    if marked:
-        out += ["<MarkedStates>", *(sn[i] for i in marked), "</MarkedStates>"]
-    else:
-        out.append("<MarkedStates/>")
-    out += ["", "</Generator>", ""]
+    out += ["</TransRel>", "<InitStates>", *(sn[i] for i in aut.initial_states.tolist()),
+            "</InitStates>", "<MarkedStates>",
+            *(sn[i] for i in np.flatnonzero(aut.marked_mask).tolist()), "</MarkedStates>",
+            "</Generator>", ""]
     return "\n".join(out)
 
 
-def write_gen(aut: Automaton, path: str | Path) -> None:
-    Path(path).write_text(generate_gen(aut), encoding="utf-8")
+def _sniff(text: str) -> bool:
+    return "<Generator" in text.lstrip()[:2000]
+
+
+FORMAT = Format(
+    "gen", "libFAUDES generator (.gen, token or XML flavour)", (".gen",),
+    frozenset({Carry.NAME, Carry.OBSERVABILITY, Carry.STATE_ORDER, Carry.NO_INITIAL,
+               Carry.NONDETERMINISM,
+               Carry.INITIAL_STATES, Carry.UNUSED_EVENTS}),
+    parse_gen, generate_gen, _sniff, read_bytes=read_gen_bytes)
+

@@ -1,41 +1,75 @@
-"""Waters / Supremica module files (.wmod): XML with event declarations and components.
+"""Waters / Supremica module files (.wmod): XML with event declarations and components,
+plain or extended with variables.
 
 The module schema (http://waters.sourceforge.net/xsd/module): ``<EventDeclList>`` holds
 ``<EventDecl Kind="CONTROLLABLE|UNCONTROLLABLE|PROPOSITION" Name=… [Observable="false"]>``;
 each ``<SimpleComponent Kind="PLANT|SPEC|SUPERVISOR|PROPERTY" Name=…>`` has a ``<Graph>``
-with an optional ``<LabelBlock>`` (events the component blocks: in its alphabet but on
-no edge), ``<NodeList>`` of ``<SimpleNode Name=… Initial="true">`` — marked when its
+with an optional ``<LabelBlock>`` (events in its alphabet on no edge: it blocks them),
+``<NodeList>`` of ``<SimpleNode Name=… Initial="true">`` — marked when its
 ``<EventList>`` holds the proposition ``:accepting`` — and ``<EdgeList>`` of
 ``<Edge Source=… Target=…>`` labelled by one or more events.  When a module declares no
-``:accepting`` proposition, every state is marked (the Waters convention).
+``:accepting`` proposition, every state is marked (the Waters convention).  Several
+initial nodes, or two edges on one event from one node, make a nondeterministic
+automaton, as Waters allows.
+
+Variables (Supremica's extended automata): ``<VariableComponent Name=…>`` with a
+``<VariableRange>`` (``lo..hi``, bounds from constants and ``<ConstantAliasList>``),
+``<VariableInitial>`` and ``<VariableMarking>`` predicates; edges carry a
+``<GuardActionBlock>`` of ``<Guards>`` (conjoined) and ``<Actions>`` (``x = e``,
+``x += e``, ``x -= e``).  Expressions: integers, variables, constants, ``+ - * / %``,
+``== != < <= > >=``, ``& | !``.  Such a module is flattened exactly
+(:mod:`des_auv.io.efa`): the components with split events, and one plant automaton per
+group of coupled variables.  What cannot be flattened — parametrised components
+(``ForeachComponent``, ``Instance``), indexed events, enumerated ranges, next-state
+(primed) variables, propositions other than ``:accepting`` on nodes — is refused with
+its line.
 
 A module may hold several components: ``load("m.wmod#name")`` picks one;
-:func:`read_wmod_components` gives them all.
+``load_components`` gives them all.
 """
 
 from __future__ import annotations
 
-import re
 import xml.etree.ElementTree as ET
-from pathlib import Path
 
 from ..automaton import Automaton, Event, State
 from ..errors import DesError, SpecError, ValidationError
+from ..limits import MAX_XML_BYTES
+from .efa import (
+    BINARY_OPERATORS,
+    Binary,
+    Const,
+    EfaComponent,
+    EfaEdge,
+    EfaModel,
+    Expr,
+    Unary,
+    Var,
+    Variable,
+    domain_of_range,
+    flatten,
+)
+from .format import Carry, Components, Format
+from .xmlsafe import XmlDoc, local, parse_xml
 
-__all__ = ["read_wmod", "read_wmod_components", "parse_wmod", "generate_wmod", "write_wmod"]
+__all__ = ["parse_wmod", "generate_wmod", "FORMAT"]
 
 NS = "http://waters.sourceforge.net/xsd/module"
 BASE = "http://waters.sourceforge.net/xsd/base"
 KINDS = ("CONTROLLABLE", "UNCONTROLLABLE", "PROPOSITION")
 COMPONENT_KINDS = ("PLANT", "SPEC", "SUPERVISOR", "PROPERTY")
-
-
-def _tag(el: ET.Element) -> str:
-    return el.tag.split("}", 1)[-1]
+UNSUPPORTED = {
+    "ForeachComponent": "parametrised components (ForeachComponent)",
+    "Instance": "module instances",
+    "ForeachEvent": "parametrised events (ForeachEvent)",
+    "ForeachEventAlias": "parametrised event aliases",
+    "EventAliasList": "event aliases",
+    "InstanceList": "module instances",
+}
 
 
 def _children(el: ET.Element, name: str) -> list[ET.Element]:
-    return [c for c in el if _tag(c) == name]
+    return [c for c in el if local(c) == name]
 
 
 def _child(el: ET.Element, name: str) -> ET.Element | None:
@@ -43,152 +77,276 @@ def _child(el: ET.Element, name: str) -> ET.Element | None:
     return got[0] if got else None
 
 
-_NAMED = re.compile(r'<(\w+)\b[^>]*?\bName="([^"]*)"')
+class _Reader:
+    def __init__(self, doc: XmlDoc, path: str) -> None:
+        self.doc = doc
+        self.path = path
+        self.constants: dict[str, int] = {}
+        self.variables: set[str] = set()
 
+    def fail(self, el: ET.Element | None, msg: str) -> SpecError:
+        return SpecError(self.path, self.doc.line(el), msg)
 
-def _line_index(text: str) -> dict[object, int]:
-    """Where each ``<Tag … Name="x"`` first appears — keyed by (tag, name) and by name —
-    for error lines (ElementTree keeps none)."""
-    out: dict[object, int] = {}
-    for i, line in enumerate(text.splitlines(), 1):
-        for m in _NAMED.finditer(line):
-            out.setdefault((m.group(1), m.group(2)), i)
-            out.setdefault(m.group(2), i)
-    return out
+    # ------------------------------------------------------------- expressions
+    def expr(self, el: ET.Element) -> Expr:
+        tag = local(el)
+        line = self.doc.line(el)
+        if tag == "IntConstant":
+            v = el.get("Value", "")
+            try:
+                return Const(int(v), line)
+            except ValueError:
+                raise self.fail(el, f"IntConstant {v!r} is not a whole number") from None
+        if tag == "SimpleIdentifier":
+            name = el.get("Name", "")
+            if name in self.constants:
+                return Const(self.constants[name], line)
+            if name in self.variables:
+                return Var(name, line)
+            if name.upper() in ("TRUE", "FALSE"):
+                return Const(int(name.upper() == "TRUE"), line)
+            raise self.fail(el, f"{name!r} is neither a variable nor a constant")
+        if tag == "UnaryExpression":
+            op = el.get("Operator", "")
+            kids = list(el)
+            if op == "'":
+                raise self.fail(el, "next-state (primed) variables are not supported")
+            if op not in ("-", "!") or len(kids) != 1:
+                raise self.fail(el, f"unary operator {op!r} is not supported")
+            return Unary(op, self.expr(kids[0]), line)
+        if tag == "BinaryExpression":
+            op = el.get("Operator", "")
+            kids = list(el)
+            op = {"&&": "&", "||": "|", "==": "=="}.get(op, op)
+            if len(kids) != 2:
+                raise self.fail(el, f"operator {op!r} needs two operands")
+            if op not in BINARY_OPERATORS or op in ("div", "mod", "min", "max"):
+                raise self.fail(el, f"operator {op!r} is not supported here")
+            return Binary(op, self.expr(kids[0]), self.expr(kids[1]), line)
+        if tag in ("IndexedIdentifier", "QualifiedIdentifier", "EnumSetExpression",
+                   "FunctionCallExpression"):
+            raise self.fail(el, f"{tag} is not supported (only plain variables, constants "
+                                f"and integers)")
+        raise self.fail(el, f"unexpected <{tag}> in an expression")
 
+    def constant(self, el: ET.Element) -> int:
+        try:
+            return self.expr(el).eval({})
+        except KeyError:
+            raise self.fail(el, "a range bound must be a constant") from None
 
-def parse_wmod(text: str, path: str = "<wmod>") -> dict[str, tuple[str, Automaton]]:
-    """All components of a module: name → (kind, automaton), in file order."""
-    try:
-        root = ET.fromstring(text)
-    except ET.ParseError as exc:
-        line = exc.position[0] if hasattr(exc, "position") else None
-        msg = str(exc).split(":")[0]
-        raise SpecError(path, line, f"invalid XML: {msg}") from None
-    lines = _line_index(text)
+    # ------------------------------------------------------------- sections
+    def read(self) -> tuple[EfaModel, bool]:
+        root = self.doc.root
+        if local(root) != "Module":
+            raise SpecError(self.path, 1, f"expected a <Module> element, found <{local(root)}>")
+        for el in root.iter():
+            if local(el) in UNSUPPORTED:
+                raise self.fail(el, f"{UNSUPPORTED[local(el)]} are not supported: flatten the "
+                                    f"module in Waters/Supremica first (its 'instantiate' "
+                                    f"step)")
+        aliases = _child(root, "ConstantAliasList")
+        for a in _children(aliases, "ConstantAlias") if aliases is not None else []:
+            expr = _child(a, "ConstantAliasExpression")
+            kids = list(expr) if expr is not None else []
+            if len(kids) != 1:
+                raise self.fail(a, f"constant {a.get('Name')!r} has no value")
+            self.constants[a.get("Name", "")] = self.constant(kids[0])
+        decls = _child(root, "EventDeclList")
+        if decls is None:
+            raise self.fail(root, "the module has no <EventDeclList>")
+        events: dict[str, Event] = {}
+        propositions: set[str] = set()
+        has_accepting = False
+        for d in _children(decls, "EventDecl"):
+            name, kind = d.get("Name"), d.get("Kind")
+            if not name:
+                raise self.fail(d, "an <EventDecl> has no Name")
+            if kind not in KINDS:
+                raise self.fail(d, f"event {name!r} has unknown kind {kind!r} (known: "
+                                   f"{', '.join(KINDS)})")
+            if _child(d, "RangeList") is not None:
+                raise self.fail(d, f"event {name!r} is an indexed event array: not supported")
+            if kind == "PROPOSITION":
+                propositions.add(name)
+                has_accepting = has_accepting or name == ":accepting"
+                continue
+            if name in events:
+                raise self.fail(d, f"event {name!r} declared twice")
+            events[name] = Event(name, controllable=kind == "CONTROLLABLE",
+                                 observable=d.get("Observable", "true") != "false")
+        comps = _child(root, "ComponentList")
+        if comps is None:
+            raise self.fail(root, "the module has no <ComponentList>")
+        var_els = _children(comps, "VariableComponent")
+        self.variables = {v.get("Name", "") for v in var_els}
+        variables = {v.name: v for v in (self.variable(el) for el in var_els)}
+        components = [self.component(c, events, propositions, has_accepting)
+                      for c in _children(comps, "SimpleComponent")]
+        if not components and not variables:
+            raise self.fail(comps, "the module has no components")
+        model = EfaModel(self.path, events, components, variables)
+        return model, bool(variables)
 
-    def fail(name: object, msg: str) -> SpecError:
-        return SpecError(path, lines.get(name or "", None), msg)
+    def variable(self, el: ET.Element) -> Variable:
+        name = el.get("Name", "")
+        rng = _child(el, "VariableRange")
+        kids = list(rng) if rng is not None else []
+        if len(kids) != 1:
+            raise self.fail(el, f"variable {name!r} has no range")
+        r = kids[0]
+        if local(r) == "BinaryExpression" and r.get("Operator") == "..":
+            lo, hi = (self.constant(k) for k in r)
+            domain = domain_of_range(lo, hi, self.path, self.doc.line(r), name)
+        elif local(r) == "SimpleIdentifier" and r.get("Name", "").lower() == "boolean":
+            domain = [0, 1]
+        else:
+            raise self.fail(r, f"variable {name!r}: only integer ranges lo..hi are "
+                               f"supported (enumerations are not)")
+        init_el = _child(el, "VariableInitial")
+        init = None
+        if init_el is not None and len(list(init_el)) == 1:
+            init = self.expr(list(init_el)[0])
+        marks: list[Expr] = []
+        for m in _children(el, "VariableMarking"):
+            kids = list(m)
+            prop = kids[0].get("Name") if kids and local(kids[0]) == "SimpleIdentifier" else ""
+            if prop != ":accepting":
+                raise self.fail(m, f"variable {name!r}: marking for {prop!r} is not "
+                                   f"supported (only :accepting)")
+            marks.extend(self.expr(k) for k in kids[1:])
+        return Variable(name, domain, init, None, marks, self.doc.line(el))
 
-    def comp(cname: str) -> tuple[str, str]:
-        return ("SimpleComponent", cname)
-
-    if _tag(root) != "Module":
-        raise SpecError(path, 1, f"expected a <Module> element, found <{_tag(root)}>")
-    decls = _child(root, "EventDeclList")
-    if decls is None:
-        raise fail(None, "the module has no <EventDeclList>")
-    events: dict[str, Event] = {}
-    has_accepting = False
-    for d in _children(decls, "EventDecl"):
-        name, kind = d.get("Name"), d.get("Kind")
-        if not name:
-            raise fail(None, "an <EventDecl> has no Name")
-        if kind not in KINDS:
-            raise fail(("EventDecl", name), f"event {name!r} has unknown kind {kind!r} (known: "
-                             f"{', '.join(KINDS)})")
-        if kind == "PROPOSITION":
-            if name == ":accepting":
-                has_accepting = True
-            continue
-        if name in events:
-            raise fail(("EventDecl", name), f"event {name!r} declared twice")
-        events[name] = Event(name, controllable=kind == "CONTROLLABLE",
-                             observable=d.get("Observable", "true") != "false")
-    comps = _child(root, "ComponentList")
-    if comps is None:
-        raise fail(None, "the module has no <ComponentList>")
-    out: dict[str, tuple[str, Automaton]] = {}
-    for c in _children(comps, "SimpleComponent"):
+    def component(self, c: ET.Element, events: dict[str, Event], propositions: set[str],
+                  has_accepting: bool) -> EfaComponent:
         cname, ckind = c.get("Name") or "", c.get("Kind") or ""
         if ckind not in COMPONENT_KINDS:
-            raise fail(comp(cname), f"component {cname!r} has unknown kind {ckind!r} (known: "
-                              f"{', '.join(COMPONENT_KINDS)})")
+            raise self.fail(c, f"component {cname!r} has unknown kind {ckind!r} (known: "
+                               f"{', '.join(COMPONENT_KINDS)})")
         graph = _child(c, "Graph")
         if graph is None:
-            raise fail(comp(cname), f"component {cname!r} has no <Graph>")
-        used: list[str] = []
+            raise self.fail(c, f"component {cname!r} has no <Graph>")
+        alphabet: list[str] = []
         blocked = _child(graph, "LabelBlock")
-        if blocked is not None:
-            used.extend(i.get("Name") or "" for i in _children(blocked, "SimpleIdentifier"))
-        states: list[State] = []
+        for i in _children(blocked, "SimpleIdentifier") if blocked is not None else []:
+            ev = i.get("Name") or ""
+            if ev not in events:
+                raise self.fail(i, f"component {cname!r} blocks undeclared event {ev!r}")
+            alphabet.append(ev)
+        locs: list[str] = []
         initial: list[str] = []
         marked: list[str] = []
         nodes = _child(graph, "NodeList")
-        for n in _children(nodes, "SimpleNode") if nodes is not None else []:
+        for n in list(nodes) if nodes is not None else []:
+            if local(n) == "GroupNode":
+                continue  # a drawing aid: its edges are expanded by Waters; refused below
+            if local(n) != "SimpleNode":
+                raise self.fail(n, f"unexpected <{local(n)}> in the node list")
             sname = n.get("Name")
             if not sname:
-                raise fail(comp(cname), f"a node of {cname!r} has no Name")
-            states.append(State(sname))
+                raise self.fail(n, f"a node of {cname!r} has no Name")
+            locs.append(sname)
             if n.get("Initial") == "true":
                 initial.append(sname)
             props = _child(n, "EventList")
             names = [i.get("Name") for i in _children(props, "SimpleIdentifier")] \
                 if props is not None else []
+            for p in names:
+                if p != ":accepting" and p in propositions:
+                    raise self.fail(n, f"node {sname!r} of {cname!r} carries the proposition "
+                                       f"{p!r}: only :accepting is supported")
             if ":accepting" in names or not has_accepting:
                 marked.append(sname)
-        trans: list[tuple[str, str, str]] = []
-        edges = _child(graph, "EdgeList")
-        for e in _children(edges, "Edge") if edges is not None else []:
+        edges: list[EfaEdge] = []
+        edge_list = _child(graph, "EdgeList")
+        for e in _children(edge_list, "Edge") if edge_list is not None else []:
             src, dst = e.get("Source"), e.get("Target")
             if src is None or dst is None:
-                raise fail(comp(cname), f"an edge of {cname!r} lacks Source or Target")
+                raise self.fail(e, f"an edge of {cname!r} lacks Source or Target")
+            for end in (src, dst):
+                if end not in locs:
+                    raise self.fail(e, f"edge {src} -> {dst} of {cname!r}: {end!r} is not a "
+                                       f"node (group nodes are not supported)")
             lb = _child(e, "LabelBlock")
-            labels = [i.get("Name") or "" for i in _children(lb, "SimpleIdentifier")] \
-                if lb is not None else []
+            labels = [i for i in list(lb)] if lb is not None else []
             if not labels:
-                raise fail(src, f"edge {src} -> {dst} of {cname!r} has no event")
-            for ev in labels:
+                raise self.fail(e, f"edge {src} -> {dst} of {cname!r} has no event")
+            guard, updates = self.guard_actions(e, cname)
+            for i in labels:
+                if local(i) != "SimpleIdentifier":
+                    raise self.fail(i, f"edge {src} -> {dst} of {cname!r}: {local(i)} labels "
+                                       f"are not supported")
+                ev = i.get("Name") or ""
                 if ev not in events:
-                    raise fail(ev, f"edge {src} -> {dst} of {cname!r} uses undeclared event "
-                                   f"{ev!r}")
-                used.append(ev)
-                trans.append((src, ev, dst))
+                    raise self.fail(i, f"edge {src} -> {dst} of {cname!r} uses undeclared "
+                                       f"event {ev!r}")
+                alphabet.append(ev)
+                edges.append(EfaEdge(src, dst, ev, guard, updates, self.doc.line(e)))
         if not initial:
-            raise fail(comp(cname), f"component {cname!r} has no initial state")
-        if len(initial) > 1:
-            raise fail(("SimpleNode", initial[1]),
-                       f"component {cname!r} has {len(initial)} initial states {initial} "
-                       f"(exactly one is allowed)")
-        alphabet = [events[e] for e in events if e in set(used)]
+            initial = []  # no initial node: the component's language is empty
+        return EfaComponent(cname, ckind, locs, initial, marked, list(dict.fromkeys(alphabet)),
+                            edges, self.doc.line(c))
+
+    def guard_actions(self, edge: ET.Element, cname: str) -> tuple[list[Expr], dict[str, Expr]]:
+        block = _child(edge, "GuardActionBlock")
+        if block is None:
+            return [], {}
+        guard: list[Expr] = []
+        updates: dict[str, Expr] = {}
+        g = _child(block, "Guards")
+        for el in list(g) if g is not None else []:
+            guard.append(self.expr(el))
+        a = _child(block, "Actions")
+        for el in list(a) if a is not None else []:
+            op = el.get("Operator")
+            kids = list(el)
+            if local(el) != "BinaryExpression" or op not in ("=", "+=", "-=", "*=") or \
+                    len(kids) != 2 or local(kids[0]) != "SimpleIdentifier":
+                raise self.fail(el, "an action must be 'x = e', 'x += e' or 'x -= e'")
+            var = kids[0].get("Name", "")
+            if var not in self.variables:
+                raise self.fail(el, f"action assigns {var!r}, which is not a variable")
+            value = self.expr(kids[1])
+            if op != "=":
+                value = Binary(op[0], Var(var, self.doc.line(el)), value, self.doc.line(el))
+            if var in updates:
+                raise self.fail(el, f"edge of {cname!r} assigns {var!r} twice")
+            updates[var] = value
+        return guard, updates
+
+
+def parse_wmod(text: str, path: str = "<wmod>") -> Components:
+    """All components of a module: name → (kind, automaton), in file order; a module with
+    variables is flattened (its variable groups come after the components)."""
+    doc = parse_xml(text, path)
+    model, has_vars = _Reader(doc, path).read()
+    if has_vars or model.has_data:
+        return flatten(model).components
+    out: Components = {}
+    for c in model.components:
+        events = [model.events[e] for e in c.alphabet]
+        deterministic = len(c.initial) <= 1 and len({(e.source, e.event) for e in c.edges}) \
+            == len(c.edges)
         try:
-            aut = Automaton(states, alphabet, trans, initial[0], marked, name=cname,
-                            meta={"kind": ckind})
+            aut = Automaton([State(s) for s in c.locations], events,
+                            _unique([(e.source, e.event, e.target) for e in c.edges]),
+                            c.initial[0] if len(c.initial) == 1 else c.initial, c.marked,
+                            name=c.name, meta={"kind": c.kind}, deterministic=deterministic)
         except ValidationError as exc:
-            raise fail(comp(cname), f"component {cname!r}: {exc.message}") from None
-        out[cname] = (ckind, aut)
-    if not out:
-        raise fail(None, "the module has no components")
+            raise SpecError(path, c.line, f"component {c.name!r}: {exc.message}") from None
+        if c.name in out:
+            raise SpecError(path, c.line, f"component {c.name!r} declared twice")
+        out[c.name] = (c.kind, aut)
     return out
 
 
-def read_wmod_components(path: str | Path) -> dict[str, tuple[str, Automaton]]:
-    from .spec import _read_text
-
-    return parse_wmod(_read_text(path), str(path))
+def _unique(triples: list[tuple[str, str, str]]) -> list[tuple[str, str, str]]:
+    return list(dict.fromkeys(triples))  # an edge drawn twice is one transition
 
 
-def read_wmod(path: str | Path, component: str | None = None) -> Automaton:
-    """One component of a module: the named one, or the only one."""
-    return _pick(read_wmod_components(path), str(path), component)
-
-
-def _pick(comps: dict[str, tuple[str, Automaton]], path: str, component: str | None
-          ) -> Automaton:
-    if component is None:
-        if len(comps) > 1:
-            raise DesError(f"{path}: the file holds {len(comps)} components "
-                           f"({', '.join(comps)}); name one as {path}#{next(iter(comps))}")
-        return next(iter(comps.values()))[1]
-    if component not in comps:
-        raise DesError(f"{path}: no component {component!r} (components: "
-                       f"{', '.join(comps)})")
-    return comps[component][1]
-
-
-def generate_wmod(components: Automaton | dict[str, tuple[str, Automaton]],
-                  module: str | None = None) -> str:
-    """Module XML for one automaton (a PLANT, unless its meta says otherwise) or several."""
+def generate_wmod(components: Automaton | Components, module: str | None = None) -> str:
+    """Module XML for one automaton (a PLANT, unless its meta says otherwise) or several.
+    Names are XML attribute values, so any name is represented exactly."""
     if isinstance(components, Automaton):
         a = components
         components = {a.name or "automaton": (str(a.meta.get("kind", "PLANT")), a)}
@@ -197,7 +355,13 @@ def generate_wmod(components: Automaton | dict[str, tuple[str, Automaton]],
         for e in a.event_objects:
             if e.name in events and not events[e.name].same_attributes(e):
                 raise DesError(f"event {e.name!r} has different attributes in two components")
+            if e.name.startswith(":"):
+                raise DesError(f"event name {e.name!r} cannot be written to .wmod: names "
+                               "starting with ':' are propositions there")
             events.setdefault(e.name, e)
+    for _, a in components.values():
+        for s in [*a.states, *a.events]:
+            _check_xml_name(s)
     name = module or next(iter(components))
     root = ET.Element("Module", {"Name": name, "xmlns": NS, "xmlns:ns2": BASE})
     decl = ET.SubElement(root, "EventDeclList")
@@ -210,19 +374,22 @@ def generate_wmod(components: Automaton | dict[str, tuple[str, Automaton]],
         ET.SubElement(decl, "EventDecl", attrs)
     clist = ET.SubElement(root, "ComponentList")
     for cname, (kind, a) in components.items():
-        comp = ET.SubElement(clist, "SimpleComponent", {"Kind": kind, "Name": cname})
+        comp = ET.SubElement(clist, "SimpleComponent", {"Kind": kind if kind in
+                                                        COMPONENT_KINDS else "PLANT",
+                                                        "Name": cname})
         graph = ET.SubElement(comp, "Graph")
         on_edges = set(a.events[e] for e in set(a.ev.tolist()))
         unused = [e for e in a.events if e not in on_edges]
         if unused:
             lb = ET.SubElement(graph, "LabelBlock")
-            for name in unused:
-                ET.SubElement(lb, "SimpleIdentifier", {"Name": name})
+            for name_ in unused:
+                ET.SubElement(lb, "SimpleIdentifier", {"Name": name_})
         nodes = ET.SubElement(graph, "NodeList")
         marked = a.marked
+        initial = set(a.initial_names)
         for s in a.states:
             attrs = {"Name": s}
-            if s == a.initial:
+            if s in initial:
                 attrs["Initial"] = "true"
             node = ET.SubElement(nodes, "SimpleNode", attrs)
             if s in marked:
@@ -238,5 +405,21 @@ def generate_wmod(components: Automaton | dict[str, tuple[str, Automaton]],
             + ET.tostring(root, encoding="unicode") + "\n")
 
 
-def write_wmod(aut: Automaton, path: str | Path) -> None:
-    Path(path).write_text(generate_wmod(aut), encoding="utf-8")
+def _check_xml_name(name: str) -> None:
+    for ch in name:
+        o = ord(ch)
+        if (o < 32 and ch not in "\t\n\r") or 0xD800 <= o <= 0xDFFF or o in (0xFFFE, 0xFFFF):
+            raise DesError(f"name {name!r} cannot be written to .wmod: XML cannot hold the "
+                           f"character U+{o:04X}")
+
+
+def _sniff(text: str) -> bool:
+    return "<Module" in text.lstrip()[:2000]
+
+
+FORMAT = Format(
+    "wmod", "Waters/Supremica module (.wmod)", (".wmod",),
+    frozenset({Carry.NAME, Carry.OBSERVABILITY, Carry.STATE_ORDER, Carry.NO_INITIAL,
+               Carry.NONDETERMINISM,
+               Carry.INITIAL_STATES, Carry.UNUSED_EVENTS}),
+    parse_wmod, generate_wmod, _sniff, text_limit=MAX_XML_BYTES)

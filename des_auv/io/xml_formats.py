@@ -1,102 +1,47 @@
-"""XML flavours: libFAUDES's XML generator format (``System.XWrite``, read when a .gen
-file starts with ``<?xml``) and UltraDES's automaton XML (.xml).
+"""UltraDES's automaton XML (.xml).
 
-libFAUDES XML: ``<Generator name=… ftype="System">`` with ``<Alphabet>`` of
-``<Event name=…>`` (``<Controllable/>``, ``<Unobservable/>`` children), ``<StateSet>`` of
-``<State id=… name=…>`` (``<Initial/>``, ``<Marked/>``) and ``<TransitionRelation>`` of
-``<Transition x1=… event=… x2=…>`` by state id.
-
-UltraDES: ``<Automaton Name=…>`` with ``<States>`` (``Name``, ``Marking="Marked|Unmarked"``,
+``<Automaton Name=…>`` with ``<States>`` (``Name``, ``Marking="Marked|Unmarked"``,
 positional ``Id``), ``<InitialState Id=…>``, ``<Events>`` (``Controllability=
 "Controllable|Uncontrollable"``) and ``<Transitions Origin Trigger Destination>`` by id.
+Names are attribute values: any name XML can hold is represented exactly.  UltraDES
+automata are deterministic with one initial state and carry no observability.
+
+(libFAUDES's XML generator format is read by :mod:`des_auv.io.gen`, from ``.gen`` files.)
 """
 
 from __future__ import annotations
 
-import re
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
 from ..automaton import Automaton, Event
-from ..errors import SpecError, ValidationError
+from ..errors import DesError, SpecError, ValidationError
+from ..limits import MAX_XML_BYTES
+from .format import Carry, Format
+from .wmod import _check_xml_name
+from .xmlsafe import local, parse_xml
 
-__all__ = ["parse_faudes_xml", "parse_ultrades", "generate_ultrades", "write_ultrades"]
-
-
-def _root(text: str, path: str) -> ET.Element:
-    # The text is already decoded: drop an XML declaration (and its encoding) first.
-    body = re.sub(r"^\s*<\?xml[^>]*\?>", lambda m: "\n" * m.group(0).count("\n"), text)
-    try:
-        return ET.fromstring(body)
-    except ET.ParseError as exc:
-        line = exc.position[0] if hasattr(exc, "position") else None
-        raise SpecError(path, line, f"invalid XML: {str(exc).split(':')[0]}") from None
-
-
-def _build(path: str, name: str, states: list[str], events: list[Event],
-           trans: list[tuple[str, str, str]], initial: list[str], marked: list[str]
-           ) -> Automaton:
-    if not initial:
-        raise SpecError(path, None, "no initial state")
-    if len(initial) > 1:
-        raise SpecError(path, None, f"{len(initial)} initial states {initial} (exactly one is "
-                                    "allowed)")
-    try:
-        return Automaton(states, events, trans, initial[0], marked, name=name)
-    except ValidationError as exc:
-        raise SpecError(path, None, exc.message) from None
-
-
-def parse_faudes_xml(text: str, path: str = "<gen>") -> Automaton:
-    root = _root(text, path)
-    if root.tag != "Generator":
-        raise SpecError(path, None, f"expected <Generator>, found <{root.tag}>")
-    events = []
-    alpha = root.find("Alphabet")
-    for e in (alpha.findall("Event") if alpha is not None else []):
-        name = e.get("name")
-        if not name:
-            raise SpecError(path, None, "an <Event> has no name")
-        events.append(Event(name, controllable=e.find("Controllable") is not None,
-                            observable=e.find("Unobservable") is None))
-    ids: dict[str, str] = {}
-    states, initial, marked = [], [], []
-    sset = root.find("StateSet")
-    for s in (sset.findall("State") if sset is not None else []):
-        sid = s.get("id") or ""
-        name = s.get("name") or sid
-        ids[sid] = name
-        states.append(name)
-        if s.find("Initial") is not None:
-            initial.append(name)
-        if s.find("Marked") is not None:
-            marked.append(name)
-    trans = []
-    rel = root.find("TransitionRelation")
-    for t in (rel.findall("Transition") if rel is not None else []):
-        x1, label, x2 = t.get("x1"), t.get("event"), t.get("x2")
-        if x1 not in ids or x2 not in ids:
-            raise SpecError(path, None, f"transition refers to unknown state id "
-                                        f"{x1 if x1 not in ids else x2!r}")
-        trans.append((ids[x1], label or "", ids[x2]))
-    return _build(path, root.get("name") or Path(path).stem, states, events, trans, initial,
-                  marked)
+__all__ = ["parse_ultrades", "generate_ultrades", "FORMAT"]
 
 
 def parse_ultrades(text: str, path: str = "<xml>") -> Automaton:
-    root = _root(text, path)
-    if root.tag != "Automaton":
-        raise SpecError(path, None, f"expected an UltraDES <Automaton>, found <{root.tag}>")
+    doc = parse_xml(text, path)
+    root = doc.root
+    if local(root) != "Automaton":
+        raise SpecError(path, doc.line(root), f"expected an UltraDES <Automaton>, found "
+                                              f"<{local(root)}>")
     sid: dict[str, str] = {}
     states, marked = [], []
     for s in root.iter("State"):
         name, i = s.get("Name"), s.get("Id")
         if name is None or i is None:
-            raise SpecError(path, None, "a <State> needs Name and Id")
+            raise SpecError(path, doc.line(s), "a <State> needs Name and Id")
         m = s.get("Marking", "Unmarked")
         if m not in ("Marked", "Unmarked"):
-            raise SpecError(path, None, f"state {name!r}: Marking must be Marked or Unmarked, "
-                                        f"not {m!r}")
+            raise SpecError(path, doc.line(s), f"state {name!r}: Marking must be Marked or "
+                                               f"Unmarked, not {m!r}")
+        if i in sid:
+            raise SpecError(path, doc.line(s), f"state id {i!r} appears twice")
         sid[i] = name
         states.append(name)
         if m == "Marked":
@@ -107,28 +52,43 @@ def parse_ultrades(text: str, path: str = "<xml>") -> Automaton:
         name, i = e.get("Name"), e.get("Id")
         c = e.get("Controllability", "Uncontrollable")
         if name is None or i is None:
-            raise SpecError(path, None, "an <Event> needs Name and Id")
+            raise SpecError(path, doc.line(e), "an <Event> needs Name and Id")
         if c not in ("Controllable", "Uncontrollable"):
-            raise SpecError(path, None, f"event {name!r}: Controllability must be "
-                                        f"Controllable or Uncontrollable, not {c!r}")
+            raise SpecError(path, doc.line(e), f"event {name!r}: Controllability must be "
+                                               f"Controllable or Uncontrollable, not {c!r}")
         eid[i] = name
         events.append(Event(name, controllable=c == "Controllable"))
     init = root.find("InitialState")
-    initial = [sid[init.get("Id", "")]] if init is not None and init.get("Id") in sid else []
+    if states and (init is None or init.get("Id") not in sid):
+        raise SpecError(path, doc.line(init) if init is not None else None,
+                        "no initial state (<InitialState Id=…> naming a state)")
+    initial = sid[init.get("Id", "")] if states and init is not None else None
     trans = []
     for t in root.iter("Transition"):
         o, g, d = t.get("Origin"), t.get("Trigger"), t.get("Destination")
         for what, v, table in (("state", o, sid), ("event", g, eid), ("state", d, sid)):
             if v not in table:
-                raise SpecError(path, None, f"transition refers to unknown {what} id {v!r}")
+                raise SpecError(path, doc.line(t), f"transition refers to unknown {what} id "
+                                                   f"{v!r}")
         trans.append((sid[o or ""], eid[g or ""], sid[d or ""]))
-    return _build(path, root.get("Name") or Path(path).stem, states, events, trans, initial,
-                  marked)
+    name = root.get("Name") or Path(path).stem
+    if not states:
+        return Automaton.empty(events, name)
+    try:
+        return Automaton(states, events, trans, initial, marked, name=name)
+    except ValidationError as exc:
+        raise SpecError(path, None, exc.message) from None
 
 
 def generate_ultrades(aut: Automaton) -> str:
+    if aut.n_states == 0:
+        raise DesError(f"{aut.name or 'the automaton'}: UltraDES XML cannot hold the empty "
+                       f"automaton (it needs an initial state)")
+    for s in [*aut.states, *aut.events, aut.name]:
+        _check_xml_name(s)
     root = ET.Element("Automaton", {"Name": aut.name or "automaton"})
-    order = [aut.initial_index] + [q for q in range(aut.n_states) if q != aut.initial_index]
+    init = aut.initial_index
+    order = [init] + [q for q in range(aut.n_states) if q != init]
     num = {q: i for i, q in enumerate(order)}
     st = ET.SubElement(root, "States")
     for q in order:
@@ -147,5 +107,12 @@ def generate_ultrades(aut: Automaton) -> str:
     return ET.tostring(root, encoding="unicode") + "\n"
 
 
-def write_ultrades(aut: Automaton, path: str | Path) -> None:
-    Path(path).write_text(generate_ultrades(aut), encoding="utf-8")
+def _sniff(text: str) -> bool:
+    return "<Automaton" in text.lstrip()[:2000]
+
+
+FORMAT = Format(
+    "xml", "UltraDES automaton XML (.xml)", (".xml",),
+    frozenset({Carry.NAME, Carry.UNUSED_EVENTS}), parse_ultrades, generate_ultrades, _sniff,
+    text_limit=MAX_XML_BYTES,
+    kept_otherwise={Carry.STATE_ORDER: "the initial state is written first"})

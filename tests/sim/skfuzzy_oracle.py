@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from sim.fuzzy import Controller
+from sim.control.fuzzy import Controller
 
 
 def to_skfuzzy(c: Controller) -> Any:

@@ -9,10 +9,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sim.behaviours import STATE_BEHAVIOURS
-from sim.fuzzy import load_controllers
-from sim.run import simulate
-from sim.scenario import SCENARIO_DIR, load_scenario, parse_scenario
+from sim.control.behaviours import STATE_BEHAVIOURS
+from sim.control.fuzzy import load_controllers
+from sim.control.loop import simulate
+from sim.experiment.scenario import SCENARIO_DIR, load_scenario, parse_scenario
 
 
 def scene(obstacles: str = "", seabed: str = "{flat: 250}",
@@ -112,7 +112,9 @@ def test_trace_exports_and_plot(tmp_path: Path):
     data = tr.to_json(tmp_path / "t.json")
     assert json.loads((tmp_path / "t.json").read_text())["rows"][3] == data["rows"][3]
     pytest.importorskip("matplotlib", reason="plots need the 'plots' extra (make test has it)")
-    tr.plot(tmp_path / "t.png", sc)
+    from sim.output.figures import plot_trace
+
+    plot_trace(tr, tmp_path / "t.png", sc)
     assert (tmp_path / "t.png").read_bytes()[:4] == b"\x89PNG"
 
 

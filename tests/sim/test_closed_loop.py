@@ -11,11 +11,16 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import des_auv
-from sim.closed_loop import AutomatonDriver, SupervisorParams, feedback_guards, run_closed_loop
-from sim.guards import GUARDS, SENSORS, GuardContext, GuardParams, SensorHistory
-from sim.metrics import check_expectation, max_repeats, run_metrics, time_trapped
-from sim.runtime import LogEntry, RuntimeAutomaton, RuntimeVerificationError, replay
-from sim.scenario import SCENARIO_DIR, load_scenario
+from sim.experiment.metrics import check_expectation, max_repeats, run_metrics, time_trapped
+from sim.experiment.scenario import SCENARIO_DIR, load_scenario
+from sim.supervision.closed_loop import (
+    AutomatonDriver,
+    SupervisorParams,
+    feedback_guards,
+    run_closed_loop,
+)
+from sim.supervision.guards import GUARDS, SENSORS, GuardContext, GuardParams, SensorHistory
+from sim.supervision.runtime import LogEntry, RuntimeAutomaton, RuntimeVerificationError, replay
 from tests.conftest import SPECS
 
 LIVELOCK = ["s12", "s24", "s41"]

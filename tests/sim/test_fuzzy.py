@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from sim.fuzzy import FuzzySet, load_controllers
+from sim.control.fuzzy import FuzzySet, load_controllers
 
 CONTROLLERS = load_controllers()
 NAMES = ["H1", "H2", "V1", "V2", "holding_distance", "holding_altitude"]

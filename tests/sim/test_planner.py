@@ -9,9 +9,9 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from sim.planner import OccupancyGrid, astar, plan, smooth
-from sim.scenario import SCENARIO_DIR, load_scenario
-from sim.sonar import PAPER_SONARS
+from sim.experiment.scenario import SCENARIO_DIR, load_scenario
+from sim.physics.sonar import PAPER_SONARS
+from sim.supervision.planner import OccupancyGrid, astar, plan, smooth
 
 
 def _graph(blocked: np.ndarray) -> nx.Graph:

@@ -6,10 +6,15 @@ import numpy as np
 import pytest
 
 import des_auv
-from sim.closed_loop import run_automaton
-from sim.guards import GUARDS, GuardContext, GuardParams, SensorHistory
-from sim.runtime import LogEntry, RuntimeAutomaton, RuntimeVerificationError, missing_guards
-from sim.scenario import SCENARIO_DIR, load_scenario
+from sim.experiment.scenario import SCENARIO_DIR, load_scenario
+from sim.supervision.closed_loop import run_automaton
+from sim.supervision.guards import GUARDS, GuardContext, GuardParams, SensorHistory
+from sim.supervision.runtime import (
+    LogEntry,
+    RuntimeAutomaton,
+    RuntimeVerificationError,
+    missing_guards,
+)
 from tests.conftest import SPECS
 
 
@@ -57,7 +62,7 @@ def test_control_pattern_restricts_controllable_events(G):
 
 
 def test_replay_catches_a_step_the_spec_does_not_allow(G):
-    from sim.runtime import replay
+    from sim.supervision.runtime import replay
 
     good = [LogEntry(1.0, "S1", "s12", "S2"), LogEntry(2.0, "S2", "s24", "S4")]
     assert G.states[replay(G, good)] == "S4"

@@ -7,7 +7,7 @@ import math
 import pytest
 
 from des_auv import SpecError
-from sim.scenario import SCENARIO_DIR, load_scenario, parse_scenario
+from sim.experiment.scenario import SCENARIO_DIR, load_scenario, parse_scenario
 
 GOOD = """\
 name: s
@@ -45,8 +45,8 @@ def test_good_scene():
      "start is inside an obstacle or below the seabed"),
     (GOOD.replace("{x: 900, y: 0", "{x: 1900, y: 0"), "s.yaml:7: the goal is outside the "
      "world's bounds"),
-    (GOOD.replace("{flat: 200}", "{flat: -5}"), "s.yaml:3: a flat seabed needs a positive "
-     "depth"),
+    (GOOD.replace("{flat: 200}", "{flat: -5}"), "s.yaml:3: a flat seabed's depth must be > 0, "
+     "not -5"),
     (GOOD.replace("top: 20}", "top: 20, colour: red}"), "s.yaml:5: unknown key 'colour' in "
      "obstacle 1"),
     (GOOD.replace("{box: [400, 500, -50, 50], top: 20}", "{cylinder: [400, 0, -3]}"),
@@ -64,7 +64,19 @@ def test_good_scene():
     (GOOD + "sonar: {dropout: 2}\n", "s.yaml:8: sonar.dropout must be a non-negative number "
      "at most 1"),
     (GOOD + "sonar: {gain: 2}\n", "s.yaml:8: sonar: unknown key 'gain'"),
-    (GOOD + "duration: -5\n", "s.yaml:8: duration must be a positive number of seconds"),
+    (GOOD + "duration: -5\n", "s.yaml:8: duration must be > 0, not -5"),
+    (GOOD + "duration: 1.0e+12\n", "s.yaml:8: duration must be at most 200000, not "
+     "1000000000000.0"),
+    (GOOD.replace("{flat: 200}", "{flat: .nan}"), "s.yaml:3: a flat seabed's depth must be "
+     "finite, not nan"),
+    (GOOD.replace("top: 20}", "top: [20]}"), "s.yaml:5: obstacle 1: top must be a number, not "
+     "a list"),
+    (GOOD.replace("[400, 500, -50, 50]", "[400, 500, -50]"), "s.yaml:5: box must be a list of "
+     "4 numbers"),
+    (GOOD.replace("{box: [400, 500, -50, 50], top: 20}", "{polygon: [[0, 0], [1, 1]]}"),
+     "s.yaml:5: obstacle 1: a polygon needs at least 3 vertices"),
+    (GOOD.replace("heading: 90", "heading: east"), "s.yaml:6: start heading must be a number, "
+     "not a string 'east'"),
 ])
 def test_bad_scenes(text, message):
     with pytest.raises(SpecError) as ei:

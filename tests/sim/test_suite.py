@@ -8,8 +8,8 @@ import json
 import pytest
 
 from des_auv.cli import main
-from sim.scenario import SCENARIO_DIR, load_scenario, scenario_names
-from sim.suite import results_table, run_suite
+from sim.experiment.scenario import SCENARIO_DIR, load_scenario, scenario_names
+from sim.experiment.suite import results_table, run_suite
 
 # The types of scene issue 6 asks for, each by the name it has in the library.
 TYPES = [

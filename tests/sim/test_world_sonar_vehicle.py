@@ -9,9 +9,9 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from sim.sonar import PAPER_SONARS, SonarSuite, danger
-from sim.vehicle import Command, VehicleParams, VehicleState, step
-from sim.world import Cylinder, FlatSeabed, HeightmapSeabed, SlopedSeabed, World, box, wall
+from sim.physics.sonar import PAPER_SONARS, SonarSuite, danger
+from sim.physics.vehicle import Command, VehicleParams, VehicleState, step
+from sim.physics.world import Cylinder, FlatSeabed, HeightmapSeabed, SlopedSeabed, World, box, wall
 
 
 # ---------------------------------------------------------------- vehicle

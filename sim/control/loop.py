@@ -20,10 +20,10 @@ from typing import Any, Protocol, runtime_checkable
 import numpy as np
 import numpy.typing as npt
 
+from ..physics.scene import Scenario
+from ..physics.sonar import PAPER_SONARS, SONAR_NAMES, SonarSpec, SonarSuite
+from ..physics.vehicle import VehicleParams, VehicleState, step
 from .behaviours import Memory, Mission, Perception, Tuning, behaviour
-from .scenario import Scenario
-from .sonar import PAPER_SONARS, SONAR_NAMES, SonarSpec, SonarSuite
-from .vehicle import VehicleParams, VehicleState, step
 
 __all__ = ["Trace", "simulate", "CONTROL_STEP"]
 
@@ -85,12 +85,6 @@ class Trace:
         if path is not None:
             Path(path).write_text(json.dumps(data) + "\n", encoding="utf-8")
         return data
-
-    def plot(self, path: str | Path | None = None, scenario: Scenario | None = None) -> Any:
-        """Figures of the run (matplotlib, the ``plots`` extra); see :mod:`sim.plotting`."""
-        from .plotting import plot_trace
-
-        return plot_trace(self, path, scenario)
 
     def equals(self, other: Trace) -> bool:
         return all(np.array_equal(getattr(self, c), getattr(other, c)) for c in self.COLUMNS) \

@@ -34,8 +34,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..physics.vehicle import Command, wrap_angle
 from .fuzzy import Controller, load_controllers
-from .vehicle import Command, wrap_angle
 
 __all__ = ["Perception", "Mission", "Memory", "BEHAVIOURS", "STATE_BEHAVIOURS", "behaviour",
            "Tuning", "course"]

@@ -43,7 +43,7 @@ class RunResult:
 def run_scene(name_or_path: str | Path, supervised: bool, seed: int = 0,
               out_dir: str | Path | None = None) -> RunResult:
     """One run of one scene, checked against its expectation for that run."""
-    from .closed_loop import run_closed_loop
+    from ..supervision.closed_loop import run_closed_loop
     from .metrics import check_expectation, run_metrics
 
     sc = load_scenario(find_scenario(name_or_path))
@@ -59,7 +59,7 @@ def run_scene(name_or_path: str | Path, supervised: bool, seed: int = 0,
     exp = sc.expect.get(kind, {})
     missed = check_expectation(m, exp, run.trace.state, run.event_string())
     if out_dir is not None:
-        from .outputs import write_run
+        from ..output.files import write_run
 
         write_run(run, sc, m, Path(out_dir))
     return RunResult(sc.name, supervised, m, missed, exp, wall)

@@ -6,7 +6,10 @@
 * ``states.png`` — the state marker over time above the five sonar ranges (Fig. 12);
 * ``motion.png`` — speed, heading, pitch, depth with altitude and water depth (Fig. 13);
 * ``grid.png`` — the online occupancy grid and the planned path(s) (Fig. 15);
-* ``view3d.png`` — a 3-D view of obstacles and trajectory.
+* ``view3d.png`` — a 3-D view of obstacles and trajectory;
+
+and, for a run of one behaviour or a schedule (:func:`plot_trace`), the track, the depth
+profile and the sonar ranges.
 """
 
 from __future__ import annotations
@@ -18,14 +21,14 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 if TYPE_CHECKING:
-    from .closed_loop import AutomatonRun
-    from .scenario import Scenario
+    from ..control.loop import Trace
+    from ..physics.scene import Scenario
+    from ..supervision.closed_loop import AutomatonRun
 
-__all__ = ["write_figures", "FIGURES"]
+__all__ = ["write_figures", "FIGURES", "plot_trace", "draw_obstacles"]
 
 FIGURES = ("track", "states", "motion", "grid", "view3d")
 GREEN = "#7fbf7f"
-STATE_ORDER = ["S0", "S1", "S2", "S3", "S4", "S5", "S6", "S7", "S8", "S9"]
 
 
 def _plt() -> Any:
@@ -44,7 +47,7 @@ def _plt() -> Any:
 def draw_obstacles(ax: Any, sc: Scenario) -> None:
     from matplotlib.patches import Circle
 
-    from .world import Cylinder, Prism
+    from ..physics.world import Cylinder, Prism
 
     for ob in sc.world.obstacles:
         shade = GREEN if ob.top <= sc.goal[2] else "#c9e6c9"  # pale: below the mission depth
@@ -94,7 +97,7 @@ def track(run: AutomatonRun, sc: Scenario, ax: Any) -> None:
 def states(run: AutomatonRun, sc: Scenario, fig: Any) -> None:
     tr = run.trace
     axes = fig.subplots(6, 1, sharex=True)
-    present = [s for s in STATE_ORDER if s in set(tr.state)] or STATE_ORDER
+    present = sorted(set(tr.state)) or ["—"]
     level = {s: i for i, s in enumerate(present)}
     axes[0].step(tr.t, [level[s] for s in tr.state], where="post", color="k", lw=1)
     axes[0].set_yticks(range(len(present)), present, fontsize=7)
@@ -149,7 +152,7 @@ def grid(run: AutomatonRun, sc: Scenario, ax: Any) -> None:
 def view3d(run: AutomatonRun, sc: Scenario, fig: Any) -> None:
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
-    from .world import Cylinder, Prism
+    from ..physics.world import Cylinder, Prism
 
     ax = fig.add_subplot(projection="3d")
     tr = run.trace
@@ -201,3 +204,43 @@ def write_figures(run: AutomatonRun, sc: Scenario, out: Path,
         plt.close(fig)
         written.append(p)
     return written
+
+
+def plot_trace(trace: Trace, path: str | Path | None = None,
+               scenario: Scenario | None = None) -> Any:
+    """The track, depth profile and sonar ranges of a plain run (no automaton): three
+    panels, written to ``path`` or returned as a figure."""
+    plt = _plt()
+    fig, axes = plt.subplots(3, 1, figsize=(8, 9))
+    ax = axes[0]
+    if scenario is not None:
+        draw_obstacles(ax, scenario)
+        px, py = zip(*scenario.path, strict=True)
+        ax.plot(px, py, "r--", lw=1, label="desired path")
+        ax.plot(*scenario.goal[:2], "r*", ms=10, label="goal")
+    ax.plot(trace.x, trace.y, "b-", lw=1.2, label="trajectory")
+    ax.set_xlabel("East (m)")
+    ax.set_ylabel("North (m)")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.legend(loc="best", fontsize=8)
+    ax.set_title(f"{trace.meta.get('scenario', '')}: {trace.outcome}")
+    ax = axes[1]
+    ax.plot(trace.t, trace.depth, label="depth")
+    ax.plot(trace.t, trace.altitude, label="altitude")
+    ax.plot(trace.t, trace.water_depth, label="water depth")
+    ax.invert_yaxis()
+    ax.set_ylabel("m")
+    ax.legend(fontsize=8)
+    ax = axes[2]
+    for j, n in enumerate(("FL", "F", "FR", "FD", "D")):
+        ax.plot(trace.t, trace.ranges[:, j], lw=0.8, label=n)
+    ax.set_ylim(0, 105)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("sonar range (m)")
+    ax.legend(fontsize=8, ncol=5)
+    fig.tight_layout()
+    if path is not None:
+        fig.savefig(path, dpi=90)
+        plt.close(fig)
+        return None
+    return fig

@@ -26,30 +26,32 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 from des_auv import Automaton, DesError, SupervisorSpec, load, load_supervisor
 from des_auv import closed_loop as compose_closed_loop
 from des_auv.algorithms.compose import component_states
+from des_auv.resources import packaged_spec
 
-from .behaviours import BEHAVIOURS, Mission, Perception, course
+from ..control.behaviours import BEHAVIOURS, Mission, Perception, course
+from ..control.loop import Trace, simulate
+from ..physics.scene import Scenario
+from ..physics.sonar import PAPER_SONARS
+from ..physics.vehicle import wrap_angle
 from .guards import GUARDS, SENSORS, Guard, GuardContext, GuardParams, SensorHistory
 from .planner import OccupancyGrid, plan
-from .run import Trace, simulate
 from .runtime import LogEntry, RuntimeAutomaton, replay
-from .scenario import Scenario
-from .sonar import PAPER_SONARS
-from .vehicle import wrap_angle
 
 __all__ = ["AutomatonRun", "AutomatonDriver", "SupervisorParams", "run_automaton",
            "run_closed_loop", "SPEC_G", "SPEC_GC", "SPEC_M", "feedback_guards"]
 
-SPECS = Path(__file__).resolve().parent.parent / "specs"
-SPEC_G, SPEC_GC, SPEC_M = SPECS / "G.yaml", SPECS / "Gc.yaml", SPECS / "M.yaml"
+SPEC_G, SPEC_GC, SPEC_M = packaged_spec("G"), packaged_spec("Gc"), packaged_spec("M")
 
-# F's state label -> the flag its orders read (sim.guards: s10/s40/s50/s80, s19…s89).
-ORDERS = {"emergency reverse": "reverse", "real-time path planning": "plan"}
+# The behaviours of the supervisor's actions: F's states and Gc's added states carry
+# these labels in the specs.  F's state label -> the flag its orders read (sim.guards:
+# s10/s40/s50/s80, s19…s89).
+REVERSE, PLANNING = "emergency reverse", "real-time path planning"
+ORDERS = {REVERSE: "reverse", PLANNING: "plan"}
 
 
 @dataclass(frozen=True)
@@ -174,16 +176,18 @@ class AutomatonDriver:
         parts = self.rt.state_name.split(".")  # the components' states: S4.X1.trap3.…
         for i, key, alarm_state in self._alarms:
             flags[key] = parts[i] == alarm_state
-        q = self.plant.states[self.plant_state()]
+        pq = self.plant_state()
+        q = self.plant.states[pq]
+        behaviour = self.plant.state_labels[pq]
         entered = self._entered
         if entered.get("state") != q:
             entered.clear()
             entered.update(state=q, t=t, x=p.x, y=p.y)
-        if q == "S9":
+        if behaviour == REVERSE:
             backed = math.hypot(p.x - entered["x"], p.y - entered["y"])
             flags["backed_off"] = (backed >= self.sp.reverse_distance
                                    or t - entered["t"] >= self.sp.reverse_time)
-        elif q == "S0" and t - entered["t"] >= self.sp.planning_time:
+        elif behaviour == PLANNING and t - entered["t"] >= self.sp.planning_time:
             path = entered.get("path")
             if path is None:
                 path = self._plan(t, p)
@@ -220,8 +224,8 @@ class AutomatonDriver:
         flags, new = self._flags(t, p, mission)
         fired = self.rt.step(t, GuardContext(p.ranges, self.gp, flags, self.history,
                                              p.max_ranges))
-        if fired is None or (fired != "s01"):
-            new = None  # the path changes with Σ01 only
+        if fired is None or not self.supervised or fired != self.sup.wake_event:
+            new = None  # the path changes with the hand-over (Σ01) only
         self.states.append(self.rt.state_name)
         q = self.plant_state()
         self.plant_states.append(self.plant.states[q])

@@ -22,14 +22,15 @@ from typing import Any
 
 import numpy as np
 import numpy.typing as npt
-import yaml
 
-from des_auv.errors import SpecError
+from des_auv.io.located import Checker, LocatedMap, load_located, read_text
+from des_auv.limits import MAX_YAML_BYTES
+from des_auv.resources import specs_dir
 
 __all__ = ["FuzzySet", "Variable", "Rule", "Controller", "load_controller",
            "load_controllers", "FUZZY_DIR"]
 
-FUZZY_DIR = Path(__file__).resolve().parent.parent / "specs" / "fuzzy"
+FUZZY_DIR = specs_dir() / "fuzzy"
 Array = npt.NDArray[np.float64]
 
 
@@ -238,64 +239,116 @@ def _tri(p: tuple[float, ...], x: float) -> float:
 
 
 # --------------------------------------------------------------------------- loading
-def _variable(path: str, name: str, spec: Any) -> Variable:
-    if not isinstance(spec, dict) or "universe" not in spec or "sets" not in spec:
-        raise SpecError(path, None, f"variable {name}: needs 'universe' and 'sets'")
-    u = spec["universe"]
-    if not (isinstance(u, list) and len(u) == 3 and u[0] < u[1] and u[2] > 0):
-        raise SpecError(path, None, f"variable {name}: universe must be [low, high, step]")
+_TOP = ("name", "description", "inputs", "output", "rules", "default", "scaling")
+MAX_SETS = 64
+MAX_GRID = 100_000  # points of a universe's grid
+
+
+def _variable(ck: Checker, parent: LocatedMap, name: str) -> Variable:
+    """A variable: ``{universe: [low, high, step], sets: {NAME: [a, b, c(, d)]}}``."""
+    spec = ck.mapping(parent, name, f"variable {name}", ("universe", "sets"),
+                      ("universe", "sets"))
+    lo, hi, step = ck.numbers(spec, "universe", f"variable {name}: universe", 3)
+    if not (lo < hi and step > 0):
+        raise ck.fail(spec, f"variable {name}: universe must be [low, high, step] with "
+                            f"low < high and step > 0", "universe")
+    if (hi - lo) / step > MAX_GRID:
+        raise ck.fail(spec, f"variable {name}: a step of {step:g} makes more than "
+                            f"{MAX_GRID:,} grid points", "universe")
+    sets_map = ck.mapping(spec, "sets", f"variable {name}: sets")
+    if not sets_map or len(sets_map) > MAX_SETS:
+        raise ck.fail(spec, f"variable {name}: between 1 and {MAX_SETS} sets", "sets")
     sets = []
-    for sname, pts in spec["sets"].items():
+    for sname in sets_map:
+        pts = ck.numbers(sets_map, sname, f"set {sname} of {name}")
         try:
-            sets.append(FuzzySet(str(sname), tuple(float(p) for p in pts)))
-        except (ValueError, TypeError) as exc:
-            raise SpecError(path, None, f"variable {name}: {exc}") from None
-    return Variable(str(name), float(u[0]), float(u[1]), float(u[2]), tuple(sets))
+            sets.append(FuzzySet(sname, tuple(pts)))
+        except ValueError as exc:
+            raise ck.fail(sets_map, f"variable {name}: {exc}", sname) from None
+    return Variable(name, lo, hi, step, tuple(sets))
+
+
+def _set_index(ck: Checker, where: Any, key: str | int, var: Variable, s: Any) -> int:
+    try:
+        return var.index(str(s))
+    except KeyError:
+        raise ck.fail(where, f"rule uses unknown set {s!r} of {var.name} (sets: "
+                             f"{', '.join(x.name for x in var.sets)})", key) from None
+
+
+def _rules(ck: Checker, doc: LocatedMap, inputs: list[Variable], output: Variable
+           ) -> list[Rule]:
+    """Rules as a table (two inputs: rows × cols) or a list of {if: {…}, then: SET}."""
+    names = [v.name for v in inputs]
+    r = doc["rules"]
+    rules: list[Rule] = []
+    if isinstance(r, LocatedMap):
+        t = ck.mapping(r, "table", "rules.table", ("rows", "cols", "values"),
+                       ("rows", "cols", "values"))
+        rname_, cname_ = ck.string(t, "rows", "rows"), ck.string(t, "cols", "cols")
+        for key, nm in (("rows", rname_), ("cols", cname_)):
+            if nm not in names:
+                raise ck.fail(t, f"rules.table.{key} names {nm!r}, not an input", key)
+        rows, cols = inputs[names.index(rname_)], inputs[names.index(cname_)]
+        values = ck.mapping(t, "values", "rules.table.values")
+        for rset, _ in values.items():
+            outs = ck.names(values, rset, f"table row {rset}")
+            if len(outs) != len(cols.sets):
+                raise ck.fail(values, f"table row {rset} needs {len(cols.sets)} entries", rset)
+            ri = _set_index(ck, values, rset, rows, rset)
+            for cset, o in zip(cols.sets, outs, strict=True):
+                ante = [-1] * len(inputs)
+                ante[names.index(rows.name)] = ri
+                ante[names.index(cols.name)] = cols.index(cset.name)
+                rules.append(Rule(tuple(ante), _set_index(ck, values, rset, output, o)))
+        return rules
+    seq = ck.sequence(doc, "rules", "rules")
+    for i in range(len(seq)):
+        item = ck.mapping(seq, i, f"rule {i + 1}", ("if", "then"), ("if", "then"))
+        cond = ck.mapping(item, "if", f"rule {i + 1}: if")
+        ante = [-1] * len(inputs)
+        for var, sname in cond.items():
+            if var not in names:
+                raise ck.fail(cond, f"rule {i + 1} uses {var!r}, not an input", var)
+            ante[names.index(var)] = _set_index(ck, cond, var, inputs[names.index(var)], sname)
+        rules.append(Rule(tuple(ante), _set_index(ck, item, "then", output,
+                                                  ck.string(item, "then", "then"))))
+    return rules
+
+
+def _scaling(ck: Checker, doc: LocatedMap) -> dict[str, float]:
+    if "scaling" not in doc:
+        return {}
+    m = ck.mapping(doc, "scaling", "scaling")
+    return {k: ck.number(m, k, f"scaling.{k}", lo=0, lo_open=True) for k in m}
 
 
 def load_controller(path: str | Path) -> Controller:
     """A controller from YAML: inputs, one output, and rules as a table (two inputs) or a
-    list of ``{if: {input: set, …}, then: set}``."""
+    list of ``{if: {input: set, …}, then: set}``; every error names FILE:LINE."""
     p = str(path)
-    try:
-        doc = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise SpecError(p, None, f"cannot read: {exc.strerror}") from None
-    inputs = [_variable(p, k, v) for k, v in doc["inputs"].items()]
-    (oname, ospec), = doc["output"].items()
-    output = _variable(p, oname, ospec)
-    names = [v.name for v in inputs]
-    rules: list[Rule] = []
-
-    def set_index(var: Variable, s: str) -> int:
-        try:
-            return var.index(str(s))
-        except KeyError:
-            raise SpecError(p, None, f"rule uses unknown set {s!r} of {var.name}") from None
-
-    r = doc["rules"]
-    if isinstance(r, dict) and "table" in r:
-        t = r["table"]
-        rows, cols = inputs[names.index(t["rows"])], inputs[names.index(t["cols"])]
-        for rname, outs in t["values"].items():
-            if len(outs) != len(cols.sets):
-                raise SpecError(p, None, f"table row {rname} needs {len(cols.sets)} entries")
-            for cset, o in zip(cols.sets, outs, strict=True):
-                ante = [-1] * len(inputs)
-                ante[names.index(rows.name)] = set_index(rows, rname)
-                ante[names.index(cols.name)] = cols.index(cset.name)
-                rules.append(Rule(tuple(ante), set_index(output, o)))
-    else:
-        for item in r:
-            ante = [-1] * len(inputs)
-            for var, s in item["if"].items():
-                ante[names.index(var)] = set_index(inputs[names.index(var)], s)
-            rules.append(Rule(tuple(ante), set_index(output, item["then"])))
-    return Controller(str(doc.get("name", Path(path).stem)), inputs, output, rules,
-                      float(doc.get("default", 0.0)), str(doc.get("description", "")),
-                      doc.get("scaling"))
+    doc = load_located(read_text(path, MAX_YAML_BYTES), p, "a fuzzy controller", _TOP,
+                       ("inputs", "output", "rules"))
+    ck = Checker(p)
+    ins = ck.mapping(doc, "inputs", "inputs")
+    if not ins:
+        raise ck.fail(ins.line, "a controller needs at least one input")
+    inputs = [_variable(ck, ins, k) for k in ins]
+    out_map = ck.mapping(doc, "output", "output")
+    if len(out_map) != 1:
+        raise ck.fail(out_map.line, "output must name exactly one variable")
+    output = _variable(ck, out_map, next(iter(out_map)))
+    rules = _rules(ck, doc, inputs, output)
+    if not rules:
+        raise ck.fail(doc, "a controller needs at least one rule", "rules")
+    default = ck.number(doc, "default", "default") if "default" in doc else 0.0
+    return Controller(ck.string(doc, "name", "name") if "name" in doc else Path(p).stem,
+                      inputs, output, rules, default,
+                      ck.string(doc, "description", "description") if "description" in doc
+                      else "", _scaling(ck, doc))
 
 
-def load_controllers(directory: str | Path = FUZZY_DIR) -> dict[str, Controller]:
-    return {c.name: c for c in (load_controller(f) for f in sorted(Path(directory)
-                                                                   .glob("*.yaml")))}
+def load_controllers(directory: str | Path | None = None) -> dict[str, Controller]:
+    """The controllers of a folder (default: the packaged specs/fuzzy/), by name."""
+    folder = Path(directory) if directory is not None else FUZZY_DIR
+    return {c.name: c for c in (load_controller(f) for f in sorted(folder.glob("*.yaml")))}

@@ -10,9 +10,9 @@ import math
 from pathlib import Path
 from typing import Any
 
-from .closed_loop import AutomatonRun
-from .runtime import LogEntry
-from .scenario import Scenario
+from ..physics.scene import Scenario
+from ..supervision.closed_loop import AutomatonRun
+from ..supervision.runtime import LogEntry
 
 __all__ = ["write_run", "json_safe"]
 

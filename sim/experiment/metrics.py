@@ -21,8 +21,8 @@ from typing import Any
 
 import numpy as np
 
-from .closed_loop import AutomatonRun
-from .planner import OccupancyGrid, plan
+from ..supervision.closed_loop import AutomatonRun
+from ..supervision.planner import OccupancyGrid, plan
 from .scenario import Scenario
 
 __all__ = ["run_metrics", "check_expectation", "max_repeats", "time_trapped",

@@ -1,0 +1,359 @@
+"""Scenes as data: a YAML scenario (``sim/scenarios/*.yaml``) → a
+:class:`~sim.physics.scene.Scenario`.
+
+::
+
+    name: two-cubes
+    bounds: [0, 3000, -300, 300]          # x min, x max, y min, y max (metres)
+    seabed: {flat: 200}                   # or {slope: {depth0: 150, gx: 0.27, gy: 0}}
+                                          # or {heightmap: {x0, y0, cell, depths: [[…]]}}
+    obstacles:
+      - {box: [1000, 1100, -60, 60], top: 60}            # x0 x1 y0 y1, top depth
+      - {cylinder: [1500, 0, 20], top: 100}              # cx cy radius
+      - {wall: [[0, 0], [0, 100]], thickness: 5, top: 0}
+      - {polygon: [[0, 0], [50, 0], [50, 50]], top: 20}
+      - {box: [0, 90, 0, 90], top: 60, bottom: 90}         # an overhang (floats)
+    start: {x: 0, y: 0, depth: 100, heading: 90}         # heading in degrees from north
+    goal: {x: 3000, y: 0, depth: 100}
+    path: [[0, 0], [3000, 0]]                            # desired path (waypoints)
+    current: [0.2, 0, 0]                                 # optional, m/s east, north, down
+    duration: 2500                                       # time limit (s) of a run
+    sonar: {noise: 1.0, dropout: 0.02, range: 60, beam_width: 6}   # optional
+    expect:                                              # expected outcomes, per run
+      supervised: {outcome: goal, visits: [S2, S4, S6], min_clearance: 10}
+      unsupervised: {outcome: time, repeats: {pattern: [s12, s24, s41], at_least: 3}}
+    known_failure:                                       # a run that fails, and why
+      unsupervised: "G alone collides: …"
+
+``supervised`` is Gc under M, ``unsupervised`` G alone; the keys an expectation may
+hold are :data:`EXPECT_KEYS` (checked by :mod:`sim.experiment.metrics`).
+
+The parser is one small rule per section (:mod:`des_auv.io.located`): every error
+names the file and line — unknown keys, wrong types, negative sizes, a start inside an
+obstacle or below the seabed, a goal outside the world, sizes past the limits.
+"""
+
+from __future__ import annotations
+
+import math
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from des_auv.errors import UsageError
+from des_auv.io.located import Checker, LocatedList, LocatedMap, load_located, plain, read_text
+from des_auv.limits import (
+    MAX_OBSTACLES,
+    MAX_SCENE_DURATION,
+    MAX_VERTICES,
+    MAX_YAML_BYTES,
+)
+
+from ..physics.scene import DEFAULT_DURATION, Scenario
+from ..physics.world import (
+    Cylinder,
+    FlatSeabed,
+    HeightmapSeabed,
+    Prism,
+    SlopedSeabed,
+    World,
+    box,
+    polygon_area,
+    wall,
+)
+
+__all__ = ["Scenario", "load_scenario", "parse_scenario", "SCENARIO_DIR",
+           "EXPECT_KEYS", "RUNS", "scenario_names", "find_scenario"]
+
+SCENARIO_DIR = Path(str(resources.files("sim") / "scenarios"))
+TOP_KEYS = ("name", "description", "bounds", "seabed", "obstacles", "start", "goal", "path",
+            "current", "expect", "sonar", "duration", "vehicle", "known_failure", "family")
+RUNS = ("supervised", "unsupervised")
+EXPECT_KEYS = {
+    "outcome": "goal, time (no goal, no collision) or safe (goal or time)",
+    "visits": "states visited in this order (a subsequence of the state changes)",
+    "min_clearance": "metres: the clearance to every obstacle never drops below it",
+    "min_altitude": "metres: the distance to what lies below never drops below it",
+    "interventions": "at least this many supervisor interventions (σm12, σm13)",
+    "max_interventions": "at most this many supervisor interventions",
+    "max_time": "seconds: the goal is reached within it",
+    "repeats": "{pattern: [events], at_least: N}: the pattern repeats N times in a row",
+    "in_envelope": "true: the depth stays within the vehicle's envelope",
+}
+SONAR_KEYS = ("noise", "dropout", "range", "beam_width")
+VEHICLE_KEYS = ("safety_radius", "min_depth", "max_depth")
+OBSTACLE_SHAPES = ("box", "cylinder", "wall", "polygon")
+OBSTACLE_KEYS = (*OBSTACLE_SHAPES, "top", "thickness", "name", "bottom")
+MAX_EXTENT = 1e7  # metres: coordinates beyond this are a mistake
+
+
+# --------------------------------------------------------------------------- sections
+def _coords(ck: Checker, parent: Any, key: str | int, what: str, n: int) -> list[float]:
+    vals = ck.numbers(parent, key, what, n)
+    if any(abs(v) > MAX_EXTENT for v in vals):
+        raise ck.fail(parent, f"{what}: coordinates beyond ±{MAX_EXTENT:g} m", key)
+    return vals
+
+
+def _bounds(ck: Checker, doc: LocatedMap) -> tuple[float, float, float, float]:
+    bx0, bx1, by0, by1 = _coords(ck, doc, "bounds", "bounds", 4)
+    if bx1 <= bx0 or by1 <= by0:
+        raise ck.fail(doc, "bounds must be [x min, x max, y min, y max] with min < max",
+                      "bounds")
+    return bx0, bx1, by0, by1
+
+
+def _seabed(ck: Checker, doc: LocatedMap) -> Any:
+    sb = doc["seabed"]
+    if not isinstance(sb, LocatedMap) or len(sb) != 1:
+        raise ck.fail(doc, "seabed must be one of {flat: DEPTH}, {slope: {...}}, "
+                           "{heightmap: {...}}", "seabed")
+    (kind, spec), = sb.items()
+    if kind == "flat":
+        return FlatSeabed(ck.number(sb, "flat", "a flat seabed's depth", lo=0, lo_open=True,
+                                    hi=MAX_EXTENT))
+    if kind == "slope":
+        m = ck.mapping(sb, "slope", "slope", ("depth0", "gx", "gy"), ("depth0",))
+        return SlopedSeabed(ck.number(m, "depth0", "slope depth0"),
+                            ck.number(m, "gx", "slope gx") if "gx" in m else 0.0,
+                            ck.number(m, "gy", "slope gy") if "gy" in m else 0.0)
+    if kind == "heightmap":
+        m = ck.mapping(sb, "heightmap", "heightmap", ("x0", "y0", "cell", "depths"),
+                       ("x0", "y0", "cell", "depths"))
+        rows = ck.sequence(m, "depths", "heightmap depths", max_items=MAX_VERTICES)
+        grid = [ck.numbers(rows, i, f"heightmap row {i + 1}") for i in range(len(rows))]
+        if len(grid) < 2 or len({len(r) for r in grid}) != 1 or len(grid[0]) < 2 or \
+                len(grid[0]) > MAX_VERTICES:
+            raise ck.fail(m, "heightmap depths must be a rectangular list of rows (≥ 2×2)",
+                          "depths")
+        cell = ck.number(m, "cell", "heightmap cell", lo=0, lo_open=True)
+        return HeightmapSeabed(ck.number(m, "x0", "heightmap x0"),
+                               ck.number(m, "y0", "heightmap y0"), cell,
+                               tuple(tuple(r) for r in grid))
+    raise ck.fail(doc, f"unknown seabed {kind!r} (flat, slope or heightmap)", "seabed")
+
+
+def _obstacle(ck: Checker, olist: LocatedList, i: int) -> Prism | Cylinder:
+    ob = olist[i]
+    if not isinstance(ob, LocatedMap):
+        raise ck.fail(olist, "an obstacle must be a mapping like {box: [...], top: DEPTH}", i)
+    ck.keys(ob, OBSTACLE_KEYS, (), f"obstacle {i + 1}")
+    shapes = [k for k in OBSTACLE_SHAPES if k in ob]
+    if len(shapes) != 1:
+        raise ck.fail(olist, f"obstacle {i + 1} needs exactly one of box, cylinder, wall, "
+                             "polygon", i)
+    shape = shapes[0]
+    what = f"obstacle {i + 1}"
+    top = ck.number(ob, "top", f"{what}: top", hi=MAX_EXTENT) if "top" in ob else 0.0
+    name = ck.string(ob, "name", f"{what}: name") if "name" in ob else f"{shape}{i + 1}"
+    bottom = ck.number(ob, "bottom", f"{what}: bottom") if "bottom" in ob else math.inf
+    line = olist.lines[i]
+    if bottom <= top:
+        raise ck.fail(line, f"{what}: bottom must be deeper than top")
+    if bottom < math.inf and shape != "box":
+        raise ck.fail(line, f"{what}: only a box may have a bottom (an overhang)")
+    if shape == "box":
+        x0, x1, y0, y1 = _coords(ck, ob, "box", "box", 4)
+        if x1 <= x0 or y1 <= y0:
+            raise ck.fail(line, f"{what}: box [x0, x1, y0, y1] needs x0 < x1 and y0 < y1 "
+                                f"(a negative or zero size)")
+        return box(x0, x1, y0, y1, top, name, bottom)
+    if shape == "cylinder":
+        cx, cy, r = _coords(ck, ob, "cylinder", "cylinder", 3)
+        if r <= 0:
+            raise ck.fail(line, f"{what}: cylinder radius must be positive")
+        return Cylinder(cx, cy, r, top, name)
+    if shape == "wall":
+        pts = ck.sequence(ob, "wall", f"{what}: wall")
+        if len(pts) != 2:
+            raise ck.fail(line, f"{what}: wall needs two end points")
+        (x1_, y1_), (x2_, y2_) = (_coords(ck, pts, j, "wall end", 2) for j in range(2))
+        th = ck.number(ob, "thickness", f"{what}: thickness", hi=1e4) if "thickness" in ob \
+            else 2.0
+        if th <= 0 or (x1_, y1_) == (x2_, y2_):
+            raise ck.fail(line, f"{what}: a wall needs a positive thickness and two distinct "
+                                "ends")
+        return wall(x1_, y1_, x2_, y2_, th, top, name)
+    pts = ck.sequence(ob, "polygon", f"{what}: polygon", max_items=MAX_VERTICES)
+    if len(pts) < 3:
+        raise ck.fail(line, f"{what}: a polygon needs at least 3 vertices")
+    verts = tuple((p[0], p[1]) for p in (_coords(ck, pts, j, "vertex", 2)
+                                         for j in range(len(pts))))
+    if polygon_area(verts) <= 0:
+        raise ck.fail(line, f"{what}: the polygon has no area")
+    return Prism(verts, top, name)
+
+
+def _obstacles(ck: Checker, doc: LocatedMap) -> list[Prism | Cylinder]:
+    if "obstacles" not in doc or doc["obstacles"] is None:
+        return []
+    olist = ck.sequence(doc, "obstacles", "obstacles", max_items=MAX_OBSTACLES)
+    return [_obstacle(ck, olist, i) for i in range(len(olist))]
+
+
+def _start(ck: Checker, doc: LocatedMap, world: World) -> tuple[float, float, float, float]:
+    st = ck.mapping(doc, "start", "start", ("x", "y", "depth", "heading"), ("x", "y", "depth"))
+    sx, sy = (ck.number(st, k, f"start {k}", lo=-MAX_EXTENT, hi=MAX_EXTENT) for k in ("x", "y"))
+    sz = ck.number(st, "depth", "start depth", lo=-MAX_EXTENT, hi=MAX_EXTENT)
+    heading = math.radians(ck.number(st, "heading", "start heading", lo=-3600, hi=3600)
+                           if "heading" in st else 0.0)
+    bx0, bx1, by0, by1 = world.bounds
+    if not (bx0 <= sx <= bx1 and by0 <= sy <= by1):
+        raise ck.fail(doc, "the start is outside the world's bounds", "start")
+    if world.collides(sx, sy, sz):
+        raise ck.fail(doc, "the start is inside an obstacle or below the seabed", "start")
+    return sx, sy, sz, heading
+
+
+def _goal(ck: Checker, doc: LocatedMap, world: World, start_depth: float
+          ) -> tuple[float, float, float]:
+    gl = ck.mapping(doc, "goal", "goal", ("x", "y", "depth"), ("x", "y"))
+    gx = ck.number(gl, "x", "goal x", lo=-MAX_EXTENT, hi=MAX_EXTENT)
+    gy = ck.number(gl, "y", "goal y", lo=-MAX_EXTENT, hi=MAX_EXTENT)
+    gz = ck.number(gl, "depth", "goal depth", lo=-MAX_EXTENT, hi=MAX_EXTENT) \
+        if "depth" in gl else start_depth
+    bx0, bx1, by0, by1 = world.bounds
+    if not (bx0 <= gx <= bx1 and by0 <= gy <= by1):
+        raise ck.fail(doc, "the goal is outside the world's bounds", "goal")
+    return gx, gy, gz
+
+
+def _path(ck: Checker, doc: LocatedMap, start: tuple[float, ...],
+          goal: tuple[float, ...]) -> tuple[tuple[float, float], ...]:
+    if "path" not in doc or doc["path"] is None:
+        return ((start[0], start[1]), (goal[0], goal[1]))
+    wps = ck.sequence(doc, "path", "path", max_items=MAX_VERTICES)
+    if not wps:
+        raise ck.fail(doc, "path needs at least one waypoint", "path")
+    return tuple((p[0], p[1]) for p in (_coords(ck, wps, i, "path waypoint", 2)
+                                        for i in range(len(wps))))
+
+
+def _sonar(ck: Checker, doc: LocatedMap) -> dict[str, float]:
+    if "sonar" not in doc or doc["sonar"] is None:
+        return {}
+    m = ck.mapping(doc, "sonar", "sonar")
+    out: dict[str, float] = {}
+    for k in m:
+        if k not in SONAR_KEYS:
+            raise ck.fail(m, f"sonar: unknown key {k!r} (known: {', '.join(SONAR_KEYS)})", k)
+        limits = {"dropout": (0.0, 1.0), "noise": (0.0, 100.0), "range": (0.0, 1000.0),
+                  "beam_width": (0.0, 90.0)}[k]
+        v = m[k]
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or \
+                v < limits[0] or v > limits[1] or (k == "range" and v == 0):
+            raise ck.fail(m, f"sonar.{k} must be a non-negative number"
+                             + (" at most 1" if k == "dropout" else
+                                f" up to {limits[1]:g}"), k)
+        out[k] = float(v)
+    return out
+
+
+def _vehicle(ck: Checker, doc: LocatedMap) -> dict[str, float]:
+    if "vehicle" not in doc or doc["vehicle"] is None:
+        return {}
+    m = ck.mapping(doc, "vehicle", "vehicle", VEHICLE_KEYS)
+    out = {k: ck.number(m, k, f"vehicle.{k}", lo=0, hi=MAX_EXTENT) for k in m}
+    if "min_depth" in out and "max_depth" in out and out["min_depth"] >= out["max_depth"]:
+        raise ck.fail(m, "vehicle.min_depth must be above (less than) max_depth", "min_depth")
+    return out
+
+
+def _expectation(ck: Checker, expect: LocatedMap, run: str) -> dict[str, Any]:
+    exp = ck.mapping(expect, run, f"expect.{run}")
+    for k, v in exp.items():
+        if k not in EXPECT_KEYS:
+            raise ck.fail(exp, f"expect.{run}: unknown key {k!r} (known: "
+                               f"{', '.join(EXPECT_KEYS)})", k)
+        if k == "outcome" and v not in ("goal", "time", "safe"):
+            raise ck.fail(exp, f"expect.{run}.outcome must be goal, time or safe, not {v!r}",
+                          k)
+        if k == "visits":
+            ck.names(exp, k, f"expect.{run}.visits")
+        if k in ("min_clearance", "min_altitude", "interventions", "max_time",
+                 "max_interventions") and (
+                isinstance(v, bool) or not isinstance(v, (int, float)) or v < 0
+                or not math.isfinite(v)):
+            raise ck.fail(exp, f"expect.{run}.{k} must be a non-negative number", k)
+        if k == "in_envelope" and not isinstance(v, bool):
+            raise ck.fail(exp, f"expect.{run}.in_envelope must be true or false", k)
+        if k == "repeats":
+            r = ck.mapping(exp, k, f"expect.{run}.repeats", ("pattern", "at_least"),
+                           ("pattern", "at_least"))
+            if not ck.names(r, "pattern", "pattern"):
+                raise ck.fail(r, f"expect.{run}.repeats: the pattern is empty", "pattern")
+            ck.integer(r, "at_least", "at_least", lo=0, hi=1_000_000)
+    out: dict[str, Any] = plain(exp)
+    return out
+
+
+def _expect(ck: Checker, doc: LocatedMap) -> dict[str, dict[str, Any]]:
+    if "expect" not in doc or doc["expect"] is None:
+        return {}
+    expect = doc["expect"]
+    if not isinstance(expect, LocatedMap):
+        raise ck.fail(doc, "expect must be {supervised: {...}, unsupervised: {...}}", "expect")
+    for run in expect:
+        if run not in RUNS:
+            raise ck.fail(expect, f"expect: unknown run {run!r} (supervised or unsupervised)",
+                          run)
+    return {run: _expectation(ck, expect, run) for run in expect}
+
+
+def _known_failures(ck: Checker, doc: LocatedMap) -> dict[str, str]:
+    if "known_failure" not in doc or doc["known_failure"] is None:
+        return {}
+    m = ck.mapping(doc, "known_failure", "known_failure", RUNS)
+    return {run: ck.string(m, run, f"known_failure.{run}") for run in m}
+
+
+def parse_scenario(text: str, path: str = "<scenario>") -> Scenario:
+    """A scene from YAML text; every error names ``path`` and the line."""
+    doc = load_located(text, path, "the scenario", TOP_KEYS,
+                       ("bounds", "seabed", "start", "goal"))
+    ck = Checker(path)
+    bounds = _bounds(ck, doc)
+    world = World(_seabed(ck, doc), tuple(_obstacles(ck, doc)), bounds)
+    start = _start(ck, doc, world)
+    goal = _goal(ck, doc, world, start[2])
+    current = tuple(ck.numbers(doc, "current", "current", 3)) if "current" in doc \
+        else (0.0, 0.0, 0.0)
+    if any(abs(c) > 10 for c in current):
+        raise ck.fail(doc, "current: more than 10 m/s is not water", "current")
+    duration = ck.number(doc, "duration", "duration", lo=0, lo_open=True,
+                         hi=MAX_SCENE_DURATION) if "duration" in doc else DEFAULT_DURATION
+    expect = _expect(ck, doc)
+    known = _known_failures(ck, doc)
+    meta: dict[str, Any] = {}
+    if "family" in doc:
+        meta = plain(ck.mapping(doc, "family", "family"))
+    sc = Scenario(ck.string(doc, "name", "name") if "name" in doc else Path(path).stem,
+                  world, start, goal, _path(ck, doc, start, goal),
+                  (current[0], current[1], current[2]), expect, _sonar(ck, doc),
+                  ck.string(doc, "description", "description") if "description" in doc
+                  else "", duration, _vehicle(ck, doc), meta, known)
+    return sc
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    return parse_scenario(read_text(path, MAX_YAML_BYTES), str(path))
+
+
+def scenario_names() -> list[str]:
+    """The scenarios of the library (``sim/scenarios/*.yaml``, packaged), by name."""
+    return sorted(p.stem for p in SCENARIO_DIR.glob("*.yaml"))
+
+
+def find_scenario(name_or_path: str | Path) -> Path:
+    """A path as given, or a name in the library."""
+    p = Path(name_or_path)
+    if p.is_file():
+        return p
+    lib = SCENARIO_DIR / f"{name_or_path}.yaml"
+    if lib.exists():
+        return lib
+    if p.exists():
+        raise UsageError(f"{p}: is a folder, not a scene file")
+    raise UsageError(f"no scenario {str(name_or_path)!r} (neither a file nor one of "
+                     f"{len(scenario_names())} in the library; see 'des-auv scenarios list')")
+

@@ -1,0 +1,1 @@
+"""des-auv tests: they mirror the modules (tests/sim/ the simulator)."""
