@@ -20,5 +20,4 @@ def random_automaton(n: int, k: int = 8, d: int = 3, marked: float = 0.1,
     mk[0] = True
     names = [f"q{i}" for i in range(n)]
     events = [Event(f"e{j}", controllable=(j % controllable_every == 0)) for j in range(k)]
-    return Automaton.from_arrays(names, events, src, ev, dst, 0, mk, name=f"random{n}",
-                                 check_names=False)
+    return Automaton.from_arrays(names, events, src, ev, dst, 0, mk, name=f"random{n}")

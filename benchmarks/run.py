@@ -25,7 +25,6 @@ sys.path.insert(0, str(HERE.parent))
 from random_automata import random_automaton  # noqa: E402
 
 import des_auv  # noqa: E402
-from des_auv.algorithms.reach import _forward_graph  # noqa: E402,F401
 
 RESULTS = HERE / "results"
 
@@ -101,9 +100,9 @@ print(json.dumps({{"load_s": t1 - t0, "trim_s": t2 - t1, "trimmed_states": b.n_s
         _ = keep2 & keep[:m]
 
     def ours_trim() -> None:
-        fresh = des_auv.Automaton.from_arrays(a.states, a.event_objects, a.src, a.ev, a.dst,
-                                              a.initial_index, a.marked_mask,
-                                              check_names=False)
+        # A fresh value (nothing cached), built as an algorithm's output is.
+        fresh = des_auv.Automaton.trusted(a.states, a.event_objects, a.src, a.ev, a.dst,
+                                          a.initial_index, a.marked_mask)
         des_auv.trim(fresh)
 
     res["bare_bfs_s"] = _best(bare)

@@ -14,7 +14,7 @@ False
 
 from __future__ import annotations
 
-__version__ = "0.1.0"
+from .version import __version__  # noqa: I001 - first, as the CLI reads it
 
 from .algorithms.compose import component_states, parallel, product, selfloop
 from .algorithms.control import (
@@ -43,8 +43,7 @@ from .algorithms.reach import (
 from .automaton import Automaton, Event, NondeterminismError, Progress, State
 from .check import CheckReport, check
 from .errors import DesError, SpecError, UsageError, ValidationError
-from .io import load, load_components, save
-from .resources import load_packaged
+from .io import load, load_components, load_packaged, save
 from .supervisor import SupervisorSpec, closed_loop, load_supervisor
 from .verify import VerifyReport, verify
 

@@ -164,6 +164,13 @@ def check(
     visiting a marked state counts.  ``max_witnesses`` caps the listed blocking and
     deadlock states (the counts are always exact); ``max_cycles`` and ``budget`` bound
     the enumeration of elementary cycles (livelock *existence* is always decided).
+
+    >>> from des_auv import load
+    >>> rep = check(load("G"))
+    >>> rep.ok, rep.failures, rep.blocking_count, rep.deadlock_count
+    (False, ['livelock'], 0, 0)
+    >>> check(load("F")).ok
+    True
     """
     a = automaton
     prog = parse_progress(a, progress)

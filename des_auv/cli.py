@@ -21,7 +21,7 @@ import warnings
 from collections.abc import Callable, Sequence
 from typing import Any, NoReturn
 
-from . import __version__
+from .version import __version__
 from .algorithms.cycles import DEFAULT_MAX_CYCLES
 from .check import DEFAULT_WITNESSES, check
 from .errors import DesError, UsageError
@@ -329,7 +329,11 @@ def _plugins(sub: Any) -> None:
     ``des_auv.commands``); one that fails to load is left out with a warning."""
     from importlib.metadata import entry_points
 
+    seen: set[str] = set()
     for ep in entry_points(group="des_auv.commands"):
+        if ep.name in seen or ep.name in sub.choices:
+            continue  # the same plugin seen through two installations
+        seen.add(ep.name)
         try:
             ep.load()(sub)
         except Exception as exc:  # noqa: BLE001 - a broken plugin must not break the CLI

@@ -15,7 +15,7 @@ from pathlib import Path
 
 from .errors import UsageError
 
-__all__ = ["specs_dir", "packaged_spec", "packaged_names", "resolve_input", "load_packaged"]
+__all__ = ["specs_dir", "packaged_spec", "packaged_names", "resolve_input"]
 
 _PACKAGE = "des_auv.specs"
 
@@ -63,14 +63,3 @@ def resolve_input(path: str) -> str:
         except UsageError:
             continue
     return path
-
-
-def load_packaged(name: str):  # type: ignore[no-untyped-def]  # -> Automaton (no cycle)
-    """The packaged automaton ``name`` (``G``, ``Gc``, ``F``).
-
-    >>> load_packaged("G")
-    <Automaton 'G': 8 states, 19 events, 19 transitions>
-    """
-    from .io import load
-
-    return load(packaged_spec(name))

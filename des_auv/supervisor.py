@@ -313,6 +313,11 @@ def closed_loop(plant: Automaton, supervisor: SupervisorSpec) -> Automaton:
     """M/Gc: Gc ‖ F_φ ‖ detectors, an ordinary Automaton (reachable part).
 
     State names join the components: ``S4.X1.trap3.wander0``.
+
+    >>> from des_auv import load
+    >>> loop = closed_loop(load("Gc"), load_supervisor("M"))
+    >>> loop.n_states, loop.initial
+    (77, 'S1.X1.trap0.wander0')
     """
     _check_against(plant, supervisor)
     F = supervisor.automaton

@@ -160,6 +160,13 @@ def verify(plant: Automaton, supervisor: SupervisorSpec | None = None, *,
 
     ``pattern`` and ``bound`` override the supervisor's livelock declaration; without a
     supervisor they are required.
+
+    >>> from des_auv import load, load_supervisor
+    >>> rep = verify(load("Gc"), load_supervisor("M"))
+    >>> rep.ok, list(rep.properties)[:3]
+    (True, ['admissible', 'nonblocking', 'deadlock_free'])
+    >>> verify(load("G"), pattern=["s12", "s24", "s41"], bound=2).ok
+    False
     """
     if supervisor is None:
         if pattern is None or bound is None:

@@ -1,10 +1,123 @@
-"""The direction of dependencies: sim depends on des_auv, never the reverse."""
+"""The direction of dependencies: sim depends on des_auv, never the reverse, and inside
+each package every import — at module level or inside a function — points to a lower
+layer (or within its own layer's module)."""
 
 from __future__ import annotations
 
+import ast
 import re
+from pathlib import Path
+
+import pytest
 
 from tests.conftest import ROOT
+
+# Lowest first.  A module may import modules of earlier layers only.
+DES_AUV_LAYERS = [
+    ["errors", "limits", "version"],
+    ["automaton", "outputs"],
+    ["resources"],
+    ["algorithms._graph"],
+    ["algorithms.reach", "algorithms.patterns"],
+    ["algorithms.cycles", "algorithms.compose"],
+    ["algorithms.control", "algorithms.language"],
+    ["algorithms"],
+    ["io.located", "io.format", "io.xmlsafe", "io.gen_tokens"],
+    ["io.efa", "io.spec", "io.gen", "io.fsm", "io.ads", "io.dot"],
+    ["io.wmod", "io.cif"],
+    ["io.xml_formats"],
+    ["io"],
+    ["check", "supervisor"],
+    ["verify"],
+    ["report"],
+    ["highlight", "render"],
+    ["cli"],
+    ["__main__", ""],
+]
+SIM_LAYERS = [
+    ["physics.vehicle", "physics.world"],
+    ["physics.sonar", "physics.scene"],
+    ["physics"],
+    ["control.fuzzy"],
+    ["control.behaviours"],
+    ["control.loop"],
+    ["control"],
+    ["supervision.guards", "supervision.planner"],
+    ["supervision.runtime"],
+    ["supervision.closed_loop"],
+    ["supervision"],
+    ["output.figures"],
+    ["output.files"],
+    ["output"],
+    ["experiment.scenario"],
+    ["experiment.metrics", "experiment.families"],
+    ["experiment.suite", "experiment.statistics"],
+    ["experiment.campaign"],
+    ["experiment.report"],
+    ["experiment"],
+    ["cli", ""],
+]
+
+
+def _module_name(pkg: str, path: Path) -> str:
+    rel = path.relative_to(ROOT / pkg).with_suffix("")
+    parts = list(rel.parts)
+    if parts[-1] == "__init__":
+        parts = parts[:-1]
+    return ".".join(parts)
+
+
+def _imports(pkg: str, path: Path) -> set[str]:
+    """Modules of ``pkg`` that the file imports (absolute or relative), by name."""
+    me = _module_name(pkg, path)
+    base = me.split(".") if path.name == "__init__.py" else me.split(".")[:-1]
+    if me == "":
+        base = []
+    out: set[str] = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom):
+            if node.level:
+                anchor = base[:len(base) - node.level + 1] if node.level > 1 else base
+                target = ".".join([*anchor, *(node.module.split(".") if node.module else [])])
+            elif node.module and (node.module == pkg or node.module.startswith(pkg + ".")):
+                target = node.module[len(pkg) + 1:]
+            else:
+                continue
+            out.add(target)
+            for alias in node.names:  # "from . import gen" names a module
+                cand = f"{target}.{alias.name}" if target else alias.name
+                if (ROOT / pkg / Path(*cand.split("."))).with_suffix(".py").exists() or \
+                        (ROOT / pkg / Path(*cand.split(".")) / "__init__.py").exists():
+                    out.add(cand)
+        elif isinstance(node, ast.Import):
+            for alias in node.names:
+                if alias.name == pkg or alias.name.startswith(pkg + "."):
+                    out.add(alias.name[len(pkg) + 1:])
+    out.discard(me)
+    return out
+
+
+def _check_layers(pkg: str, layers: list[list[str]]) -> None:
+    rank = {m: i for i, layer in enumerate(layers) for m in layer}
+    files = sorted((ROOT / pkg).rglob("*.py"))
+    for f in files:
+        me = _module_name(pkg, f)
+        assert me in rank, f"{pkg}/{f.relative_to(ROOT / pkg)} is in no layer of the list"
+        for target in _imports(pkg, f):
+            if target not in rank:
+                target = target.rsplit(".", 1)[0] if "." in target else target
+            assert target in rank, f"{me} imports unknown module {target!r}"
+            assert rank[target] < rank[me] or (me == "" and rank[target] <= rank[me]), (
+                f"{pkg}.{me} (layer {rank[me]}) imports {pkg}.{target} "
+                f"(layer {rank[target]}): dependencies must point down")
+
+
+def test_des_auv_layers():
+    _check_layers("des_auv", DES_AUV_LAYERS)
+
+
+def test_sim_layers():
+    _check_layers("sim", SIM_LAYERS)
 
 
 def test_des_auv_never_imports_sim():
@@ -17,3 +130,21 @@ def test_simulate_reaches_the_cli_through_an_entry_point():
     text = (ROOT / "pyproject.toml").read_text()
     assert '[project.entry-points."des_auv.commands"]' in text
     assert 'simulate = "sim.cli:register"' in text
+
+
+def test_no_code_reads_data_relative_to_the_source_tree():
+    """Specs, controllers and scenes come through importlib.resources (package data)."""
+    for pkg in ("des_auv", "sim"):
+        for f in (ROOT / pkg).rglob("*.py"):
+            text = f.read_text()
+            assert not re.search(r"__file__\)?\.resolve\(\)\.parent.*specs", text), f
+            assert '"specs"' not in text or f.name == "resources.py", f
+
+
+@pytest.mark.parametrize("pkg", ["des_auv", "sim"])
+def test_pyproject_lists_every_package(pkg):
+    text = (ROOT / "pyproject.toml").read_text()
+    listed = set(re.findall(r'"((?:des_auv|sim)(?:\.\w+)*)"', text.split("packages = [")[1]
+                            .split("]")[0]))
+    found = {".".join(p.relative_to(ROOT).parent.parts) for p in (ROOT / pkg).rglob("__init__.py")}
+    assert found <= listed, f"pyproject.toml misses {sorted(found - listed)}"

@@ -274,6 +274,15 @@ def parallel(*automata: Automaton, name: str | None = None) -> Automaton:
     Events shared by several components must agree on their attributes.  State names
     join the component names with dots (``S4.X1.c2``); :func:`component_states`
     recovers the components.
+
+    >>> from des_auv import Automaton
+    >>> a = Automaton(["0", "1"], ["x", "s"], [("0", "x", "1"), ("1", "s", "0")], "0", ["0"])
+    >>> b = Automaton(["p", "q"], ["y", "s"], [("p", "y", "q"), ("q", "s", "p")], "p", ["p"])
+    >>> ab = parallel(a, b)
+    >>> ab.n_states, sorted(ab.marked)
+    (4, ['0.p'])
+    >>> ab.run(["x", "y", "s"]) == ab.state_index("0.p")
+    True
     """
     if not automata:
         raise DesError("parallel() needs at least one automaton")

@@ -187,6 +187,13 @@ def synthesize(plant: Automaton, spec: Automaton, *, examples: int = 20) -> Synt
 
     The supervisor is trim and its states are named ``plantstate.specstate``.  When it
     is empty (the empty automaton) the result says so, with the causes of the removals.
+
+    >>> from des_auv import load
+    >>> from des_auv.algorithms.patterns import pattern_spec
+    >>> G = load("G")
+    >>> syn = synthesize(G, pattern_spec(G.event_objects, ["s12", "s24", "s41"], 2))
+    >>> syn.empty, syn.supervisor.n_states
+    (False, 16)
     """
     sp, notes = align_spec(plant, spec)
     stop, first = _bad_rule(plant, sp)

@@ -54,7 +54,15 @@ def _completed_table(b: Automaton, events: list[str]) -> tuple[np.ndarray, int]:
 
 
 def language_included(a: Automaton, b: Automaton, *, marked: bool = True) -> Inclusion:
-    """Lm(a) ⊆ Lm(b) (``marked=False``: L(a) ⊆ L(b)), with a shortest counterexample."""
+    """Lm(a) ⊆ Lm(b) (``marked=False``: L(a) ⊆ L(b)), with a shortest counterexample.
+
+    >>> from des_auv import Automaton
+    >>> one = Automaton(["p", "q"], ["x"], [("p", "x", "q")], "p", ["q"])
+    >>> two = Automaton(["p", "q", "r"], ["x"], [("p", "x", "q"), ("q", "x", "r")], "p",
+    ...                 ["q", "r"])
+    >>> language_included(one, two).holds, language_included(two, one).counterexample
+    (True, ('x', 'x'))
+    """
     require_deterministic(a, "compare languages")
     require_deterministic(b, "compare languages")
     events = list(a.events)
@@ -107,6 +115,13 @@ def project(aut: Automaton, keep: Iterable[str], name: str | None = None) -> Aut
 
     States of the result are sets of states of ``aut`` (named ``{q1,q3}``); a set is
     marked when one of its states is.
+
+    >>> from des_auv import Automaton
+    >>> a = Automaton(["p", "q", "r"], ["u", "x"], [("p", "u", "q"), ("q", "x", "r")],
+    ...               "p", ["r"])
+    >>> pa = project(a, ["x"])
+    >>> pa.states, pa.events, sorted(pa.marked)
+    (('{p,q}', '{r}'), ('x',), ['{r}'])
     """
     keep_set = set(keep)
     unknown = keep_set - set(aut.events)
@@ -179,6 +194,12 @@ def minimize(aut: Automaton, name: str | None = None) -> Automaton:
     """The minimal deterministic automaton with the same marked and generated languages.
 
     Each state of the result is named after the first state of its class.
+
+    >>> from des_auv import Automaton
+    >>> a = Automaton(["p", "q", "r"], ["x"], [("p", "x", "q"), ("q", "x", "r"),
+    ...               ("r", "x", "q")], "p", ["q", "r"])
+    >>> minimize(a).states
+    ('p', 'q')
     """
     require_deterministic(aut, "minimise")
     a = accessible(aut)

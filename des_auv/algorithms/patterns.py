@@ -87,6 +87,11 @@ def pattern_spec(events: Sequence[Event], pattern: Sequence[str], max_repeats: i
     """The specification: the pattern repeats at most ``max_repeats`` times in a row.
 
     Its marked language is every string over ``events`` without pattern^(max_repeats+1).
+
+    >>> from des_auv import Event
+    >>> spec = pattern_spec([Event("a"), Event("b")], ["a", "b"], 1)
+    >>> spec.run(["a", "b", "a"]) is not None, spec.run(["a", "b", "a", "b"]) is None
+    (True, True)
     """
     _check(pattern, events, max_repeats)
     word = list(pattern) * (max_repeats + 1)

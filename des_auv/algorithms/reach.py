@@ -250,6 +250,12 @@ def blocking_states(aut: Automaton, limit: int | None = None) -> tuple[int, list
     """Reachable states from which no marked state is reachable.
 
     Returns the total count and up to ``limit`` witnesses (shortest strings first).
+
+    >>> from des_auv import Automaton
+    >>> a = Automaton(["p", "q", "dead"], ["x", "y"], [("p", "x", "q"), ("q", "x", "p"),
+    ...               ("p", "y", "dead")], "p", ["q"])
+    >>> blocking_states(a)
+    (1, [Witness(state='dead', path=('y',))])
     """
     bad = np.flatnonzero(reachable_mask(aut) & ~coreachable_mask(aut)).astype(np.int32)
     return int(bad.size), _witnesses(aut, bad, limit)

@@ -19,13 +19,13 @@ from pathlib import Path
 from ..automaton import Automaton
 from ..errors import DesError, UsageError
 from ..limits import MAX_FILE_BYTES
-from ..resources import resolve_input
+from ..resources import packaged_spec, resolve_input
 from . import ads, cif, dot, fsm, gen, spec, wmod, xml_formats
 from .format import Carry, Components, Format, pick_component
 from .located import decode, read_bytes
 
-__all__ = ["load", "save", "loads", "dumps", "load_components", "REGISTRY", "Format",
-           "Carry", "format_of", "sniff"]
+__all__ = ["load", "save", "loads", "dumps", "load_components", "load_packaged", "REGISTRY",
+           "Format", "Carry", "format_of", "sniff"]
 
 REGISTRY: dict[str, Format] = {f.name: f for f in (
     spec.FORMAT, spec.JSON_FORMAT, gen.FORMAT, wmod.FORMAT, fsm.FORMAT, ads.FORMAT,
@@ -129,6 +129,15 @@ def load(path: str | Path, fmt: str | None = None) -> Automaton:
     base, _, component = p.partition("#")
     got = _read(base, format_of(base, fmt))
     return got if isinstance(got, Automaton) else pick_component(got, base, component or None)
+
+
+def load_packaged(name: str) -> Automaton:
+    """The packaged automaton ``name`` (``G``, ``Gc``, ``F``), wherever des-auv is installed.
+
+    >>> load_packaged("Gc")
+    <Automaton 'Gc': 10 states, 33 events, 33 transitions>
+    """
+    return load(packaged_spec(name))
 
 
 def dumps(automaton: Automaton, fmt: str) -> str:
