@@ -14,8 +14,6 @@ False
 
 from __future__ import annotations
 
-from .version import __version__  # noqa: I001 - first, as the CLI reads it
-
 from .algorithms.compose import component_states, parallel, product, selfloop
 from .algorithms.control import (
     controllability,
@@ -46,6 +44,7 @@ from .errors import DesError, SpecError, UsageError, ValidationError
 from .io import load, load_components, load_packaged, save
 from .supervisor import SupervisorSpec, closed_loop, load_supervisor
 from .verify import VerifyReport, verify
+from .version import __version__
 
 __all__ = [
     "Automaton",

@@ -21,12 +21,12 @@ import warnings
 from collections.abc import Callable, Sequence
 from typing import Any, NoReturn
 
-from .version import __version__
 from .algorithms.cycles import DEFAULT_MAX_CYCLES
 from .check import DEFAULT_WITNESSES, check
 from .errors import DesError, UsageError
 from .io import load, save
 from .outputs import check_output_file
+from .version import __version__
 
 EXIT_OK, EXIT_FAIL, EXIT_USAGE, EXIT_INTERNAL = 0, 1, 2, 3
 RAW = argparse.RawDescriptionHelpFormatter
