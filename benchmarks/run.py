@@ -279,6 +279,56 @@ def bench_library(jobs: int = 2) -> dict[str, Any]:
             "slowest": sorted(((r.wall_time, r.scenario) for r in res), reverse=True)[:3]}
 
 
+def _write_wide_inputs(tmp: Path, n: int) -> dict[str, Path]:
+    """Files with n events (one state, a self-loop on each) and n states (a ring), as
+    .gen, YAML and (states only) TCT .ADS."""
+    import numpy as np
+
+    wide = des_auv.Automaton.from_arrays(
+        ["q"], [des_auv.Event(f"e{i}", controllable=i % 2 == 0) for i in range(n)],
+        np.zeros(n, dtype=np.int64), np.arange(n), np.zeros(n, dtype=np.int64), [0], [0],
+        name="wide")
+    ring = des_auv.Automaton.from_arrays(
+        [f"s{i}" for i in range(n)], [des_auv.Event("a", controllable=True), des_auv.Event("u")],
+        np.arange(n), np.arange(n) % 2, (np.arange(n) + 1) % n, [0], [0], name="ring")
+    out = {}
+    for label, aut in (("events", wide), ("states", ring)):
+        for ext in ("gen", "yaml", "json"):
+            path = tmp / f"{label}_{n}.{ext}"
+            des_auv.save(aut, path)
+            out[f"{label} .{ext}"] = path
+    path = tmp / f"states_{n}.ADS"
+    des_auv.save(ring, path)
+    out["states .ADS"] = path
+    return out
+
+
+def bench_info(n: int) -> dict[str, Any]:
+    """Issue 11: `des-auv info` (and `check`) on 10^6 events or 10^6 states, the whole
+    CLI run in a fresh process: wall time and peak memory."""
+    tmp = Path(tempfile.mkdtemp(prefix="desauv-bench-"))
+    rows = []
+    for label, path in _write_wide_inputs(tmp, n).items():
+        for cmd in ("info", "check"):
+            if cmd == "check" and label.startswith("events"):
+                continue
+            t0 = time.perf_counter()
+            r = _run_child(f"""
+import json, sys, io, contextlib
+from des_auv.cli import main
+with contextlib.redirect_stdout(io.StringIO()):
+    rc = main([{cmd!r}, {str(path)!r}])
+# VmHWM: this process's peak (ru_maxrss would include the parent's, kept across exec)
+hwm = [l for l in open("/proc/self/status") if l.startswith("VmHWM")][0].split()[1]
+print(json.dumps({{"exit": rc, "peak_mb": int(hwm) / 1024}}))
+""")
+            rows.append({"input": label, "command": cmd, "exit": r["exit"],
+                         "file_mb": round(path.stat().st_size / 2**20, 1),
+                         "wall_s": round(time.perf_counter() - t0, 2),
+                         "peak_mb": round(r["peak_mb"])})
+    return {"n": n, "rows": rows}
+
+
 BENCHMARKS = {
     "trim": (lambda quick: bench_trim(50_000 if quick else 1_000_000)),
     "supcon": (lambda quick: bench_supcon([6, 8] if quick else [8, 9, 10, 11, 12],
@@ -287,6 +337,7 @@ BENCHMARKS = {
     "sim": (lambda quick: bench_sim()),
     "closed_loop": (lambda quick: bench_closed_loop()),
     "library": (lambda quick: bench_library()),
+    "info": (lambda quick: bench_info(50_000 if quick else 1_000_000)),
 }
 
 

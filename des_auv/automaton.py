@@ -76,6 +76,22 @@ class Progress:
     states: frozenset[str] = field(default_factory=frozenset)
 
 
+def _indexed_triples(triples: list[Any], sidx: Mapping[str, int], eidx: Mapping[str, int]
+                     ) -> tuple[Any, ...]:
+    """(source, event, target) index arrays of name triples, looked up at C speed; None
+    three times when one is malformed or names something unknown (the caller's loop then
+    says which)."""
+    n = len(triples)
+    if n and not set(map(len, triples)) <= {3}:
+        return None, None, None
+    cols = list(zip(*triples, strict=True)) if n else [(), (), ()]
+    try:
+        return tuple(np.fromiter(map(table.__getitem__, col), dtype=np.int32, count=n)
+                     for col, table in zip(cols, (sidx, eidx, sidx), strict=True))
+    except (KeyError, TypeError):
+        return None, None, None
+
+
 class LazyNames(Sequence[str]):
     """Base of name sequences computed on demand (e.g. composite state names), which an
     Automaton keeps as they are instead of turning them into a tuple."""
@@ -94,7 +110,7 @@ class Derived:
     """
 
     __slots__ = ("state_index", "event_index", "reverse_csr", "forward_graph",
-                 "reachable", "coreachable", "bfs_tree", "delta")
+                 "reachable", "coreachable", "bfs_tree", "delta", "event_names", "no_labels")
 
     def __init__(self) -> None:
         self.state_index: dict[str, int] | None = None  # Automaton.state_index
@@ -105,6 +121,8 @@ class Derived:
         self.coreachable: BoolArray | None = None  # algorithms.reach.coreachable_mask
         self.bfs_tree: Any = None  # algorithms.reach.shortest_paths
         self.delta: Any = None  # Automaton.delta_table
+        self.event_names: tuple[str, ...] | None = None  # Automaton.events
+        self.no_labels: tuple[None, ...] | None = None  # Automaton.state_labels
 
 
 class Automaton:
@@ -192,16 +210,23 @@ class Automaton:
         meta: Mapping[str, Any] | None = None,
         deterministic: bool = True,
     ) -> None:
-        state_objs = [s if isinstance(s, State) else State(str(s)) for s in states]
-        event_objs = [e if isinstance(e, Event) else Event(str(e)) for e in events]
-        names = [s.name for s in state_objs]
+        names: list[str] = list(states)  # type: ignore[arg-type]
+        labels: list[str | None] = [None] * len(names)
+        if not set(map(type, names)) <= {str}:  # no State object per plain name
+            for i, st in enumerate(names):
+                if isinstance(st, State):
+                    names[i], labels[i] = st.name, st.label
+                elif not isinstance(st, str):
+                    names[i] = str(st)
+        given = list(events)
+        event_objs: list[Event] = (
+            given if set(map(type, given)) <= {Event}  # type: ignore[assignment]
+            else [e if isinstance(e, Event) else Event(str(e)) for e in given])
         sidx = _index_names(names, "state")
         eidx = _index_names([e.name for e in event_objs], "event", event_objs)
         triples = list(transitions)
-        src = np.empty(len(triples), dtype=np.int32)
-        ev = np.empty(len(triples), dtype=np.int32)
-        dst = np.empty(len(triples), dtype=np.int32)
-        for i, t in enumerate(triples):
+        src, ev, dst = _indexed_triples(triples, sidx, eidx)
+        for i, t in enumerate(triples if src is None else ()):
             if len(t) != 3:
                 raise ValidationError(
                     f"transition {i + 1} must be (source, event, target), got {tuple(t)!r}",
@@ -219,7 +244,7 @@ class Automaton:
                         "transition",
                         i,
                     )
-            src[i], ev[i], dst[i] = sidx[s], eidx[e], sidx[d]
+        assert src is not None and ev is not None and dst is not None  # one was refused
         inits = [] if initial is None else [initial] if isinstance(initial, str) \
             else list(initial)
         for nm in inits:
@@ -234,7 +259,6 @@ class Automaton:
             if m not in sidx:
                 raise ValidationError(f"marked state {m!r} is not a declared state", "marked", i)
             marked_mask[sidx[m]] = True
-        labels = [s.label for s in state_objs]
         src, ev, dst, det = _sort_and_check(src, ev, dst, names, event_objs, deterministic)
         _check_progress(progress, event_objs, sidx)
         init_arr = np.unique(np.array([sidx[nm] for nm in inits], dtype=np.int32))
@@ -408,7 +432,9 @@ class Automaton:
     @property
     def state_labels(self) -> Sequence[str | None]:
         if self._state_labels is None:
-            return (None,) * self.n_states
+            if self.derived.no_labels is None:
+                self.derived.no_labels = (None,) * self.n_states
+            return self.derived.no_labels
         return self._state_labels
 
     @property
@@ -418,7 +444,10 @@ class Automaton:
     @property
     def events(self) -> tuple[str, ...]:
         """Event names, in index order."""
-        return tuple(e.name for e in self._events)
+        names = self.derived.event_names
+        if names is None:
+            names = self.derived.event_names = tuple(e.name for e in self._events)
+        return names
 
     @property
     def transitions(self) -> list[tuple[str, str, str]]:

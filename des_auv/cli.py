@@ -50,7 +50,7 @@ def _names(arg: str | None) -> list[str] | None:
 
 def _output(path: str | None) -> None:
     """Refuse a bad output path before any work is done ('-' is standard output)."""
-    if path and path != "-":
+    if path is not None and path != "-":
         check_output_file(path)
 
 

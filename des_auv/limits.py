@@ -19,6 +19,7 @@ __all__ = [
     "MAX_INT_DIGITS",
     "MAX_NAME_LENGTH",
     "MAX_STATES",
+    "MAX_DECLARED_STATES",
     "MAX_EVENTS",
     "MAX_TRANSITIONS",
     "MAX_PATTERN_WORD",
@@ -31,17 +32,20 @@ __all__ = [
 ]
 
 MAX_FILE_BYTES = 2 << 30  # 2 GiB: any file we read (a 10 M-state .gen is about 700 MB)
-MAX_YAML_BYTES = 64 << 20  # YAML/JSON specs, supervisors, scenes, controllers, families
+MAX_YAML_BYTES = 256 << 20  # YAML/JSON specs, supervisors, scenes, controllers, families
 MAX_XML_BYTES = 256 << 20  # .wmod, UltraDES and libFAUDES XML
 MAX_YAML_NODES = 2_000_000  # YAML nodes after alias expansion (billion-laughs guard)
 MAX_NESTING = 64  # nested YAML/JSON collections, XML elements
 MAX_INT_DIGITS = 18  # an integer in a YAML/JSON document (int64 range)
 MAX_NAME_LENGTH = 4096  # characters of one state or event name
 MAX_STATES = (1 << 31) - 1  # int32 indices
+# States a file may declare without listing them (TCT's state size, libFAUDES's
+# <Consecutive> ranges): a few bytes must not stand for billions of states.
+MAX_DECLARED_STATES = 1_000_000
 MAX_EVENTS = 1 << 24
 MAX_TRANSITIONS = (1 << 31) - 1
 MAX_PATTERN_WORD = 100_000  # len(pattern) × bound of a history detector or monitor
-MAX_EFA_STATES = 5_000_000  # states of an extended automaton once flattened
+MAX_EFA_STATES = 1_000_000  # valuations of a group of coupled variables (flattened EFA)
 MAX_GRID_CELLS = 16_000_000  # cells of the planner's occupancy grid
 MAX_SCENE_DURATION = 200_000.0  # seconds of simulated time in one scene
 MAX_OBSTACLES = 10_000

@@ -42,7 +42,7 @@ def check_output_dir(path: str | Path, what: str = "output folder") -> Path:
     if str(path) == "":
         raise UsageError(f"the {what} path is empty")
     if p.exists() and not p.is_dir():
-        raise UsageError(f"{path}: exists and is not a folder; the {what} must be a folder")
+        raise UsageError(f"{path}: is a file; the {what} must be a folder")
     for up in [p, *p.parents]:
         if up.exists():
             if not up.is_dir():

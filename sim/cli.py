@@ -16,6 +16,8 @@ import time
 from pathlib import Path
 from typing import Any
 
+from des_auv.outputs import check_output_dir
+
 RAW = argparse.RawDescriptionHelpFormatter
 
 
@@ -99,6 +101,8 @@ def run_command(args: argparse.Namespace) -> int:
     duration = args.duration if args.duration is not None else sc.duration
     if duration <= 0:
         raise UsageError("--duration must be positive")
+    if args.output is not None:
+        check_output_dir(args.output)
     if args.behaviour:
         return _behaviour_run(args, sc, duration)
     from .experiment.metrics import check_expectation, run_metrics
@@ -180,7 +184,6 @@ def _behaviour_run(args: argparse.Namespace, sc: Any, duration: float) -> int:
         from .output.files import json_safe
 
         out = Path(args.output)
-        out.mkdir(parents=True, exist_ok=True)
         tr.to_csv(out / "trace.csv")
         tr.to_json(out / "trace.json")
         (out / "metrics.json").write_text(json.dumps(json_safe(metrics), indent=2) + "\n")
@@ -243,6 +246,8 @@ def suite_command(args: argparse.Namespace) -> int:
         raise UsageError("-j must be at least 1")
     for n in names:
         find_scenario(n)  # unknown names fail before any work starts
+    if args.output is not None:
+        check_output_dir(args.output)
     t0 = time.perf_counter()
     res = run_suite(names, jobs=args.jobs, seed=args.seed,
                     progress=None if args.json else sys.stderr)
@@ -256,7 +261,6 @@ def suite_command(args: argparse.Namespace) -> int:
                f"{'s' if args.jobs != 1 else ''})")
     if args.output:
         out = Path(args.output)
-        out.mkdir(parents=True, exist_ok=True)
         (out / "results.md").write_text(table + "\n\n" + summary + "\n", encoding="utf-8")
         (out / "results.json").write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
     if args.json:

@@ -22,6 +22,7 @@ DES_AUV_LAYERS = [
     ["algorithms.cycles", "algorithms.compose"],
     ["algorithms.control", "algorithms.language"],
     ["algorithms"],
+    ["io.bulk"],
     ["io.located", "io.format", "io.xmlsafe", "io.gen_tokens"],
     ["io.efa", "io.spec", "io.gen", "io.fsm", "io.ads", "io.dot"],
     ["io.wmod", "io.cif"],

@@ -73,7 +73,8 @@ BAD_INPUTS = [
      "no_init.yaml:1: no initial state (give exactly one with 'initial:', or 'initial: null' "
      "for none)"),
     ("two_init.yaml", GOOD.replace("initial: idle", "initial: [idle, busy]"),
-     "two_init.yaml:9: 2 initial states ['idle', 'busy'] (exactly one is allowed)"),
+     "two_init.yaml:9: 2 initial states ['idle', 'busy'] (exactly one is allowed; declare "
+     "'deterministic: false' for several)"),
     ("malformed.yaml", GOOD.replace("marked: [idle]", "marked: [idle"),
      "malformed.yaml:11: invalid YAML: did not find expected ',' or ']'"),
     ("types.yaml", GOOD.replace("[idle, busy]", "{idle: 1}"),

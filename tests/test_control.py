@@ -124,3 +124,75 @@ def test_controllability_and_nonblocking_verdicts_equal_libfaudes(case):
     fh = to_faudes(h)
     assert des_auv.is_controllable(g, h) == faudes.IsControllable(fg, fh)
     assert des_auv.is_nonblocking(g) == faudes.IsNonblocking(fg)
+
+
+# ------------------------------------------- controllability taken from the plant
+def _plant_and_silent_spec():
+    plant = Automaton(["1", "2", "3"], [Event("a", controllable=True), Event("b"),
+                                        Event("c", controllable=True)],
+                      [("1", "a", "2"), ("2", "b", "3"), ("3", "c", "1"), ("2", "c", "1")],
+                      "1", ["1"], name="plant")
+    # As libFAUDES users write specs: a plain generator, every event uncontrollable.
+    spec = Automaton(["x", "y"], [Event("a"), Event("b")], [("x", "a", "y"), ("y", "b", "x")],
+                     "x", ["x"], name="spec")
+    return plant, spec
+
+
+def test_a_spec_without_controllable_events_takes_them_from_the_plant():
+    plant, spec = _plant_and_silent_spec()
+    syn = des_auv.synthesize(plant, spec)
+    assert syn.notes == ["the specification 'spec' declares no controllable event: "
+                         "controllability is taken from the plant 'plant'"]
+    assert syn.supervisor.controllable == {"a", "c"}
+    # the same supervisor as with the attributes copied by hand
+    fixed = spec.with_changes(events=[plant.event(e) for e in spec.events])
+    assert des_auv.language_equal(syn.supervisor, des_auv.supcon(plant, fixed))
+
+
+def test_conflicting_attributes_are_the_plants_and_said():
+    plant, spec = _plant_and_silent_spec()
+    spec = spec.with_changes(events=[Event("a", controllable=True),
+                                     Event("b", controllable=True)])
+    syn = des_auv.synthesize(plant, spec)
+    assert syn.notes == ["attributes are the plant's: b (controllable in the spec, "
+                         "uncontrollable in the plant)"]
+    assert "b" not in syn.supervisor.controllable
+
+
+def test_silent_spec_agrees_with_libfaudes():
+    faudes = pytest.importorskip("faudes")
+    plant, spec = _plant_and_silent_spec()
+    g = to_faudes(plant)
+    k = faudes.Generator()  # a plain generator: no attributes at all
+    for e in spec.events:
+        k.InsEvent(e)
+    for s in spec.states:
+        k.InsState(s)
+    k.SetInitState(spec.initial)
+    for s in spec.marked:
+        k.SetMarkedState(s)
+    for s, e, d in spec.transitions:
+        k.SetTransition(s, e, d)
+    k.InsEvent("c")  # libFAUDES wants equal alphabets: c is free in the spec
+    for s in spec.states:
+        k.SetTransition(s, "c", s)
+    r = faudes.Generator()
+    faudes.SupCon(g, k, r)
+    ours = to_faudes(des_auv.supcon(plant, spec))
+    assert faudes.LanguageEquality(r, ours)
+
+
+def test_cli_synth_says_where_controllability_came_from(tmp_path, capsys):
+    plant, spec = _plant_and_silent_spec()
+    des_auv.save(plant, tmp_path / "p.gen")
+    des_auv.save(spec, tmp_path / "s.gen")
+    from des_auv.cli import main
+
+    assert main(["synth", str(tmp_path / "p.gen"), str(tmp_path / "s.gen")]) == 0
+    out = capsys.readouterr().out
+    assert "note: the specification 'spec' declares no controllable event: " \
+           "controllability is taken from the plant 'plant'" in out
+    assert main(["synth", str(tmp_path / "p.gen"), str(tmp_path / "s.gen"), "--json"]) == 0
+    import json
+
+    assert json.loads(capsys.readouterr().out)["notes"]

@@ -151,7 +151,7 @@ BAD = [
     ("range.ADS", ADS.replace("2 13 0", "2 13 7"),
      "range.ADS:34: transition uses state 7, but the state size is 3"),
     ("size.ADS", ADS.replace("\n3\n", "\nthree\n"),
-     "size.ADS:10: the state size must be a whole number up to 2,000,000,000, not 'three'"),
+     "size.ADS:10: the state size must be a whole number, not 'three'"),
     ("marker.ADS", ADS.replace("\n0\n\nVocal", "\nidle\n\nVocal"),
      "marker.ADS:17: a marker state must be a state number or *, not 'idle'"),
     ("label.ADS", ADS.replace("0 11 1", "0 1011 1"),

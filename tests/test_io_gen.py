@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+import re
 import sys
 from pathlib import Path
 
@@ -109,6 +110,9 @@ ACCEPTED = {
     "unquoted generator name": GEN.replace('<Generator name="m" ftype="System">',
                                            "<Generator> m"),
     "states from the transitions": GEN.replace("<States>\nidle \"5\" x\n</States>\n", ""),
+    "an empty state name is an anonymous state": GEN.replace('idle "5" x', 'idle "5" x ""'),
+    "printable ASCII names and entities": GEN.replace(
+        'idle "5" x', 'idle "5" x "a&lt;b" \'c\' d&amp;e! "&apos;"'),
     "attributes skipped": GEN.replace("idle \"5\" x", "idle +Q+ \"5\" 0x07 x"),
     "xml flavour": """<?xml version="1.0" encoding="ISO-8859-1"?>
 <Generator name="m" ftype="System">
@@ -160,11 +164,42 @@ def test_gen_round_trip_is_exact(a):
 
 
 def test_unwritable_names_are_refused(tmp_path: Path):
-    for name, why in (("a#1", "index suffix"), ("a\tb", "control character")):
-        a = des_auv.Automaton([name], ["a"], [], name)
-        with pytest.raises(DesError, match=f"state name .* cannot be written to .gen: .*{why}"):
-            des_auv.save(a, tmp_path / "a.gen")
+    # libFAUDES's SymbolTable::ValidSymbol: printable ASCII, no blanks, no '"', no '#'.
+    for name, why in (("a#1", "it holds '#'"), ("a\tb", "it holds white space"),
+                      ("a b", "it holds white space"), ('a"b', "it holds '\"'"),
+                      ("\x01", "it holds a control character"),
+                      ("Σ", "it holds the non-ASCII character 'Σ'")):
+        for kind in ("state", "event"):
+            a = (des_auv.Automaton([name], ["a"], [], name) if kind == "state"
+                 else des_auv.Automaton(["q"], [name], [], "q"))
+            with pytest.raises(DesError, match=re.escape(
+                    f"{kind} name {name!r} cannot be written to .gen: {why}")):
+                des_auv.save(a, tmp_path / "a.gen")
     assert not (tmp_path / "a.gen").exists()
+
+
+@pytest.mark.parametrize(("text", "message"), [
+    ('<Generator> "g" <Alphabet> "a b" </Alphabet> <States> q </States> <TransRel> '
+     '</TransRel> <InitStates> q </InitStates> </Generator>',
+     "m.gen:1: event name 'a b' is not a libFAUDES symbol: it holds white space"),
+    ('<Generator> "g" <Alphabet> "" </Alphabet> <States> q </States> <TransRel> '
+     '</TransRel> </Generator>', "m.gen:1: event name '' is not a libFAUDES symbol: it is empty"),
+    ('<Generator> "g"\n<Alphabet> a </Alphabet>\n<States> q über </States> <TransRel> '
+     '</TransRel> </Generator>',
+     "m.gen:3: state name 'über' is not a libFAUDES symbol: it holds the non-ASCII "
+     "character 'ü'"),
+    ('<Generator> "g" <TransRel> q "x\ty" q </TransRel> </Generator>',
+     "m.gen:1: event name 'x y' is not a libFAUDES symbol: it holds white space"),
+])
+def test_names_libfaudes_refuses_are_refused(tmp_path: Path, text, message):
+    path = tmp_path / "m.gen"
+    path.write_text(text, encoding="utf-8")
+    with pytest.raises(DesError) as ei:
+        des_auv.load(path)
+    assert str(ei.value).replace(str(tmp_path) + "/", "") == message
+    faudes = pytest.importorskip("faudes")
+    with pytest.raises(Exception):  # noqa: B017 - libFAUDES refuses it too (its own type)
+        faudes.System(str(path))
 
 
 @pytest.mark.parametrize("case", sorted(ACCEPTED))

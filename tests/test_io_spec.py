@@ -44,7 +44,8 @@ def test_parse_good():
          "m.yaml:1: no initial state (give exactly one with 'initial:', or 'initial: null' "
          "for none)"),
         (GOOD.replace("initial: idle", "initial: [idle, busy]"),
-         "m.yaml:9: 2 initial states ['idle', 'busy'] (exactly one is allowed)"),
+         "m.yaml:9: 2 initial states ['idle', 'busy'] (exactly one is allowed; declare "
+         "'deterministic: false' for several)"),
         (GOOD.replace("initial: idle", "initial: nowhere"),
          "m.yaml:9: initial state 'nowhere' is not a declared state"),
         (GOOD.replace("marked: [idle]", "marked: [zz]"),
@@ -59,7 +60,7 @@ def test_parse_good():
          "m.yaml:2: states must be a list, not a number"),
         (GOOD.replace("name: m", "name: m\ncolour: red"),
          "m.yaml:2: unknown key 'colour' in the spec (allowed: name, description, states, "
-         "events, transitions, initial, marked, progress, meta)"),
+         "events, transitions, initial, marked, progress, meta, deterministic)"),
         (GOOD.replace("events:", "transitions: []\nevents:"), "m.yaml:7: key 'transitions' "
          "appears twice"),
         (GOOD.replace("transitions:\n  - [idle, a, busy]\n  - [busy, b, idle]\n", ""),

@@ -13,7 +13,10 @@ declarations, and so are ``des-auv convert``'s notes on what a target cannot car
 
 from __future__ import annotations
 
+import contextlib
+import gc
 import sys
+from collections.abc import Iterator
 from pathlib import Path
 
 from ..automaton import Automaton
@@ -67,11 +70,25 @@ def sniff(text: str) -> str:
     return "yaml"
 
 
+@contextlib.contextmanager
+def _collector_paused() -> Iterator[None]:
+    """Reading makes millions of small containers and no cycles: the cyclic garbage
+    collector's passes over them would cost a third of the time."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
+
+
 def _parse(text: str, fmt: str, path: str) -> Automaton | Components:
     f = REGISTRY[fmt]
     if f.parse is None:
         raise UsageError(f"{f.description} cannot be read")
-    return f.parse(text, path)
+    with _collector_paused():
+        return f.parse(text, path)
 
 
 def loads(text: str, fmt: str, path: str = "<stdin>", component: str | None = None
@@ -86,7 +103,8 @@ def _read(path: str, fmt: str) -> Automaton | Components:
     f = REGISTRY[fmt]
     data = read_bytes(path, f.text_limit or MAX_FILE_BYTES)
     if f.read_bytes is not None:
-        return f.read_bytes(data, path)
+        with _collector_paused():
+            return f.read_bytes(data, path)
     return _parse(decode(data, path), fmt, path)
 
 

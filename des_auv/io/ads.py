@@ -19,14 +19,16 @@ from __future__ import annotations
 import json
 import re
 
+import numpy as np
+
 from ..automaton import Automaton, Event
 from ..errors import DesError, SpecError, ValidationError
+from ..limits import MAX_DECLARED_STATES
 from .format import Carry, Format
 
 __all__ = ["parse_ads", "generate_ads", "FORMAT"]
 
 _NAME_NOTE = re.compile(r'#\s*des-auv\s+(state|event)\s+(\d+)\s*=\s*("(?:[^"\\]|\\.)*"|\S+)\s*$')
-MAX_TCT_STATES = 2_000_000_000
 
 
 def parse_ads(text: str, path: str = "<ads>") -> Automaton:
@@ -86,9 +88,11 @@ def parse_ads(text: str, path: str = "<ads>") -> Automaton:
                 section = "after"
             continue
         if section == "size":
-            if not s.isdigit() or int(s) > MAX_TCT_STATES:
-                raise fail(i, f"the state size must be a whole number up to "
-                              f"{MAX_TCT_STATES:,}, not {s!r}")
+            if not s.isdigit():
+                raise fail(i, f"the state size must be a whole number, not {s!r}")
+            if len(s) > 12 or int(s) > MAX_DECLARED_STATES:
+                raise fail(i, f"a state size of {s} is more than the limit of "
+                              f"{MAX_DECLARED_STATES:,} states")
             size = int(s)
             section = "after"
         elif section == "marker":
@@ -124,14 +128,15 @@ def parse_ads(text: str, path: str = "<ads>") -> Automaton:
     events = [Event(event_names.get(e, str(e)), controllable=e % 2 == 1) for e in evs]
     if size == 0:
         return Automaton.empty(events, name)
-    if len(trans) > 50 * size + 1000 and len(trans) > 10_000_000:
-        raise fail(None, "more transitions than a deterministic DES of this size can have")
-    sname = [state_names.get(q, str(q)) for q in range(size)]
-    emap = {e: event_names.get(e, str(e)) for e in evs}
+    sname = [state_names.get(q, str(q)) for q in range(size)] if state_names else \
+        list(map(str, range(size)))
+    col = {e: i for i, e in enumerate(evs)}
+    arr = np.array([(a, col[e], b) for a, e, b, _ in trans], dtype=np.int64).reshape(-1, 3)
+    mk = np.ones(size, dtype=bool) if all_marked else np.zeros(size, dtype=bool)
+    mk[marked] = True
     try:
-        return Automaton(sname, events, [(sname[a], emap[e], sname[b]) for a, e, b, _ in trans],
-                         sname[0], sname if all_marked else [sname[q] for q in marked],
-                         name=name)
+        return Automaton.from_arrays(sname, events, arr[:, 0], arr[:, 1], arr[:, 2], 0, mk,
+                                     name=name)
     except ValidationError as exc:
         line = trans[exc.index][3] if exc.kind == "transition" and exc.index is not None \
             else None

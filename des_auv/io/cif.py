@@ -16,13 +16,18 @@ Read (the untimed, supervisory-control subset of CIF):
   values), guards over the variables (of any automaton: ``other.n``), updates of the
   automaton's own variables, automaton-level ``initial``/``marked`` predicates.  A file
   with data is flattened exactly (:mod:`des_auv.io.efa`).
+* invariants over locations: ``requirement invariant [name:] PRED;`` (a state
+  invariant), ``… EVENT needs PRED;`` and ``… PRED disables EVENT;`` (event invariants),
+  PRED over ``aut.loc`` references — each read as an automaton (a requirement, or a plant
+  for ``plant invariant``) over the location tuples of the automata it names: the moves
+  into tuples where a state invariant fails, and the event where an event invariant
+  forbids it, are taken away.
 * Skipped with no effect on behaviour: annotations (``@doc(…)``) and comments.
 
-Refused with the line, never dropped: state/event invariants (``requirement invariant
-…``, ``… needs …``), location references in guards, ``if`` updates, functions,
-definitions and instantiations, imports, time (``cont``, ``urgent``, ``now``), inputs,
-real or unbounded variables, channels.  A file with several automata takes
-``FILE.cif#name``.
+Refused with the line, never dropped: invariants over variables, location references
+in guards, ``if`` updates, functions, definitions and instantiations, imports, time
+(``cont``, ``urgent``, ``now``), inputs, real or unbounded variables, channels.  A file
+with several automata takes ``FILE.cif#name``.
 
 Written: the events, then each automaton.  Names that are not CIF identifiers are
 escaped: a keyword gets CIF's ``$`` prefix; any other name is written as an identifier
@@ -39,7 +44,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 from ..automaton import Automaton, Event
-from ..errors import DesError, SpecError, ValidationError
+from ..errors import SpecError, ValidationError
 from .efa import (
     Binary,
     Const,
@@ -55,7 +60,7 @@ from .efa import (
 )
 from .format import Carry, Components, Format
 
-__all__ = ["parse_cif", "generate_cif", "FORMAT", "KEYWORDS"]
+__all__ = ["parse_cif", "cif_model", "generate_cif", "FORMAT", "KEYWORDS"]
 
 _TOK = re.compile(r"""\s+|//[^\n]*|/\*.*?\*/
     |(?P<id>\$?[A-Za-z_][A-Za-z0-9_]*)
@@ -804,9 +809,9 @@ def _monitor(model: EfaModel, monitors: list[tuple[EfaComponent, list[str]]]) ->
                 comp.alphabet.append(ev)
 
 
-def parse_cif(text: str, path: str = "<cif>") -> Components:
-    """All automata of a CIF file: name → (kind, automaton); a file with data is
-    flattened (its variable groups come after the automata)."""
+def cif_model(text: str, path: str = "<cif>") -> EfaModel:
+    """The file as an EFA model (automata — invariants and monitors resolved —
+    variables, guards and updates), before flattening."""
     p = _Parser(text, path)
     model = p.parse()
     mons = [(comp, [p.resolve_event(parts, line, scope) for parts, line in refs])
@@ -817,6 +822,13 @@ def parse_cif(text: str, path: str = "<cif>") -> Components:
         if c.name in seen:
             raise SpecError(path, c.line, f"automaton {c.name!r} declared twice")
         seen.add(c.name)
+    return model
+
+
+def parse_cif(text: str, path: str = "<cif>") -> Components:
+    """All automata of a CIF file: name → (kind, automaton); a file with data is
+    flattened (its variable groups come after the automata)."""
+    model = cif_model(text, path)
     if model.has_data:
         return flatten(model).components
     out: Components = {}
@@ -838,12 +850,18 @@ def parse_cif(text: str, path: str = "<cif>") -> Components:
 _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 
 
+_UNSAFE = re.compile(r"[^A-Za-z0-9_]")
+
+
 class _Names:
     """Identifiers for names: as they are, ``$``-escaped keywords, or a safe identifier
     with a comment that restores the original."""
 
-    def __init__(self) -> None:
-        self.used: dict[str, str] = {}  # identifier -> original
+    def __init__(self, names: list[str]) -> None:
+        # Names that are identifiers already keep them: reserved first, so that no
+        # made-up identifier can take one (the reader applies a rename everywhere).
+        self.used: dict[str, str] = {n: n for n in names
+                                     if _IDENT.fullmatch(n) and n not in KEYWORDS}
         self.notes: list[str] = []
 
     def __call__(self, name: str) -> str:
@@ -852,8 +870,8 @@ class _Names:
                 return "$" + name
             self.used.setdefault(name, name)
             return name
-        base = re.sub(r"[^A-Za-z0-9_]", "_", name) or "_"
-        if not re.match(r"[A-Za-z_]", base):
+        base = _UNSAFE.sub("_", name) or "_"
+        if not ("A" <= base[0] <= "Z" or "a" <= base[0] <= "z" or base[0] == "_"):
             base = "_" + base
         ident, k = base, 1
         while ident in self.used and self.used[ident] != name or ident in KEYWORDS:
@@ -861,7 +879,9 @@ class _Names:
             ident = f"{base}_{k}"
         if ident not in self.used:
             self.used[ident] = name
-            self.notes.append(f"// des-auv name {ident} = {json.dumps(name, ensure_ascii=False)}")
+            # Unprintable characters (line separators too) as JSON escapes: one line.
+            text = json.dumps(name, ensure_ascii=not name.isprintable())
+            self.notes.append(f"// des-auv name {ident} = {text}")
         return ident
 
 
@@ -884,19 +904,15 @@ def generate_cif(aut: Automaton) -> str:
     end
     <BLANKLINE>
     """
-    nm = _Names()
-    for name in [*aut.states, *aut.events, aut.name]:
-        if any(ord(ch) < 32 for ch in name):
-            raise DesError(f"name {name!r} cannot be written to CIF: it holds a control "
-                           f"character")
+    nm = _Names([*aut.states, *aut.events, aut.name or "automaton"])
     kind = str(aut.meta.get("kind", "PLANT")).lower()
     kind = {"spec": "requirement", "property": "requirement"}.get(kind, kind)
     kind = kind if kind in KINDS else "plant"
-    ev = {e: nm(e) for e in aut.events}
-    st = {s: nm(s) for s in aut.states}
+    ev = [nm(e) for e in aut.events]
+    st = [nm(s) for s in aut.states]
     aname = nm(aut.name or "automaton")
-    ctrl = [ev[e.name] for e in aut.event_objects if e.controllable]
-    unc = [ev[e.name] for e in aut.event_objects if not e.controllable]
+    ctrl = [ev[i] for i, e in enumerate(aut.event_objects) if e.controllable]
+    unc = [ev[i] for i, e in enumerate(aut.event_objects) if not e.controllable]
     out = list(nm.notes)
     if ctrl:
         out.append(f"controllable {', '.join(ctrl)};")
@@ -904,16 +920,22 @@ def generate_cif(aut: Automaton) -> str:
         out.append(f"uncontrollable {', '.join(unc)};")
     out += ["", f"{kind} automaton {aname}:"]
     if aut.n_events:
-        out.append(f"  alphabet {', '.join(ev[e] for e in aut.events)};")
+        out.append(f"  alphabet {', '.join(ev)};")
+    if aut.n_states == 0:
+        # CIF needs a location; one that is not initial keeps the language empty.
+        out.append("  location;  // no initial location: the empty automaton")
     initial = set(aut.initial_states.tolist())
-    for q, s in enumerate(aut.states):
-        out.append(f"  location {st[s]}:")
+    marked = aut.marked_mask.tolist()
+    indptr = aut.indptr.tolist()
+    evs, dsts = aut.ev.tolist(), aut.dst.tolist()
+    for q in range(aut.n_states):
+        out.append(f"  location {st[q]}:")
         if q in initial:
             out.append("    initial;")
-        if aut.marked_mask[q]:
+        if marked[q]:
             out.append("    marked;")
-        for e, d in aut.successors(q):
-            out.append(f"    edge {ev[aut.events[e]]} goto {st[aut.states[d]]};")
+        for t in range(indptr[q], indptr[q + 1]):
+            out.append(f"    edge {ev[evs[t]]} goto {st[dsts[t]]};")
     out.append("end")
     return "\n".join(out) + "\n"
 

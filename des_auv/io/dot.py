@@ -13,6 +13,7 @@ characters (which Graphviz refuses) are written visibly.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 
 from ..automaton import Automaton
@@ -35,9 +36,14 @@ class Highlight:
     caption: str = ""
 
 
+_SPECIAL = re.compile(r'["\\\x00-\x1f\x7f]')
+
+
 def escape(s: str) -> str:
     """Text for inside a DOT string: quotes and backslashes escaped, control characters
     (Graphviz refuses NUL and mangles the rest) shown as ``\\u0000``-style codes."""
+    if not _SPECIAL.search(s):
+        return s
     out = []
     for ch in s:
         if ch in '"\\':
@@ -78,8 +84,9 @@ def generate_dot(aut: Automaton, highlight: Highlight | None = None,
         cap = f"{cap} — {hl.caption}"
     lines.append(f"  labelloc=t; label={_q(cap)}; fontname=\"Helvetica\";")
     lines.append('  __entry [shape=point, width=0.05, label=""];')
+    state_labels = aut.state_labels
     for q, name in enumerate(aut.states):
-        label = aut.state_labels[q]
+        label = state_labels[q]
         text = escape(name) if not label or label == name else \
             f"{escape(name)}\\n{escape(label)}"
         attrs = [f'label="{text}"']

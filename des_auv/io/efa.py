@@ -44,8 +44,10 @@ import itertools
 import operator
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from ..automaton import Automaton, Event
 from ..errors import SpecError
@@ -59,11 +61,20 @@ MAX_VARIANTS = 10_000  # variants one event may be split into
 
 # --------------------------------------------------------------------------- expressions
 class Expr:
-    """An integer/boolean expression over variables (booleans are 0 and 1)."""
+    """An integer/boolean expression over variables (booleans are 0 and 1).
+
+    ``eval`` takes one valuation; ``veval`` takes arrays (one entry per valuation) and
+    returns the values and a mask of the valuations where it is defined (no division by
+    zero).  Two expressions are equal when they say the same (their lines do not count:
+    two components may make the same update)."""
 
     line: int | None = None
 
     def eval(self, env: Mapping[str, int]) -> int:
+        raise NotImplementedError
+
+    def veval(self, env: Mapping[str, npt.NDArray[np.int64]], n: int
+              ) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.bool_]]:
         raise NotImplementedError
 
     def variables(self) -> set[str]:
@@ -76,10 +87,14 @@ class Expr:
 @dataclass
 class Const(Expr):
     value: int
-    line: int | None = None
+    line: int | None = field(default=None, compare=False)
 
     def eval(self, env: Mapping[str, int]) -> int:
         return self.value
+
+    def veval(self, env: Mapping[str, npt.NDArray[np.int64]], n: int
+              ) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.bool_]]:
+        return np.full(n, self.value, dtype=np.int64), np.ones(n, dtype=bool)
 
     def variables(self) -> set[str]:
         return set()
@@ -88,10 +103,14 @@ class Const(Expr):
 @dataclass
 class Var(Expr):
     name: str
-    line: int | None = None
+    line: int | None = field(default=None, compare=False)
 
     def eval(self, env: Mapping[str, int]) -> int:
         return env[self.name]
+
+    def veval(self, env: Mapping[str, npt.NDArray[np.int64]], n: int
+              ) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.bool_]]:
+        return env[self.name], np.ones(n, dtype=bool)
 
     def variables(self) -> set[str]:
         return {self.name}
@@ -128,10 +147,16 @@ _UNARY: dict[str, Callable[[int], int]] = {"-": operator.neg, "!": lambda a: int
 class Unary(Expr):
     op: str
     arg: Expr
-    line: int | None = None
+    line: int | None = field(default=None, compare=False)
 
     def eval(self, env: Mapping[str, int]) -> int:
         return _UNARY[self.op](self.arg.eval(env))
+
+    def veval(self, env: Mapping[str, npt.NDArray[np.int64]], n: int
+              ) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.bool_]]:
+        a, ok = self.arg.veval(env, n)
+        out = {"-": -a, "+": a, "!": (a == 0).astype(np.int64), "abs": np.abs(a)}[self.op]
+        return out, ok
 
     def variables(self) -> set[str]:
         return self.arg.variables()
@@ -142,7 +167,7 @@ class Binary(Expr):
     op: str
     left: Expr
     right: Expr
-    line: int | None = None
+    line: int | None = field(default=None, compare=False)
 
     def eval(self, env: Mapping[str, int]) -> int:
         if self.op == "&":  # short-circuit: a guard may protect a division
@@ -150,6 +175,29 @@ class Binary(Expr):
         if self.op == "|":
             return int(bool(self.left.eval(env)) or bool(self.right.eval(env)))
         return _BINARY[self.op](self.left.eval(env), self.right.eval(env))
+
+    def veval(self, env: Mapping[str, npt.NDArray[np.int64]], n: int
+              ) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.bool_]]:
+        a, oka = self.left.veval(env, n)
+        b, okb = self.right.veval(env, n)
+        op = self.op
+        if op == "&":  # defined where the left side is false, or both are defined
+            return ((a != 0) & (b != 0)).astype(np.int64), oka & ((a == 0) | okb)
+        if op == "|":
+            return ((a != 0) | (b != 0)).astype(np.int64), oka & ((a != 0) | okb)
+        ok = oka & okb
+        if op in ("/", "div", "%", "mod"):
+            zero = b == 0
+            safe = np.where(zero, 1, b)
+            q = np.abs(a) // np.abs(safe) * np.where((a >= 0) == (safe >= 0), 1, -1)
+            out = q if op in ("/", "div") else a - safe * q
+            return out.astype(np.int64), ok & ~zero
+        table: dict[str, Callable[[Any, Any], Any]] = {
+            "+": np.add, "-": np.subtract, "*": np.multiply, "==": np.equal,
+            "!=": np.not_equal, "<": np.less, "<=": np.less_equal, ">": np.greater,
+            ">=": np.greater_equal, "min": np.minimum, "max": np.maximum,
+            "=>": lambda x, y: (x == 0) | (y != 0), "<=>": lambda x, y: (x != 0) == (y != 0)}
+        return np.asarray(table[op](a, b)).astype(np.int64), ok
 
     def variables(self) -> set[str]:
         return self.left.variables() | self.right.variables()
@@ -309,7 +357,9 @@ def _component(model: EfaModel, c: EfaComponent, variants: dict[str, list[_Varia
         for i, e in enumerate(c.edges):
             if e.event != ev:
                 continue
-            for name, choice, _ in vs:
+            for name, choice, (guard, _) in vs:
+                if _never(guard):
+                    continue  # a guard false whatever the variables: the variant blocks
                 mine = [j for cname, j in choice if cname == c.name]
                 if not mine or mine[0] == i:  # this edge takes part in the variant
                     trans.add((e.source, name, e.target))
@@ -327,6 +377,19 @@ def _component(model: EfaModel, c: EfaComponent, variants: dict[str, list[_Varia
                          meta={"kind": c.kind}, deterministic=deterministic)
     except Exception as exc:  # a ValidationError: name the component
         raise _fail(model.path, c.line, f"component {c.name!r}: {exc}") from None
+
+
+def _never(guard: list[Expr]) -> bool:
+    """A conjunct over no variable that is false (or divides by zero): the variable
+    groups never see it, so the components block the variant."""
+    for g in guard:
+        if not g.variables():
+            try:
+                if not g.eval({}):
+                    return True
+            except ZeroDivisionError:
+                return True
+    return False
 
 
 def _groups(model: EfaModel) -> list[list[str]]:
@@ -367,11 +430,13 @@ def _groups(model: EfaModel) -> list[list[str]]:
 
 def _group_automaton(model: EfaModel, group: list[str],
                      variants: dict[str, list[_Variant]]) -> Automaton:
+    """The plant automaton of a group of coupled variables: its reachable valuations
+    (``n=2``, ``x=1,y=0``), with a transition on every variant whose conjuncts on the
+    group hold and whose updates stay in range."""
     path = model.path
     vars_ = [model.variables[v] for v in group]
     gset = set(group)
     name = ",".join(group)
-    # The variants that touch this group, with their conjuncts and updates on it.
     touching: list[tuple[str, str, list[Expr], dict[str, Expr]]] = []
     for ev, vs in variants.items():
         for vname, _, (guard, updates) in vs:
@@ -379,65 +444,86 @@ def _group_automaton(model: EfaModel, group: list[str],
             ups = {k: u for k, u in updates.items() if k in gset}
             if conj or ups:
                 touching.append((ev, vname, conj, ups))
+    lows = [min(v.domain) for v in vars_]
+    sizes = [len(v.domain) for v in vars_]
+    for v, lo, size in zip(vars_, lows, sizes, strict=True):
+        if v.domain != list(range(lo, lo + size)):
+            raise _fail(path, v.line, f"variable {v.name!r}: its values must be a range")
+    total = 1
+    for size in sizes:
+        total *= size
+    if total > MAX_EFA_STATES:
+        raise _fail(path, vars_[0].line, f"variables {name}: {total:,} valuations, more "
+                                         f"than the limit of {MAX_EFA_STATES:,}")
+    radix = np.ones(len(vars_), dtype=np.int64)
+    for j in range(1, len(vars_)):
+        radix[j] = radix[j - 1] * sizes[j - 1]
+    codes = np.arange(total, dtype=np.int64)
+    digits = [(codes // radix[j]) % sizes[j] for j in range(len(vars_))]
+    env = {var: digits[j] + lows[j] for j, var in enumerate(group)}
     # Initial valuations.
-    inits: list[list[int]] = []
+    init_mask = np.ones(total, dtype=bool)
     for v in vars_:
         if v.initial_values is not None:
-            vals = [x for x in v.initial_values if x in set(v.domain)]
+            init_mask &= np.isin(env[v.name], v.initial_values)
         elif v.initial is not None:
-            vals = [x for x in v.domain if _holds(v.initial, {v.name: x}, path, v.line)]
-        else:
-            vals = list(v.domain)
-        if not vals:
-            raise _fail(path, v.line, f"variable {v.name!r} has no initial value in its range")
-        inits.append(vals)
-    start = [tuple(t) for t in itertools.product(*inits)]
-    if len(start) > MAX_EFA_STATES:
-        raise _fail(path, vars_[0].line, f"variables {name}: more than {MAX_EFA_STATES:,} "
-                                         f"initial valuations")
-    domains = [set(v.domain) for v in vars_]
-    index = {val: i for i, val in enumerate(start)}
-    order = list(start)
-    src: list[int] = []
-    ev_ids: list[int] = []
-    dst: list[int] = []
-    i = 0
-    while i < len(order):
-        val = order[i]
-        env = dict(zip(group, val, strict=True))
-        for k, (_, _, conj, ups) in enumerate(touching):
-            if not all(_holds(g, env, path, g.line) for g in conj):
-                continue
-            new = list(val)
-            ok = True
-            for j, var in enumerate(group):
-                if var in ups:
-                    x = _value(ups[var], env, path)
-                    if x not in domains[j]:
-                        ok = False  # out of range: not possible
-                        break
-                    new[j] = x
-            if not ok:
-                continue
-            t = tuple(new)
-            if t not in index:
-                if len(order) >= MAX_EFA_STATES:
-                    raise _fail(path, vars_[0].line, f"variables {name}: more than "
-                                                     f"{MAX_EFA_STATES:,} valuations")
-                index[t] = len(order)
-                order.append(t)
-            src.append(i)
-            ev_ids.append(k)
-            dst.append(index[t])
-        i += 1
-    names = [",".join(f"{var}={x}" for var, x in zip(group, val, strict=True)) for val in order]
-    marked = np.array([all(_holds(p, dict(zip(group, val, strict=True)), path, p.line)
-                           for v in vars_ for p in v.marked) for val in order], dtype=bool)
-    evs = [_variant_event(model, ev, vname) for ev, vname, _, _ in touching]
-    init_idx = np.array([index[s] for s in start], dtype=np.int64)
-    return Automaton.from_arrays(names, evs, src, ev_ids, dst, init_idx, marked, name=name,
+            val, ok = v.initial.veval(env, total)
+            init_mask &= ok & (val != 0)
+    if not init_mask.any():
+        raise _fail(path, vars_[0].line, f"variables {name}: no initial valuation in range")
+    # Transitions, every valuation at once.
+    srcs, evs, dsts = [], [], []
+    for k, (_, _, conj, ups) in enumerate(touching):
+        ok = np.ones(total, dtype=bool)
+        for g in conj:
+            val, defined = g.veval(env, total)
+            ok &= defined & (val != 0)
+        target = codes.copy()
+        for j, var in enumerate(group):
+            if var in ups:
+                val, defined = ups[var].veval(env, total)
+                d = val - lows[j]
+                ok &= defined & (d >= 0) & (d < sizes[j])  # out of range: not possible
+                target += (np.clip(d, 0, sizes[j] - 1) - digits[j]) * radix[j]
+        srcs.append(codes[ok])
+        evs.append(np.full(int(ok.sum()), k, dtype=np.int64))
+        dsts.append(target[ok])
+    src = np.concatenate(srcs) if srcs else np.empty(0, dtype=np.int64)
+    evk = np.concatenate(evs) if evs else np.empty(0, dtype=np.int64)
+    dst = np.concatenate(dsts) if dsts else np.empty(0, dtype=np.int64)
+    # The reachable valuations, in breadth-first order from the initial ones.
+    starts = np.flatnonzero(init_mask)
+    order = _bfs_order(src, dst, total, starts)
+    pos = np.full(total, -1, dtype=np.int64)
+    pos[order] = np.arange(order.size)
+    keep = pos[src] >= 0
+    marked = np.ones(order.size, dtype=bool)
+    for v in vars_:
+        for pred in v.marked:
+            val, defined = pred.veval({var: env[var][order] for var in group}, order.size)
+            marked &= defined & (val != 0)
+    vals = [env[var][order].tolist() for var in group]
+    names = [",".join(f"{var}={x}" for var, x in zip(group, row, strict=True))
+             for row in zip(*vals, strict=True)]
+    events = [_variant_event(model, e, vname) for e, vname, _, _ in touching]
+    return Automaton.from_arrays(names, events, pos[src[keep]], evk[keep], pos[dst[keep]],
+                                 pos[starts], marked, name=name,
                                  meta={"kind": "PLANT", "variables": tuple(group)},
-                                 deterministic=len(start) <= 1)
+                                 deterministic=starts.size <= 1)
+
+
+def _bfs_order(src: npt.NDArray[np.int64], dst: npt.NDArray[np.int64], n: int,
+               starts: npt.NDArray[np.int64]) -> npt.NDArray[np.int64]:
+    """Nodes reachable from ``starts``, in breadth-first order (scipy, in C)."""
+    import scipy.sparse as sp
+    from scipy.sparse import csgraph
+
+    rows = np.concatenate([src, np.full(starts.size, n)])
+    cols = np.concatenate([dst, starts])
+    g = sp.csr_matrix((np.ones(rows.size, dtype=np.int8), (rows, cols)), shape=(n + 1, n + 1))
+    order = csgraph.breadth_first_order(g, n, directed=True, return_predecessors=False)
+    out: npt.NDArray[np.int64] = order[1:].astype(np.int64)
+    return out
 
 
 def _value(e: Expr, env: Mapping[str, int], path: str) -> int:

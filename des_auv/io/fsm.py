@@ -80,6 +80,9 @@ def parse_fsm(text: str, path: str = "<fsm>") -> Automaton:
             marked.append(name)
         pos += 1
         for _ in range(int(count)):
+            if pos >= len(body):
+                raise fail(line, f"state {name!r} announces {count} transitions; the file "
+                                 f"ends first")
             tl, t = body[pos]
             tp = t.split()
             if len(tp) != 4:

@@ -32,10 +32,11 @@ The XML flavour (``System.XWrite``, read when the file starts with ``<?xml`` or 
 ``<State id=… name=…>`` with ``<Initial/>``, ``<Marked/>``; ``<TransitionRelation>`` of
 ``<Transition x1=… event=… x2=…/>`` (ids, or names).
 
+Names must be libFAUDES symbols (``SymbolTable::ValidSymbol``: non-empty printable
+ASCII without white space, ``"`` or ``#``): a file naming a state or event otherwise is
+refused on reading, as libFAUDES refuses it, and such a name is refused on writing.
 Writing quotes every name that is not a plain identifier — and the words libFAUDES reads
-as numbers (``true``, ``inf`` …) — escapes ``& " < >`` as entities, and refuses names it
-cannot represent (control characters; ``#`` in a state name, which libFAUDES reads as an
-index suffix).
+as numbers (``true``, ``inf`` …) — and escapes ``& < >`` as entities.
 
 Large files take a vectorised path: ``<States>`` and ``<TransRel>`` sections of plain
 tokens are split with numpy and resolved through an open-addressing hash table of the
@@ -49,11 +50,13 @@ import re
 from collections.abc import Iterator
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from ..automaton import Automaton, Event
 from ..errors import DesError, SpecError, ValidationError
+from ..limits import MAX_DECLARED_STATES
 from .format import Carry, Format
 from .gen_tokens import BEGIN, END, INTEGER, STRING, Tok, TokenReader
 
@@ -89,6 +92,36 @@ class _Generator:
 
 
 # --------------------------------------------------------------------------- reading
+_NOT_SYMBOL = re.compile(r'[^!$-~]')  # printable ASCII but '"' and '#'
+
+
+def symbol_problem(name: str) -> str | None:
+    """Why libFAUDES's symbol tables refuse ``name`` (``SymbolTable::ValidSymbol``:
+    non-empty, printable ASCII, no white space, no '"', no '#'), or None."""
+    if not name:
+        return "it is empty"
+    m = _NOT_SYMBOL.search(name)
+    if m is None:
+        return None
+    ch = m.group()
+    if ch.isspace():
+        return "it holds white space"
+    if ch in "\"#":
+        return f"it holds {ch!r}"
+    if ord(ch) < 0x20 or ord(ch) == 0x7F:
+        return "it holds a control character"
+    return f"it holds the non-ASCII character {ch!r}"
+
+
+def _symbol(tr: TokenReader, pos: int, name: str, kind: str) -> str:
+    """``name`` if libFAUDES accepts it as a state or event name, else the error it
+    raises on reading, with the line.  An empty state name is an anonymous state."""
+    if _NOT_SYMBOL.search(name) is None and (name or kind == "state"):
+        return name
+    raise tr.fail(pos, f"{kind} name {name!r} is not a libFAUDES symbol: "
+                       f"{symbol_problem(name)}")
+
+
 def _attr_flags(tr: TokenReader, default: int) -> int:
     """AttributeCFlags::DoRead: an option, a hex integer, or XML flag tags."""
     t = tr.peek()
@@ -149,12 +182,15 @@ def _read_alphabet(tr: TokenReader, g: _Generator) -> None:
     if not label:
         return
     tr.read_begin(label)
+    if _fast_alphabet(tr, g, label):
+        return
     while not tr.eos(label):
         t = tr.peek()
         if not t.bits:
             raise tr.fail(t.pos, f"<{label}> is never closed")
         if t.is_string:
             tr.get()
+            _symbol(tr, t.pos, t.value, "event")
             flags = _attr_flags(tr, DEFAULT_FLAGS)
             _skip_attributes(tr)
             g.events.pop(t.value, None)
@@ -162,7 +198,7 @@ def _read_alphabet(tr: TokenReader, g: _Generator) -> None:
             continue
         if t.is_begin("Event"):
             tr.get()
-            name = t.attrs.get("name", "")
+            name = _symbol(tr, t.pos, t.attrs.get("name", ""), "event")
             flags = _attr_flags(tr, DEFAULT_FLAGS)
             tr.read_end("Event")
             g.events.pop(name, None)
@@ -189,6 +225,8 @@ def _read_states(tr: TokenReader, g: _Generator) -> None:
         if t.is_integer:
             tr.get()
             idx = int(t.number or 0)
+            if not 0 < idx < 1 << 31:
+                raise tr.fail(t.pos, f"state index {t.value} is out of range (1 … 2^31-1)")
             if idx in g.state_name:
                 raise tr.fail(t.pos, f"state index {idx} appears twice in <{label}>")
             _skip_attributes(tr)
@@ -209,6 +247,10 @@ def _read_states(tr: TokenReader, g: _Generator) -> None:
                         raise tr.fail(t.pos, f"state {name!r}: the part after '#' must be "
                                              f"an index")
                     idx, name = int(suffix), name[:pos]
+                    if not 0 < idx < 1 << 31:
+                        raise tr.fail(t.pos, f"state {t.value!r}: index {suffix} is out of "
+                                             f"range (1 … 2^31-1)")
+            _symbol(tr, t.pos, name, "state")
             if name in g.by_name or idx in g.state_name:
                 raise tr.fail(t.pos, f"state {name!r} (index {idx}) appears twice in "
                                      f"<{label}>")
@@ -221,6 +263,7 @@ def _read_states(tr: TokenReader, g: _Generator) -> None:
             a, b = tr.get(), tr.get()
             if not (a.is_integer and b.is_integer):
                 raise tr.fail(a.pos, "<Consecutive> needs two state indices")
+            _check_range(tr, a, int(a.number or 0), int(b.number or 0))
             for idx in range(int(a.number or 0), int(b.number or 0) + 1):
                 if idx in g.state_name:
                     raise tr.fail(a.pos, f"state index {idx} appears twice in <{label}>")
@@ -234,12 +277,20 @@ def _read_states(tr: TokenReader, g: _Generator) -> None:
         raise tr.fail(t.pos, f"<{label}> mixes names with and without '#index'")
 
 
+def _check_range(tr: TokenReader, t: Tok, a: int, b: int) -> None:
+    if b - a + 1 > MAX_DECLARED_STATES or b >= 1 << 31:
+        raise tr.fail(t.pos, f"<Consecutive> {a} {b}: more than the limit of "
+                             f"{MAX_DECLARED_STATES:,} states, or an index beyond 2^31")
+
+
 def _state_ref(tr: TokenReader, g: _Generator, t: Tok, adding: list[bool]) -> int:
     """A state in <TransRel>: an index or a name; new ones are added while the generator
     declared no states (libFAUDES 2.24e's relaxed reading)."""
     isx, isn = adding
     if t.is_integer:
         idx = int(t.number or 0)
+        if not 0 < idx < 1 << 31:
+            raise tr.fail(t.pos, f"state index {t.value} is out of range (1 … 2^31-1)")
         if idx not in g.state_name and isx:
             g.ins_state(idx, None)
             adding[1] = False
@@ -249,7 +300,7 @@ def _state_ref(tr: TokenReader, g: _Generator, t: Tok, adding: list[bool]) -> in
     if t.is_string:
         idx = g.by_name.get(t.value, 0)
         if not idx and isn:
-            idx = g.ins_state(None, t.value)
+            idx = g.ins_state(None, _symbol(tr, t.pos, t.value, "state"))
             adding[0] = False
         if not idx:
             raise tr.fail(t.pos, f"transition uses unknown state {t.value!r}")
@@ -278,7 +329,7 @@ def _read_transrel(tr: TokenReader, g: _Generator, label: str) -> None:
         if evt.value not in g.events:
             if not new_events:
                 raise tr.fail(evt.pos, f"transition uses unknown event {evt.value!r}")
-            g.events[evt.value] = DEFAULT_FLAGS
+            g.events[_symbol(tr, evt.pos, evt.value, "event")] = DEFAULT_FLAGS
         x2t = tr.get()
         if not (x2t.is_integer or x2t.is_string) or x2t.bits & (BEGIN | END):
             raise tr.fail(x2t.pos, f"malformed transition: expected a state, found "
@@ -365,6 +416,7 @@ def _read_xml(tr: TokenReader, g: _Generator) -> None:
             a, b = t.attr_int("from"), t.attr_int("to")
             if not a or b is None or b < a:
                 raise tr.fail(t.pos, "invalid range of consecutive states")
+            _check_range(tr, t, a, b)
             for idx in range(a, b + 1):
                 if idx in g.state_name:
                     raise tr.fail(t.pos, f"state index {idx} appears twice")
@@ -376,6 +428,8 @@ def _read_xml(tr: TokenReader, g: _Generator) -> None:
                 tr.read_end(t.value)
             continue
         name = t.attrs.get("name") or None
+        if name is not None:
+            _symbol(tr, t.pos, name, "state")
         idx = t.attr_int("id") or (g.by_name.get(name, 0) if name else 0)
         if not idx:
             raise tr.fail(t.pos, f"cannot tell the index of the state {t.attrs}")
@@ -463,10 +517,31 @@ def _names(g: _Generator) -> tuple[list[int], list[str]]:
     return order, out
 
 
+class _SparsePositions:
+    """index -> position for sparse indices (a dense table would be as large as the
+    largest index, up to 2^31)."""
+
+    def __init__(self, order: list[int]) -> None:
+        self.order = np.asarray(order, dtype=np.int64)
+
+    def __getitem__(self, idx: Any) -> Any:
+        return np.searchsorted(self.order, idx)
+
+
+def _positions(order: list[int]) -> np.ndarray | _SparsePositions:
+    """A table from libFAUDES index to position in the sorted ``order`` (indices that
+    occur in transitions are all declared by now)."""
+    top = max(order, default=0)
+    if top > 4 * len(order) + 1024:
+        return _SparsePositions(order)
+    pos = np.full(top + 1, -1, dtype=np.int64)
+    pos[order] = np.arange(len(order))
+    return pos
+
+
 def _automaton(g: _Generator, path: str) -> Automaton:
     order, names = _names(g)
-    pos = np.full(max(order, default=0) + 1, -1, dtype=np.int64)
-    pos[order] = np.arange(len(order))
+    pos = _positions(order)
     events = [Event(nm, controllable=bool(f & CONTROLLABLE), observable=bool(f & OBSERVABLE))
               for nm, f in g.events.items()]
     eidx = {e.name: i for i, e in enumerate(events)}
@@ -529,6 +604,7 @@ def read_gen_bytes(data: bytes, path: str) -> Automaton:
 
 # --------------------------------------------------------------------------- fast path
 _PLAIN_BAD = re.compile(r"[\"'%<>+&=#]")
+_NOT_PLAIN_TEXT = re.compile(r"[^!-~ \t\r\n]")  # printable ASCII and the usual blanks
 _FAST_MIN = 20_000  # characters: smaller sections are read token by token
 _RESERVED = {"true", "True", "false", "False", "inf"}
 
@@ -544,9 +620,51 @@ def _plain_section(tr: TokenReader, label: str) -> tuple[str, int] | None:
     if end < 0 or end - start < _FAST_MIN:
         return None
     body = text[start:end]
-    if _PLAIN_BAD.search(body):
+    if _PLAIN_BAD.search(body) or _NOT_PLAIN_TEXT.search(body):
         return None
     return body, start
+
+
+_ALPHA_BAD = re.compile(r"[\"'%<>&=#]")
+_ALPHA_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_.\-]*")
+_ALPHA_OPTION = re.compile(r"\+[A-Za-z]*\+")
+
+
+def _fast_alphabet(tr: TokenReader, g: _Generator, label: str) -> bool:
+    """A large <Alphabet> of plain names, each maybe followed by one option ``+CO+``:
+    split at once (a million events in well under a second)."""
+    if tr._peek is not None or tr._pending_end is not None:
+        return False
+    text, start = tr.lex.text, tr.lex.pos
+    end = text.find(f"</{label}>", start)
+    if end < 0 or end - start < _FAST_MIN:
+        return False
+    body = text[start:end]
+    if _ALPHA_BAD.search(body) or _NOT_PLAIN_TEXT.search(body):
+        return False
+    toks = body.split()
+    events: dict[str, int] = {}
+    last: str | None = None
+    for tok in toks:
+        if tok[0] == "+":
+            if last is None or not _ALPHA_OPTION.fullmatch(tok):
+                return False
+            flags = DEFAULT_FLAGS
+            for ch, bit, on in (("C", CONTROLLABLE, True), ("c", CONTROLLABLE, False),
+                                ("O", OBSERVABLE, True), ("o", OBSERVABLE, False)):
+                if ch in tok:
+                    flags = flags | bit if on else flags & ~bit
+            events[last] = flags
+            last = None
+            continue
+        if tok in _RESERVED or not _ALPHA_NAME.fullmatch(tok):
+            return False
+        events.pop(tok, None)
+        events[tok] = DEFAULT_FLAGS
+        last = tok
+    g.events.update(events)
+    _leave(tr, label, start, body)
+    return True
 
 
 def _leave(tr: TokenReader, label: str, start: int, body: str) -> None:
@@ -856,16 +974,13 @@ def _tokens(buf: bytes) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 
 # --------------------------------------------------------------------------- writing
 _PLAIN_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_.\-]*")
-_CONTROL = re.compile(r"[\x00-\x1f\x7f]")
 
 
 def gen_name_problem(name: str, kind: str) -> str | None:
     """Why libFAUDES could not read ``name`` back as written (None: it can)."""
-    if _CONTROL.search(name):
-        return "it holds a control character, which libFAUDES reads as a blank"
-    if kind == "state" and "#" in name:
-        return "libFAUDES reads '#' in a state name as an index suffix"
-    return None
+    why = symbol_problem(name)
+    return None if why is None else (f"{why} (a libFAUDES symbol is printable ASCII without "
+                                     f"white space, '\"' or '#')")
 
 
 def _quote(name: str) -> str:
@@ -882,15 +997,15 @@ def generate_gen(aut: Automaton) -> str:
     have no place in .gen and are not written.
 
     >>> from des_auv import Automaton, Event
-    >>> print(generate_gen(Automaton(["0.0", "a b"], [Event("go", controllable=True)],
-    ...                              [("0.0", "go", "a b")], "0.0", ["a b"], name="m")))
+    >>> print(generate_gen(Automaton(["0.0", "a<b"], [Event("go", controllable=True)],
+    ...                              [("0.0", "go", "a<b")], "0.0", ["a<b"], name="m")))
     ... # doctest: +NORMALIZE_WHITESPACE
     <Generator name="m" ftype="System">
     <Alphabet> go +C+ </Alphabet>
-    <States> "0.0" "a b" </States>
-    <TransRel> "0.0" go "a b" </TransRel>
+    <States> "0.0" "a&lt;b" </States>
+    <TransRel> "0.0" go "a&lt;b" </TransRel>
     <InitStates> "0.0" </InitStates>
-    <MarkedStates> "a b" </MarkedStates>
+    <MarkedStates> "a&lt;b" </MarkedStates>
     </Generator>
     """
     for kind, names in (("state", aut.states), ("event", aut.events)):

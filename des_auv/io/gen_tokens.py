@@ -60,7 +60,8 @@ def interpret_number(s: str) -> tuple[int, int | None]:
         if c == "." and comma < 0 and base == 10:
             comma = 0
             continue
-        if base == 10 and not c.isdigit() or base == 16 and c not in "0123456789abcdefABCDEF":
+        if base == 10 and c not in "0123456789" or base == 16 and c not in \
+                "0123456789abcdefABCDEF":
             return 0, None
         iv = base * iv + int(c, 16)
         if comma >= 0:

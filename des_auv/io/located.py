@@ -24,6 +24,7 @@ value's line; a loader writes one function per section of its format out of them
 from __future__ import annotations
 
 import codecs
+import contextlib
 import math
 import re
 from collections.abc import Sequence
@@ -40,6 +41,7 @@ from ..limits import (
     MAX_YAML_BYTES,
     MAX_YAML_NODES,
 )
+from .bulk import BULK_MIN_CHARS, bulk_json, bulk_yaml
 
 __all__ = ["LocatedMap", "LocatedList", "read_bytes", "read_text", "decode",
            "load_located", "line_of", "Checker", "type_name"]
@@ -48,15 +50,18 @@ __all__ = ["LocatedMap", "LocatedList", "read_bytes", "read_text", "decode",
 class LocatedMap(dict):  # type: ignore[type-arg]
     """A YAML mapping that remembers its own line and the line of each value."""
 
+    __slots__ = ("line", "lines")
     line: int
     lines: dict[str, int]
 
 
 class LocatedList(list):  # type: ignore[type-arg]
-    """A YAML sequence that remembers its own line and the line of each item."""
+    """A YAML sequence that remembers its own line and the line of each item (a list,
+    or a :class:`~des_auv.io.bulk.LineRange`)."""
 
+    __slots__ = ("line", "lines")
     line: int
-    lines: list[int]
+    lines: Sequence[int]
 
 
 # --------------------------------------------------------------------------- files
@@ -71,7 +76,16 @@ def read_bytes(path: str | Path, limit: int = MAX_FILE_BYTES) -> bytes:
             raise SpecError(str(path), None, f"is {size:,} bytes, more than the limit of "
                                              f"{limit:,}")
         with p.open("rb") as f:
-            data = f.read(limit + 1)
+            # read(n) would allocate n bytes at once: read what the file holds, in pieces
+            # for a pipe or a file that grows.
+            parts, total = [], 0
+            while total <= limit:
+                chunk = f.read(max(size + 1 - total, 1 << 20))
+                if not chunk:
+                    break
+                parts.append(chunk)
+                total += len(chunk)
+            data = b"".join(parts)
     except OSError as exc:
         raise SpecError(str(path), None, f"cannot read: {exc.strerror or exc}") from None
     if len(data) > limit:  # a pipe or a file that grew
@@ -231,20 +245,29 @@ def _children(node: yaml.Node) -> list[yaml.Node]:
     return []
 
 
-def load_located(text: str, path: str, what: str = "",
-                 allowed: Sequence[str] = (), required: Sequence[str] = ()) -> Any:
-    """YAML (or JSON) whose mappings and lists remember their lines.
+_PRECOUNT_CHARS = 4 << 20  # above this, nodes are counted before the graph is built
 
-    Errors are :class:`SpecError` with the file and line.  With ``what`` the document
-    must be a mapping (named so in the message) whose keys are ``allowed`` (when given)
-    and include ``required``.
-    """
-    if len(text) > MAX_YAML_BYTES:
-        raise SpecError(path, None, f"{len(text):,} characters is more than the limit of "
-                                    f"{MAX_YAML_BYTES:,} for a YAML or JSON document")
-    if "\x00" in text:
-        raise SpecError(path, text.count("\n", 0, text.index("\x00")) + 1,
-                        "a NUL character: not a text document")
+
+def _count_nodes(text: str, path: str) -> None:
+    """Refuse a document of more than MAX_YAML_NODES nodes from its event stream, before
+    libyaml builds the node graph (a few hundred bytes a node)."""
+    n = 0
+    for ev in yaml.parse(text, Loader=_Base):
+        if isinstance(ev, (yaml.ScalarEvent, yaml.SequenceStartEvent, yaml.MappingStartEvent,
+                           yaml.AliasEvent)):
+            n += 1
+            if n > MAX_YAML_NODES:
+                line = ev.start_mark.line + 1 if ev.start_mark is not None else None
+                raise SpecError(path, line,
+                                f"the document has more than {MAX_YAML_NODES:,} nodes (write "
+                                f"long lists one item a line, which is read in bulk)")
+
+
+def _load_node_by_node(text: str, path: str) -> Any:
+    """The document through libyaml's node graph: checked, then constructed."""
+    if len(text) > _PRECOUNT_CHARS:
+        with contextlib.suppress(yaml.YAMLError):  # the loader below says where
+            _count_nodes(text, path)
     loader = _Loader(text)
     try:
         node = loader.get_single_node()
@@ -267,6 +290,31 @@ def load_located(text: str, path: str, what: str = "",
                         ) from None
     finally:
         loader.dispose()
+    return doc
+
+
+def load_located(text: str, path: str, what: str = "",
+                 allowed: Sequence[str] = (), required: Sequence[str] = ()) -> Any:
+    """YAML (or JSON) whose mappings and lists remember their lines.
+
+    Errors are :class:`SpecError` with the file and line.  With ``what`` the document
+    must be a mapping (named so in the message) whose keys are ``allowed`` (when given)
+    and include ``required``.
+    """
+    if len(text) > MAX_YAML_BYTES:
+        raise SpecError(path, None, f"{len(text):,} characters is more than the limit of "
+                                    f"{MAX_YAML_BYTES:,} for a YAML or JSON document")
+    if "\x00" in text:
+        raise SpecError(path, text.count("\n", 0, text.index("\x00")) + 1,
+                        "a NUL character: not a text document")
+    if len(text) >= BULK_MIN_CHARS:
+        def slow(t: str) -> Any:
+            return _load_node_by_node(t, path)
+
+        bulk = bulk_json if text.lstrip()[:1] == "{" else bulk_yaml
+        doc = bulk(text, slow, (LocatedMap, LocatedList))
+    else:
+        doc = _load_node_by_node(text, path)
     if what:
         ck = Checker(path)
         if not isinstance(doc, LocatedMap):
@@ -315,6 +363,14 @@ class Checker:
         line = where if isinstance(where, int) or where is None else line_of(where, key)
         return SpecError(self.path, line, msg)
 
+    def get(self, parent: Any, key: str | int, what: str) -> Any:
+        """``parent[key]``, or a SpecError saying it is missing."""
+        try:
+            return parent[key]
+        except (KeyError, IndexError, TypeError):
+            raise self.fail(parent if not isinstance(parent, (int, type(None))) else None,
+                            f"{what} is missing") from None
+
     def keys(self, m: LocatedMap, allowed: Sequence[str] = (), required: Sequence[str] = (),
              where: str = "") -> None:
         if allowed:
@@ -329,7 +385,7 @@ class Checker:
 
     def mapping(self, parent: Any, key: str | int, what: str,
                 allowed: Sequence[str] = (), required: Sequence[str] = ()) -> LocatedMap:
-        v = parent[key]
+        v = self.get(parent, key, what)
         if not isinstance(v, LocatedMap):
             raise self.fail(parent, f"{what} must be a mapping, not {type_name(v)}", key)
         self.keys(v, allowed, required, what)
@@ -337,7 +393,7 @@ class Checker:
 
     def sequence(self, parent: Any, key: str | int, what: str, *, allow_null: bool = True,
                  max_items: int | None = None) -> LocatedList:
-        v = parent[key]
+        v = self.get(parent, key, what)
         if v is None and allow_null:
             v = LocatedList()
             v.line, v.lines = line_of(parent, key) or 1, []
@@ -350,7 +406,7 @@ class Checker:
 
     def string(self, parent: Any, key: str | int, what: str, *,
                allow_numbers: bool = True) -> str:
-        v = parent[key]
+        v = self.get(parent, key, what)
         ok = isinstance(v, str) or (allow_numbers and isinstance(v, int)
                                     and not isinstance(v, bool))
         if not ok:
@@ -358,7 +414,7 @@ class Checker:
         return str(v)
 
     def boolean(self, parent: Any, key: str | int, what: str) -> bool:
-        v = parent[key]
+        v = self.get(parent, key, what)
         if not isinstance(v, bool):
             raise self.fail(parent, f"{what} must be true or false, not {v!r}", key)
         return v
@@ -366,7 +422,7 @@ class Checker:
     def number(self, parent: Any, key: str | int, what: str, *, integer: bool = False,
                lo: float | None = None, hi: float | None = None, lo_open: bool = False,
                finite: bool = True) -> float:
-        v = parent[key]
+        v = self.get(parent, key, what)
         if isinstance(v, bool) or not isinstance(v, (int, float)) or (
                 integer and not isinstance(v, int)):
             kind = "a whole number" if integer else "a number"
@@ -387,11 +443,13 @@ class Checker:
 
     def names(self, parent: Any, key: str | int, what: str) -> list[str]:
         seq = self.sequence(parent, key, what)
+        if all(type(x) is str for x in seq):
+            return list(seq)
         return [self.string(seq, i, f"{what} item") for i in range(len(seq))]
 
     def numbers(self, parent: Any, key: str | int, what: str, n: int | None = None
                 ) -> list[float]:
-        v = parent[key]
+        v = self.get(parent, key, what)
         if not isinstance(v, list) or (n is not None and len(v) != n):
             count = f"{n} numbers" if n is not None else "numbers"
             raise self.fail(parent, f"{what} must be a list of {count}", key)

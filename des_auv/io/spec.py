@@ -14,6 +14,7 @@ so that every error names its file and line::
       - [idle, a, busy]
       - [busy, b, idle]
     initial: idle                        # null: no initial state (an empty language)
+    # deterministic: false               # admits nondeterminism (and several initial)
     marked: [idle]
     progress: {events: [], states: []}   # optional: what counts as progress
 
@@ -23,11 +24,13 @@ so their errors carry line numbers too.
 
 from __future__ import annotations
 
+import itertools
 import json
+import re
 from pathlib import Path
 from typing import Any
 
-import yaml
+import numpy as np
 
 from ..automaton import Automaton, Event, Progress, State
 from ..errors import SpecError, ValidationError
@@ -38,16 +41,19 @@ from .located import Checker, LocatedList, LocatedMap, line_of, load_located, pl
 __all__ = ["parse_spec", "generate_spec", "spec_dict", "FORMAT", "JSON_FORMAT"]
 
 TOP_KEYS = ("name", "description", "states", "events", "transitions", "initial", "marked",
-            "progress", "meta")
+            "progress", "meta", "deterministic")
 STATE_KEYS = ("id", "label")
 EVENT_KEYS = ("id", "label", "controllable", "observable", "reason")
 PROGRESS_KEYS = ("events", "states", "reason")
+_PLAIN_EVENT_KEYS = frozenset({"id", "controllable", "observable"})
 
 
 # ------------------------------------------------------------------ one rule per section
-def _states(ck: Checker, doc: LocatedMap) -> tuple[list[State], LocatedList]:
+def _states(ck: Checker, doc: LocatedMap) -> tuple[list[str | State], LocatedList]:
     seq = ck.sequence(doc, "states", "states", max_items=MAX_STATES)
-    out: list[State] = []
+    if all(type(x) is str for x in seq):  # the common case: plain names, in one pass
+        return list(seq), seq
+    out: list[str | State] = []
     for i, item in enumerate(seq):
         if isinstance(item, LocatedMap):
             ck.keys(item, STATE_KEYS, (), f"state {i + 1}")
@@ -62,6 +68,9 @@ def _states(ck: Checker, doc: LocatedMap) -> tuple[list[State], LocatedList]:
 
 def _events(ck: Checker, doc: LocatedMap) -> tuple[list[Event], LocatedList]:
     seq = ck.sequence(doc, "events", "events", max_items=MAX_EVENTS)
+    plain_events = _plain_events(seq)
+    if plain_events is not None:
+        return plain_events, seq
     out: list[Event] = []
     for i, item in enumerate(seq):
         if not isinstance(item, LocatedMap):
@@ -82,9 +91,27 @@ def _events(ck: Checker, doc: LocatedMap) -> tuple[list[Event], LocatedList]:
     return out, seq
 
 
+def _plain_events(seq: LocatedList) -> list[Event] | None:
+    """Events given as names and flags only (as des-auv writes them), checked a column
+    at a time; None when some item needs the item-by-item rules."""
+    if not set(map(type, seq)) <= {LocatedMap} or \
+            not _PLAIN_EVENT_KEYS.issuperset(itertools.chain.from_iterable(seq)):
+        return None
+    ids = [x.get("id") for x in seq]
+    ctrl = [x.get("controllable", False) for x in seq]
+    obs = [x.get("observable", True) for x in seq]
+    if not (set(map(type, ids)) <= {str} and set(map(type, ctrl)) <= {bool}
+            and set(map(type, obs)) <= {bool}):
+        return None
+    return list(map(Event, ids, ctrl, obs))
+
+
 def _transitions(ck: Checker, doc: LocatedMap) -> tuple[list[tuple[str, str, str]],
                                                        LocatedList]:
     seq = ck.sequence(doc, "transitions", "transitions", max_items=MAX_TRANSITIONS)
+    if set(map(type, seq)) <= {LocatedList} and set(map(len, seq)) <= {3} and \
+            set(map(type, itertools.chain.from_iterable(seq))) <= {str}:
+        return seq, seq  # the common case: three names each, checked a column at a time
     out: list[tuple[str, str, str]] = []
     for i, item in enumerate(seq):
         if not isinstance(item, list) or len(item) != 3:
@@ -96,7 +123,7 @@ def _transitions(ck: Checker, doc: LocatedMap) -> tuple[list[tuple[str, str, str
     return out, seq
 
 
-def _initial(ck: Checker, doc: LocatedMap) -> str | None:
+def _initial(ck: Checker, doc: LocatedMap, deterministic: bool) -> str | list[str] | None:
     if "initial" not in doc:
         raise ck.fail(doc.line, "no initial state (give exactly one with 'initial:', or "
                                 "'initial: null' for none)")
@@ -105,10 +132,11 @@ def _initial(ck: Checker, doc: LocatedMap) -> str | None:
         return None
     if isinstance(v, list):
         inits = ck.names(doc, "initial", "initial")
-        if len(inits) > 1:
+        if len(inits) > 1 and deterministic:
             raise ck.fail(doc, f"{len(inits)} initial states {inits} (exactly one is "
-                               f"allowed)", "initial")
-        return inits[0] if inits else None
+                               f"allowed; declare 'deterministic: false' for several)",
+                          "initial")
+        return inits if len(inits) > 1 else inits[0] if inits else None
     return ck.string(doc, "initial", "initial")
 
 
@@ -163,7 +191,9 @@ def parse_spec(text: str, path: str = "<spec>") -> Automaton:
     states, sseq = _states(ck, doc)
     events, eseq = _events(ck, doc)
     triples, tseq = _transitions(ck, doc)
-    initial = _initial(ck, doc)
+    deterministic = ck.boolean(doc, "deterministic", "deterministic") \
+        if "deterministic" in doc else True
+    initial = _initial(ck, doc, deterministic)
     if "marked" in doc:
         marked, mseq = ck.names(doc, "marked", "marked"), doc["marked"]
     else:
@@ -171,7 +201,7 @@ def parse_spec(text: str, path: str = "<spec>") -> Automaton:
     progress = _progress(ck, doc, meta)
     try:
         return Automaton(states, events, triples, initial, marked, name=name,
-                         progress=progress, meta=meta)
+                         progress=progress, meta=meta, deterministic=deterministic)
     except ValidationError as exc:
         i = exc.index or 0
         where: dict[str, Any] = {"state": (sseq, i), "event": (eseq, i),
@@ -205,8 +235,12 @@ def spec_dict(aut: Automaton) -> dict[str, Any]:
         events.append(d)
     out["events"] = events
     out["transitions"] = [list(t) for t in aut.transitions]
-    out["initial"] = aut.initial
-    out["marked"] = [s for s in aut.states if s in aut.marked]
+    inits = aut.initial_names
+    out["initial"] = None if not inits else inits[0] if len(inits) == 1 else inits
+    if not aut.deterministic:
+        out["deterministic"] = False
+    states_ = aut.states
+    out["marked"] = [states_[i] for i in np.flatnonzero(aut.marked_mask).tolist()]
     if aut.progress is not None:
         p: dict[str, Any] = {"events": sorted(aut.progress.events),
                              "states": sorted(aut.progress.states)}
@@ -218,32 +252,99 @@ def spec_dict(aut: Automaton) -> dict[str, Any]:
     return out
 
 
-class _Dumper(yaml.SafeDumper):
-    pass
+_PLAIN = re.compile(r"[A-Za-z_][A-Za-z0-9_.\-]*")
+_RESERVED = frozenset([
+    "y", "Y", "yes", "Yes", "YES", "n", "N", "no", "No", "NO", "true", "True", "TRUE",
+    "false", "False", "FALSE", "on", "On", "ON", "off", "Off", "OFF", "null", "Null", "NULL"])
 
 
-def _repr_list(dumper: yaml.SafeDumper, data: list[Any]) -> yaml.Node:
-    flow = all(not isinstance(x, (dict, list)) for x in data) and len(data) <= 12
-    return dumper.represent_sequence("tag:yaml.org,2002:seq", data, flow_style=flow)
+def yaml_scalar(v: Any) -> str:
+    """A YAML scalar that reads back as exactly ``v``: plain where that is safe, else
+    double-quoted with escapes (control characters, line separators, the BOM)."""
+    if v is None:
+        return "null"
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float)):
+        return json.dumps(v)
+    text = str(v)
+    if _PLAIN.fullmatch(text) and text not in _RESERVED:
+        return text
+    out = ['"']
+    for ch in text:
+        o = ord(ch)
+        if ch in '"\\':
+            out.append("\\" + ch)
+        elif o < 0x20 or 0x7F <= o <= 0x9F or o in (0x2028, 0x2029, 0xFEFF) or \
+                0xD800 <= o <= 0xDFFF:
+            out.append(f"\\u{o:04x}")
+        else:
+            out.append(ch)
+    out.append('"')
+    return "".join(out)
 
 
-def _repr_dict(dumper: yaml.SafeDumper, data: dict[str, Any]) -> yaml.Node:
-    flow = all(not isinstance(x, (dict, list)) for x in data.values()) and len(data) <= 6
-    return dumper.represent_mapping("tag:yaml.org,2002:map", data.items(), flow_style=flow)
+def _flow(items: Any) -> str:
+    if isinstance(items, dict):
+        return "{" + ", ".join(f"{yaml_scalar(k)}: {_flow(v)}" for k, v in items.items()) + "}"
+    if isinstance(items, (list, tuple)):
+        return "[" + ", ".join(_flow(x) for x in items) + "]"
+    return yaml_scalar(items)
 
 
-_Dumper.add_representer(list, _repr_list)
-_Dumper.add_representer(dict, _repr_dict)
+def _block(key: str, items: list[Any], flow_up_to: int = 12) -> list[str]:
+    if not items:
+        return [f"{key}: []"]
+    if len(items) <= flow_up_to and all(not isinstance(x, (dict, list)) for x in items):
+        return [f"{key}: {_flow(items)}"]
+    return [f"{key}:", *(f"- {_flow(x)}" for x in items)]
+
+
+def _yaml_text(data: dict[str, Any]) -> str:
+    """Spec data as YAML, written directly (a million states in a second; PyYAML's
+    emitter takes minutes): block lists of flow items."""
+    lines: list[str] = []
+    for key, v in data.items():
+        if key in ("states", "events", "transitions", "marked"):
+            lines += _block(key, v)
+        elif key == "meta":
+            lines.append("meta: " + _flow(v))
+        elif isinstance(v, dict):
+            lines.append(f"{key}: {_flow(v)}")
+        elif isinstance(v, list):
+            lines += _block(key, v)
+        else:
+            lines.append(f"{key}: {yaml_scalar(v)}")
+    return "\n".join(lines) + "\n"
 
 
 def generate_spec(aut: Automaton, fmt: str = "yaml") -> str:
     """Spec text for ``aut``: ``fmt`` is ``"yaml"`` or ``"json"``.  Every name is written
-    exactly (YAML and JSON quote what needs quoting)."""
+    exactly (plain where YAML reads it back as itself, quoted and escaped otherwise)."""
     data = spec_dict(aut)
     if fmt == "json":
-        return json.dumps(data, indent=2, ensure_ascii=False) + "\n"
-    out: str = yaml.dump(data, Dumper=_Dumper, allow_unicode=True, sort_keys=False, width=100)
-    return out
+        return _json_text(data)
+    return _yaml_text(data)
+
+
+def _json_text(data: dict[str, Any]) -> str:
+    """Spec data as JSON with one list item a line (each error then has its own line,
+    and a million states read in bulk: :mod:`des_auv.io.bulk`)."""
+    out = ["{"]
+    keys = list(data)
+    for k, key in enumerate(keys):
+        v = data[key]
+        comma = "," if k < len(keys) - 1 else ""
+        name = json.dumps(key, ensure_ascii=False)
+        if isinstance(v, list) and v:
+            out.append(f"  {name}: [")
+            items = [json.dumps(x, ensure_ascii=False) for x in v]
+            out.append(",\n".join("    " + x for x in items))
+            out.append("  ]" + comma)
+        else:
+            out.append(f"  {name}: {json.dumps(v, ensure_ascii=False)}{comma}")
+    out.append("}")
+    return "\n".join(out) + "\n"
 
 
 def _generate_json(aut: Automaton) -> str:

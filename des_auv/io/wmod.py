@@ -50,9 +50,9 @@ from .efa import (
     flatten,
 )
 from .format import Carry, Components, Format
-from .xmlsafe import XmlDoc, local, parse_xml
+from .xmlsafe import XmlDoc, attr, check_xml_name, local, parse_xml
 
-__all__ = ["parse_wmod", "generate_wmod", "FORMAT"]
+__all__ = ["parse_wmod", "wmod_model", "generate_wmod", "FORMAT"]
 
 NS = "http://waters.sourceforge.net/xsd/module"
 BASE = "http://waters.sourceforge.net/xsd/base"
@@ -268,7 +268,9 @@ class _Reader:
                     raise self.fail(e, f"edge {src} -> {dst} of {cname!r}: {end!r} is not a "
                                        f"node (group nodes are not supported)")
             lb = _child(e, "LabelBlock")
-            labels = [i for i in list(lb)] if lb is not None else []
+            # Geometry (LabelGeometry, PointGeometry …) places the label in the editor.
+            labels = [i for i in list(lb) if not local(i).endswith("Geometry")] \
+                if lb is not None else []
             if not labels:
                 raise self.fail(e, f"edge {src} -> {dst} of {cname!r} has no event")
             guard, updates = self.guard_actions(e, cname)
@@ -315,6 +317,12 @@ class _Reader:
         return guard, updates
 
 
+def wmod_model(text: str, path: str = "<wmod>") -> EfaModel:
+    """The module as an EFA model (components, variables, guards and updates), before
+    flattening."""
+    return _Reader(parse_xml(text, path), path).read()[0]
+
+
 def parse_wmod(text: str, path: str = "<wmod>") -> Components:
     """All components of a module: name → (kind, automaton), in file order; a module with
     variables is flattened (its variable groups come after the components)."""
@@ -346,7 +354,13 @@ def _unique(triples: list[tuple[str, str, str]]) -> list[tuple[str, str, str]]:
 
 def generate_wmod(components: Automaton | Components, module: str | None = None) -> str:
     """Module XML for one automaton (a PLANT, unless its meta says otherwise) or several.
-    Names are XML attribute values, so any name is represented exactly."""
+    Names are XML attribute values, so any name XML can hold is represented exactly.
+
+    >>> from des_auv import Automaton
+    >>> print(generate_wmod(Automaton(["a&b"], ["go"], [("a&b", "go", "a&b")], "a&b"))
+    ...       .splitlines()[4])
+    <EventDecl Kind="UNCONTROLLABLE" Name="go"/>
+    """
     if isinstance(components, Automaton):
         a = components
         components = {a.name or "automaton": (str(a.meta.get("kind", "PLANT")), a)}
@@ -359,58 +373,48 @@ def generate_wmod(components: Automaton | Components, module: str | None = None)
                 raise DesError(f"event name {e.name!r} cannot be written to .wmod: names "
                                "starting with ':' are propositions there")
             events.setdefault(e.name, e)
+    name = module or next(iter(components))
+    for n in [name, *components]:
+        check_xml_name(n, ".wmod")
     for _, a in components.values():
         for s in [*a.states, *a.events]:
-            _check_xml_name(s)
-    name = module or next(iter(components))
-    root = ET.Element("Module", {"Name": name, "xmlns": NS, "xmlns:ns2": BASE})
-    decl = ET.SubElement(root, "EventDeclList")
-    ET.SubElement(decl, "EventDecl", {"Kind": "PROPOSITION", "Name": ":accepting"})
+            check_xml_name(s, ".wmod")
+    out = ['<?xml version="1.0" encoding="UTF-8" standalone="yes"?>',
+           f'<Module xmlns="{NS}" xmlns:ns2="{BASE}" Name={attr(name)}>',
+           "<EventDeclList>", '<EventDecl Kind="PROPOSITION" Name=":accepting"/>']
     for e in events.values():
-        attrs = {"Kind": "CONTROLLABLE" if e.controllable else "UNCONTROLLABLE",
-                 "Name": e.name}
-        if not e.observable:
-            attrs["Observable"] = "false"
-        ET.SubElement(decl, "EventDecl", attrs)
-    clist = ET.SubElement(root, "ComponentList")
+        kind = "CONTROLLABLE" if e.controllable else "UNCONTROLLABLE"
+        obs = "" if e.observable else ' Observable="false"'
+        out.append(f'<EventDecl Kind="{kind}" Name={attr(e.name)}{obs}/>')
+    out += ["</EventDeclList>", "<ComponentList>"]
     for cname, (kind, a) in components.items():
-        comp = ET.SubElement(clist, "SimpleComponent", {"Kind": kind if kind in
-                                                        COMPONENT_KINDS else "PLANT",
-                                                        "Name": cname})
-        graph = ET.SubElement(comp, "Graph")
-        on_edges = set(a.events[e] for e in set(a.ev.tolist()))
-        unused = [e for e in a.events if e not in on_edges]
+        ckind = kind if kind in COMPONENT_KINDS else "SPEC" if kind == "REQUIREMENT" \
+            else "PLANT"
+        out += [f'<SimpleComponent Kind="{ckind}" Name={attr(cname)}>', "<Graph>"]
+        qs = [attr(s) for s in a.states]
+        es = [attr(e) for e in a.events]
+        on_edges = set(a.ev.tolist())
+        unused = [i for i in range(a.n_events) if i not in on_edges]
         if unused:
-            lb = ET.SubElement(graph, "LabelBlock")
-            for name_ in unused:
-                ET.SubElement(lb, "SimpleIdentifier", {"Name": name_})
-        nodes = ET.SubElement(graph, "NodeList")
-        marked = a.marked
-        initial = set(a.initial_names)
-        for s in a.states:
-            attrs = {"Name": s}
-            if s in initial:
-                attrs["Initial"] = "true"
-            node = ET.SubElement(nodes, "SimpleNode", attrs)
-            if s in marked:
-                el = ET.SubElement(node, "EventList")
-                ET.SubElement(el, "SimpleIdentifier", {"Name": ":accepting"})
-        edges = ET.SubElement(graph, "EdgeList")
-        for s, ev, d in a.transitions:
-            edge = ET.SubElement(edges, "Edge", {"Source": s, "Target": d})
-            lb = ET.SubElement(edge, "LabelBlock")
-            ET.SubElement(lb, "SimpleIdentifier", {"Name": ev})
-    ET.indent(root)
-    return ('<?xml version="1.0" encoding="UTF-8" standalone="yes"?>\n'
-            + ET.tostring(root, encoding="unicode") + "\n")
-
-
-def _check_xml_name(name: str) -> None:
-    for ch in name:
-        o = ord(ch)
-        if (o < 32 and ch not in "\t\n\r") or 0xD800 <= o <= 0xDFFF or o in (0xFFFE, 0xFFFF):
-            raise DesError(f"name {name!r} cannot be written to .wmod: XML cannot hold the "
-                           f"character U+{o:04X}")
+            out.append("<LabelBlock>" + "".join(f"<SimpleIdentifier Name={es[i]}/>"
+                                                 for i in unused) + "</LabelBlock>")
+        out.append("<NodeList>")
+        initial = set(a.initial_states.tolist())
+        for q in range(a.n_states):
+            init = ' Initial="true"' if q in initial else ""
+            if a.marked_mask[q]:
+                out.append(f"<SimpleNode Name={qs[q]}{init}><EventList>"
+                           '<SimpleIdentifier Name=":accepting"/></EventList></SimpleNode>')
+            else:
+                out.append(f"<SimpleNode Name={qs[q]}{init}/>")
+        out.append("</NodeList>")
+        out.append("<EdgeList>")
+        for s, e, d in zip(a.src.tolist(), a.ev.tolist(), a.dst.tolist(), strict=True):
+            out.append(f"<Edge Source={qs[s]} Target={qs[d]}><LabelBlock><SimpleIdentifier "
+                       f"Name={es[e]}/></LabelBlock></Edge>")
+        out += ["</EdgeList>", "</Graph>", "</SimpleComponent>"]
+    out += ["</ComponentList>", "</Module>", ""]
+    return "\n".join(out)
 
 
 def _sniff(text: str) -> bool:

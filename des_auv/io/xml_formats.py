@@ -11,15 +11,15 @@ automata are deterministic with one initial state and carry no observability.
 
 from __future__ import annotations
 
-import xml.etree.ElementTree as ET
 from pathlib import Path
+
+import numpy as np
 
 from ..automaton import Automaton, Event
 from ..errors import DesError, SpecError, ValidationError
 from ..limits import MAX_XML_BYTES
 from .format import Carry, Format
-from .wmod import _check_xml_name
-from .xmlsafe import local, parse_xml
+from .xmlsafe import attr, check_xml_name, local, parse_xml
 
 __all__ = ["parse_ultrades", "generate_ultrades", "FORMAT"]
 
@@ -85,26 +85,26 @@ def generate_ultrades(aut: Automaton) -> str:
         raise DesError(f"{aut.name or 'the automaton'}: UltraDES XML cannot hold the empty "
                        f"automaton (it needs an initial state)")
     for s in [*aut.states, *aut.events, aut.name]:
-        _check_xml_name(s)
-    root = ET.Element("Automaton", {"Name": aut.name or "automaton"})
+        check_xml_name(s, "UltraDES XML")
     init = aut.initial_index
     order = [init] + [q for q in range(aut.n_states) if q != init]
-    num = {q: i for i, q in enumerate(order)}
-    st = ET.SubElement(root, "States")
+    num = np.empty(aut.n_states, dtype=np.int64)
+    num[order] = np.arange(aut.n_states)
+    out = [f"<Automaton Name={attr(aut.name or 'automaton')}>", "  <States>"]
+    names, marked = aut.states, aut.marked_mask
     for q in order:
-        ET.SubElement(st, "State", {"Name": aut.states[q], "Marking": "Marked" if
-                                    aut.marked_mask[q] else "Unmarked", "Id": str(num[q])})
-    ET.SubElement(root, "InitialState", {"Id": "0"})
-    ev = ET.SubElement(root, "Events")
+        mk = "Marked" if marked[q] else "Unmarked"
+        out.append(f'    <State Name={attr(names[q])} Marking="{mk}" Id="{num[q]}"/>')
+    out += ["  </States>", '  <InitialState Id="0"/>', "  <Events>"]
     for i, e in enumerate(aut.event_objects):
-        ET.SubElement(ev, "Event", {"Name": e.name, "Controllability": "Controllable" if
-                                    e.controllable else "Uncontrollable", "Id": str(i)})
-    tr = ET.SubElement(root, "Transitions")
-    for s, e, d in zip(aut.src.tolist(), aut.ev.tolist(), aut.dst.tolist(), strict=True):
-        ET.SubElement(tr, "Transition", {"Origin": str(num[s]), "Trigger": str(e),
-                                         "Destination": str(num[d])})
-    ET.indent(root)
-    return ET.tostring(root, encoding="unicode") + "\n"
+        c = "Controllable" if e.controllable else "Uncontrollable"
+        out.append(f'    <Event Name={attr(e.name)} Controllability="{c}" Id="{i}"/>')
+    out += ["  </Events>", "  <Transitions>"]
+    ns, nd = num[aut.src].tolist(), num[aut.dst].tolist()
+    for s, e, d in zip(ns, aut.ev.tolist(), nd, strict=True):
+        out.append(f'    <Transition Origin="{s}" Trigger="{e}" Destination="{d}"/>')
+    out += ["  </Transitions>", "</Automaton>", ""]
+    return "\n".join(out)
 
 
 def _sniff(text: str) -> bool:

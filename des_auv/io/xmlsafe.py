@@ -20,7 +20,7 @@ from xml.parsers import expat
 from ..errors import SpecError
 from ..limits import MAX_NESTING
 
-__all__ = ["XmlDoc", "parse_xml", "local"]
+__all__ = ["XmlDoc", "parse_xml", "local", "attr", "check_xml_name"]
 
 
 def local(el: ET.Element) -> str:
@@ -92,3 +92,26 @@ def parse_xml(text: str, path: str) -> XmlDoc:
         raise SpecError(path, None, "invalid XML: nested too deep") from None
     root = builder.close()
     return XmlDoc(root, lines)
+
+
+_ATTR_ESCAPES = {"&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "\t": "&#9;",
+                 "\n": "&#10;", "\r": "&#13;"}
+
+
+def attr(value: str) -> str:
+    """An XML attribute value, quoted and escaped so that a parser reads back ``value``."""
+    if not any(ch in value for ch in _ATTR_ESCAPES):
+        return f'"{value}"'
+    return '"' + "".join(_ATTR_ESCAPES.get(ch, ch) for ch in value) + '"'
+
+
+def check_xml_name(name: str, fmt: str) -> None:
+    """Refuse a name XML cannot hold (control characters other than tab and newlines,
+    surrogates, U+FFFE/U+FFFF)."""
+    from ..errors import DesError
+
+    for ch in name:
+        o = ord(ch)
+        if (o < 32 and ch not in "\t\n\r") or 0xD800 <= o <= 0xDFFF or o in (0xFFFE, 0xFFFF):
+            raise DesError(f"name {name!r} cannot be written to {fmt}: XML cannot hold the "
+                           f"character U+{o:04X}")

@@ -43,6 +43,7 @@ from typing import Any
 from des_auv.errors import UsageError
 from des_auv.io.located import Checker, LocatedList, LocatedMap, load_located, plain, read_text
 from des_auv.limits import (
+    MAX_GRID_CELLS,
     MAX_OBSTACLES,
     MAX_SCENE_DURATION,
     MAX_VERTICES,
@@ -61,10 +62,13 @@ from ..physics.world import (
     polygon_area,
     wall,
 )
+from ..supervision.closed_loop import SupervisorParams
+from ..supervision.planner import grid_shape
 
 __all__ = ["Scenario", "load_scenario", "parse_scenario", "SCENARIO_DIR",
            "EXPECT_KEYS", "RUNS", "scenario_names", "find_scenario"]
 
+PLANNER_CELL = SupervisorParams().cell  # the grid the scene must fit (metres per cell)
 SCENARIO_DIR = Path(str(resources.files("sim") / "scenarios"))
 TOP_KEYS = ("name", "description", "bounds", "seabed", "obstacles", "start", "goal", "path",
             "current", "expect", "sonar", "duration", "vehicle", "known_failure", "family")
@@ -100,6 +104,10 @@ def _bounds(ck: Checker, doc: LocatedMap) -> tuple[float, float, float, float]:
     if bx1 <= bx0 or by1 <= by0:
         raise ck.fail(doc, "bounds must be [x min, x max, y min, y max] with min < max",
                       "bounds")
+    nx, ny = grid_shape((bx0, bx1, by0, by1), PLANNER_CELL)
+    if nx * ny > MAX_GRID_CELLS:
+        raise ck.fail(doc, f"bounds span {nx * ny:,} planner cells of {PLANNER_CELL:g} m "
+                      f"(limit {MAX_GRID_CELLS:,}): the world is too large", "bounds")
     return bx0, bx1, by0, by1
 
 

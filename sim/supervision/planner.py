@@ -24,9 +24,18 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["OccupancyGrid", "astar", "smooth", "plan"]
+from des_auv.errors import DesError
+from des_auv.limits import MAX_GRID_CELLS
+
+__all__ = ["OccupancyGrid", "grid_shape", "astar", "smooth", "plan"]
 
 SQRT2 = math.sqrt(2.0)
+
+
+def grid_shape(bounds: tuple[float, float, float, float], cell: float) -> tuple[int, int]:
+    """Columns and rows of a grid of ``cell``-metre cells over ``bounds``."""
+    x0, x1, y0, y1 = bounds
+    return int(math.ceil((x1 - x0) / cell)) + 1, int(math.ceil((y1 - y0) / cell)) + 1
 
 
 @dataclass
@@ -45,8 +54,11 @@ class OccupancyGrid:
     def over(cls, bounds: tuple[float, float, float, float], cell: float = 10.0
              ) -> OccupancyGrid:
         x0, x1, y0, y1 = bounds
-        return cls(x0, y0, cell, int(math.ceil((x1 - x0) / cell)) + 1,
-                   int(math.ceil((y1 - y0) / cell)) + 1)
+        nx, ny = grid_shape(bounds, cell)
+        if nx * ny > MAX_GRID_CELLS:
+            raise DesError(f"the occupancy grid over bounds {list(bounds)} with {cell:g} m "
+                           f"cells would have {nx * ny:,} cells (limit {MAX_GRID_CELLS:,})")
+        return cls(x0, y0, cell, nx, ny)
 
     def index(self, x: float, y: float) -> tuple[int, int]:
         i = int(np.clip((y - self.y0) // self.cell, 0, self.ny - 1))

@@ -1,0 +1,5 @@
+name: latin
+states: [café]
+events: []
+transitions: []
+initial: café

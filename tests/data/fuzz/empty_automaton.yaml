@@ -1,0 +1,5 @@
+name: nothing
+states: []
+events: [a]
+transitions: []
+initial: null

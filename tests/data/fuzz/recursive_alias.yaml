@@ -1,0 +1,6 @@
+name: rec
+states: [p]
+events: []
+transitions: []
+initial: p
+meta: &m {self: *m}
