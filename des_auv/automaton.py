@@ -527,11 +527,12 @@ class Automaton:
             return int(self.dst[a + j])
         return None
 
-    def run(self, events: Iterable[str]) -> int | None:
-        """The state reached from the initial state by a string of event names, or None
-        (deterministic automata)."""
+    def run(self, events: Iterable[str], start: int | None = None) -> int | None:
+        """The state reached from the initial state (or ``start``) by a string of event
+        names, or None (deterministic automata)."""
         require_deterministic(self, "run a string")
-        q: int | None = self.initial_index if self.initial_index >= 0 else None
+        q: int | None = start if start is not None else (
+            self.initial_index if self.initial_index >= 0 else None)
         for name in events:
             if q is None:
                 return None

@@ -169,8 +169,10 @@ def check(
     >>> rep = check(load("G"))
     >>> rep.ok, rep.failures, rep.blocking_count, rep.deadlock_count
     (False, ['livelock'], 0, 0)
-    >>> check(load("F")).ok
-    True
+    >>> check(load("Gc"), progress=["sg"]).failures
+    ['livelock']
+    >>> check(load("F")).failures  # F alone may plan, fail and reverse for ever
+    ['livelock']
     """
     a = automaton
     prog = parse_progress(a, progress)

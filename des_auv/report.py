@@ -134,12 +134,13 @@ def format_verify(rep: VerifyReport) -> str:
     what = "closed loop" if rep.supervised else "plant alone"
     lines = [f"des-auv verify: {a.name} ({what}: {a.n_states} states, "
              f"{a.n_transitions} transitions)", ""]
+    w = max((len(n) for n in rep.properties), default=16) + 2
     for name, p in rep.properties.items():
         if p.holds:
-            lines.append(f"  {name:<18}holds" + (f": {p.detail}" if p.detail else ""))
+            lines.append(f"  {name:<{w}}holds" + (f": {p.detail}" if p.detail else ""))
         else:
-            lines.append(f"  {name:<18}FAILS: {p.detail}")
-            lines.append(f"  {'':<18}witness: {_witness_text(a, p.witness)}"
+            lines.append(f"  {name:<{w}}FAILS: {p.detail}")
+            lines.append(f"  {'':<{w}}witness: {_witness_text(a, p.witness)}"
                          + (f"  (reaches {p.state})" if p.state else ""))
     lines.append("")
     failed = [n for n, p in rep.properties.items() if not p.holds]

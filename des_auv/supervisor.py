@@ -10,14 +10,20 @@ how F knows "the cycle has repeated"; a supervisor spec (``specs/M.yaml``) decla
 * ``feedback``: for each event of F, what raises it — a Gc event (F then moves in the
   same step as Gc, so the loop shows the Gc event), a history detector's alarm, or F
   itself (``internal``);
-* ``detectors``: history the state of Gc does not hold, each generated from an event
-  pattern and a bound k — a Knuth–Morris–Pratt matcher of pattern^k
-  (:mod:`des_auv.algorithms.patterns`).  A detector counts while M is idle; at the k-th
+* ``detectors``: history the state of Gc does not hold.  A *pattern* detector is
+  generated from an event pattern and a bound k — a Knuth–Morris–Pratt matcher of
+  pattern^k (:mod:`des_auv.algorithms.patterns`); it counts while M is idle; at the k-th
   repetition it raises its alarm and, until F takes it, M enables no controllable event
-  (the alarm is urgent).  Any intervention puts every detector to sleep; the plant's
-  ``wake`` event (the new path, Σ01) wakes them with their history cleared;
+  (the alarm is urgent).  Any intervention puts every pattern detector to sleep; the
+  plant's ``wake`` event (the new path, Σ01) wakes them with their history cleared.  A
+  *counter* (``count: [events]``, ``reset: [events]``, ``bound: n``) counts its events
+  until a reset event clears it; the n-th raises its alarm (urgent too), which F takes
+  with whichever of its events names the counter in that state — M's intervention budget;
 * ``livelock``: the property to verify — no run holds pattern^(k+1) without an
-  intervention.
+  intervention;
+* ``interventions_bounded`` (``count``, ``progress``): no cycle of the loop takes one of
+  the counted events without a progress event — the supervisor cannot intervene for
+  ever.
 
 The closed loop is the synchronous composition Gc ‖ F_φ ‖ D1 ‖ D2 …, where F_φ is F with
 its event-triggered transitions relabelled by their Gc events and, at each state x,
@@ -37,15 +43,22 @@ from .io.located import Checker, LocatedMap, line_of, load_located, read_text
 from .limits import MAX_PATTERN_WORD, MAX_YAML_BYTES
 
 __all__ = ["Detector", "Feedback", "SupervisorSpec", "load_supervisor", "detector_automaton",
-           "closed_loop", "supervised_plant", "disabled_events"]
+           "counter_automaton", "closed_loop", "supervised_plant", "disabled_events",
+           "loop_event"]
 
 
 @dataclass(frozen=True)
 class Detector:
     name: str
-    pattern: tuple[str, ...]
+    pattern: tuple[str, ...]  # a pattern detector's pattern (empty for a counter)
     bound: int
     reason: str = ""
+    count: tuple[str, ...] = ()  # a counter's counted events
+    reset: tuple[str, ...] = ()  # ... and the events that clear it
+
+    @property
+    def is_counter(self) -> bool:
+        return bool(self.count)
 
 
 @dataclass(frozen=True)
@@ -68,6 +81,8 @@ class SupervisorSpec:
     interventions: tuple[str, ...]
     reset_event: str
     wake_event: str
+    bounded_count: tuple[str, ...] = ()  # interventions_bounded: what counts, …
+    bounded_progress: tuple[str, ...] | None = None  # … and what is progress (None: the plant's)
     plant_path: Path | None = None
     path: Path | None = None
     reasons: dict[str, str] = field(default_factory=dict)
@@ -82,7 +97,7 @@ class SupervisorSpec:
 
 # --------------------------------------------------------------------------- loading
 _TOP = ("name", "description", "plant", "automaton", "control", "feedback", "detectors",
-        "livelock", "interventions", "reset", "wake")
+        "livelock", "interventions", "reset", "wake", "interventions_bounded")
 FEEDBACK_KINDS = ("event", "detector", "internal", "sensor")
 
 
@@ -158,9 +173,19 @@ def _detectors(ck: Checker, doc: LocatedMap, lines: dict[str, int]) -> dict[str,
     dmap = ck.mapping(doc, "detectors", "detectors")
     for dn, v in dmap.items():
         v = ck.mapping(dmap, dn, f"detector {dn}")
-        pattern, bound = _pattern_bound(ck, v, f"detector {dn}")
         reason = ck.string(v, "reason", f"detector {dn} reason") if "reason" in v else ""
-        out[dn] = Detector(dn, pattern, bound, reason)
+        if "count" in v:
+            ck.keys(v, ("count", "reset", "bound", "reason"), ("count", "bound"),
+                    f"counter {dn}")
+            count = tuple(ck.names(v, "count", f"counter {dn}: count"))
+            if not count:
+                raise ck.fail(v, f"counter {dn}: nothing to count", "count")
+            reset = tuple(ck.names(v, "reset", f"counter {dn}: reset")) if "reset" in v else ()
+            bound = ck.integer(v, "bound", f"counter {dn}: bound", lo=1, hi=MAX_PATTERN_WORD)
+            out[dn] = Detector(dn, (), bound, reason, count, reset)
+        else:
+            pattern, bound = _pattern_bound(ck, v, f"detector {dn}")
+            out[dn] = Detector(dn, pattern, bound, reason)
         lines[f"detectors.{dn}"] = line_of(dmap, dn) or dmap.line
     return out
 
@@ -202,11 +227,22 @@ def load_supervisor(path: str | Path) -> SupervisorSpec:
         raise ck.fail(doc, f"reset event {reset!r} is not an event of {F.name}", "reset")
     wake = ck.string(doc, "wake", "wake") if "wake" in doc else ""
     plant_path = p.parent / ck.string(doc, "plant", "plant") if "plant" in doc else None
+    b_count, b_progress = interventions, None
+    if "interventions_bounded" in doc:
+        ib = ck.mapping(doc, "interventions_bounded", "interventions_bounded",
+                        ("count", "progress", "reason"), ("count",))
+        b_count = tuple(ck.names(ib, "count", "interventions_bounded: count"))
+        if "progress" in ib:
+            b_progress = tuple(ck.names(ib, "progress", "interventions_bounded: progress"))
+        if "reason" in ib:
+            reasons["interventions_bounded"] = ck.string(ib, "reason",
+                                                         "interventions_bounded: reason")
     return SupervisorSpec(
         name=ck.string(doc, "name", "name") if "name" in doc else p.stem, automaton=F,
         control=control, feedback=feedback, detectors=detectors, livelock_pattern=pattern,
         livelock_bound=bound, interventions=interventions, reset_event=reset,
-        wake_event=wake, plant_path=plant_path, path=p, reasons=reasons, lines=lines,
+        wake_event=wake, bounded_count=b_count, bounded_progress=b_progress,
+        plant_path=plant_path, path=p, reasons=reasons, lines=lines,
     )
 
 
@@ -237,6 +273,18 @@ def _check_against(plant: Automaton, sup: SupervisorSpec) -> None:
             if e not in plant.events:
                 raise DesError(f"{sup.where('detectors.' + d.name)}detector {d.name}: "
                                f"pattern event {e!r} is not an event of {plant.name}")
+        parts: tuple[tuple[str, tuple[str, ...]], ...] = (("count", d.count),
+                                                          ("reset", d.reset))
+        for what, named in parts:
+            for e in named:
+                if e not in plant.events and e not in F.events:
+                    raise DesError(f"{sup.where('detectors.' + d.name)}counter {d.name}: "
+                                   f"{what} event {e!r} is not an event of {plant.name} or "
+                                   f"{F.name}")
+    for e in sup.bounded_count + (sup.bounded_progress or ()):
+        if e not in plant.events and e not in F.events:
+            raise DesError(f"{sup.where('interventions_bounded')}interventions_bounded: "
+                           f"{e!r} is not an event of {plant.name} or {F.name}")
     if sup.wake_event and sup.wake_event not in plant.events:
         raise DesError(f"{sup.where('wake')}wake event {sup.wake_event!r} is not an event of "
                        f"{plant.name}")
@@ -286,6 +334,51 @@ def detector_automaton(plant: Automaton, det: Detector, output: Event,
                      name=det.name)
 
 
+def loop_event(sup: SupervisorSpec, e: str) -> str:
+    """The name an event of F or of the plant has in the closed loop: an F event raised
+    by a plant event is that plant event there (F moves with it)."""
+    fb = sup.feedback.get(e)
+    return fb.source if fb is not None and fb.kind == "event" else e
+
+
+def counter_automaton(plant: Automaton, sup: SupervisorSpec, det: Detector,
+                      outputs: list[Event]) -> Automaton:
+    """A counter: ``{name}0 … {name}{n-1}`` counted so far, ``{name}!`` (alarm: raise one
+    of ``outputs``; only uncontrollable plant events meanwhile) and ``{name}*`` (spent,
+    for good).  Counted events move it up, reset events clear it; every state is marked
+    (a counter observes, it does not decide what is finished)."""
+    counted = list(dict.fromkeys(loop_event(sup, e) for e in det.count))
+    resets = list(dict.fromkeys(loop_event(sup, e) for e in det.reset))
+    F = sup.automaton
+    objs = {e.name: e for e in plant.event_objects}
+    for e in [*counted, *resets]:
+        if e not in objs:
+            objs[e] = F.event(e)
+    for o in outputs:
+        objs[o.name] = o
+    n = det.bound
+    st = [f"{det.name}{j}" for j in range(n)]
+    alarm, spent = f"{det.name}!", f"{det.name}*"
+    trans: list[tuple[str, str, str]] = []
+    outs = {o.name for o in outputs}
+    for j in range(n):
+        for e in objs:
+            if e in outs:
+                continue
+            if e in counted:
+                trans.append((st[j], e, alarm if j == n - 1 else st[j + 1]))
+            elif e in resets:
+                trans.append((st[j], e, st[0]))
+            else:
+                trans.append((st[j], e, st[j]))
+    trans.extend((alarm, e, alarm) for e, ev in objs.items()
+                 if e not in outs and e in plant.events and not ev.controllable)
+    trans.extend((alarm, o, spent) for o in outs)
+    trans.extend((spent, e, spent) for e in objs if e not in outs)
+    return Automaton([*st, alarm, spent], list(objs.values()), trans, st[0],
+                     [*st, alarm, spent], name=det.name)
+
+
 def supervised_plant(plant: Automaton, sup: SupervisorSpec) -> Automaton:
     """F_φ: F with event-triggered transitions relabelled by their plant events and, in
     each state x, self-loops on the plant's uncontrollable events and on φ(x)."""
@@ -312,25 +405,37 @@ def supervised_plant(plant: Automaton, sup: SupervisorSpec) -> Automaton:
 def closed_loop(plant: Automaton, supervisor: SupervisorSpec) -> Automaton:
     """M/Gc: Gc ‖ F_φ ‖ detectors, an ordinary Automaton (reachable part).
 
-    State names join the components: ``S4.X1.trap3.wander0``.
+    State names join the components: ``S4.X1.trap3.wander0.budget0``.
 
     >>> from des_auv import load
     >>> loop = closed_loop(load("Gc"), load_supervisor("M"))
     >>> loop.n_states, loop.initial
-    (77, 'S1.X1.trap0.wander0')
+    (495, 'S1.X1.trap0.wander0.budget0')
     """
     _check_against(plant, supervisor)
     F = supervisor.automaton
     fphi = supervised_plant(plant, supervisor)
     interventions = [F.event(e) for e in supervisor.interventions]
     wake = supervisor.wake_event or None
-    outputs = {fb.source: F.event(e) for e, fb in supervisor.feedback.items()
-               if fb.kind == "detector"}
+    outputs: dict[str, list[Event]] = {}
+    for e, fb in supervisor.feedback.items():
+        if fb.kind == "detector":
+            outputs.setdefault(fb.source, []).append(F.event(e))
     sensed = {fb.source for fb in supervisor.feedback.values()
               if fb.kind == "detector" and fb.sensor}
-    dets = [detector_automaton(plant, d, outputs[d.name], interventions, wake,
-                               sensor=d.name in sensed)
-            for d in supervisor.detectors.values() if d.name in outputs]
+    dets = []
+    for d in supervisor.detectors.values():
+        if d.name not in outputs:
+            continue
+        if d.is_counter:
+            dets.append(counter_automaton(plant, supervisor, d, outputs[d.name]))
+        else:
+            if len(outputs[d.name]) > 1:
+                raise DesError(f"{supervisor.where('detectors.' + d.name)}detector {d.name} "
+                               f"raises one event of {F.name}, not "
+                               f"{', '.join(o.name for o in outputs[d.name])}")
+            dets.append(detector_automaton(plant, d, outputs[d.name][0], interventions, wake,
+                                           sensor=d.name in sensed))
     loop = parallel(plant, fphi, *dets, name=f"{supervisor.name}/{plant.name}")
     return loop
 

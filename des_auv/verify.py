@@ -12,8 +12,16 @@ On the closed loop M/Gc (:func:`des_auv.supervisor.closed_loop`):
    product with a KMP monitor of pattern^(k+1) whose count the interventions restart
    (:mod:`des_auv.algorithms.patterns`).  Witness: a shortest such string.
 5. **reset** — every entry into F's reset state finds the plant back at its initial state
-   and every history detector cleared (awake, nothing counted), and every reset event
-   returns F to its initial state.  Witness: a shortest string to a violation.
+   and every pattern detector cleared (awake, nothing counted), and every reset event
+   returns F to its initial state.  Witness: a shortest string to a violation.  (A
+   counter — the intervention budget — is meant to carry over a reset.)
+6. **interventions_bounded** — no cycle of the loop takes one of the supervisor's
+   interventions without a progress event: the strongly connected components of the
+   loop without its progress transitions (Tarjan 1972, scipy) hold no intervention.
+   Progress is what the spec declares (``interventions_bounded.progress``, else the
+   plant's progress events) less the supervisor's own moves — a controllable event or
+   one of F's: a supervisor cannot count its own orders as progress.  Witness: a lasso,
+   a shortest prefix to the intervention and a cycle back to it.
 
 Without a supervisor the plant itself is checked, with the pattern and bound given;
 admissible and reset then hold trivially.
@@ -26,7 +34,10 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
+from scipy.sparse import csgraph
 
+from .algorithms._graph import restricted
 from .algorithms.compose import component_states, parallel
 from .algorithms.control import first_refused_uncontrollable
 from .algorithms.patterns import pattern_monitor
@@ -36,7 +47,8 @@ from .supervisor import SupervisorSpec, closed_loop
 
 __all__ = ["PropertyResult", "VerifyReport", "verify", "PROPERTY_NAMES"]
 
-PROPERTY_NAMES = ("admissible", "nonblocking", "deadlock_free", "livelock_bounded", "reset")
+PROPERTY_NAMES = ("admissible", "nonblocking", "deadlock_free", "livelock_bounded", "reset",
+                  "interventions_bounded")
 
 
 @dataclass(frozen=True)
@@ -45,9 +57,12 @@ class PropertyResult:
     witness: tuple[str, ...] = ()
     detail: str = ""
     state: str | None = None
+    lasso: tuple[tuple[str, ...], tuple[str, ...]] | None = None  # (prefix, cycle)
 
     def to_json(self) -> dict[str, Any]:
         out: dict[str, Any] = {"holds": self.holds, "witness": list(self.witness)}
+        if self.lasso is not None:
+            out["lasso"] = {"prefix": list(self.lasso[0]), "cycle": list(self.lasso[1])}
         if self.detail:
             out["detail"] = self.detail
         if self.state is not None:
@@ -133,6 +148,9 @@ def _reset(plant: Automaton, loop: Automaton, sup: SupervisorSpec) -> PropertyRe
                         f"F enters its reset state with {plant.name} at "
                         f"{plant.states[digits[d, 0]]}, not {plant.initial}"))
         for j in range(ndet):
+            det = sup.detectors.get(names[2 + j])
+            if det is not None and det.is_counter:
+                continue  # the budget carries over a reset, by design
             if det_state(d, j) != f"{names[2 + j]}0":
                 bad.append((int(paths.rank[loop.src[t]]), t,
                             f"F enters its reset state with detector {names[2 + j]} at "
@@ -152,6 +170,70 @@ def _reset(plant: Automaton, loop: Automaton, sup: SupervisorSpec) -> PropertyRe
     _, t, why = min(bad)
     return PropertyResult(False, (*paths.names(int(loop.src[t])), loop.events[loop.ev[t]]),
                           why, loop.states[int(loop.dst[t])])
+
+
+def _path_events(aut: Automaton, keep: npt.NDArray[np.bool_], g: Any, a: int, b: int
+                 ) -> tuple[str, ...]:
+    """The events of a shortest path a → b over the kept transitions (b reachable)."""
+    if a == b:
+        return ()
+    _, pred = csgraph.breadth_first_order(g, a, directed=True, return_predecessors=True)
+    states = [b]
+    while states[-1] != a:
+        states.append(int(pred[states[-1]]))
+    states.reverse()
+    out = []
+    for u, v in zip(states, states[1:], strict=False):
+        t = np.flatnonzero(keep & (aut.src == u) & (aut.dst == v))[0]
+        out.append(aut.events[aut.ev[t]])
+    return tuple(out)
+
+
+def _interventions_bounded(plant: Automaton, loop: Automaton, sup: SupervisorSpec
+                           ) -> PropertyResult:
+    from .supervisor import loop_event
+
+    F = sup.automaton
+    counted = [e for e in dict.fromkeys(loop_event(sup, e) for e in sup.bounded_count)
+               if e in loop.events]
+    declared = sup.bounded_progress if sup.bounded_progress is not None else (
+        sorted(plant.progress.events) if plant.progress is not None else [])
+    own = [e for e in declared if e in F.events or
+           (e in plant.events and plant.event(e).controllable)]
+    progress = [e for e in declared if e not in own and e in loop.events]
+    note = ""
+    if own:
+        note = "; not progress: " + ", ".join(
+            f"{(plant.event(e).label if e in plant.events else F.event(e).label) or e} "
+            f"(the supervisor's own)" for e in own)
+    def label(e: str) -> str:  # σm32 for Σ0f: the F event the spec names
+        fe = [x for x in sup.bounded_count if loop_event(sup, x) == e and x != e]
+        lb = loop.event(e).label or e
+        return f"{F.event(fe[0]).label or fe[0]} ({lb})" if fe else lb
+
+    labels = ", ".join(label(e) for e in counted)
+    keep = ~np.isin(loop.ev, [loop.event_index(e) for e in progress])
+    g = restricted(loop.src, loop.dst, loop.n_states, keep)
+    _, comp = csgraph.connected_components(g, directed=True, connection="strong")
+    cidx = [loop.event_index(e) for e in counted]
+    paths = shortest_paths(loop)
+    inside = keep & (comp[loop.src] == comp[loop.dst]) & np.isin(loop.ev, cidx) & \
+        (paths.rank[loop.src] >= 0)
+    if not inside.any():
+        shown = " ".join(loop.event(e).label or e for e in progress) or "nothing"
+        return PropertyResult(True, (), f"no cycle takes {labels or 'an intervention'} "
+                                        f"without progress ({shown}){note}")
+    cand = np.flatnonzero(inside)
+    t = int(cand[np.argmin(paths.rank[loop.src[cand]])])
+    prefix = paths.names(int(loop.src[t]))
+    cycle = (loop.events[loop.ev[t]], *_path_events(loop, keep, g, int(loop.dst[t]),
+                                                    int(loop.src[t])))
+    named = " ".join(loop.event(e).label or e for e in progress) or "progress event"
+    return PropertyResult(False, (*prefix, "(", *cycle, ")ω"),
+                          f"the supervisor intervenes for ever without progress: "
+                          f"{label(loop.events[loop.ev[t]])} on a cycle with no {named}"
+                          f"{note}",
+                          loop.states[int(loop.src[t])], lasso=(prefix, cycle))
 
 
 def verify(plant: Automaton, supervisor: SupervisorSpec | None = None, *,
@@ -198,6 +280,10 @@ def verify(plant: Automaton, supervisor: SupervisorSpec | None = None, *,
                                                    plant.events)
     if supervisor is None:
         rep.properties["reset"] = PropertyResult(True, (), "no supervisor: nothing to reset")
+        rep.properties["interventions_bounded"] = PropertyResult(
+            True, (), "no supervisor: nothing intervenes")
     else:
         rep.properties["reset"] = _reset(plant, subject, supervisor)
+        rep.properties["interventions_bounded"] = _interventions_bounded(plant, subject,
+                                                                         supervisor)
     return rep

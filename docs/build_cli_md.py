@@ -39,12 +39,13 @@ SECTIONS: list[tuple[str, str, list[str]]] = [
       "des-auv check specs/G.yaml --progress s41,s51,s81",
       "des-auv check tests/data/faudes_machine.gen"]),
     ("des-auv verify", "The supervisor on its plant — admissible, nonblocking, deadlock-free, "
-     "livelock bounded, reset — each failure with a witness (see "
+     "livelock bounded, reset, interventions bounded — each failure with a witness (see "
      "[supervisor.md](supervisor.md)).  Without `--supervisor`, the plant alone against "
      "`--pattern` repeated more than `--bound` times.",
      ["des-auv verify --help",
       "des-auv verify specs/Gc.yaml --supervisor specs/M.yaml",
       "des-auv verify specs/Gc.yaml --supervisor specs/M.yaml --json",
+      "des-auv verify tests/data/m_paper/Gc.yaml --supervisor tests/data/m_paper/M.yaml",
       "des-auv verify specs/G.yaml --pattern s12,s24,s41 --bound 2"]),
     ("des-auv synth", "The supremal controllable nonblocking supervisor (supcon) of a plant "
      "and a specification — a file, or `--pattern`/`--bound` for \"the pattern repeats at "

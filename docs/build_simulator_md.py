@@ -13,20 +13,24 @@ from sim.control.fuzzy import load_controllers  # noqa: E402
 
 HEAD = """# The simulator
 
-The compact simulator lives in `sim/` (it depends on `des_auv`, never the reverse): the
-vehicle (`sim/vehicle.py`), the world and its ray casting (`sim/world.py`), the five
-sonars (`sim/sonar.py`), scenes as data (`sim/scenario.py`, `sim/scenarios/`), the fuzzy
-engine with the paper's six controllers (`sim/fuzzy.py`, `specs/fuzzy/`), the five
-behaviours and the combinations of S6, S7, S8 (`sim/behaviours.py`), and a run loop
-(`sim/run.py`) that runs one behaviour or a fixed schedule of behaviours at the paper's
-0.5 s control step and returns a `Trace` (time series of pose, speed, sonar ranges,
-danger levels, commands and the active behaviour; `.to_csv()`, `.to_json()`, `.plot()`
-through `sim/plotting.py`).  In closed loop (`sim/closed_loop.py`) the declared automata
+The compact simulator lives in `sim/` (it depends on `des_auv`, never the reverse), in
+layers: `sim/physics/` — the vehicle (`vehicle.py`), the world and its ray casting
+(`world.py`), the five sonars (`sonar.py`); `sim/control/` — the fuzzy engine with the
+paper's six controllers (`fuzzy.py`, `specs/fuzzy/`), the range filter (`filtering.py`),
+the behaviours and the combinations of S6, S7, S8 (`behaviours.py`), and a run loop
+(`loop.py`) that runs one behaviour or a fixed schedule of behaviours at the paper's
+0.5 s control step and returns a `Trace` (time series of pose, speed, raw and filtered
+sonar ranges, danger levels, commands, rudder and stern-plane angles and the active
+behaviour; `.to_csv()`, `.to_json()`); `sim/supervision/` — guards, runtime automata,
+the online map (`mapping.py`), the planner and the closed loop; `sim/experiment/` —
+scenes as data (`scenario.py`, `sim/scenarios/`), scene families (`families.py`,
+`sim/families/`), metrics and the library suite; `sim/output/` — files and figures.
+In closed loop (`sim/supervision/closed_loop.py`) the declared automata
 choose each step's behaviour: G alone, or Gc under the supervisor M, executed as the
 verified closed loop M/Gc — see the sections on guards, the runtime and the results
 below, and [cli.md](cli.md) for `des-auv simulate` and `des-auv scenarios`.
 
-## The vehicle (`sim/vehicle.py`)
+## The vehicle (`sim/physics/vehicle.py`)
 
 An under-actuated torpedo AUV of the REMUS class, reduced to what the paper needs: one
 thruster, rudder and stern planes, so it controls speed, yaw rate and pitch only — it
@@ -45,12 +49,14 @@ First-order responses with limits, 3-D kinematics, explicit Euler at 0.05 s.
 | pitch limit | ±25° | issue 5; the paper's Fig. 13 plots pitch within ±20° |
 | heading autopilot | 1.5° of rudder per degree of heading error | saturates at 10° of error: full rudder in a real turn |
 | depth autopilot | 2° of pitch per metre of depth error | saturates at 12.5 m of error |
+| depth envelope | 10 m … 300 m (`min_depth`, `max_depth`; per scene under `vehicle:`) | every commanded depth is clamped 3 m inside it (`envelope_margin`), so no behaviour can leave it; S3 and every ascend have an exit at its surface limit (`tests/sim/test_runtime.py`) |
+| safety radius | 10 m (`safety_radius`, per scene under `vehicle:`) | the clearance every run of the library must keep (the metric is the exact 3-D distance to the obstacle surface, every step) |
 
 The steady turn at full rudder has exactly the minimum radius: the commanded yaw rate is
 (δ/δmax)·u/R_min, and the yaw rate is also clamped to |u|/R_min so a slowing vehicle never
 turns tighter (tested: `tests/sim/test_world_sonar_vehicle.py`).
 
-## The world and the sonars (`sim/world.py`, `sim/sonar.py`)
+## The world and the sonars (`sim/physics/world.py`, `sim/physics/sonar.py`)
 
 x east, y north, z depth.  Obstacles stand on the seabed up to a `top` depth: boxes (the
 paper's cubes), vertical cylinders, walls (thin rectangles along a segment) and extruded
@@ -67,7 +73,16 @@ sampled by its axis and four rays on its edge, the nearest echo reported; Gaussi
 and dropouts (read as R_max) come from an explicit seed.  Danger levels are
 e = k·(R_max − R) with k = 6/R_max, on [0, 6].
 
-## The behaviours (`sim/behaviours.py`)
+**Noise-robust events** (`sim/control/filtering.py`).  Before any guard or behaviour reads
+them, each sonar's ranges pass a dropout bridge (a reading of R_max right after an echo is
+held at that echo for up to 3 steps: an obstacle does not vanish between two pings) and a
+median of the last three readings (one outlier removed, white noise's σ divided by ~1.5,
+for half a second of delay).  The guards' hysteresis (detect and clear thresholds 20–25 m
+apart) takes the rest: with σ = 5 m, 10 % dropouts and a 6° beam, a wall approached from
+120 m fires "sees" once and never flips back (`tests/sim/test_filtering.py`, 40 random
+seeds).  The trace keeps the raw ranges beside the filtered ones.
+
+## The behaviours (`sim/control/behaviours.py`)
 
 Each maps the perception (ranges, dangers, pose, the mission) to a desired heading, depth
 and speed for the autopilot; memory (the TCLC integral, derivatives of the holding
@@ -77,14 +92,24 @@ errors, the side being followed) lives in a `Memory` the run loop owns.
 |---|---|---|
 | go-to-destination | PCLC: the bearing to the goal; TCLC: that bearing − (Kp·Di + Ki∫Di + Kd·Di'), Di the signed cross-track distance to S→T (positive to starboard), limited to ±60° | the mission depth |
 | emergency-yaw | current heading + 10°·H2(H1(eFL, eFR), eCF) | unchanged |
-| emergency-ascend | unchanged | current depth − 6 m·(V2(V1(eFD, eCF), eCD) − 1/3) |
-| holding-distance | current heading ± 8°·HD(eD, ecD), towards the side obstacle (the side chosen by emergency-yaw, or the sonar seeing more) | unchanged |
-| holding-altitude | as go-to-destination | a rise 4 m·(HA(eA, ecA) − 1/3) when low; otherwise the mission depth, but never nearer the bottom than the safety altitude |
+| emergency-ascend | unchanged | current depth − 8 m·(V2(V1(eFD, eCF) − c(ZE), eCD) − c(ZE)), c(ZE) the centroid of ZE alone (1/3): zero danger, zero rise |
+| holding-distance | current heading ± 8°·(HD(eD, ecD) − c(ZE)), towards the side obstacle (the side chosen by emergency-yaw, or the sonar seeing more) | unchanged |
+| holding-altitude | as go-to-destination | a rise 4 m·(HA(eA, ecA) − c(ZE)) when low; otherwise the mission depth, but never nearer the bottom than the safety altitude |
 | S6 holding-distance + emergency-ascend | holding-distance | emergency-ascend |
 | S7 holding-altitude + emergency-ascend | go-to-destination | the larger rise of the two |
 | S8 holding-distance + holding-altitude | holding-distance | holding-altitude |
-| S9 emergency reverse (Gc) | unchanged, astern at −0.5 m/s | unchanged |
-| S0 real-time path planning (Gc) | unchanged, slow ahead at 1 m/s | unchanged |
+| S9 emergency reverse (Gc) | the nearest obstacle on the map within 60° of the bow: astern at −0.5 m/s holding the heading; beside: a slow turn away from it at 1 m/s (astern would run along it) | unchanged; the climb reflex on |
+| S0 real-time path planning (Gc) | a slow loiter circle (1 m/s, away from the nearer side) while the planner works; once the path is there, a slow turn onto it before it is handed over; the reflexes on | unchanged |
+| SR surface and report (Gc) | the loiter, reflexes on | the envelope's surface limit; the episode ends there ("surfaced") |
+
+**Reflexes never switch off.**  In S0, S9 and SR the sonar reflexes stay on: emergency-
+yaw's H1/H2 turn away from anything within 45 m ahead or 40 m along a side beam, a slow
+reverse from anything within 12 m ahead, emergency-ascend's climb from anything within
+40 m ahead-below.  Go-to-destination has two guards of its own: it never turns towards a
+side whose beam sees something within 40 m (and edges away within 20 m), and, when the
+runtime keeps an online map, never towards an obstacle the map holds within 30 m — abeam
+too, where no sonar looks — edging away within 22 m (holding-distance edges away too:
+rounding a thin wall's end at full rudder otherwise cuts inside the safety radius).
 
 The desired path may have several legs (a planned path does): go-to-destination follows
 the current leg and moves to the next within 25 m of its end or once past it.
@@ -109,16 +134,20 @@ reaches it; the same seed gives an identical trace.  The run loop reaches 1,500�
 real time (performance.md).
 
 """
-HEAD += """## The fuzzy engine (`sim/fuzzy.py`)
+HEAD += """## The fuzzy engine (`sim/control/fuzzy.py`)
 
 Mamdani inference — min for AND and for implication, max for aggregation, centroid
 defuzzification — on triangular and trapezoidal sets, evaluated in batches with numpy.
-The centroid is the exact centroid of the aggregated membership sampled on the output
-universe (step 0.05) and joined by straight lines, which is what scikit-fuzzy computes:
-on random inputs our outputs equal scikit-fuzzy's `ControlSystemSimulation` to within
-1e-12 (`tests/sim/test_fuzzy.py`, tolerance 1e-3), and one evaluation takes 50–90 µs
-against 8–32 ms for scikit-fuzzy (130–560× faster; 1,000–7,000× in batches; figures in
-performance.md).  Inputs are clipped to their universe.  When no rule fires the output
+**The centroid is exact**: the aggregate (the maximum of the output sets, each clipped
+at its rule strength) is piecewise linear, with kinks at the sets' corners, where an edge
+meets a clip level and where two edges cross; all are computed and the area and moment
+integrated exactly between them.  Sampling on the declared 0.05 grid instead — what
+scikit-fuzzy's `ControlSystemSimulation` does — misses kinks and is off by up to 2·10⁻³.
+`tests/sim/test_fuzzy.py` checks every controller on 10,000 random inputs per seed
+(Hypothesis draws the seeds; universe corners mixed in) against scikit-fuzzy's own
+primitives (`interp_membership`, `fmin`/`fmax`, `defuzz(…, 'centroid')`) on a 50× refined
+output universe: within 10⁻⁶, batch and one by one.  Speed against scikit-fuzzy is in
+performance.md.  Inputs are clipped to their universe.  When no rule fires the output
 is the controller's declared `default` (0).
 
 Membership functions are those of the paper's Fig. 4 as read in paper-model.md §2:
@@ -126,10 +155,12 @@ danger levels eCF, eFL, eFR, eFD, eCD on [0, 6] with ZE PS PM PB at 0, 2, 4, 6; 
 commands dH1, dH2 on [−6, 6] with NB NM NS ZE PS PM PB at −6 … 6; rises dD1, dD2 on
 [0, 5] with ZE PSS PS PSM PM PB at 0 … 5 — all triangular, evenly spaced, shoulders at
 the ends.  The rule bases are not in the paper; ours are declared in `specs/fuzzy/`,
-each with its reasoning in the file, and shown below.  One property of the centroid to
-keep in mind: on a rise-only universe [0, 5] the ZE set alone defuzzifies to 1/3, not 0,
-so the least a rise command can say is 1/3 of a unit — the behaviours (to come) will
-subtract that floor.
+each with its reasoning in the file, and shown below.  **Scaling is data**: each file's
+`scaling:` gives the physical unit per universe unit of its output (`output: 8.0` metres
+of rise per unit) and an `offset` — a number, or a set's name meaning that set's
+centroid.  On a rise-only universe [0, 5] the ZE set alone defuzzifies to 1/3, not 0; with
+`offset: ZE` "no danger" is "no correction" (V2(V1(0, 0) − 1/3, 0) − 1/3 = 0 exactly;
+`test_zero_danger_gives_zero_correction`).
 """
 
 
@@ -169,9 +200,17 @@ def guards_section() -> str:
         "on_course_deg": "a contour followed round to the course back to the path no longer "
                          "stands in the way (else S4 circles an obstacle for ever)",
         "too_close_forward": "the supervisor's \"too close\": room to stop and back off",
-        "too_close_side": "10 m abeam along a side beam",
+        "too_close_side": "15 m abeam along a side beam: the safety radius and a margin",
+        "abeam_clear": "\"obstacle passed\" (Σ41, Σ63, Σ81, Σ85) also wants the online "
+                       "map clear abeam (45°–135° off the bow): the side beams look 30° "
+                       "ahead and miss what is beside",
+        "abeam_turn_clear": "… and clear, on the side the course turns to, from 20° to 150° "
+                            "off the bow: turning back towards what was just followed cuts "
+                            "its corner",
+        "surface_slack": "within this of the envelope's shallowest commanded depth the "
+                         "vehicle is \"at the surface limit\": every ascend may end",
     }
-    lines = ["\n## Events from sensors (`sim/guards.py`)\n\n"
+    lines = ["\n## Events from sensors (`sim/supervision/guards.py`)\n\n"
              "Every event of G and Gc has a guard — a named predicate on the sonar ranges, "
              "the pose and the history — keyed by its id; `tests/sim/test_runtime.py` and "
              "`tests/sim/test_closed_loop.py` fail if an event of G, Gc or the closed loop "
@@ -189,8 +228,8 @@ def guards_section() -> str:
     lines += [f"| {n} | {desc} |\n" for n, (_, desc) in SENSORS.items()]
     sp = SupervisorParams()
     lines.append(
-        "\n## The runtime automata and the supervisor (`sim/runtime.py`, "
-        "`sim/closed_loop.py`)\n\n"
+        "\n## The runtime automata and the supervisor (`sim/supervision/runtime.py`, "
+        "`sim/supervision/closed_loop.py`)\n\n"
         "The simulator loads the specs and starts in their initial state.  Each 0.5 s "
         "control step the runtime fires **at most one** event whose guard holds, by a "
         "documented priority — uncontrollable events first (a new detection must not "
@@ -200,7 +239,7 @@ def guards_section() -> str:
         "* **With the supervisor** it executes the closed loop M/Gc itself — "
         "`des_auv.closed_loop(Gc, M)`, the composition Gc ‖ F_φ ‖ trap ‖ wander that "
         "`des-auv verify` proves (admissible, nonblocking, deadlock-free, livelock "
-        "bounded, reset).  So F's state, the control pattern φ(x) and the history "
+        "bounded, reset, interventions bounded).  So F's state, the control pattern φ(x) and the history "
         "detectors at runtime *are* the verified automata: same patterns, same k.  F's "
         "state tells the guards what M orders (X2 → emergency reverse, X3 → planning); a "
         "detector in its alarm state raises σm12/σm13; σm12 is raised also by the "
@@ -212,53 +251,104 @@ def guards_section() -> str:
         "state and the event.\n\n"
         "The supervisor's actions (`SupervisorParams`):\n\n"
         "| parameter | value | meaning |\n|---|---|---|\n"
-        f"| planning_time | {sp.planning_time:g} s | time in S0 (slow ahead) before the new "
-        "path is handed over (Σ01) |\n"
-        f"| reverse_distance | {sp.reverse_distance:g} m | S9 backs off this far astern, "
-        "then Σ90 hands over to planning |\n"
+        f"| planning_time | {sp.planning_time:g} s | time in S0 (loitering, mapping) before "
+        "the plan is made |\n"
+        f"| replan_time | {sp.replan_time:g} s | … when a path handed over got blocked |\n"
+        f"| reverse_distance | {sp.reverse_distance:g} m | S9 ends (Σ90) once the map holds "
+        "nothing this near |\n"
         f"| reverse_time | {sp.reverse_time:g} s | S9 ends after this in any case |\n"
+        f"| threat_range | {sp.threat_range:g} m | the behaviours' map reflex sees the map's "
+        "obstacles this near |\n"
         f"| cell | {sp.cell:g} m | cells of the online occupancy grid |\n"
-        f"| safety | {sp.safety:g} m | planned paths keep this far from every return "
-        "(half of it if no path exists otherwise) |\n"
+        f"| safety | {sp.safety:g} m | planned paths pay more within this of a mapped "
+        "obstacle (half of it if no path exists otherwise); within the safety radius plus a "
+        "cell they may not go |\n"
+        f"| unknown_cost | {sp.unknown_cost:g} | the cost of unseen water (seen-free: 1) |\n"
         f"| min_radius | {sp.min_radius:g} m | the vehicle's minimum turning radius, for "
-        "smoothing |\n\n"
+        "smoothing |\n"
+        f"| progress_step | {sp.progress_step:g} m | Σg: nearer the goal than ever by this "
+        "|\n"
+        f"| path_check_every, _ahead, _skip | {sp.path_check_every} steps, "
+        f"{sp.path_check_ahead:g} m, {sp.path_check_skip:g} m | the path handed over is "
+        "re-checked against the map: blocked → σm13 (replan) |\n"
+        f"| wall_reach | {sp.wall_reach:g} m | a seen wall's end is assumed to go on this far "
+        "into the unknown when planning |\n"
+        f"| align_deg, align_ahead, align_time | {sp.align_deg:g}°, {sp.align_ahead:g} m, "
+        f"{sp.align_time:g} s | the path is handed over once the heading is this near it |\n"
+        f"| failed_route_radius, _cost | {sp.failed_route_radius:g} m, "
+        f"{sp.failed_route_cost:g} | a planned route that led into an intervention is made "
+        "dearer around that point |\n\n"
         "*Emergency reverse* (S9) is ordered when the vehicle **wanders** in front of an "
         "obstacle — the history Σ24 Σ42 three times in a row (S2 ↔ S4 without getting "
         "past) — or comes **too close** to one.  *Real-time path planning* (S0) is "
         "ordered after the trap Σ12 Σ24 Σ41 has repeated k = 2 times, or after a reverse; "
         "the new path (the paper's C M N B) replaces the desired path; Σ01 wakes the "
-        "detectors with their history cleared and F resets (σm41).\n")
-    lines.append("\n### The real-time planner (`sim/planner.py`)\n\n"
-                 "For S0 (Fig. 15): an online occupancy grid (10 m cells) marks every cell "
-                 "a horizontal sonar return hits, every step of the run; planning inflates "
-                 "the marked cells by the safety distance, runs A* on the 8-connected grid "
-                 "(octile heuristic, no squeezing between diagonal cells; checked against "
-                 "networkx's `astar_path` on random grids), shortcuts the cell path by line "
-                 "of sight, and replaces every corner by an arc of the minimum turning "
-                 "radius, dropping corners too tight for one.  Unknown cells count as "
-                 "free, so a plan made before the area is explored may run into an unseen "
-                 "wall; the detectors then catch the vehicle again and it plans anew with "
-                 "what it has seen (deep_u_goal_behind, double_u).\n")
+        "detectors with their history cleared and F resets (σm41).  The world answers "
+        "the supervisor: the planner may find no path (Σ0f, uncontrollable: back to the "
+        "reverse and plan again), a path handed over may get blocked by new returns "
+        "(σm13 again), and Σg reports progress (nearer the goal than ever by 50 m).  After "
+        "six interventions without Σg the budget is spent and M ends the episode: back "
+        "off, surface and report (SR, Σ9r / Σ0r) — docs/supervisor.md says why.\n")
+    lines.append(
+        "\n### The online map and the real-time planner (`sim/supervision/mapping.py`, "
+        "`sim/supervision/planner.py`)\n\n"
+        "For S0 (Fig. 15).  The map is a log-odds occupancy grid (10 m cells; Elfes "
+        "1989, Thrun et al. 2005) fed by **all five sonars** every step of the run: the "
+        "cell of an echo (at the vehicle's depth, within 10 m) gains evidence of an "
+        "obstacle, the cells the beam crossed before it — or all of them when there is no "
+        "echo — evidence of free water (from one cell out: the vehicle's own cell may "
+        "hold the face it is near; a cell of a seen outline keeps its evidence against the "
+        "grazing beams that cross it just before their echo).  For planning, holes up to "
+        "20 m in a seen outline are closed, a seen wall's end is continued into the "
+        "unknown, obstacles are grown by the safety radius plus a cell (impassable), and "
+        "the cost of a cell is 1 for seen-free water, 3 for unseen water (twice that next "
+        "to a seen obstacle), more within the planning safety distance.  The cheapest "
+        "8-connected path (Dijkstra in scipy, no corner cutting; its cost equals "
+        "networkx's on random grids, `tests/sim/test_planner.py`) is shortcut by line "
+        "of sight over cells no dearer than it crossed, and every corner replaced by an "
+        "arc of the minimum turning radius.  While the path is flown it is re-checked "
+        "against the map every 4 steps; new returns within the safety radius plus a cell "
+        "of it raise `path_blocked` (σm13: replan).  No path on the map raises Σ0f.  The "
+        "grid figure (`grid.png`) shows the map as it was when the plan was made.\n")
     return "".join(lines)
 
 
 def results_section() -> str:
-    """The library's results (this runs every scene: about 30 s on two cores)."""
+    """The library's results (this runs every scene, G alone and Gc under M)."""
     from sim.experiment.scenario import scenario_names
     from sim.experiment.suite import results_table, run_suite
 
     res = run_suite(scenario_names(), jobs=2, progress=None)
-    met = sum(r.ok for r in res)
-    return ("\n## Results of the scenario library\n\n"
-            f"`des-auv scenarios run --all -j 2` — {len(scenario_names())} scenes, "
-            f"{len(res)} runs, {met} met their expected outcome.  *path ratio* is the "
-            "length flown over the length of the planner's path on the true map; *min "
-            "clear* the horizontal clearance to any obstacle; *min alt* the distance to "
-            "whatever lies below; *changes* the state changes of Gc (or G); *interv.* the "
-            "supervisor's interventions (σm12, σm13); *trapped* the time inside runs of "
-            "Σ12 Σ24 Σ41 repeated at least twice.  Each scene's expected outcome is in "
-            "its file (`expect:`); `tools/make_library.py` writes all but the paper's two.\n\n"
-            + results_table(res) + "\n")
+    met = sum(r.met for r in res)
+    known = [r for r in res if r.known_failure and not r.met]
+    fixed = [r for r in res if r.known_failure and r.met]
+    out = ("\n## Results of the scenario library\n\n"
+           f"`des-auv scenarios run --all -j 2` — {len(scenario_names())} scenes, each run "
+           f"with G alone and with Gc under M: {len(res)} runs, {met} met their expected "
+           f"outcome, {len(known)} are known failures (below).  Every run must keep the "
+           "vehicle's declared safety radius (10 m, exact distance to the obstacle surface, "
+           "every step) and its depth envelope, whatever else it expects.  The `fam_*` "
+           "scenes are instances of the families in `sim/families/` (written by "
+           "`tools/library.py families`; each with a noisy variant: σ 5 m, 10 % dropouts, "
+           "6° beam): Gc under M is expected to reach the goal in all of them, G alone to "
+           "livelock on Σ12 Σ24 Σ41 in U-traps, only to stay safe in a maze, and to reach "
+           "the goal elsewhere.  *path ratio* is the length flown over the length of the "
+           "planner's path on the true map; *min clear* the clearance to any obstacle; "
+           "*min alt* the distance to whatever lies below; *changes* the state changes of "
+           "Gc (or G); *interv.* the supervisor's interventions; *trapped* the time inside "
+           "runs of Σ12 Σ24 Σ41 repeated at least twice.\n\n"
+           + results_table(res) + "\n")
+    out += ("\n### Known failures\n\nA run that misses its expectation stays in the "
+            "library, marked `known_failure:` in its scene with the reason, until it is "
+            "fixed; expectations are never loosened to make a run pass.  "
+            "`tools/library.py mark` keeps the marks true (and removes a mark whose run "
+            "meets its expectation again).\n\n")
+    out += "".join(f"* `{r.scenario}` ({'Gc+M' if r.supervised else 'G'}): "
+                   f"{'; '.join(r.missed or [r.error])}\n" for r in known) or "None.\n"
+    if fixed:
+        out += "\nMarked but now met (remove the mark): " + ", ".join(
+            f"`{r.scenario}`" for r in fixed) + "\n"
+    return out
 
 
 PAPER_RUNS = [("paper_two_cubes", True, "two_cubes"),

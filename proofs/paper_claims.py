@@ -96,9 +96,17 @@ def Gc_alone_keeps_the_cycle() -> tuple[bool, str]:
 
 
 def F_is_well_formed() -> tuple[bool, str]:
-    rep = des_auv.check(_load("F"))
-    return rep.ok and not rep.unreachable, (
-        "X1 → X2 → X3 → X4 → X1 and X1 → X3: reachable, nonblocking, deadlock-free")
+    F = _load("F")
+    rep = des_auv.check(F)
+    cycles = [[F.events[e] for e in lk.cycle.events] for lk in rep.livelock.livelocks]
+    # F alone may plan and fail for ever (X2 ⇄ X3 on σm23 σm32): M's budget bounds it,
+    # which interventions_bounded proves on the closed loop, not F by itself
+    only_retry = all(set(c) == {"sm23", "sm32"} for c in cycles)
+    return (not rep.unreachable and rep.blocking_count == 0 and rep.deadlock_count == 0
+            and only_retry), (
+        "X1 → X2 → X3 → X4 → X1, X1 → X3, X3 → X2 (no path), X2/X3 → X5 (surface and report): "
+        "reachable, nonblocking, deadlock-free; its one non-progress cycle, plan-fail-reverse "
+        "(σm23 σm32), is bounded by M's budget on the closed loop")
 
 
 def M_breaks_the_cycle() -> tuple[bool, str]:
@@ -130,7 +138,8 @@ CLAIMS = [
     Claim("§IV", "G alone repeats the cycle k+1 = 3 times with no one to stop it",
           G_alone_is_unbounded),
     Claim("§IV", "M = (F, φ) on Gc is admissible, nonblocking, deadlock-free, bounds the "
-          "cycle at k = 2 and resets correctly", M_breaks_the_cycle),
+          "cycle at k = 2, resets correctly and bounds its own interventions",
+          M_breaks_the_cycle),
 ]
 
 
@@ -155,6 +164,7 @@ def write_reports(out: Path) -> None:
 
 def write_diagrams(out: Path, loop: des_auv.Automaton) -> None:
     """G, Gc, F and the closed loop as SVG and PNG; G with its livelock highlighted."""
+    from des_auv.algorithms.cycles import condensation
     from des_auv.highlight import highlight_from
     from des_auv.render import render, to_dot
     from des_auv.supervisor import disabled_events
@@ -165,7 +175,9 @@ def write_diagrams(out: Path, loop: des_auv.Automaton) -> None:
         "G_livelock": to_dot(G, highlight_from(G, "cycle=" + ",".join(PAPER_CYCLE))),
         "Gc": to_dot(Gc),
         "F": to_dot(_load("F")),
-        "M_on_Gc.loop": to_dot(loop, disabled=disabled_events(Gc, loop), plant=Gc),
+        # the loop has too many states for a legible diagram: its SCC condensation
+        "M_on_Gc.loop": (to_dot(loop, disabled=disabled_events(Gc, loop), plant=Gc)
+                         if loop.n_states <= 300 else to_dot(condensation(loop))),
     }
     for name, dot in dots.items():
         (out / f"{name}.dot").write_text(dot)

@@ -89,7 +89,9 @@ def register_scenarios(sub: argparse._SubParsersAction) -> None:  # type: ignore
 
 def _said(outcome: str) -> str:
     return {"goal": "reached the goal", "collision": "COLLIDED",
-            "time": "time limit reached"}[outcome]
+            "time": "time limit reached",
+            "surfaced": "ended the episode at the surface (surface and report)"}.get(
+                outcome, outcome)
 
 
 def run_command(args: argparse.Namespace) -> int:
@@ -141,6 +143,11 @@ def run_command(args: argparse.Namespace) -> int:
         if exp:
             sys.stdout.write("  expected outcome: " + ("met" if not missed else
                                                        "MISSED — " + "; ".join(missed))
+                             + "\n")
+        known = sc.known_failure.get(kind)
+        if known:
+            sys.stdout.write(f"  known failure of this scene: {known}"
+                             + ("" if missed else " — but it met its expectation now")
                              + "\n")
         if args.output:
             sys.stdout.write(f"  written to {args.output}/\n")
@@ -256,8 +263,10 @@ def suite_command(args: argparse.Namespace) -> int:
     data = {"wall_time": round(wall, 2), "runs": len(res), "missed": len(failed),
             "results": [json_safe(r.as_dict()) for r in res]}
     table = results_table(res)
-    summary = (f"{len(res) - len(failed)}/{len(res)} runs met their expected outcome "
-               f"({len(names)} scenes, {wall:.1f} s with {args.jobs} worker"
+    known = sum(1 for r in res if r.ok and r.known_failure)
+    summary = (f"{sum(1 for r in res if r.met)}/{len(res)} runs met their expected outcome"
+               f", {known} known failure{'s' if known != 1 else ''}, {len(failed)} "
+               f"unexpected ({len(names)} scenes, {wall:.1f} s with {args.jobs} worker"
                f"{'s' if args.jobs != 1 else ''})")
     if args.output:
         out = Path(args.output)

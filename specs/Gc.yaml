@@ -2,6 +2,12 @@
 # Gc = (Q ∪ {S0, S9}, Γ × Σ', δc, S1, {S1}): G plus S0 (generate a new path in real
 # time) and S9 (emergency reverse), with the added events Σ10 Σ40 Σ50 Σ80 (→ S0),
 # Σ01 (S0 → S1), Σ19 … Σ89 (→ S9) and Σ90 (S9 → S0).
+# Ours beyond the paper (issue 12: the model sees what the world does to the supervisor):
+# planning can fail (Σ0f, uncontrollable: the planner finds no path, and the vehicle backs
+# off to look again); the supervisor may end the episode in a declared safe state, SR
+# "surface and report" (Σ0r, Σ9r); and Σg, raised by the world only, says the vehicle is
+# nearer the goal than it has ever been — the progress that counts (not Σ01, the
+# supervisor's own order).
 # G's events keep G's partition (see specs/G.yaml); every added event is the
 # supervisor's order, so controllable: the supervisor M = (F, φ) enables them through
 # its control pattern γ = φ(x) (paper-model §5).
@@ -20,6 +26,7 @@ states:
   - {id: S7, label: holding-altitude + emergency-ascend}
   - {id: S8, label: holding-distance + holding-altitude}
   - {id: S9, label: emergency reverse}
+  - {id: SR, label: surface and report}
 events:
   - {id: s12, label: Σ12, controllable: false, reason: "new detection: the forward sonar sees an obstacle"}
   - {id: s13, label: Σ13, controllable: false, reason: "new detection: the forward-down sonar sees an obstacle"}
@@ -54,6 +61,10 @@ events:
   - {id: s79, label: Σ79, controllable: true, reason: "the supervisor orders emergency reverse from S7"}
   - {id: s89, label: Σ89, controllable: true, reason: "the supervisor orders emergency reverse from S8"}
   - {id: s90, label: Σ90, controllable: true, reason: "the supervisor ends the reverse and orders real-time path planning"}
+  - {id: s0f, label: Σ0f, controllable: false, reason: "the world answers the planner: no path to the goal on the map; the vehicle backs off to look again"}
+  - {id: s0r, label: Σ0r, controllable: true, reason: "the supervisor ends the episode from planning: surface and report"}
+  - {id: s9r, label: Σ9r, controllable: true, reason: "the supervisor ends the episode from the reverse: surface and report"}
+  - {id: sg, label: Σg, controllable: false, reason: "the world says the vehicle is nearer the goal than ever before (by the progress step): progress only the goal side can raise"}
 transitions:
   - [S1, s12, S2]
   - [S1, s13, S3]
@@ -88,12 +99,18 @@ transitions:
   - [S7, s79, S9]
   - [S8, s89, S9]
   - [S9, s90, S0]
+  - [S0, s0f, S9]
+  - [S0, s0r, SR]
+  - [S9, s9r, SR]
+  - [S1, sg, S1]
 initial: S1
-marked: [S1]
-# A path replanned by the supervisor (Σ01) is progress: the vehicle leaves the trap on
-# a new path.  Nothing else is (S1 means navigating, not arrived).  Gc on its own still
-# holds every cycle of G; it is M that keeps them from repeating for ever.
+# S1 (navigating, the paper's Qm) and SR, the declared safe end of an episode.
+marked: [S1, SR]
+# Progress is getting nearer the goal (Σg), which only the world raises — not a path the
+# supervisor hands over (Σ01): a supervisor cannot count its own orders as progress.
+# Gc on its own still holds every cycle of G; M keeps them, and its own interventions,
+# from repeating for ever.
 progress:
-  events: [s01]
+  events: [sg]
   states: []
-  reason: a replanned path (Σ01) is progress; S1 means navigating, not arrived
+  reason: getting nearer the goal (Σg) is progress; Σ01 is the supervisor's own order

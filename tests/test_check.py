@@ -33,9 +33,15 @@ def test_textbook_view_passes_G_and_says_what_it_did_not_count(G):
     assert "cycle(s) that pass a marked state" in text
 
 
-def test_F_is_ok_and_counts_its_cycles_through_X1():
-    rep = des_auv.check(des_auv.load(SPECS / "F.yaml"))
-    assert rep.ok
+def test_F_alone_has_one_retry_livelock_and_counts_its_cycles_through_X1():
+    """F by itself may plan, fail and reverse for ever (X2 ⇄ X3): only M's budget bounds
+    that, on the closed loop (interventions_bounded).  Otherwise F is well formed."""
+    F = des_auv.load(SPECS / "F.yaml")
+    rep = des_auv.check(F)
+    assert rep.blocking_count == 0 and rep.deadlock_count == 0 and not rep.unreachable
+    assert rep.failures == ["livelock"]
+    [lk] = rep.livelock.livelocks
+    assert sorted(F.events[e] for e in lk.cycle.events) == ["sm23", "sm32"]
     assert rep.to_json()["cycles_not_counted"]["count"] == 2
 
 

@@ -38,7 +38,7 @@ def test_check_json(capsys):
 
 
 def test_check_ok_exit_0(capsys):
-    rc, out, _ = run(capsys, "check", str(SPECS / "F.yaml"))
+    rc, out, _ = run(capsys, "check", str(DATA / "faudes_machine.gen"))
     assert rc == 0 and "verdict: OK" in out
     rc, _, _ = run(capsys, "check", str(DATA / "faudes_machine.gen"))
     assert rc == 0
@@ -156,7 +156,7 @@ def test_verify_M_on_Gc(capsys):
     j = json.loads(out)
     assert rc == 0 and j["ok"] is True
     assert set(j["properties"]) == {"admissible", "nonblocking", "deadlock_free",
-                                    "livelock_bounded", "reset"}
+                                    "livelock_bounded", "reset", "interventions_bounded"}
     assert all(set(p) >= {"holds", "witness"} for p in j["properties"].values())
 
 
@@ -242,10 +242,12 @@ def test_stdin_and_stdout(tmp_path: Path):
     text = (SPECS / "F.yaml").read_text()
     proc = subprocess.run([sys.executable, "-m", "des_auv", "convert", "-", "-", "--to", "fsm"],
                           input=text, capture_output=True, text=True, cwd=ROOT)
-    assert proc.returncode == 0 and proc.stdout.startswith("4\n")
+    assert proc.returncode == 0 and proc.stdout.startswith("5\n")
     proc2 = subprocess.run([sys.executable, "-m", "des_auv", "check", "-", "--json"],
                            input=proc.stdout, capture_output=True, text=True, cwd=ROOT)
-    assert proc2.returncode == 0 and json.loads(proc2.stdout)["ok"] is True
+    # F alone has its plan-fail-reverse livelock (X2 ⇄ X3): exit 1, and it says so
+    assert proc2.returncode == 1 and json.loads(proc2.stdout)["ok"] is False
+    assert json.loads(proc2.stdout)["states"] == 5
     gen = (DATA / "faudes_machine.gen").read_text()
     proc3 = subprocess.run([sys.executable, "-m", "des_auv", "info", "-"], input=gen,
                            capture_output=True, text=True, cwd=ROOT)

@@ -96,7 +96,7 @@ def test_names_and_components_recoverable(G):
     q = h.state_index("S4.X1")
     assert (G.states[digits[q, 0]], F.states[digits[q, 1]]) == ("S4", "X1")
     assert h.state_labels[q] == "holding-distance / idle"
-    assert h.n_states == 8 * 4  # disjoint alphabets: every pair is reachable
+    assert h.n_states == 8 * 5  # disjoint alphabets: every pair is reachable
 
 
 def test_product_keeps_common_events_only():

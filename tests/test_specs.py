@@ -20,7 +20,10 @@ BEHAVIOURS = {"S1": "go-to-destination", "S2": "emergency-yaw", "S3": "emergency
 def _sigma_moves(a: des_auv.Automaton) -> None:
     """Every event Σij goes from Si to Sj, and is the only transition labelled so."""
     for s, e, d in a.transitions:
-        i, j = re.fullmatch(r"s(\d)(\d)", e).groups()  # type: ignore[union-attr]
+        m = re.fullmatch(r"s(\d)(\d)", e)
+        if m is None:
+            continue  # s0f, s0r, s9r, sg: named by what they say, not by their states
+        i, j = m.groups()
         assert (s, d) == (f"S{i}", f"S{j}")
     assert len({e for _, e, _ in a.transitions}) == a.n_transitions
 
@@ -44,25 +47,34 @@ def test_every_event_has_a_reason():
 
 
 def test_Gc_extends_G(G, Gc):
-    assert Gc.states == tuple(f"S{i}" for i in range(10))
-    assert set(Gc.events) == set(G.events) | {f"s{x}" for x in GC_ADDED}
+    # the paper's S0..S9, and SR "surface and report" (issue 12)
+    assert Gc.states == (*(f"S{i}" for i in range(10)), "SR")
+    assert set(Gc.events) == set(G.events) | {f"s{x}" for x in GC_ADDED} | {
+        "s0f", "s0r", "s9r", "sg"}
     assert set(G.transitions) <= set(Gc.transitions)
-    assert Gc.n_transitions == 19 + 14
+    assert Gc.n_transitions == 19 + 14 + 4
     _sigma_moves(Gc)
     for x in GC_ADDED:
         assert Gc.event(f"s{x}").controllable, "the supervisor's orders are controllable"
+    # the world's answers are not the supervisor's to choose
+    assert not Gc.event("s0f").controllable and not Gc.event("sg").controllable
+    assert Gc.event("s0r").controllable and Gc.event("s9r").controllable
+    assert {("S0", "s0f", "S9"), ("S0", "s0r", "SR"), ("S9", "s9r", "SR"),
+            ("S1", "sg", "S1")} <= set(Gc.transitions)
     for e in G.events:
         assert Gc.event(e).controllable == G.event(e).controllable
-    assert Gc.initial == "S1" and Gc.marked == {"S1"}
+    assert Gc.initial == "S1" and Gc.marked == {"S1", "SR"}
+    assert Gc.progress.events == frozenset({"sg"})
 
 
 def test_F_is_the_supervisors_automaton():
     F = des_auv.load(SPECS / "F.yaml")
-    assert F.states == ("X1", "X2", "X3", "X4")
+    assert F.states == ("X1", "X2", "X3", "X4", "X5")
     assert set(F.transitions) == {("X1", "sm12", "X2"), ("X1", "sm13", "X3"),
                                   ("X2", "sm23", "X3"), ("X3", "sm34", "X4"),
-                                  ("X4", "sm41", "X1")}
-    assert F.initial == "X1" and F.marked == {"X1"}
+                                  ("X4", "sm41", "X1"), ("X3", "sm32", "X2"),
+                                  ("X2", "sm25", "X5"), ("X3", "sm35", "X5")}
+    assert F.initial == "X1" and F.marked == {"X1", "X5"}
     assert F.event("sm13").label == "σm13"
 
 

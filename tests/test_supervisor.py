@@ -46,10 +46,10 @@ def test_G_alone_fails_livelock_bounded_with_the_papers_string(G):
 
 
 def test_closed_loop_is_an_ordinary_automaton(loop, tmp_path: Path):
-    assert loop.initial == "S1.X1.trap0.wander0"
+    assert loop.initial == "S1.X1.trap0.wander0.budget0"
     names, digits = component_states(loop)
-    assert names == ("Gc", "F", "trap", "wander")
-    rep = des_auv.check(loop, ["s01"])
+    assert names == ("Gc", "F", "trap", "wander", "budget")
+    rep = des_auv.check(loop, ["sg"])
     assert rep.blocking_count == 0 and rep.deadlock_count == 0
     des_auv.save(loop, tmp_path / "loop.gen")
     back = des_auv.load(tmp_path / "loop.gen")
@@ -82,8 +82,9 @@ def test_a_bound_above_the_detector_is_not_enough(tmp_path, Gc):
 
 
 def test_withholding_planning_blocks(tmp_path, Gc):
-    sup = load_supervisor(_variant(tmp_path, "enable: [s10, s40, s50, s80, s01]",
-                                   "enable: [s01]"))
+    # X3 may neither order planning (Σ10 …) nor back off into it (Σ19 … Σ90)
+    sup = load_supervisor(_variant(tmp_path, "enable: [s10, s40, s50, s80, s01, s19, s29, "
+                                   "s39, s49, s59, s69, s79, s89, s90]", "enable: [s01]"))
     rep = verify(Gc, sup)
     assert not rep.properties["nonblocking"].holds
     assert rep.properties["nonblocking"].state is not None
@@ -107,7 +108,7 @@ def test_admissibility_catches_a_disabled_uncontrollable_event(Gc):
 
 
 @pytest.mark.parametrize(("old", "new", "message"), [
-    ("  X4:\n    enable: []", "  X5:\n    enable: []", "control names 'X5', which is not a "
+    ("  X4:\n    enable: []", "  X6:\n    enable: []", "control names 'X6', which is not a "
      "state of F"),
     ("enable: [s41, s51,", "enable: [s12, s51,", "control of X1 lists 's12', which is "
      "uncontrollable in Gc"),
@@ -133,6 +134,8 @@ def loop_runs(draw, loop_aut):
     q, s = loop_aut.initial_index, []
     for _ in range(draw(st.integers(0, 40))):
         succ = loop_aut.successors(q)
+        if not succ:  # the safe end (SR, X5): the episode is over
+            break
         e, q = succ[draw(st.integers(0, len(succ) - 1))]
         s.append(loop_aut.events[e])
     return s
@@ -149,7 +152,7 @@ def test_every_loop_string_keeps_the_properties(loop, Gc, M):
     def prop(s):
         q = loop.run(s)
         assert q is not None
-        assert co[q] and loop.successors(q)  # nonblocking, no deadlock
+        assert co[q] and (loop.successors(q) or loop.marked_mask[q])  # nonblocking, no deadlock
         gc_part = [e for e in s if e in Gc.events]
         assert Gc.run(gc_part) is not None  # the loop only does what Gc can
         assert mon.states[mon.run(s)] != "matched"  # no (Σ12 Σ24 Σ41)^3 unchecked
@@ -188,10 +191,78 @@ def test_synthesis_on_the_paper(G, Gc, M):
     assert des_auv.synthesize(unc_g, pattern_spec(unc_g.event_objects, PATTERN, 2)).empty
     unc_gc = _uncontrollable(Gc, set(G.events))
     syn = des_auv.synthesize(unc_gc, pattern_spec(unc_gc.event_objects, PATTERN, 2))
-    assert syn.empty and "blocking" in syn.removed
+    assert syn.empty and all(k == "blocking" or k.startswith("uncontrollable ")
+                             for k in syn.removed)
     # M's closed loop, seen on Gc's events, lies inside supcon; not the other way round.
     sup_gc = des_auv.supcon(Gc, pattern_spec(Gc.event_objects, PATTERN, 2))
     loop_on_gc = des_auv.project(closed_loop(Gc, M), Gc.events)
     assert des_auv.language_included(loop_on_gc, sup_gc)
     back = des_auv.language_included(sup_gc, loop_on_gc)
-    assert not back and back.counterexample == ("s10", "s01")
+    # supcon lets the vehicle leave for planning at once (and surface from there)
+    assert not back and back.counterexample == ("s10", "s0r")
+
+
+# ------------------------------------------------------ interventions bounded (issue 12)
+PAPER_M = Path(__file__).parent / "data" / "m_paper"
+
+
+def test_the_first_M_intervenes_for_ever():
+    gc = des_auv.load(PAPER_M / "Gc.yaml")
+    rep = verify(gc, load_supervisor(PAPER_M / "M.yaml"))
+    p = rep.properties["interventions_bounded"]
+    assert not p.holds and p.lasso is not None
+    prefix, cycle = p.lasso
+    assert "sm12" in cycle or "sm13" in cycle  # an intervention on the cycle …
+    assert "s01" in cycle  # … handing a path over, which is not progress
+    assert "not progress: Σ01 (the supervisor's own)" in p.detail
+    assert [n for n, r in rep.properties.items() if not r.holds] == ["interventions_bounded"]
+    # the lasso is a run of the loop, and its cycle returns where it started
+    loop = closed_loop(gc, load_supervisor(PAPER_M / "M.yaml"))
+    q = loop.run(list(prefix))
+    assert q is not None and loop.run(list(cycle), q) == q
+    j = rep.to_json()["properties"]["interventions_bounded"]
+    assert j["lasso"] == {"prefix": list(prefix), "cycle": list(cycle)}
+
+
+def test_M_bounds_its_interventions(M, Gc, loop):
+    p = verify(Gc, M).properties["interventions_bounded"]
+    assert p.holds and "σm12, σm13, σm32 (Σ0f)" in p.detail and "(Σg)" in p.detail
+    # the budget: four interventions without Σg end in X5, surface and report
+    names, digits = component_states(loop)
+    assert any(s.startswith("SR.X5") for s in loop.states)
+    assert loop.marked_mask[[i for i, s in enumerate(loop.states)
+                             if s.startswith("SR.X5")]].all()
+
+
+def test_a_budget_the_supervisor_resets_itself_does_not_bound(tmp_path, Gc):
+    sup = load_supervisor(_variant(tmp_path, "    reset: [sg]\n", "    reset: [sg, s01]\n"))
+    p = verify(Gc, sup).properties["interventions_bounded"]
+    assert not p.holds and p.lasso is not None and "s01" in p.lasso[1]
+
+
+def test_the_supervisors_own_order_is_not_progress(tmp_path, Gc):
+    sup = load_supervisor(_variant(tmp_path, "  progress: [sg]\n", "  progress: [sg, s01]\n"))
+    p = verify(Gc, sup).properties["interventions_bounded"]
+    assert p.holds and "not progress: Σ01 (the supervisor's own)" in p.detail
+
+
+def test_counter_automaton_counts_resets_and_alarms(M, Gc):
+    from des_auv.supervisor import counter_automaton
+
+    F = M.automaton
+    c = counter_automaton(Gc, M, M.detectors["budget"], [F.event("sm25"), F.event("sm35")])
+    assert c.states == ("budget0", "budget1", "budget2", "budget3", "budget4", "budget5",
+                        "budget!", "budget*")  # bound 6
+    assert c.states[c.run(["sm12", "s0f", "sg"])] == "budget0"  # Σg clears it
+    q = c.run(["sm12", "sm13", "s0f", "sm13", "sm12", "sm13"])
+    assert c.states[q] == "budget!"
+    # urgent: only uncontrollable plant events until F takes the alarm
+    allowed = {c.events[e] for e, _ in c.successors(q)}
+    assert "s12" in allowed and "s90" not in allowed and "s01" not in allowed
+    assert c.states[c.run(["sm35"], q)] == "budget*"
+
+
+def test_a_counter_with_unknown_events_is_refused(tmp_path, Gc):
+    with pytest.raises(DesError, match="counter budget: count event 'sm99' is not an event"):
+        closed_loop(Gc, load_supervisor(_variant(tmp_path, "count: [sm12, sm13, sm32]",
+                                                 "count: [sm12, sm99, sm32]")))

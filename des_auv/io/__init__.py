@@ -153,7 +153,7 @@ def load_packaged(name: str) -> Automaton:
     """The packaged automaton ``name`` (``G``, ``Gc``, ``F``), wherever des-auv is installed.
 
     >>> load_packaged("Gc")
-    <Automaton 'Gc': 10 states, 33 events, 33 transitions>
+    <Automaton 'Gc': 11 states, 37 events, 37 transitions>
     """
     return load(packaged_spec(name))
 

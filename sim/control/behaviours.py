@@ -11,8 +11,12 @@ owns, so a run is reproducible.
   the desired path being followed); TCLC, ψd = Ab − Θ with Θ = Kp·Di + Ki∫Di dt +
   Kd·dDi/dt on the signed cross-track distance Di to that leg (the path S→T, or a
   planned path of several legs).
-* emergency reverse (S9) and real-time path planning (S0), Gc's added states: astern
-  at the reverse speed, and slow ahead while the new path is computed.
+* emergency reverse (S9), real-time path planning (S0) and surface and report (SR),
+  Gc's added states: astern at the reverse speed; a slow loiter circle while the new path
+  is computed; a loiter at the envelope's surface limit.  The sonar reflexes never
+  switch off (:func:`reflexes`): in all three, an obstacle close ahead or beside turns
+  the vehicle away (emergency-yaw's controllers), very close ahead it backs off, and an
+  obstacle close ahead-below makes it climb (emergency-ascend's).
 * emergency-yaw: H1(eFL, eFR) → dH1, H2(dH1, eCF) → dH2, a yaw relative to the current
   heading (positive = clockwise, starboard).
 * emergency-ascend: V1(eFD, eCF) → dD1, V2(dD1, eCD) → dD2, a rise (never a descent).
@@ -21,9 +25,10 @@ owns, so a run is reproducible.
 * holding-altitude: keep the safety altitude over the bottom (rise only; otherwise the
   mission depth, never closer to the bottom than the safety altitude).
 
-Scalings from the fuzzy universes to degrees and metres are in ``specs/fuzzy/`` and
-docs/simulator.md.  The rise outputs subtract their floor (the centroid of ZE alone,
-1/3 of a unit) so that "no danger" means "no rise".
+Scalings from the fuzzy universes to degrees and metres, and the offsets that make "no
+danger" mean "no correction", are the controllers' own (``scaling`` in
+``specs/fuzzy/*.yaml``, :meth:`sim.control.fuzzy.Controller.physical`); the cascades
+pass the first stage's offset-corrected output on.
 """
 
 from __future__ import annotations
@@ -38,7 +43,7 @@ from ..physics.vehicle import Command, wrap_angle
 from .fuzzy import Controller, load_controllers
 
 __all__ = ["Perception", "Mission", "Memory", "BEHAVIOURS", "STATE_BEHAVIOURS", "behaviour",
-           "Tuning", "course"]
+           "Tuning", "course", "reflexes"]
 
 FL, F, FR, FD, D = range(5)
 
@@ -47,9 +52,6 @@ FL, F, FR, FD, D = range(5)
 class Tuning:
     """Gains and scalings of the behaviours (documented in docs/simulator.md)."""
 
-    yaw_deg_per_unit: float = 10.0  # dH2 in [-6, 6] -> up to 60° off the current heading
-    rise_m_per_unit: float = 6.0  # dD2 in [0, 5] -> up to 28 m above the current depth
-    hold_yaw_deg_per_unit: float = 8.0  # holding-distance output -> degrees
     safety_distance: float = 30.0  # m, side distance holding-distance keeps
     safety_altitude: float = 20.0  # m above the bottom holding-altitude keeps
     tclc_kp: float = 0.01  # rad per metre of cross-track distance
@@ -59,8 +61,16 @@ class Tuning:
     side_angle_deg: float = 30.0  # the side sonars' angle off the bow
     lost_contour_units: float = 1.5  # holding-distance's error when the contour is lost
     waypoint_radius: float = 25.0  # m: a leg's end counts as reached within this
-    reverse_speed: float = -0.5  # m/s, emergency reverse (S9)
-    planning_speed: float = 1.0  # m/s while a new path is computed (S0)
+    reverse_speed: float = -0.5  # m/s, emergency reverse (S9) …
+    reverse_cone_deg: float = 60.0  # … or, on the map, within this of the bow
+    planning_speed: float = 1.0  # m/s while a new path is computed (S0): a loiter …
+    loiter_turn_deg: float = 25.0  # … turning this far off the heading each step
+    reflex_forward: float = 45.0  # m: the yaw reflex acts on an obstacle this close ahead …
+    reflex_side: float = 40.0  # … or along a side beam (20 m abeam)
+    reflex_reverse: float = 12.0  # m: closer than this ahead, back off
+    reflex_down: float = 40.0  # m: the climb reflex acts on the forward-down beam
+    reflex_map: float = 30.0  # m (to a map cell's centre): go-to-destination turns no nearer …
+    reflex_map_away: float = 22.0  # … and edges away within this
 
 
 @dataclass(frozen=True)
@@ -84,6 +94,7 @@ class Mission:
     speed: float = 2.0
     mode: str = "TCLC"  # or "PCLC"
     waypoints: tuple[tuple[float, float], ...] = ()  # the desired path; () = start → goal
+    align: float | None = None  # S0: the heading to turn to before the path is handed over
 
     def path(self) -> tuple[tuple[float, float], ...]:
         pts = self.waypoints or (self.start, (self.goal[0], self.goal[1]))
@@ -100,6 +111,9 @@ class Memory:
     last_ea: float | None = None
     side: int = 0  # -1 obstacle on the port side, +1 starboard, 0 not chosen yet
     segment: int = 0  # the leg of the desired path being followed
+    # the nearest obstacle on the online map: (distance m, bearing rad), set by the
+    # runtime each step when it keeps a map (None: nothing mapped near)
+    threat: tuple[float, float] | None = None
     notes: dict[str, float] = field(default_factory=dict)
 
 
@@ -110,11 +124,6 @@ def controllers() -> dict[str, Controller]:
     if not _CTRL:
         _CTRL.update(load_controllers())
     return _CTRL
-
-
-def _rise_floor(c: Controller) -> float:
-    """What a rise output says when only its lowest set (ZE) is concluded."""
-    return c.set_centroid(0)
 
 
 # --------------------------------------------------------------------------- heading parts
@@ -178,11 +187,13 @@ def go_heading(p: Perception, m: Mission, mem: Memory, t: Tuning) -> float:
 def yaw_heading(p: Perception, mem: Memory, t: Tuning) -> float:
     c = controllers()
     e = p.dangers
-    dh1 = c["H1"](e[FL], e[FR])
-    dh2 = c["H2"](dh1, e[F])
-    if dh2 != 0:
-        mem.side = -1 if dh2 > 0 else 1  # turning to starboard: the obstacle is to port
-    return wrap_angle(p.heading + math.radians(t.yaw_deg_per_unit * dh2))
+    h1, h2 = c["H1"], c["H2"]
+    dh1 = h1.corrected(h1(e[FL], e[FR]))
+    dh2 = h2(dh1, e[F])
+    yaw = h2.physical(dh2)  # degrees, positive clockwise
+    if yaw != 0:
+        mem.side = -1 if yaw > 0 else 1  # turning to starboard: the obstacle is to port
+    return wrap_angle(p.heading + math.radians(yaw))
 
 
 def side_distance(p: Perception, side: int, t: Tuning) -> float:
@@ -209,24 +220,23 @@ def holding_heading(p: Perception, mem: Memory, t: Tuning) -> float:
         ed = 0.0 if gone < mem.notes["lost_ahead"] else min(ed, t.lost_contour_units)
         ecd = 0.0
         mem.last_ed = ed
-        toward = controllers()["holding_distance"](ed, ecd)
-        return wrap_angle(p.heading + mem.side * math.radians(t.hold_yaw_deg_per_unit *
-                                                               toward))
+        toward = c.physical(c(ed, ecd))
+        return wrap_angle(p.heading + mem.side * math.radians(toward))
     mem.notes.pop("lost_x", None)
     mem.notes["last_side"] = side_distance(p, mem.side, t)
     ecd = 0.0 if mem.last_ed is None else (ed - mem.last_ed) * sc["eD"] / p.dt / sc["ecD"]
     mem.last_ed = ed
-    toward = c(ed, ecd)  # positive: turn towards the obstacle's side
-    return wrap_angle(p.heading + mem.side * math.radians(t.hold_yaw_deg_per_unit * toward))
+    toward = c.physical(c(ed, ecd))  # degrees, positive: towards the obstacle's side
+    return wrap_angle(p.heading + mem.side * math.radians(toward))
 
 
 # --------------------------------------------------------------------------- depth parts
 def ascend_depth(p: Perception, m: Mission, t: Tuning) -> float:
     c = controllers()
     e = p.dangers
-    d1 = c["V1"](e[FD], e[F])
-    d2 = c["V2"](d1, e[D])
-    rise = max(0.0, d2 - _rise_floor(c["V2"])) * t.rise_m_per_unit
+    v1, v2 = c["V1"], c["V2"]
+    d1 = max(0.0, v1.corrected(v1(e[FD], e[F])))
+    rise = max(0.0, v2.physical(v2(d1, e[D])))  # metres
     return p.depth - rise if rise > 0 else min(m.goal[2], p.depth)
 
 
@@ -237,7 +247,7 @@ def altitude_depth(p: Perception, m: Mission, mem: Memory, t: Tuning) -> float:
     ea = (alt - t.safety_altitude) / sc["eA"]
     eca = 0.0 if mem.last_ea is None else (ea - mem.last_ea) * sc["eA"] / p.dt / sc["ecA"]
     mem.last_ea = ea
-    rise = max(0.0, c(ea, eca) - _rise_floor(c)) * float(sc.get("output", 1.0)) * 4.0
+    rise = max(0.0, c.physical(c(ea, eca)))  # metres
     floor_depth = p.depth + (alt - t.safety_altitude)  # never nearer the bottom than that
     if rise > 0:
         return p.depth - rise
@@ -249,7 +259,43 @@ Behaviour = Callable[[Perception, Mission, Memory, Tuning], Command]
 
 
 def go_to_destination(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Command:
-    return Command(go_heading(p, m, mem, t), m.goal[2], m.speed)
+    heading = map_guard(p, mem, side_guard(p, go_heading(p, m, mem, t), t), t)
+    return Command(heading, m.goal[2], m.speed)
+
+
+def map_guard(p: Perception, mem: Memory, heading: float, t: Tuning,
+              hold: bool = True) -> float:
+    """The map reflex: what the online map holds within ``reflex_map`` (abeam too, where
+    no sonar looks) — never turn towards it (``hold``; holding-distance turns towards
+    its contour on purpose), and edge away within ``reflex_map_away`` (rounding a thin
+    wall's end at full rudder cuts inside the safety distance)."""
+    if mem.threat is None or mem.threat[0] >= t.reflex_map:
+        return heading
+    rel = wrap_angle(mem.threat[1] - p.heading)  # + starboard
+    if abs(rel) > math.radians(150.0):
+        return heading  # astern: the vehicle is leaving it
+    side = 1.0 if rel > 0 else -1.0
+    if mem.threat[0] < t.reflex_map_away:
+        return wrap_angle(p.heading - side * math.radians(15.0))
+    if hold and wrap_angle(heading - p.heading) * side > 0:
+        return p.heading
+    return heading
+
+
+def side_guard(p: Perception, heading: float, t: Tuning) -> float:
+    """The side reflex of go-to-destination: never turn towards a side whose sonar sees
+    something within ``reflex_side`` (hold the heading instead), and edge away from one
+    within half of it.  Without it, the turn back to the course after passing an
+    obstacle swings the vehicle round the obstacle's corner, which the side beams (30°
+    off the bow) see only as it comes close."""
+    r = p.ranges
+    turn = wrap_angle(heading - p.heading)  # + starboard (clockwise), − port
+    for k, sign in ((FL, -1.0), (FR, 1.0)):
+        if r[k] < t.reflex_side / 2:
+            return wrap_angle(p.heading - sign * math.radians(15.0))
+        if r[k] < t.reflex_side and turn * sign > 0:
+            return p.heading
+    return heading
 
 
 def emergency_yaw(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Command:
@@ -260,8 +306,12 @@ def emergency_ascend(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Comma
     return Command(p.heading, ascend_depth(p, m, t), m.speed)
 
 
+def _holding(p: Perception, mem: Memory, t: Tuning) -> float:
+    return map_guard(p, mem, holding_heading(p, mem, t), t, hold=False)
+
+
 def holding_distance(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Command:
-    return Command(holding_heading(p, mem, t), p.depth, m.speed)
+    return Command(_holding(p, mem, t), p.depth, m.speed)
 
 
 def holding_altitude(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Command:
@@ -269,7 +319,7 @@ def holding_altitude(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Comma
 
 
 def distance_and_ascend(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Command:
-    return Command(holding_heading(p, mem, t), ascend_depth(p, m, t), m.speed)
+    return Command(_holding(p, mem, t), ascend_depth(p, m, t), m.speed)
 
 
 def altitude_and_ascend(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Command:
@@ -278,17 +328,76 @@ def altitude_and_ascend(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Co
 
 
 def distance_and_altitude(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Command:
-    return Command(holding_heading(p, mem, t), altitude_depth(p, m, mem, t), m.speed)
+    return Command(_holding(p, mem, t), altitude_depth(p, m, mem, t), m.speed)
+
+
+def reflexes(p: Perception, m: Mission, mem: Memory, t: Tuning, cmd: Command,
+             yaw: bool = True) -> Command:
+    """The sonar reflexes, over a behaviour that does not avoid obstacles itself: turn
+    away from what is close ahead or beside (emergency-yaw's H1, H2), back off from what
+    is very close ahead, climb over what is close ahead-below (emergency-ascend's)."""
+    heading, depth, speed = cmd.heading, cmd.depth, cmd.speed
+    r = p.ranges
+    if yaw and (r[F] < t.reflex_forward or min(r[FL], r[FR]) < t.reflex_side):
+        heading = yaw_heading(p, mem, t)
+        if abs(wrap_angle(heading - p.heading)) < math.radians(20.0):
+            # equal danger both sides: turn away from the nearer side, firmly
+            away = 1.0 if r[FL] < r[FR] else -1.0
+            heading = wrap_angle(p.heading + away * math.radians(30.0))
+        speed = min(speed, t.planning_speed)
+        if r[F] < t.reflex_reverse:
+            speed = t.reverse_speed
+    if r[FD] < t.reflex_down:
+        depth = min(depth, ascend_depth(p, m, t))
+    return Command(heading, depth, speed)
 
 
 def emergency_reverse(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Command:
-    """S9: back off astern, slowly, holding heading and depth."""
-    return Command(p.heading, p.depth, t.reverse_speed)
+    """S9: back off from what is too close — the nearest obstacle on the map
+    (``Memory.threat``), or, without a map, what the sonars see.  Ahead (within
+    ``reverse_cone_deg`` of the bow; or the forward sonar nearest): astern, slowly,
+    holding heading (turning the rudder going astern would swing the bow towards it).
+    Beside: astern would run along it (and a current may set the vehicle onto it), so
+    turn away from it, slowly, ahead.  The climb reflex stays on."""
+    r = p.ranges
+    astern = Command(p.heading, p.depth, t.reverse_speed)
+    if mem.threat is not None:  # the map knows where it is, abeam too
+        rel = wrap_angle(mem.threat[1] - p.heading)
+        if abs(rel) < math.radians(t.reverse_cone_deg):
+            return reflexes(p, m, mem, t, astern, yaw=False)
+        away = wrap_angle(mem.threat[1] + math.pi)
+        return reflexes(p, m, mem, t, Command(away, p.depth, t.planning_speed), yaw=False)
+    beside = min(r[FL], r[FR])
+    if beside >= r[F] or beside >= t.reflex_side:
+        return reflexes(p, m, mem, t, astern, yaw=False)  # ahead, or nothing near beside
+    side = 1.0 if r[FL] < r[FR] else -1.0  # clockwise (starboard) from a port obstacle
+    cmd = Command(wrap_angle(p.heading + side * math.radians(45.0)), p.depth,
+                  t.planning_speed)
+    return reflexes(p, m, mem, t, cmd, yaw=False)
+
+
+def _loiter(p: Perception, m: Mission, mem: Memory, t: Tuning, depth: float) -> Command:
+    if "loiter_side" not in mem.notes:  # circle away from the nearer side's obstacle
+        mem.notes["loiter_side"] = 1.0 if p.ranges[FL] <= p.ranges[FR] else -1.0
+    side = mem.notes["loiter_side"]
+    cmd = Command(wrap_angle(p.heading + side * math.radians(t.loiter_turn_deg)), depth,
+                  t.planning_speed)
+    return reflexes(p, m, mem, t, cmd)
 
 
 def path_planning(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Command:
-    """S0: slow ahead on the current heading while the new path is computed."""
-    return Command(p.heading, p.depth, t.planning_speed)
+    """S0: a slow loiter circle at the current depth while the new path is computed (the
+    vehicle cannot hover), with the reflexes on — not straight ahead, blind; once the path
+    is there, a slow turn onto it (``Mission.align``) before it is handed over."""
+    if m.align is not None:
+        return reflexes(p, m, mem, t, Command(m.align, p.depth, t.planning_speed))
+    return _loiter(p, m, mem, t, p.depth)
+
+
+def surface_and_report(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Command:
+    """SR: climb to the envelope's surface limit (the autopilot clamps the depth) and
+    loiter there, reflexes on, reporting."""
+    return _loiter(p, m, mem, t, 0.0)
 
 
 BEHAVIOURS: dict[str, Behaviour] = {
@@ -302,6 +411,7 @@ BEHAVIOURS: dict[str, Behaviour] = {
     "holding-distance + holding-altitude": distance_and_altitude,
     "emergency reverse": emergency_reverse,
     "real-time path planning": path_planning,
+    "surface and report": surface_and_report,
 }
 
 # The states of G (specs/G.yaml) and the behaviour each runs.
@@ -310,7 +420,8 @@ STATE_BEHAVIOURS = {"S1": "go-to-destination", "S2": "emergency-yaw",
                     "S5": "holding-altitude", "S6": "holding-distance + emergency-ascend",
                     "S7": "holding-altitude + emergency-ascend",
                     "S8": "holding-distance + holding-altitude",
-                    "S9": "emergency reverse", "S0": "real-time path planning"}
+                    "S9": "emergency reverse", "S0": "real-time path planning",
+                    "SR": "surface and report"}
 
 
 def behaviour(name: str) -> Behaviour:

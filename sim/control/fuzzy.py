@@ -2,15 +2,29 @@
 
 Mamdani & Assilian, "An experiment in linguistic synthesis with a fuzzy logic
 controller", Int. J. Man-Machine Studies 7(1), 1975: AND and implication by min,
-aggregation by max, defuzzification by the centroid.  The centroid is the exact
-centroid of the aggregated membership sampled on the output universe and joined by
-straight lines — the same quantity scikit-fuzzy's ``defuzz(…, "centroid")`` computes —
-so results agree with scikit-fuzzy's ``control`` API (the test oracle) to rounding.
-Crisp inputs are clipped to their universe, as scikit-fuzzy's interpolation does.
+aggregation by max, defuzzification by the centroid.  Crisp inputs are clipped to their
+universe, as scikit-fuzzy's interpolation does.
 
-Evaluating a batch of n input vectors costs a few (n × sets) and (n × grid) array
-operations, whatever the number of rules: firing strengths per rule, then the maximum
-per output set, then one clipped-and-maximised (n × sets × grid) block.
+**The centroid is exact.**  The aggregate — the maximum of the output sets, each clipped
+at its rule strength — is piecewise linear, with its kinks at the sets' corners, where
+an edge meets a clip level (its own set's, or another's), and where two edges cross.
+All of these are computed (the corners and edge crossings once, the clip crossings per
+input), the aggregate is evaluated there, and area and moment are integrated exactly
+between them.  Sampling the aggregate on a grid instead (even with each set's own clip
+crossings added, as scikit-fuzzy does) misses the kinks where one set's clipped top
+meets another's edge: on the declared 0.05 grids that is an error of up to 2·10⁻³;
+``tests/sim/test_fuzzy.py`` compares with scikit-fuzzy on a 50× finer universe, where
+it is below 10⁻⁶.
+
+**Scaling is data**: a controller's ``scaling`` gives the physical unit of each input
+per universe unit and of the output (``output: 10.0`` degrees per unit), and an output
+``offset`` — a number, or the name of a set, meaning that set's centroid (``offset:
+ZE``: what the controller says when only ZE is concluded is zero, so "no danger" is "no
+correction").  :meth:`Controller.corrected` subtracts the offset (what a cascade passes
+on); :meth:`Controller.physical` also scales.
+
+A batch of n input vectors costs a few (n × sets) and (n × kinks × sets) array
+operations, whatever the number of rules.
 """
 
 from __future__ import annotations
@@ -86,6 +100,29 @@ class Rule:
     consequent: int  # index of the output set
 
 
+def _pieces(points: tuple[float, ...]) -> list[tuple[float, float, float, float]]:
+    """The sloped pieces (x0, x1, slope, intercept) of a triangle or trapezoid."""
+    a, b = points[0], points[1]
+    c, d = (points[1], points[2]) if len(points) == 3 else (points[2], points[3])
+    out = []
+    if b > a:
+        out.append((a, b, 1.0 / (b - a), -a / (b - a)))
+    if d > c:
+        out.append((c, d, -1.0 / (d - c), d / (d - c)))
+    return out
+
+
+def _trapezoid_moments(x: Array, y: Array) -> tuple[Array, Array]:
+    """Area and first moment of the piecewise-linear function through (x, y), exactly
+    (per segment: area dx·(y1+y2)/2, moment dx·(y1+y2)·x1/2 + dx²·(y1+2·y2)/6), along
+    the last axis."""
+    dx = np.diff(x, axis=-1)
+    y1, y2 = y[..., :-1], y[..., 1:]
+    area = (0.5 * dx * (y1 + y2)).sum(axis=-1)
+    moment = (0.5 * dx * (y1 + y2) * x[..., :-1] + dx * dx * (y1 + 2.0 * y2) / 6.0).sum(axis=-1)
+    return area, moment
+
+
 class Controller:
     """A Mamdani controller: inputs, one output, rules; call it on crisp inputs."""
 
@@ -99,10 +136,7 @@ class Controller:
         self.default = default
         self.description = description
         self.notes = dict(notes or {})
-        # The centroid is exact for the aggregate joined linearly between grid points:
-        # per segment, area 0.5·dx·(y1+y2) and moment 0.5·dx·(y1+y2)·x1 + dx²·(y1+2·y2)/6.
-        self._grid = output.grid
-        self._out_mu = np.stack([s.membership(self._grid) for s in output.sets])  # (S, G)
+        self._kinks_setup()
         self._ante = np.array([r.antecedent for r in rules], dtype=np.int64)  # (R, k)
         self._cons = np.array([r.consequent for r in rules], dtype=np.int64)  # (R,)
         # Which rules conclude which output set, for the max per set as one product.
@@ -118,10 +152,108 @@ class Controller:
             self._by_first = {k: [] for k in range(len(inputs[0].sets))}
             for r in rules:
                 self._by_first[r.antecedent[0]].append((r.antecedent[1], r.consequent))
-        dx = np.diff(self._grid)
-        self._c_area = 0.5 * dx
-        self._c_m1 = 0.5 * dx * self._grid[:-1]
-        self._c_m2 = dx * dx / 6.0
+        offset = self.notes.get("offset", 0.0)
+        self.offset = self.set_centroid(output.index(offset)) if isinstance(offset, str) \
+            else float(offset)
+        self.scale = float(self.notes.get("output", 1.0))
+
+    def _kinks_setup(self) -> None:
+        """What the exact centroid needs that does not depend on the inputs: the output
+        sets' corners and the crossings of edges of different sets (each with the sets it
+        involves), and every set's sloped pieces."""
+        out = self.output
+        lo, hi = out.lo, out.hi
+        fixed: list[tuple[float, int, int]] = [(lo, -1, -1), (hi, -1, -1)]
+        pieces = [_pieces(s.points) for s in out.sets]
+        for i, s in enumerate(out.sets):
+            fixed.extend((float(p), i, i) for p in s.points if lo <= p <= hi)
+        for i in range(len(out.sets)):
+            for j in range(i + 1, len(out.sets)):
+                for (a0, a1, m1, q1) in pieces[i]:
+                    for (b0, b1, m2, q2) in pieces[j]:
+                        if m1 != m2:
+                            x = (q2 - q1) / (m1 - m2)
+                            if max(a0, b0) <= x <= min(a1, b1) and lo <= x <= hi:
+                                fixed.append((x, i, j))
+        self._fixed = fixed
+        self._fixed_x = np.array(sorted({x for x, _, _ in fixed}))
+        self._pieces = pieces
+        flat = [(s, x0, x1, m, q) for s, ps in enumerate(pieces) for (x0, x1, m, q) in ps]
+        self._pc = np.array([[x0, x1, m, q] for _, x0, x1, m, q in flat]).reshape(-1, 4)
+        self._pts = [s.points for s in out.sets]
+        self._abcd = [(p[0], p[1], p[1], p[2]) if len(p) == 3 else tuple(p) for p in self._pts]
+
+    def corrected(self, y: float) -> float:
+        """The output less its offset: zero when only the offset's set is concluded."""
+        return y - self.offset
+
+    def physical(self, y: float) -> float:
+        """The output in physical units: (y − offset) · scale."""
+        return (y - self.offset) * self.scale
+
+    def _aggregate(self, x: Array, strength: Array) -> Array:
+        """max_s min(w_s, μ_s(x)) for x of shape (..., P), strength (..., S)."""
+        agg = np.zeros(x.shape)
+        for s, pts in enumerate(self._pts):
+            w = strength[..., s:s + 1]
+            agg = np.maximum(agg, np.minimum(w, _membership(pts, x)))
+        return agg
+
+    def _centroid(self, strength: Array) -> Array:
+        """The exact centroid of the clipped union, per row of ``strength`` (n, S)."""
+        n = strength.shape[0]
+        lo, hi = self.output.lo, self.output.hi
+        # Per row: where each sloped piece meets each set's clip level.
+        pc = self._pc  # (P, 4): x0, x1, slope, intercept
+        w = strength[:, :, None]  # (n, S, 1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            xs = (w - pc[None, None, :, 3]) / pc[None, None, :, 2]  # (n, S, P)
+        ok = (xs >= pc[None, None, :, 0]) & (xs <= pc[None, None, :, 1]) & (w > 0)
+        xs = np.where(ok, xs, lo).reshape(n, -1)
+        cand = np.sort(np.concatenate([np.broadcast_to(self._fixed_x, (n, self._fixed_x.size)),
+                                       np.clip(xs, lo, hi)], axis=1), axis=1)
+        agg = self._aggregate(cand, strength)
+        area, moment = _trapezoid_moments(cand, agg)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            out: Array = np.where(area > 0, moment / area, self.default)
+        return out
+
+    def _centroid_one(self, strength: list[float]) -> float:
+        """The exact centroid for one input: the same kinks, over the live sets only."""
+        live = [i for i, w in enumerate(strength) if w > 0]
+        if not live:
+            return self.default
+        lo, hi = self.output.lo, self.output.hi
+        ls = set(live)
+        xs = [x for x, i, j in self._fixed if i < 0 or (i in ls and j in ls)]
+        for i in live:
+            for (x0, x1, m, q) in self._pieces[i]:
+                for j in live:
+                    x = (strength[j] - q) / m
+                    if x0 <= x <= x1:
+                        xs.append(x)
+        # Plain Python: a few dozen points, where numpy's per-call cost would dominate.
+        cand = sorted({min(max(x, lo), hi) for x in xs})
+        corners = [(strength[i], *self._abcd[i]) for i in live]
+        ys = []
+        for x in cand:
+            y = 0.0
+            for w, a, b, c, d in corners:
+                if (x <= a or x >= d) and not ((x == a and a == b) or (x == d and c == d)):
+                    continue  # outside the support (a shoulder's edge is inside)
+                m = 1.0 if b <= x <= c else (x - a) / (b - a) if x < b else (d - x) / (d - c)
+                if m > w:
+                    m = w
+                if m > y:
+                    y = m
+            ys.append(y)
+        area = moment = 0.0
+        for k in range(len(cand) - 1):
+            x1, dx = cand[k], cand[k + 1] - cand[k]
+            y1, y2 = ys[k], ys[k + 1]
+            area += 0.5 * dx * (y1 + y2)
+            moment += 0.5 * dx * (y1 + y2) * x1 + dx * dx * (y1 + 2.0 * y2) / 6.0
+        return moment / area if area > 0 else self.default
 
     def __repr__(self) -> str:
         return (f"<Controller {self.name}: {', '.join(v.name for v in self.inputs)} -> "
@@ -168,15 +300,7 @@ class Controller:
                             w = m
                 if w > strength[cons]:
                     strength[cons] = w
-        live = [i for i, w in enumerate(strength) if w > 0]
-        if not live:
-            return self.default
-        agg = np.minimum(np.array([strength[i] for i in live])[:, None],
-                         self._out_mu[live]).max(axis=0)
-        y1, y2 = agg[:-1], agg[1:]
-        area = float(self._c_area @ (y1 + y2))
-        moment = float(self._c_m1 @ (y1 + y2) + self._c_m2 @ (y1 + 2.0 * y2))
-        return moment / area if area > 0 else self.default
+        return self._centroid_one(strength)
 
     def evaluate(self, x: npt.ArrayLike) -> Array:
         """Outputs for a batch: ``x`` has shape (n, inputs) (or (inputs,) for one)."""
@@ -197,21 +321,14 @@ class Controller:
         # Strength of each output set: the strongest rule concluding it (fire >= 0, so a
         # product with the one-hot map keeps exactly the rules of that set).
         strength = (fire[:, :, None] * self._onehot[None, :, :]).max(axis=1)  # (n, S)
-        agg = np.minimum(strength[:, :, None], self._out_mu[None, :, :]).max(axis=1)  # (n, G)
-        y1, y2 = agg[:, :-1], agg[:, 1:]
-        area = (self._c_area * (y1 + y2)).sum(axis=1)
-        moment = (self._c_m1 * (y1 + y2) + self._c_m2 * (y1 + 2.0 * y2)).sum(axis=1)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            out = np.where(area > 0, moment / area, self.default)
+        out = self._centroid(strength)
         return out[0] if single else out
 
     def set_centroid(self, i: int) -> float:
         """The output when only output set ``i`` is concluded, fully: its centroid."""
-        y = self._out_mu[i]
-        y1, y2 = y[:-1], y[1:]
-        area = float((self._c_area * (y1 + y2)).sum())
-        moment = float((self._c_m1 * (y1 + y2) + self._c_m2 * (y1 + 2.0 * y2)).sum())
-        return moment / area if area > 0 else self.default
+        strength = [0.0] * len(self.output.sets)
+        strength[i] = 1.0
+        return self._centroid_one(strength)
 
     def __call__(self, *x: float) -> float:
         return self.evaluate_one(x)
@@ -225,6 +342,18 @@ class Controller:
         A, B = np.meshgrid(a, b, indexing="ij")
         Z = self.evaluate(np.column_stack([A.ravel(), B.ravel()])).reshape(A.shape)
         return A, B, Z
+
+
+def _membership(p: tuple[float, ...], x: Array) -> Array:
+    """A triangle or trapezoid's membership on an array (FuzzySet.membership's core)."""
+    a, b = p[0], p[1]
+    c, d = (p[1], p[2]) if len(p) == 3 else (p[2], p[3])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rise = np.ones_like(x) if b == a else (x - a) / (b - a)
+        fall = np.ones_like(x) if d == c else (d - x) / (d - c)
+    mu = np.minimum(rise, fall)
+    mu = np.where((x >= b) & (x <= c), 1.0, mu)
+    return np.clip(mu, 0.0, 1.0)
 
 
 def _tri(p: tuple[float, ...], x: float) -> float:
@@ -316,11 +445,26 @@ def _rules(ck: Checker, doc: LocatedMap, inputs: list[Variable], output: Variabl
     return rules
 
 
-def _scaling(ck: Checker, doc: LocatedMap) -> dict[str, float]:
+def _scaling(ck: Checker, doc: LocatedMap, output: Variable) -> dict[str, Any]:
+    """``scaling``: physical units per universe unit of each input and of the output, and
+    the output's ``offset`` (a number, or a set whose centroid it is)."""
     if "scaling" not in doc:
         return {}
     m = ck.mapping(doc, "scaling", "scaling")
-    return {k: ck.number(m, k, f"scaling.{k}", lo=0, lo_open=True) for k in m}
+    out: dict[str, Any] = {}
+    for k in m:
+        if k == "offset":
+            v = m[k]
+            if isinstance(v, str):
+                if v not in [s.name for s in output.sets]:
+                    raise ck.fail(m, f"scaling.offset names {v!r}, not a set of "
+                                     f"{output.name}", k)
+                out[k] = v
+            else:
+                out[k] = ck.number(m, k, "scaling.offset")
+        else:
+            out[k] = ck.number(m, k, f"scaling.{k}", lo=0, lo_open=True)
+    return out
 
 
 def load_controller(path: str | Path) -> Controller:
@@ -345,7 +489,7 @@ def load_controller(path: str | Path) -> Controller:
     return Controller(ck.string(doc, "name", "name") if "name" in doc else Path(p).stem,
                       inputs, output, rules, default,
                       ck.string(doc, "description", "description") if "description" in doc
-                      else "", _scaling(ck, doc))
+                      else "", _scaling(ck, doc, output))
 
 
 def load_controllers(directory: str | Path | None = None) -> dict[str, Controller]:

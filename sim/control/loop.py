@@ -4,7 +4,10 @@ step (finer integration inside), and the :class:`Trace` it returns.
 The loop runs one behaviour, a fixed schedule of behaviours (for testing the parts), or
 a :class:`Driver` — the declared automata and the supervisor of :mod:`sim.closed_loop`,
 which name each step's behaviour and may replace the desired path (a planned path).
-Randomness (sonar noise and dropouts) comes only from the explicit seed.
+Randomness (sonar noise and dropouts) comes only from the explicit seed.  The sonar
+ranges pass through :class:`~sim.control.filtering.RangeFilter` before anything reads
+them; the trace keeps both.  The vehicle's envelope and safety radius come from the
+scene's ``vehicle:`` section (:func:`vehicle_params`).
 """
 
 from __future__ import annotations
@@ -24,8 +27,9 @@ from ..physics.scene import Scenario
 from ..physics.sonar import PAPER_SONARS, SONAR_NAMES, SonarSpec, SonarSuite
 from ..physics.vehicle import VehicleParams, VehicleState, step
 from .behaviours import Memory, Mission, Perception, Tuning, behaviour
+from .filtering import RangeFilter
 
-__all__ = ["Trace", "simulate", "CONTROL_STEP"]
+__all__ = ["Trace", "simulate", "CONTROL_STEP", "vehicle_params"]
 
 CONTROL_STEP = 0.5  # s, the paper's
 Array = npt.NDArray[np.float64]
@@ -49,13 +53,16 @@ class Trace:
     cmd_heading: Array
     cmd_depth: Array
     cmd_speed: Array
+    rudder: Array  # degrees, the rudder command of the step (positive: to starboard)
+    planes: Array  # degrees, the stern-plane command (positive: nose up)
     behaviour: list[str]
     outcome: str = ""  # "goal", "collision", "time"
     meta: dict[str, Any] = field(default_factory=dict)
     state: list[str] = field(default_factory=list)  # the automaton's state, when one ran
+    raw_ranges: Array | None = None  # (n, 5): what the sonars reported, before filtering
 
     COLUMNS = ("t", "x", "y", "depth", "heading", "pitch", "speed", "altitude",
-               "water_depth", "cmd_heading", "cmd_depth", "cmd_speed")
+               "water_depth", "cmd_heading", "cmd_depth", "cmd_speed", "rudder", "planes")
 
     def __len__(self) -> int:
         return int(self.t.size)
@@ -66,6 +73,8 @@ class Trace:
             row: dict[str, Any] = {c: float(getattr(self, c)[i]) for c in self.COLUMNS}
             for j, n in enumerate(SONAR_NAMES):
                 row[f"range_{n}"] = float(self.ranges[i, j])
+                if self.raw_ranges is not None:
+                    row[f"raw_range_{n}"] = float(self.raw_ranges[i, j])
                 row[f"danger_{n}"] = float(self.dangers[i, j])
             row["behaviour"] = self.behaviour[i]
             if self.state:
@@ -113,8 +122,19 @@ class Driver(Protocol):
 
     def decide(self, t: float, perception: Perception, mission: Mission
                ) -> tuple[str, Mission | None]:
-        """The behaviour to run now, and a new mission (a new desired path) or None."""
+        """The behaviour to run now, and a new mission (a new desired path) or None.
+        A driver may also have ``finished(t, perception) -> str | None``: an outcome
+        that ends the run (``"surfaced"``)."""
         ...
+
+
+def vehicle_params(scenario: Scenario, base: VehicleParams | None = None) -> VehicleParams:
+    """The vehicle of a scene: the defaults with the scene's ``vehicle:`` overrides (the
+    depth envelope, the safety radius)."""
+    p = base or VehicleParams()
+    over = {k: float(v) for k, v in scenario.vehicle.items()
+            if k in ("min_depth", "max_depth", "safety_radius")}
+    return replace(p, **over) if over else p
 
 
 def _no_selector(t: float, r: np.ndarray) -> str:
@@ -130,7 +150,7 @@ def simulate(scenario: Scenario,
     function of (time, sonar ranges) naming the behaviour of each step — or a
     :class:`Driver`, for ``duration`` seconds, or until the goal is reached or the
     vehicle collides."""
-    p = params or VehicleParams()
+    p = vehicle_params(scenario, params)
     t_ = tuning or Tuning()
     driver: Driver | None = schedule if isinstance(schedule, Driver) else None
     select: Selector
@@ -146,6 +166,7 @@ def simulate(scenario: Scenario,
         def select(t: float, r: np.ndarray) -> str:
             return [b for s0, b in sched if s0 <= t][-1]
     suite = sonar or sonar_suite(scenario, seed)
+    filt = RangeFilter(suite.max_ranges)
     x, y, z, psi = scenario.start
     state = VehicleState(x=x, y=y, depth=z, heading=psi, speed=speed or p.nominal_speed)
     mission = Mission((scenario.path[0][0], scenario.path[0][1]), scenario.goal,
@@ -154,33 +175,43 @@ def simulate(scenario: Scenario,
     n = int(math.ceil(duration / CONTROL_STEP)) + 1
     cols = {c: np.zeros(n) for c in Trace.COLUMNS}
     ranges = np.zeros((n, 5))
+    raw = np.zeros((n, 5))
     dangers = np.zeros((n, 5))
     names: list[str] = []
     outcome = "time"
     k = 0
     for k in range(n):
         t = k * CONTROL_STEP
-        r = suite.ranges(scenario.world, state.x, state.y, state.depth, state.heading,
-                         state.pitch)
+        r_raw = suite.ranges(scenario.world, state.x, state.y, state.depth, state.heading,
+                             state.pitch)
+        r = filt.update(r_raw)
         e = suite.dangers(r)
         perc = Perception(r, e, suite.max_ranges, state.x, state.y, state.depth,
                           state.heading, state.pitch, state.speed, CONTROL_STEP)
+        ended: str | None = None
         if driver is not None:
             current, new_mission = driver.decide(t, perc, mission)
             if new_mission is not None:  # a new desired path: follow it from its first leg
                 mission = new_mission
                 mem.segment, mem.integral, mem.last_di = 0, 0.0, None
+            threat = getattr(driver, "threat", None)
+            mem.threat = threat(perc) if threat is not None else None
+            finished = getattr(driver, "finished", None)
+            ended = finished(t, perc) if finished is not None else None
         else:
             current = select(t, r)
+        if names and current != names[-1]:
+            mem.notes.pop("loiter_side", None)  # each loiter picks its side afresh
         cmd = behaviour(current)(perc, mission, mem, t_)
         bottom = scenario.world.seabed_depth(state.x, state.y)
         for c, v in (("t", t), ("x", state.x), ("y", state.y), ("depth", state.depth),
                      ("heading", state.heading), ("pitch", state.pitch),
                      ("speed", state.speed), ("altitude", bottom - state.depth),
                      ("water_depth", bottom), ("cmd_heading", cmd.heading),
-                     ("cmd_depth", cmd.depth), ("cmd_speed", cmd.speed)):
+                     ("cmd_depth", cmd.depth), ("cmd_speed", cmd.speed),
+                     ("rudder", state.rudder), ("planes", state.planes)):
             cols[c][k] = v
-        ranges[k], dangers[k] = r, e
+        ranges[k], raw[k], dangers[k] = r, r_raw, e
         names.append(current)
         if math.hypot(state.x - scenario.goal[0], state.y - scenario.goal[1]) < goal_radius:
             outcome = "goal"
@@ -188,11 +219,16 @@ def simulate(scenario: Scenario,
         if scenario.world.collides(state.x, state.y, state.depth):
             outcome = "collision"
             break
+        if ended:
+            outcome = ended
+            break
         if k == n - 1:
             break
         state = step(state, cmd, p, CONTROL_STEP, scenario.current)
     m = k + 1
     return Trace(**{c: v[:m] for c, v in cols.items()},  # type: ignore[arg-type]
-                 ranges=ranges[:m],
+                 ranges=ranges[:m], raw_ranges=raw[:m],
                  dangers=dangers[:m], behaviour=names, outcome=outcome,
-                 meta={"scenario": scenario.name, "seed": seed, "mode": mode})
+                 meta={"scenario": scenario.name, "seed": seed, "mode": mode,
+                       "min_depth": p.min_depth, "max_depth": p.max_depth,
+                       "safety_radius": p.safety_radius})

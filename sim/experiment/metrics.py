@@ -1,8 +1,15 @@
 """Metrics of a closed-loop run, and the check of a scenario's expected outcome.
 
-Per run (issue 6): success, time to goal, path-length ratio to the planner's path on the
-true map, minimum clearance, minimum altitude, number of state changes, supervisor
-interventions and time trapped.
+Per run: success, time to goal, path-length ratio to the planner's path on the true
+map, minimum clearance, minimum altitude, the depth envelope, number of state changes,
+supervisor interventions and time trapped.
+
+* *Clearance*: the exact distance from the vehicle to the nearest obstacle's surface at
+  every control step (:meth:`sim.physics.world.World.clearance`: point to polygon in
+  plan, combined with the vertical gap over a top) — not a ring of rays or a sample.
+  The expectation every scene carries is the vehicle's declared safety radius.
+* *Envelope*: the shallowest and deepest depth reached against the vehicle's declared
+  ``min_depth`` … ``max_depth``.
 
 * *Path on the true map*: the true obstacles at the mission depth rasterised on the
   planner's grid, then the same A* and minimum-radius smoothing the supervisor uses
@@ -22,7 +29,8 @@ from typing import Any
 import numpy as np
 
 from ..supervision.closed_loop import AutomatonRun
-from ..supervision.planner import OccupancyGrid, plan
+from ..supervision.mapping import L_MAX, OccupancyMap
+from ..supervision.planner import plan
 from .scenario import Scenario
 
 __all__ = ["run_metrics", "check_expectation", "max_repeats", "time_trapped",
@@ -63,18 +71,9 @@ def time_trapped(times: Sequence[float], events: Sequence[str], end: float,
     return total
 
 
-def clearances(sc: Scenario, x: np.ndarray, y: np.ndarray, z: np.ndarray,
-                rays: int = 24) -> np.ndarray:
-    """Horizontal distance to the nearest obstacle at each point (a ring of rays)."""
-    if not sc.world.obstacles:
-        return np.full(x.shape, math.inf)
-    ang = np.linspace(0, 2 * np.pi, rays, endpoint=False)
-    d = np.tile(np.column_stack([np.sin(ang), np.cos(ang), np.zeros(rays)]), (x.size, 1))
-    o = np.repeat(np.column_stack([x, y, z]), rays, axis=0)
-    t = np.full(o.shape[0], math.inf)
-    for ob in sc.world.obstacles:
-        t = np.minimum(t, ob.hit(o, d))
-    out: np.ndarray = t.reshape(x.size, rays).min(axis=1)
+def clearances(sc: Scenario, x: np.ndarray, y: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """The exact distance from each point to the nearest obstacle's surface."""
+    out: np.ndarray = sc.world.clearance(x, y, z)
     return out
 
 
@@ -98,15 +97,16 @@ def _reference(sc: Scenario, cell: float, safety: float, min_radius: float
 
 def _plan_true_map(sc: Scenario, cell: float, safety: float, min_radius: float
                    ) -> tuple[tuple[float, float], ...] | None:
-    grid = OccupancyGrid.over(sc.world.bounds, cell)
+    grid = OccupancyMap.over(sc.world.bounds, cell)
     jj, ii = np.meshgrid(np.arange(grid.nx), np.arange(grid.ny))
     cx = (grid.x0 + (jj + 0.5) * cell).astype(np.float64)
     cy = (grid.y0 + (ii + 0.5) * cell).astype(np.float64)
     cz = np.full(cx.shape, sc.goal[2])
+    grid.logodds[:] = -L_MAX  # the true map: everything known
     for ob in sc.world.obstacles:
-        grid.hits[ob.contains(cx, cy, cz)] = 1
+        grid.logodds[ob.contains(cx, cy, cz)] = L_MAX
     start = (sc.start[0], sc.start[1])
-    path = plan(grid, start, (sc.goal[0], sc.goal[1]), safety, min_radius)
+    path = plan(grid, start, (sc.goal[0], sc.goal[1]), 10.0, safety, min_radius)
     return None if path is None else tuple(path)
 
 
@@ -126,13 +126,16 @@ def run_metrics(run: AutomatonRun, sc: Scenario) -> dict[str, Any]:
     tr = run.trace
     k = slice(None, None, SAMPLE)
     x, y, z = tr.x[k], tr.y[k], tr.depth[k]
+    lo_env = float(tr.meta.get("min_depth", -math.inf))
+    hi_env = float(tr.meta.get("max_depth", math.inf))
     travelled = float(np.hypot(np.diff(tr.x), np.diff(tr.y)).sum())
     ref = reference_path(sc)
     ref_len = _length(ref) if ref is not None else None
-    ev = [e.event for e in run.plant_log]
-    times = [e.time for e in run.plant_log]
+    switches = [e for e in run.plant_log if e.source != e.target]
+    ev = [e.event for e in switches]
+    times = [e.time for e in switches]
     end = float(tr.t[-1])
-    clear = clearances(sc, x, y, z)
+    clear = clearances(sc, tr.x, tr.y, tr.depth)  # every step: exact, not sampled
     return {
         "scenario": sc.name,
         "supervised": run.supervised,
@@ -145,7 +148,11 @@ def run_metrics(run: AutomatonRun, sc: Scenario) -> dict[str, Any]:
         "path_ratio": (travelled / ref_len) if ref_len and tr.outcome == "goal" else None,
         "min_clearance": float(clear.min()) if clear.size else math.inf,
         "min_altitude": float(_altitudes(sc, x, y, z).min()),
-        "state_changes": len(run.plant_log),
+        "min_depth": float(tr.depth.min()),
+        "max_depth": float(tr.depth.max()),
+        "in_envelope": bool(tr.depth.min() >= lo_env and tr.depth.max() <= hi_env),
+        "safety_radius": float(tr.meta.get("safety_radius", 10.0)),
+        "state_changes": sum(1 for e in run.plant_log if e.source != e.target),
         "interventions": len(run.interventions),
         "plans": len(run.plans),
         "time_trapped": time_trapped(times, ev, end),
@@ -169,14 +176,25 @@ def check_expectation(m: dict[str, Any], exp: dict[str, Any], states: Sequence[s
         out.append(f"outcome {got}, expected the goal")
     elif want == "time" and got != "time":
         out.append(f"outcome {got}, expected the time limit (no goal, no collision)")
+    elif want == "surfaced" and got != "surfaced":
+        out.append(f"outcome {got}, expected surface and report")
     elif want == "safe" and got == "collision":
         out.append("collided, expected a safe run")
+    # Every run keeps the vehicle's safety radius and its envelope, whatever else it
+    # expects (a collision is never expected).
+    # A scene may ask for more clearance than the vehicle's safety radius, never less.
+    radius = float(m.get("safety_radius", 10.0))
+    wanted = max(radius, float(exp.get("min_clearance", 0.0)))
+    if m["min_clearance"] < wanted:
+        what = "the safety radius" if wanted == radius else "the expected"
+        out.append(f"min clearance {m['min_clearance']:.1f} m < {what} {wanted:g} m")
+    if exp.get("in_envelope", True) and not m.get("in_envelope", True):
+        out.append(f"left the depth envelope (depth {m['min_depth']:.1f} … "
+                   f"{m['max_depth']:.1f} m)")
     if "visits" in exp:
         changes = [s for i, s in enumerate(states) if i == 0 or s != states[i - 1]]
         if not _subsequence(exp["visits"], changes):
             out.append(f"did not visit {' → '.join(exp['visits'])} in this order")
-    if "min_clearance" in exp and m["min_clearance"] < exp["min_clearance"]:
-        out.append(f"min clearance {m['min_clearance']:.1f} m < {exp['min_clearance']} m")
     if "min_altitude" in exp and m["min_altitude"] < exp["min_altitude"]:
         out.append(f"min altitude {m['min_altitude']:.1f} m < {exp['min_altitude']} m")
     if "interventions" in exp and m["interventions"] < exp["interventions"]:

@@ -63,7 +63,7 @@ from ..physics.world import (
     wall,
 )
 from ..supervision.closed_loop import SupervisorParams
-from ..supervision.planner import grid_shape
+from ..supervision.mapping import grid_shape
 
 __all__ = ["Scenario", "load_scenario", "parse_scenario", "SCENARIO_DIR",
            "EXPECT_KEYS", "RUNS", "scenario_names", "find_scenario"]
@@ -74,15 +74,17 @@ TOP_KEYS = ("name", "description", "bounds", "seabed", "obstacles", "start", "go
             "current", "expect", "sonar", "duration", "vehicle", "known_failure", "family")
 RUNS = ("supervised", "unsupervised")
 EXPECT_KEYS = {
-    "outcome": "goal, time (no goal, no collision) or safe (goal or time)",
+    "outcome": "goal, time (no goal, no collision), surfaced (the supervisor's safe end) or "
+               "safe (anything but a collision)",
     "visits": "states visited in this order (a subsequence of the state changes)",
-    "min_clearance": "metres: the clearance to every obstacle never drops below it",
+    "min_clearance": "metres: the clearance to every obstacle never drops below it "
+                     "(default: the vehicle's safety radius)",
     "min_altitude": "metres: the distance to what lies below never drops below it",
     "interventions": "at least this many supervisor interventions (σm12, σm13)",
     "max_interventions": "at most this many supervisor interventions",
     "max_time": "seconds: the goal is reached within it",
     "repeats": "{pattern: [events], at_least: N}: the pattern repeats N times in a row",
-    "in_envelope": "true: the depth stays within the vehicle's envelope",
+    "in_envelope": "the depth stays within the vehicle's envelope (default true)",
 }
 SONAR_KEYS = ("noise", "dropout", "range", "beam_width")
 VEHICLE_KEYS = ("safety_radius", "min_depth", "max_depth")
@@ -273,9 +275,9 @@ def _expectation(ck: Checker, expect: LocatedMap, run: str) -> dict[str, Any]:
         if k not in EXPECT_KEYS:
             raise ck.fail(exp, f"expect.{run}: unknown key {k!r} (known: "
                                f"{', '.join(EXPECT_KEYS)})", k)
-        if k == "outcome" and v not in ("goal", "time", "safe"):
-            raise ck.fail(exp, f"expect.{run}.outcome must be goal, time or safe, not {v!r}",
-                          k)
+        if k == "outcome" and v not in ("goal", "time", "surfaced", "safe"):
+            raise ck.fail(exp, f"expect.{run}.outcome must be goal, time, surfaced or safe, "
+                               f"not {v!r}", k)
         if k == "visits":
             ck.names(exp, k, f"expect.{run}.visits")
         if k in ("min_clearance", "min_altitude", "interventions", "max_time",

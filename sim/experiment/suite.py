@@ -1,6 +1,11 @@
-"""The scenario library as a test suite: run scenes (Gc under M, and G alone where a
-scene expects something of it) in parallel worker processes, compute each run's
-metrics and check them against the scene's expected outcome."""
+"""The scenario library as a test suite: run every scene twice — Gc under M and G
+alone — in parallel worker processes, compute each run's metrics and check them against
+the scene's expected outcome for that run.
+
+A run a scene marks ``known_failure: {run: reason}`` is still run and checked: it is
+*known* while it misses its expectation (reported, with the reason, not hidden), and
+*fixed* once it meets it — which the suite reports too, so a stale mark is removed
+rather than left to hide the next regression."""
 
 from __future__ import annotations
 
@@ -27,14 +32,31 @@ class RunResult:
     expected: dict[str, Any] = field(default_factory=dict)
     wall_time: float = 0.0
     error: str = ""
+    known_failure: str = ""  # the scene's reason, when it marks this run as failing
+
+    @property
+    def met(self) -> bool:
+        """The run met its expectation."""
+        return not self.missed and not self.error
 
     @property
     def ok(self) -> bool:
-        return not self.missed and not self.error
+        """As the library says: met, or a known failure that still fails (an error is
+        never ok)."""
+        if self.error:
+            return False
+        return self.met != bool(self.known_failure)
+
+    @property
+    def status(self) -> str:
+        if self.known_failure:
+            return "known failure" if not self.met else "FIXED (remove known_failure)"
+        return "met" if self.met else "MISSED"
 
     def as_dict(self) -> dict[str, Any]:
         return {"scenario": self.scenario, "supervised": self.supervised, "ok": self.ok,
                 "missed": self.missed, "expected": self.expected, "error": self.error,
+                "status": self.status, "known_failure": self.known_failure,
                 "wall_time": round(self.wall_time, 3), **{
                     k: v for k, v in self.metrics.items() if k not in ("scenario",
                                                                       "supervised")}}
@@ -48,12 +70,13 @@ def run_scene(name_or_path: str | Path, supervised: bool, seed: int = 0,
 
     sc = load_scenario(find_scenario(name_or_path))
     kind = "supervised" if supervised else "unsupervised"
+    known = sc.known_failure.get(kind, "")
     t0 = time.perf_counter()
     try:
         run = run_closed_loop(sc, sc.duration, supervised=supervised, seed=seed)
     except Exception as exc:  # noqa: BLE001 - reported per scene, the suite goes on
         return RunResult(sc.name, supervised, {}, [], sc.expect.get(kind, {}),
-                         time.perf_counter() - t0, f"{type(exc).__name__}: {exc}")
+                         time.perf_counter() - t0, f"{type(exc).__name__}: {exc}", known)
     wall = time.perf_counter() - t0
     m = run_metrics(run, sc)
     exp = sc.expect.get(kind, {})
@@ -62,17 +85,11 @@ def run_scene(name_or_path: str | Path, supervised: bool, seed: int = 0,
         from ..output.files import write_run
 
         write_run(run, sc, m, Path(out_dir))
-    return RunResult(sc.name, supervised, m, missed, exp, wall)
+    return RunResult(sc.name, supervised, m, missed, exp, wall, known_failure=known)
 
 
 def _jobs_of(names: Iterable[str]) -> list[tuple[str, bool]]:
-    jobs = []
-    for n in names:
-        sc = load_scenario(find_scenario(n))
-        jobs.append((n, True))
-        if "unsupervised" in sc.expect:
-            jobs.append((n, False))
-    return jobs
+    return [(n, sup) for n in names for sup in (True, False)]
 
 
 def _bar(done: int, total: int, width: int = 30) -> str:
@@ -93,7 +110,7 @@ def run_suite(names: Iterable[str], jobs: int = 2, seed: int = 0,
         if on_result:
             on_result(r)
         if progress is not None:
-            mark = "ok" if r.ok else "MISSED"
+            mark = r.status if r.ok or r.known_failure else "MISSED"
             line = f"{_bar(len(results), len(work))} {r.scenario}" \
                    f"{'' if r.supervised else ' (G alone)'}: {mark}"
             progress.write(("\r\033[K" + line) if tty else line + "\n")
@@ -122,6 +139,15 @@ def _fmt(v: Any, spec: str = ".0f") -> str:
     return str(v)
 
 
+def _verdict(r: RunResult) -> str:
+    why = "; ".join(r.missed or ([r.error] if r.error else []))
+    if r.known_failure and not r.met:
+        return f"known failure: {r.known_failure}"
+    if r.known_failure:
+        return "FIXED (remove known_failure)"
+    return "met" if r.met else f"MISSED: {why}"
+
+
 def results_table(results: list[RunResult]) -> str:
     """A plain-text table (also valid Markdown) of the runs and their metrics."""
     head = ["scenario", "run", "outcome", "time s", "path ratio", "min clear m",
@@ -134,7 +160,7 @@ def results_table(results: list[RunResult]) -> str:
                      _fmt(m.get("path_ratio"), ".2f"), _fmt(m.get("min_clearance"), ".1f"),
                      _fmt(m.get("min_altitude"), ".1f"), _fmt(m.get("state_changes")),
                      _fmt(m.get("interventions")), _fmt(m.get("time_trapped")),
-                     "met" if r.ok else "MISSED: " + "; ".join(r.missed or [r.error])])
+                     _verdict(r)])
     widths = [max(len(str(x)) for x in col) for col in zip(head, *rows, strict=True)]
     line = "| " + " | ".join(h.ljust(w) for h, w in zip(head, widths, strict=True)) + " |"
     sep = "|" + "|".join("-" * (w + 2) for w in widths) + "|"

@@ -130,23 +130,30 @@ def motion(run: AutomatonRun, sc: Scenario, fig: Any) -> None:
 
 
 def grid(run: AutomatonRun, sc: Scenario, ax: Any) -> None:
+    """The online map as the planner saw it at the last plan (free white, unknown grey,
+    occupied black), that plan in bold, earlier ones thin."""
     g = run.grid
+    last = run.plans[-1] if run.plans else None
+    when = f"at t = {last['time']:.0f} s, the last plan" if last else "at the end"
     if g is not None:
-        occ = (g.hits > 0).astype(float)
+        lo = last["logodds"] if last is not None and "logodds" in last else g.logodds
+        occ = 1.0 / (1.0 + np.exp(-np.asarray(lo, dtype=float)))
         ext = (g.x0, g.x0 + g.nx * g.cell, g.y0, g.y0 + g.ny * g.cell)
         ax.imshow(occ, origin="lower", extent=ext, cmap="Greys", vmin=0, vmax=1,
                   interpolation="nearest")
     for k, p in enumerate(run.plans):
         if p["path"]:
             qx, qy = zip(*p["path"], strict=True)
-            ax.plot(qx, qy, "m-", lw=1.5, label="planned path" if k == 0 else None)
-            ax.plot(*p["start"], "mo", ms=4)
+            bold = p is last
+            ax.plot(qx, qy, "m-", lw=1.8 if bold else 0.8, alpha=1.0 if bold else 0.5,
+                    label="planned path" if bold else ("earlier plans" if k == 0 else None))
+        ax.plot(*p["start"], "mo" if p["path"] else "rx", ms=4)
     ax.plot(run.trace.x, run.trace.y, "b-", lw=0.6, alpha=0.6, label="trajectory")
     ax.plot(*sc.goal[:2], "r*", ms=10)
     _plan_view(ax, sc)
     n = len(run.plans)
-    ax.set_title(f"{sc.name}: online detected obstacle cells, {n} planned path"
-                 f"{'' if n == 1 else 's'}", fontsize=9)
+    ax.set_title(f"{sc.name}: online map {when} ({n} plan{'' if n == 1 else 's'})",
+                 fontsize=9)
 
 
 def view3d(run: AutomatonRun, sc: Scenario, fig: Any) -> None:

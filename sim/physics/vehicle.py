@@ -9,6 +9,11 @@ needs (Xu & Feng 2009, §I: "six DOF, four controllable"):
 * yaw rate:  r' = (r_c − r) / τ_r,   r_c = (δ / δ_max) · u / R_min, with the rudder
   δ = clip(K_ψ · (ψ_d − ψ), ±δ_max) — at full rudder the steady turn has radius R_min;
 * pitch:     θ' = (θ_c − θ) / τ_θ,   θ_c = clip(K_z · (z − z_d), ±θ_max) (nose up to rise);
+  the stern planes' command is δ_s = clip(K_s · (θ_c − θ), ±δ_max) (logged; their effect
+  is lumped into τ_θ);
+* the depth envelope: the autopilot never commands a depth outside
+  [min_depth + margin, max_depth − margin] — the vehicle's declared limits (the surface
+  above, its rating below) — whatever a behaviour asks;
 * kinematics (x east, y north, z depth down, ψ clockwise from north):
   x' = u cos θ sin ψ + c_x,  y' = u cos θ cos ψ + c_y,  z' = −u sin θ + c_z.
 
@@ -38,7 +43,16 @@ class VehicleParams:
     max_pitch_deg: float = 25.0
     heading_gain: float = 1.5  # degrees of rudder per degree of heading error
     depth_gain_deg_per_m: float = 2.0  # degrees of pitch per metre of depth error
+    planes_gain: float = 1.0  # degrees of stern plane per degree of pitch error
+    min_depth: float = 10.0  # m: the envelope's surface limit (waves, traffic)
+    max_depth: float = 300.0  # m: the rated depth (REMUS 100: 100 m; ours a 300 m class)
+    envelope_margin: float = 3.0  # m the commanded depth keeps inside the envelope
+    safety_radius: float = 10.0  # m every obstacle must stay away (the clearance metric)
     dt: float = 0.05  # s, integration step
+
+    def envelope(self) -> tuple[float, float]:
+        """The depths the autopilot may command."""
+        return self.min_depth + self.envelope_margin, self.max_depth - self.envelope_margin
 
 
 @dataclass(frozen=True)
@@ -50,6 +64,8 @@ class VehicleState:
     pitch: float = 0.0  # rad, nose up positive
     speed: float = 2.0  # m/s along the body axis
     yaw_rate: float = 0.0  # rad/s, clockwise positive
+    rudder: float = 0.0  # degrees, the last rudder command (positive turns to starboard)
+    planes: float = 0.0  # degrees, the last stern-plane command (positive: nose up)
 
 
 @dataclass(frozen=True)
@@ -75,11 +91,17 @@ def step(s: VehicleState, cmd: Command, p: VehicleParams, duration: float,
     dmax = math.radians(p.fin_limit_deg)
     tmax = math.radians(p.max_pitch_deg)
     uc = min(max(cmd.speed, p.reverse_speed), p.max_speed)
+    zlo, zhi = p.envelope()
+    zd = min(max(cmd.depth, zlo), zhi)
     cx, cy, cz = current
+    rudder = planes = 0.0
     for _ in range(n):
         rudder = min(max(p.heading_gain * wrap_angle(cmd.heading - psi), -dmax), dmax)
         rc = (rudder / dmax) * u / p.min_turn_radius
-        thc = min(max(math.radians(p.depth_gain_deg_per_m) * (z - cmd.depth), -tmax), tmax)
+        # nose up to rise going ahead; going astern, nose down rises
+        sign = 1.0 if u >= 0 else -1.0
+        thc = min(max(sign * math.radians(p.depth_gain_deg_per_m) * (z - zd), -tmax), tmax)
+        planes = min(max(p.planes_gain * (thc - th), -dmax), dmax)
         u += (uc - u) / p.tau_speed * h
         r += (rc - r) / p.tau_yaw * h
         rmax = abs(u) / p.min_turn_radius  # no turn tighter than R_min, even while slowing
@@ -91,4 +113,5 @@ def step(s: VehicleState, cmd: Command, p: VehicleParams, duration: float,
         x += (u * ch * math.sin(psi) + cx) * h
         y += (u * ch * math.cos(psi) + cy) * h
         z += (-u * math.sin(th) + cz) * h
-    return replace(s, x=x, y=y, depth=z, heading=psi, pitch=th, speed=u, yaw_rate=r)
+    return replace(s, x=x, y=y, depth=z, heading=psi, pitch=th, speed=u, yaw_rate=r,
+                   rudder=math.degrees(rudder), planes=math.degrees(planes))

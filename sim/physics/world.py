@@ -54,6 +54,11 @@ class Prism:
     def xy(self) -> Array:
         return np.asarray(self.vertices, dtype=float)
 
+    def plan_bbox(self) -> tuple[float, float, float, float]:
+        """x0, x1, y0, y1 of the footprint."""
+        b: tuple[float, float, float, float] = self._bbox  # type: ignore[attr-defined]
+        return b
+
     def contains(self, x: Array, y: Array, z: Array) -> npt.NDArray[np.bool_]:
         x0, x1, y0, y1 = self._bbox  # type: ignore[attr-defined]
         xa, ya, za = np.asarray(x), np.asarray(y), np.asarray(z)
@@ -62,6 +67,22 @@ class Prism:
         if near.any():
             near = near & _inside(self._a, xa, ya)  # type: ignore[attr-defined]
         return near
+
+    def distance(self, x: Array, y: Array, z: Array) -> Array:
+        """Exact distance from points to the solid (0 inside): the plan distance to the
+        polygon combined with the vertical gap above its top (or below its bottom)."""
+        px, py = np.asarray(x, float).ravel(), np.asarray(y, float).ravel()
+        pz = np.asarray(z, float).ravel()
+        a, e = self._a, self._e  # type: ignore[attr-defined]
+        wx, wy = px[:, None] - a[None, :, 0], py[:, None] - a[None, :, 1]
+        ee = (e[:, 0] ** 2 + e[:, 1] ** 2)[None, :]
+        t = np.clip((wx * e[None, :, 0] + wy * e[None, :, 1]) / np.where(ee > 0, ee, 1.0),
+                    0.0, 1.0)
+        d_edge = np.hypot(wx - t * e[None, :, 0], wy - t * e[None, :, 1]).min(axis=1)
+        plan = np.where(_inside(a, px, py), 0.0, d_edge)
+        dz = np.maximum(np.maximum(self.top - pz, pz - self.bottom), 0.0)
+        out: Array = np.hypot(plan, dz).reshape(np.shape(x))
+        return out
 
     def hit(self, o: Array, d: Array) -> Array:
         a, e = self._a, self._e  # type: ignore[attr-defined]
@@ -117,8 +138,21 @@ class Cylinder:
     top: float
     name: str = ""
 
+    def plan_bbox(self) -> tuple[float, float, float, float]:
+        """x0, x1, y0, y1 of the footprint."""
+        r = self.radius
+        return self.cx - r, self.cx + r, self.cy - r, self.cy + r
+
     def contains(self, x: Array, y: Array, z: Array) -> npt.NDArray[np.bool_]:
         return ((x - self.cx) ** 2 + (y - self.cy) ** 2 <= self.radius ** 2) & (z >= self.top)
+
+    def distance(self, x: Array, y: Array, z: Array) -> Array:
+        """Exact distance from points to the cylinder (0 inside)."""
+        plan = np.maximum(np.hypot(np.asarray(x, float) - self.cx,
+                                   np.asarray(y, float) - self.cy) - self.radius, 0.0)
+        dz = np.maximum(self.top - np.asarray(z, float), 0.0)
+        out: Array = np.hypot(plan, dz)
+        return out
 
     def hit(self, o: Array, d: Array) -> Array:
         fx, fy = o[:, 0] - self.cx, o[:, 1] - self.cy
@@ -227,8 +261,16 @@ class World:
         o = np.atleast_2d(np.asarray(origins, dtype=float))
         d = np.atleast_2d(np.asarray(directions, dtype=float))
         rmax = np.broadcast_to(np.asarray(max_range, dtype=float), (o.shape[0],))
-        t = self.seabed.hit(o, d, float(rmax.max()))
+        reach = float(rmax.max())
+        t = self.seabed.hit(o, d, reach)
+        # an obstacle whose plan bounding box lies beyond every ray's reach cannot be hit
+        plan = reach * float(np.hypot(d[:, 0], d[:, 1]).max())
+        lo_x, hi_x = float(o[:, 0].min()) - plan, float(o[:, 0].max()) + plan
+        lo_y, hi_y = float(o[:, 1].min()) - plan, float(o[:, 1].max()) + plan
         for ob in self.obstacles:
+            x0, x1, y0, y1 = ob.plan_bbox()
+            if x1 < lo_x or x0 > hi_x or y1 < lo_y or y0 > hi_y:
+                continue
             t = np.minimum(t, ob.hit(o, d))
         out: Array = np.minimum(t, rmax)
         return out
@@ -241,17 +283,20 @@ class World:
         if z >= self.seabed_depth(x, y):
             return True
         X, Y, Z = np.array([x]), np.array([y]), np.array([z])
-        return any(bool(ob.contains(X, Y, Z)[0]) for ob in self.obstacles)
-
-    def clearance(self, x: float, y: float, z: float, rays: int = 32) -> float:
-        """Horizontal distance to the nearest obstacle at this depth (ring of rays)."""
-        ang = np.linspace(0, 2 * np.pi, rays, endpoint=False)
-        d = np.column_stack([np.sin(ang), np.cos(ang), np.zeros(rays)])
-        o = np.tile([x, y, z], (rays, 1))
-        t = np.full(rays, INF)
         for ob in self.obstacles:
-            t = np.minimum(t, ob.hit(o, d))
-        return float(t.min())
+            x0, x1, y0, y1 = ob.plan_bbox()
+            if x0 <= x <= x1 and y0 <= y <= y1 and bool(ob.contains(X, Y, Z)[0]):
+                return True
+        return False
+
+    def clearance(self, x: Array | float, y: Array | float, z: Array | float) -> Array:
+        """Exact distance from each point to the nearest obstacle (inf without any): the
+        clearance metric.  The seabed is the altitude's business, not this."""
+        xa, ya, za = (np.atleast_1d(np.asarray(v, dtype=float)) for v in (x, y, z))
+        out: Array = np.full(xa.shape, INF)
+        for ob in self.obstacles:
+            out = np.minimum(out, ob.distance(xa, ya, za))
+        return out
 
 
 def _inside(poly: Array, x: Array, y: Array) -> npt.NDArray[np.bool_]:

@@ -9,5 +9,9 @@ obstacles:
 start: {x: 0, y: 0, depth: 100, heading: 90}
 goal: {x: 1400, y: 0, depth: 100}
 duration: 4000
+vehicle: {safety_radius: 10}
 expect:
-  supervised: {outcome: goal, min_clearance: 5}
+  supervised: {outcome: goal}
+  unsupervised: {outcome: time, repeats: {pattern: [s12, s24, s41], at_least: 3}}
+known_failure:
+  unsupervised: "G alone: min clearance 7.7 m < the safety radius 10 m; s12 s24 s41 repeats 1× in a row, expected at least 3"

@@ -7,5 +7,7 @@ obstacles:
 start: {x: 0, y: 0, depth: 100, heading: 90}
 goal: {x: 1500, y: 0, depth: 100}
 duration: 2000
+vehicle: {safety_radius: 10}
 expect:
-  supervised: {outcome: goal, min_clearance: 5}
+  supervised: {outcome: goal}
+  unsupervised: {outcome: goal}

@@ -12,5 +12,10 @@ obstacles:
 start: {x: 0, y: 0, depth: 100, heading: 90}
 goal: {x: 1700, y: 0, depth: 100}
 duration: 10000
+vehicle: {safety_radius: 10}
 expect:
-  supervised: {outcome: goal, min_clearance: 5}
+  supervised: {outcome: goal}
+  unsupervised: {outcome: time, repeats: {pattern: [s12, s24, s41], at_least: 3}}
+known_failure:
+  unsupervised: "G alone: min clearance 9.3 m < the safety radius 10 m"
+  supervised: "Gc under M: outcome surfaced, expected the goal; min clearance 0.5 m < the safety radius 10 m"

@@ -5,5 +5,7 @@ seabed: {flat: 140}
 start: {x: 0, y: 0, depth: 100, heading: 90}
 goal: {x: 1500, y: 0, depth: 100}
 duration: 2000
+vehicle: {safety_radius: 10}
 expect:
   supervised: {outcome: goal, min_altitude: 20}
+  unsupervised: {outcome: goal, min_altitude: 20}

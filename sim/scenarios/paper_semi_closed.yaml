@@ -15,6 +15,7 @@ start: {x: 300, y: 1100, depth: 100, heading: 90}
 goal: {x: 1800, y: 1100, depth: 100}
 path: [[300, 1100], [1800, 1100]]
 duration: 3000
+vehicle: {safety_radius: 10}
 expect:
   supervised: {outcome: goal, interventions: 1, min_clearance: 20}
   unsupervised:

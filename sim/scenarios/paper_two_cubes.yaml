@@ -15,6 +15,7 @@ start: {x: 0, y: 0, depth: 100, heading: 90}
 goal: {x: 3000, y: 0, depth: 100}
 path: [[0, 0], [3000, 0]]
 duration: 2000
+vehicle: {safety_radius: 10}
 expect:
   supervised: {outcome: goal, visits: [S2, S4, S6], min_clearance: 20, min_altitude: 10}
   unsupervised: {outcome: goal, visits: [S2, S4, S6], min_clearance: 20, min_altitude: 10}

@@ -9,5 +9,9 @@ obstacles:
 start: {x: 0, y: 0, depth: 100, heading: 90}
 goal: {x: 1900, y: 0, depth: 100}
 duration: 2500
+vehicle: {safety_radius: 10}
 expect:
-  supervised: {outcome: goal, min_clearance: 5}
+  supervised: {outcome: goal}
+  unsupervised: {outcome: goal}
+known_failure:
+  unsupervised: "G alone: min clearance 5.1 m < the safety radius 10 m"

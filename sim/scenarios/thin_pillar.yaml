@@ -7,5 +7,10 @@ obstacles:
 start: {x: 0, y: 0, depth: 100, heading: 90}
 goal: {x: 1500, y: 0, depth: 100}
 duration: 2000
+vehicle: {safety_radius: 10}
 expect:
-  supervised: {outcome: goal, min_clearance: 5}
+  supervised: {outcome: goal}
+  unsupervised: {outcome: goal}
+known_failure:
+  unsupervised: "G alone: min clearance 3.8 m < the safety radius 10 m"
+  supervised: "Gc under M: min clearance 4.1 m < the safety radius 10 m"

@@ -8,13 +8,24 @@
   The behaviour of each step is the Gc component's label; F's state tells the guards
   what the supervisor orders (X2 → emergency reverse, X3 → real-time path planning).
 
-The supervisor's actions (Xu & Feng 2009, §IV):
+The supervisor's actions (Xu & Feng 2009, §IV), and what the world answers:
 
-* emergency reverse (S9): astern until the vehicle has backed off ``reverse_distance``
+* emergency reverse (S9): back off (astern from what is ahead, a slow turn away from what
+  is beside) until the map holds nothing within ``reverse_distance``
   (or ``reverse_time`` has passed), then Σ90 hands over to planning;
-* real-time path planning (S0): the online occupancy grid of sonar returns (Fig. 15),
-  A* and minimum-radius smoothing (:mod:`sim.planner`); after ``planning_time`` the new
-  path (the paper's C M N B) replaces the desired path and Σ01 returns to S1;
+* real-time path planning (S0): the vehicle loiters, reflexes on, while the online map
+  (:mod:`sim.supervision.mapping`: all five sonars, free water carved along every beam)
+  fills; after ``planning_time`` the planner (:mod:`sim.supervision.planner`) either
+  finds a path — the paper's C M N B, handed over by Σ01 — or finds none, and the world
+  raises Σ0f: back to the reverse, to look again;
+* the path handed over is re-checked against new returns every ``path_check_every``
+  steps; a path now blocked raises the sensor ``path_blocked`` (σm13: plan again).  Each
+  intervention on a planned route makes its surroundings dearer on the map (the failed
+  route is marked) so the next plan looks elsewhere;
+* Σg, when the vehicle (in S1) is nearer the goal than ever before by
+  ``progress_step``: the only progress, which clears the intervention budget;
+* the budget spent, F orders surface and report (X5): back off, then SR — climb to the
+  envelope's surface limit, loiter and report; the run ends "surfaced";
 * reset (X4): F's internal σm41; the detectors restart with cleared history on Σ01.
 
 Every run's log is replayed afterwards: the closed-loop log on M/Gc, its projection on
@@ -28,18 +39,21 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+
 from des_auv import Automaton, DesError, SupervisorSpec, load, load_supervisor
 from des_auv import closed_loop as compose_closed_loop
 from des_auv.algorithms.compose import component_states
 from des_auv.resources import packaged_spec
 
 from ..control.behaviours import BEHAVIOURS, Mission, Perception, course
-from ..control.loop import Trace, simulate
+from ..control.loop import Trace, simulate, vehicle_params
 from ..physics.scene import Scenario
 from ..physics.sonar import PAPER_SONARS
 from ..physics.vehicle import wrap_angle
 from .guards import GUARDS, SENSORS, Guard, GuardContext, GuardParams, SensorHistory
-from .planner import OccupancyGrid, plan
+from .mapping import OccupancyMap
+from .planner import plan
 from .runtime import LogEntry, RuntimeAutomaton, replay
 
 __all__ = ["AutomatonRun", "AutomatonDriver", "SupervisorParams", "run_automaton",
@@ -49,21 +63,36 @@ SPEC_G, SPEC_GC, SPEC_M = packaged_spec("G"), packaged_spec("Gc"), packaged_spec
 
 # The behaviours of the supervisor's actions: F's states and Gc's added states carry
 # these labels in the specs.  F's state label -> the flag its orders read (sim.guards:
-# s10/s40/s50/s80, s19…s89).
-REVERSE, PLANNING = "emergency reverse", "real-time path planning"
-ORDERS = {REVERSE: "reverse", PLANNING: "plan"}
+# s10/s40/s50/s80, s19…s89, s0r/s9r).
+REVERSE, PLANNING, SURFACE = "emergency reverse", "real-time path planning", \
+    "surface and report"
+ORDERS = {REVERSE: "reverse", PLANNING: "plan", SURFACE: "surface"}
 
 
 @dataclass(frozen=True)
 class SupervisorParams:
     """Parameters of the supervisor's actions (documented in docs/simulator.md)."""
 
-    planning_time: float = 10.0  # s in S0 before the new path is handed over
-    reverse_distance: float = 40.0  # m backed off before S9 ends
+    planning_time: float = 30.0  # s in S0 (loitering, mapping) before the plan is made …
+    replan_time: float = 8.0  # … or, replanning a path that got blocked, this
+    reverse_distance: float = 40.0  # m from the nearest mapped obstacle before S9 ends
     reverse_time: float = 120.0  # s: S9 ends after this even if not backed off that far
+    threat_range: float = 60.0  # m: the behaviours see the map's obstacles this near
+    map_every: int = 1  # control steps between map updates (2 loses walls: see choices.md)
     cell: float = 10.0  # m, the online grid's cells
-    safety: float = 40.0  # m: planned paths keep this far from sonar returns
+    safety: float = 40.0  # m: planned paths keep this far from known obstacles (soft)
+    unknown_cost: float = 3.0  # cost of unseen water against seen-free water (1)
     min_radius: float = 20.0  # m, the vehicle's minimum turning radius
+    progress_step: float = 50.0  # m nearer the goal than ever: Σg
+    path_check_every: int = 4  # control steps between re-checks of the path handed over
+    path_check_ahead: float = 400.0  # m of that path re-checked, …
+    path_check_skip: float = 120.0  # … beyond this: within sonar range it is G's own business
+    wall_reach: float = 250.0  # m a seen wall's end is assumed to go on, unseen
+    align_deg: float = 30.0  # the path is handed over once the heading is this near it …
+    align_ahead: float = 60.0  # … the bearing to its point this far along …
+    align_time: float = 60.0  # … or after this long turning
+    failed_route_radius: float = 80.0  # m around an intervention on a planned route …
+    failed_route_cost: float = 2.0  # … made this much dearer (added to the cost factor)
 
 
 def _sensor(sup: SupervisorSpec, name: str, ev: str) -> Guard:
@@ -111,12 +140,15 @@ class AutomatonRun:
     log: list[LogEntry]  # G's log, or the closed loop's
     plant_log: list[LogEntry]  # the log on G or Gc (the closed loop's projection)
     supervised: bool = False
-    plans: list[dict[str, Any]] = field(default_factory=list)  # time, start, path
-    grid: OccupancyGrid | None = None
+    plans: list[dict[str, Any]] = field(default_factory=list)  # time, start, path, map
+    grid: OccupancyMap | None = None
     interventions: list[LogEntry] = field(default_factory=list)
 
-    def event_string(self) -> list[str]:
-        return [e.event for e in self.plant_log]
+    def event_string(self, self_loops: bool = False) -> list[str]:
+        """The events on G or Gc in order; without ``self_loops`` only those that switch
+        the behaviour (the paper's strings: a progress self-loop such as ``sg`` would
+        break up Σ12 Σ24 Σ41)."""
+        return [e.event for e in self.plant_log if self_loops or e.source != e.target]
 
 
 class AutomatonDriver:
@@ -129,8 +161,18 @@ class AutomatonDriver:
         self.gp, self.sp = guards, sup_params
         self.supervised = supervised
         self.history = SensorHistory()
-        self.grid = OccupancyGrid.over(scenario.world.bounds, sup_params.cell)
-        self._yaws = [s.yaw_deg for s in PAPER_SONARS[:3]]
+        self.vehicle = vehicle_params(scenario)
+        self.grid = OccupancyMap.over(scenario.world.bounds, sup_params.cell,
+                                      vertical_clearance=self.vehicle.safety_radius)
+        self.penalty = np.zeros((self.grid.ny, self.grid.nx))
+        self._yaws = [s.yaw_deg for s in PAPER_SONARS]
+        self._tilts = [s.pitch_deg for s in PAPER_SONARS]
+        self._goal = (scenario.goal[0], scenario.goal[1])
+        self._best = math.hypot(scenario.start[0] - self._goal[0],
+                                scenario.start[1] - self._goal[1])
+        self._following_plan = False
+        self._step = 0
+        self._blocked = False
         self.plans: list[dict[str, Any]] = []
         self.states: list[str] = []
         self.plant_states: list[str] = []
@@ -166,13 +208,15 @@ class AutomatonDriver:
     # --- the supervisor's actions
     def _flags(self, t: float, p: Perception, mission: Mission) -> tuple[dict[str, bool],
                                                                           Mission | None]:
-        flags: dict[str, bool] = {}
+        flags: dict[str, bool] = {"abeam_clear": self._abeam_clear(p, mission)}
         new: Mission | None = None
         if not self.supervised:
             return flags, new
         order = self._f_orders[self.f_state()]
         if order:
             flags[order] = True
+        if order == "plan":  # planning, but too close to something: back off first
+            flags["reverse"] = GuardContext(p.ranges, self.gp).too_close()
         parts = self.rt.state_name.split(".")  # the components' states: S4.X1.trap3.…
         for i, key, alarm_state in self._alarms:
             flags[key] = parts[i] == alarm_state
@@ -184,31 +228,87 @@ class AutomatonDriver:
             entered.clear()
             entered.update(state=q, t=t, x=p.x, y=p.y)
         if behaviour == REVERSE:
-            backed = math.hypot(p.x - entered["x"], p.y - entered["y"])
-            flags["backed_off"] = (backed >= self.sp.reverse_distance
+            # backed off: nothing on the map within reverse_distance (moving along a
+            # wall is not backing off from it), or out of time
+            dist = self.grid.nearest_solid(p.x, p.y, self.sp.reverse_distance)[0]
+            flags["backed_off"] = (dist >= self.sp.reverse_distance
                                    or t - entered["t"] >= self.sp.reverse_time)
-        elif behaviour == PLANNING and t - entered["t"] >= self.sp.planning_time:
-            path = entered.get("path")
-            if path is None:
-                path = self._plan(t, p)
-                entered["path"] = path
+        elif behaviour == PLANNING and t - entered["t"] >= (
+                self.sp.replan_time if self._following_plan else self.sp.planning_time):
+            if "planned" not in entered:
+                entered["planned"] = True
+                entered["path"] = self._plan(t, p)
+            path = entered["path"]
             if path is not None:
-                flags["path_ready"] = True
+                # Turn onto the path first, then hand it over: a vehicle handed a path
+                # while facing the wall it just backed from meets the wall again.
+                bearing = _path_bearing(path, (p.x, p.y), self.sp.align_ahead)
+                off = abs(wrap_angle(bearing - p.heading))
+                flags["path_ready"] = off < math.radians(self.sp.align_deg) or \
+                    t - entered["t"] >= self.sp.align_time + self.sp.planning_time
                 new = Mission((p.x, p.y), mission.goal, mission.speed, mission.mode,
-                              tuple(path))
+                              tuple(path), align=None if flags["path_ready"] else bearing)
+            else:
+                flags["no_path"] = True
+        flags["progress"] = behaviour != PLANNING and math.hypot(
+            p.x - self._goal[0], p.y - self._goal[1]) < self._best - self.sp.progress_step
+        if self._following_plan and self._step % self.sp.path_check_every == 0:
+            # blocked: the path now crosses a cell the planner would not enter
+            self._blocked = self.grid.path_blocked(
+                mission.path()[mission_segment(mission, p):],
+                self.grid.core(self.vehicle.safety_radius), self.sp.path_check_ahead,
+                start=(p.x, p.y), skip=self.sp.path_check_skip)
+        flags["path_blocked"] = self._following_plan and self._blocked
         return flags, new
 
+    def _abeam_clear(self, p: Perception, mission: Mission) -> bool:
+        """No occupied map cell abeam (45°–135° off the bow) within ``abeam_clear`` — and,
+        on the side the vehicle will turn to when it resumes its course, none within
+        ``abeam_turn_clear`` from 20° to 150° off the bow (a turn back to the course
+        towards what was just followed would cut its corner)."""
+        r = max(self.gp.abeam_clear, self.gp.abeam_turn_clear)
+        g = self.grid
+        i0, j0 = g.index(p.x - r, p.y - r)
+        i1, j1 = g.index(p.x + r, p.y + r)
+        occ = g.occupied[i0:i1 + 1, j0:j1 + 1]
+        if not occ.any():
+            return True
+        ii, jj = np.nonzero(occ)
+        cx = g.x0 + (jj + j0 + 0.5) * g.cell - p.x
+        cy = g.y0 + (ii + i0 + 0.5) * g.cell - p.y
+        d = np.hypot(cx, cy)
+        b = np.arctan2(cx, cy) - p.heading
+        rel = np.arctan2(np.sin(b), np.cos(b))  # + starboard, − port
+        turn = 1.0 if wrap_angle(course(p, mission) - p.heading) >= 0 else -1.0
+        arel = np.abs(rel)
+        abeam = (d < self.gp.abeam_clear) & (arel > math.radians(45)) & \
+            (arel < math.radians(135))
+        towards = (d < self.gp.abeam_turn_clear) & (rel * turn > 0) & \
+            (arel > math.radians(20)) & (arel < math.radians(150))
+        return not bool((abeam | towards).any())
+
     def _plan(self, t: float, p: Perception) -> list[tuple[float, float]] | None:
-        goal = (self.scenario.goal[0], self.scenario.goal[1])
-        for safety in (self.sp.safety, self.sp.safety / 2):
-            path = plan(self.grid, (p.x, p.y), goal, safety, self.sp.min_radius)
+        path = None
+        walls = self.grid.continued_walls(self.sp.wall_reach)
+        for assumed, safety in ((walls, self.sp.safety), (walls, self.sp.safety / 2),
+                                (None, self.sp.safety), (None, self.sp.safety / 2)):
+            cg = self.grid.costs(self.vehicle.safety_radius, safety, self.sp.unknown_cost,
+                                 assumed=assumed)
+            cg.cost *= 1.0 + self.penalty
+            path = plan(self.grid, (p.x, p.y), self._goal, self.vehicle.safety_radius,
+                        safety, self.sp.min_radius, self.sp.unknown_cost, costs=cg)
             if path is not None:
                 break
-        else:
-            path = None
         self.plans.append({"time": t, "start": (p.x, p.y), "path": path,
-                           "occupied": int((self.grid.hits > 0).sum())})
+                           "occupied": int(self.grid.occupied.sum()),
+                           "logodds": self.grid.logodds.copy()})
         return path
+
+    def _mark_failed_route(self, p: Perception) -> None:
+        g = self.grid
+        jj, ii = np.meshgrid(np.arange(g.nx), np.arange(g.ny))
+        d = np.hypot(g.x0 + (jj + 0.5) * g.cell - p.x, g.y0 + (ii + 0.5) * g.cell - p.y)
+        self.penalty[d < self.sp.failed_route_radius] += self.sp.failed_route_cost
 
     # --- one control step
     def decide(self, t: float, p: Perception, mission: Mission) -> tuple[str, Mission | None]:
@@ -219,13 +319,23 @@ class AutomatonDriver:
         self._last = (p.x, p.y)
         self.history.update(p.ranges, self.gp, travelled)
         self.history.off_course = abs(wrap_angle(p.heading - course(p, mission)))
-        self.grid.add_returns(p.x, p.y, p.heading, p.ranges[:3].tolist(), self._yaws,
-                              p.max_ranges[:3].tolist())
+        if self._step % self.sp.map_every == 0:  # a metre or two of travel between
+            self.grid.update(p.x, p.y, p.depth, p.heading, p.pitch, p.ranges.tolist(),
+                             self._yaws, self._tilts, p.max_ranges.tolist())
         flags, new = self._flags(t, p, mission)
+        self._step += 1
         fired = self.rt.step(t, GuardContext(p.ranges, self.gp, flags, self.history,
-                                             p.max_ranges))
-        if fired is None or not self.supervised or fired != self.sup.wake_event:
-            new = None  # the path changes with the hand-over (Σ01) only
+                                             p.max_ranges, p.depth,
+                                             self.vehicle.envelope()[0]))
+        if fired == "sg":
+            self._best = math.hypot(p.x - self._goal[0], p.y - self._goal[1])
+        if self.supervised and fired in self.sup.interventions and self._following_plan:
+            self._mark_failed_route(p)  # a planned route that led into trouble again
+        if self.supervised and fired == self.sup.wake_event:
+            self._following_plan, self._blocked = True, False
+        elif new is not None and new.align is None:
+            new = None  # the path changes with the hand-over (Σ01) only (or to align in S0)
+
         self.states.append(self.rt.state_name)
         q = self.plant_state()
         self.plant_states.append(self.plant.states[q])
@@ -233,6 +343,21 @@ class AutomatonDriver:
         if name not in BEHAVIOURS:
             raise KeyError(f"state {self.plant.states[q]} ({name}) has no behaviour")
         return name, new
+
+    def threat(self, p: Perception) -> tuple[float, float] | None:
+        """The nearest obstacle on the online map within ``threat_range``: (distance,
+        bearing), for the behaviours' map reflex and the reverse (sim.control.loop
+        hands it to them)."""
+        d, b = self.grid.nearest_solid(p.x, p.y, self.sp.threat_range)
+        return None if math.isinf(d) else (d, b)
+
+    def finished(self, t: float, p: Perception) -> str | None:
+        """The episode ends at the surface in SR."""
+        q = self.plant_state()
+        if self.plant.state_labels[q] == SURFACE and \
+                p.depth <= self.vehicle.envelope()[0] + self.gp.surface_slack:
+            return "surfaced"
+        return None
 
     # --- after the run
     def plant_log(self) -> list[LogEntry]:
@@ -246,6 +371,35 @@ class AutomatonDriver:
                 dst = names[int(self._digits[self.aut.state_index(e.target), self._ip])]
                 out.append(LogEntry(e.time, src, e.event, dst))
         return out
+
+
+def _path_bearing(path: list[tuple[float, float]], at: tuple[float, float],
+                  ahead: float) -> float:
+    """The bearing from ``at`` to the point ``ahead`` metres along the path."""
+    left = ahead
+    for a, b in zip(path[:-1], path[1:], strict=True):
+        seg = math.dist(a, b)
+        if seg >= left:
+            f = left / seg if seg > 0 else 0.0
+            q = (a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]))
+            return math.atan2(q[0] - at[0], q[1] - at[1])
+        left -= seg
+    return math.atan2(path[-1][0] - at[0], path[-1][1] - at[1])
+
+
+def mission_segment(mission: Mission, p: Perception) -> int:
+    """The index of the desired path's leg nearest the vehicle (where re-checking the
+    path starts)."""
+    pts = mission.path()
+    best, best_d = 0, math.inf
+    for k, ((ax, ay), (bx, by)) in enumerate(zip(pts[:-1], pts[1:], strict=True)):
+        ux, uy = bx - ax, by - ay
+        n = math.hypot(ux, uy) or 1.0
+        s = min(max(((p.x - ax) * ux + (p.y - ay) * uy) / n, 0.0), n)
+        d = math.hypot(p.x - (ax + ux * s / n), p.y - (ay + uy * s / n))
+        if d < best_d:
+            best, best_d = k + 1, d
+    return best
 
 
 def run_closed_loop(scenario: Scenario, duration: float, *, supervised: bool = True,

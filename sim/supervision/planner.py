@@ -1,152 +1,88 @@
-"""Real-time path planning for state S0 (Xu & Feng 2009, §IV, Fig. 15): an online
-occupancy grid of the cells where sonar returns hit, A* on it, and a smoothing pass so
-the new path can be flown with the vehicle's minimum turning radius.
+"""Real-time path planning for state S0 (Xu & Feng 2009, §IV, Fig. 15): the cheapest path
+on the online map's cost grid (:mod:`sim.supervision.mapping`), and a smoothing pass so
+it can be flown with the vehicle's minimum turning radius.
 
-* :class:`OccupancyGrid` — cells of ``cell`` metres over the scene's bounds; every sonar
-  return shorter than its maximum range marks the cell it hit.  Planning inflates the
-  occupied cells by the safety distance (a disc of cells).
-* :func:`astar` — A* (Hart, Nilsson & Raphael 1968) on the 8-connected grid with the
-  octile distance as heuristic (admissible and consistent, so the path is shortest);
-  ``tests/sim/test_planner.py`` checks it against networkx's ``astar_path``.
-* :func:`smooth` — line-of-sight shortcutting over free cells, then fillets: at every
-  corner of turn angle θ a circular arc of radius R_min replaces the corner, which needs
-  R_min·tan(θ/2) of straight line on each side; corners that lack it are dropped (the
-  neighbours are joined) until every corner can be flown.
+* :func:`grid_shortest_path` — the cheapest 8-connected path of passable cells (no
+  corner cutting past an impassable cell): Dijkstra's algorithm (1959) on the grid graph
+  in scipy's C code (``scipy.sparse.csgraph.dijkstra``); a move costs its length times
+  the mean of the two cells' costs.  ``tests/sim/test_planner.py`` checks the length
+  against networkx's ``astar_path_length`` on random grids.
+* :func:`smooth` — line-of-sight shortcutting over cells no dearer than the ones the
+  path went through, then fillets: at every corner of turn angle θ a circular arc of
+  radius R_min replaces the corner, which needs R_min·tan(θ/2) of straight line on each
+  side; corners that lack it are dropped (the neighbours are joined) until every corner
+  can be flown.
+* :func:`plan` — both, from the vehicle's position to the goal.  The vehicle may stand
+  inside the inflated zone of something it has just seen; the cells around it that the
+  sonars saw free are passable (dearly) for the start — not unknown ones, which may be
+  the inside of what it is next to.
 """
 
 from __future__ import annotations
 
-import heapq
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
+import scipy.sparse as sp
+from scipy.sparse import csgraph
 
-from des_auv.errors import DesError
-from des_auv.limits import MAX_GRID_CELLS
+from .mapping import CostGrid, OccupancyMap
 
-__all__ = ["OccupancyGrid", "grid_shape", "astar", "smooth", "plan"]
+__all__ = ["grid_shortest_path", "smooth", "plan"]
 
 SQRT2 = math.sqrt(2.0)
+Cell = tuple[int, int]
+_MOVES = ((0, 1, 1.0), (1, 0, 1.0), (1, 1, SQRT2), (1, -1, SQRT2))
 
 
-def grid_shape(bounds: tuple[float, float, float, float], cell: float) -> tuple[int, int]:
-    """Columns and rows of a grid of ``cell``-metre cells over ``bounds``."""
-    x0, x1, y0, y1 = bounds
-    return int(math.ceil((x1 - x0) / cell)) + 1, int(math.ceil((y1 - y0) / cell)) + 1
+def grid_shortest_path(cost: npt.NDArray[np.float64] | npt.NDArray[np.bool_], start: Cell,
+                       goal: Cell) -> list[Cell] | None:
+    """The cheapest path of cells from ``start`` to ``goal`` (inclusive), or None.
 
-
-@dataclass
-class OccupancyGrid:
-    x0: float
-    y0: float
-    cell: float
-    nx: int
-    ny: int
-    hits: npt.NDArray[np.int32] = field(init=False)
-
-    def __post_init__(self) -> None:
-        self.hits = np.zeros((self.ny, self.nx), dtype=np.int32)
-
-    @classmethod
-    def over(cls, bounds: tuple[float, float, float, float], cell: float = 10.0
-             ) -> OccupancyGrid:
-        x0, x1, y0, y1 = bounds
-        nx, ny = grid_shape(bounds, cell)
-        if nx * ny > MAX_GRID_CELLS:
-            raise DesError(f"the occupancy grid over bounds {list(bounds)} with {cell:g} m "
-                           f"cells would have {nx * ny:,} cells (limit {MAX_GRID_CELLS:,})")
-        return cls(x0, y0, cell, nx, ny)
-
-    def index(self, x: float, y: float) -> tuple[int, int]:
-        i = int(np.clip((y - self.y0) // self.cell, 0, self.ny - 1))
-        j = int(np.clip((x - self.x0) // self.cell, 0, self.nx - 1))
-        return i, j
-
-    def centre(self, i: int, j: int) -> tuple[float, float]:
-        return self.x0 + (j + 0.5) * self.cell, self.y0 + (i + 0.5) * self.cell
-
-    def mark(self, x: float, y: float) -> None:
-        i, j = self.index(x, y)
-        self.hits[i, j] += 1
-
-    def add_returns(self, x: float, y: float, heading: float, ranges: Sequence[float],
-                    yaws_deg: Sequence[float], max_ranges: Sequence[float]) -> None:
-        """Mark the cells hit by the horizontal sonars' returns (shorter than R_max)."""
-        for r, yaw, rmax in zip(ranges, yaws_deg, max_ranges, strict=True):
-            if r < rmax:
-                h = heading + math.radians(yaw)
-                self.mark(x + r * math.sin(h), y + r * math.cos(h))
-
-    def blocked(self, inflate: float) -> npt.NDArray[np.bool_]:
-        """Occupied cells grown by ``inflate`` metres (a disc)."""
-        occ: npt.NDArray[np.bool_] = self.hits > 0
-        k = int(math.ceil(inflate / self.cell))
-        if k <= 0 or not occ.any():
-            return occ
-        out: npt.NDArray[np.bool_] = occ.copy()
-        ii, jj = np.nonzero(occ)
-        for di in range(-k, k + 1):
-            for dj in range(-k, k + 1):
-                if di * di + dj * dj <= k * k:
-                    a = np.clip(ii + di, 0, self.ny - 1)
-                    b = np.clip(jj + dj, 0, self.nx - 1)
-                    out[a, b] = True
-        return out
-
-
-def astar(blocked: npt.NDArray[np.bool_], start: tuple[int, int], goal: tuple[int, int]
-          ) -> list[tuple[int, int]] | None:
-    """Shortest 8-connected path of free cells (no corner cutting), or None."""
-    ny, nx = blocked.shape
-    if blocked[start] or blocked[goal]:
+    ``cost`` is per cell (inf: impassable); a boolean array is a map of blocked cells,
+    every other cell costing 1."""
+    c = np.where(cost, np.inf, 1.0) if cost.dtype == bool else np.asarray(cost, dtype=float)
+    ny, nx = c.shape
+    if not (np.isfinite(c[start]) and np.isfinite(c[goal])):
         return None
-    gi, gj = goal
-
-    def h(i: int, j: int) -> float:
-        di, dj = abs(i - gi), abs(j - gj)
-        return (SQRT2 - 1.0) * min(di, dj) + max(di, dj)
-
-    best = np.full((ny, nx), np.inf)
-    parent = np.full((ny, nx, 2), -1, dtype=np.int64)
-    best[start] = 0.0
-    heap = [(h(*start), 0.0, start)]
-    steps = [(-1, -1, SQRT2), (-1, 0, 1.0), (-1, 1, SQRT2), (0, -1, 1.0), (0, 1, 1.0),
-             (1, -1, SQRT2), (1, 0, 1.0), (1, 1, SQRT2)]
-    while heap:
-        _, g, (i, j) = heapq.heappop(heap)
-        if (i, j) == goal:
-            path = [goal]
-            while path[-1] != start:
-                pi, pj = parent[path[-1]]
-                path.append((int(pi), int(pj)))
-            return path[::-1]
-        if g > best[i, j]:
-            continue
-        for di, dj, c in steps:
-            a, b = i + di, j + dj
-            if not (0 <= a < ny and 0 <= b < nx) or blocked[a, b]:
-                continue
-            if di and dj and (blocked[i, b] or blocked[a, j]):
-                continue  # no squeezing diagonally between two blocked cells
-            ng = g + c
-            if ng < best[a, b]:
-                best[a, b] = ng
-                parent[a, b] = (i, j)
-                heapq.heappush(heap, (ng + h(a, b), ng, (a, b)))
-    return None
+    ok = np.isfinite(c)
+    idx = np.arange(ny * nx).reshape(ny, nx)
+    rows, cols, weights = [], [], []
+    for di, dj, length in _MOVES:
+        a = (slice(0, ny - di), slice(max(0, -dj), nx - max(0, dj)))
+        b = (slice(di, ny), slice(max(0, dj), nx + min(0, dj)))
+        m = ok[a] & ok[b]
+        if di and dj:  # a diagonal needs both cells beside it passable
+            side1 = ok[(slice(0, ny - di), slice(max(0, dj), nx + min(0, dj)))]
+            side2 = ok[(slice(di, ny), slice(max(0, -dj), nx - max(0, dj)))]
+            m &= side1 & side2
+        w = length * 0.5 * (c[a] + c[b])
+        rows.append(idx[a][m])
+        cols.append(idx[b][m])
+        weights.append(w[m])
+    r, q, w = np.concatenate(rows), np.concatenate(cols), np.concatenate(weights)
+    graph = sp.csr_matrix((np.concatenate([w, w]), (np.concatenate([r, q]),
+                                                    np.concatenate([q, r]))),
+                          shape=(ny * nx, ny * nx))
+    s, g = int(idx[start]), int(idx[goal])
+    dist, pred = csgraph.dijkstra(graph, directed=True, indices=s, return_predecessors=True)
+    if not np.isfinite(dist[g]):
+        return None
+    path = [g]
+    while path[-1] != s:
+        path.append(int(pred[path[-1]]))
+    return [(k // nx, k % nx) for k in reversed(path)]
 
 
-def _line_free(blocked: npt.NDArray[np.bool_], grid: OccupancyGrid,
-               p: tuple[float, float], q: tuple[float, float]) -> bool:
+def _line_cost_ok(cost: npt.NDArray[np.float64], grid: OccupancyMap, p: tuple[float, float],
+                  q: tuple[float, float], limit: float) -> bool:
     n = int(math.ceil(math.hypot(q[0] - p[0], q[1] - p[1]) / (grid.cell / 3))) + 1
-    for t in np.linspace(0.0, 1.0, n):
-        i, j = grid.index(p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1]))
-        if blocked[i, j]:
-            return False
-    return True
+    t = np.linspace(0.0, 1.0, n)
+    i, j = grid._cells(p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1]))
+    vals = cost[i, j]
+    return bool(np.isfinite(vals).all() and (vals <= limit + 1e-9).all())
 
 
 def _turn(a: tuple[float, float], b: tuple[float, float], c: tuple[float, float]) -> float:
@@ -155,21 +91,27 @@ def _turn(a: tuple[float, float], b: tuple[float, float], c: tuple[float, float]
     return abs(math.atan2(math.sin(h2 - h1), math.cos(h2 - h1)))
 
 
-def smooth(points: list[tuple[float, float]], blocked: npt.NDArray[np.bool_],
-           grid: OccupancyGrid, min_radius: float, arc_step: float = 5.0
-           ) -> list[tuple[float, float]]:
-    """Shortcut, then fillet every corner with an arc of ``min_radius``."""
+def smooth(points: list[tuple[float, float]], cost: npt.NDArray[np.float64],
+           grid: OccupancyMap, min_radius: float, arc_step: float = 5.0,
+           path_costs: Sequence[float] | None = None) -> list[tuple[float, float]]:
+    """Shortcut, then fillet every corner with an arc of ``min_radius``.  A shortcut
+    between two points of the path may cross only cells no dearer than the dearest the
+    path went through between them (``path_costs``: the cost at each point; without
+    it, any passable cell)."""
     if len(points) <= 2:
         return list(points)
+    pc = list(path_costs) if path_costs is not None else [math.inf] * len(points)
     pts = [points[0]]
     k = 0
     while k < len(points) - 1:  # line-of-sight shortcutting
         far = len(points) - 1
-        while far > k + 1 and not _line_free(blocked, grid, points[k], points[far]):
+        while far > k + 1 and not _line_cost_ok(cost, grid, points[k], points[far],
+                                                max(pc[k:far + 1])):
             far -= 1
         pts.append(points[far])
         k = far
     changed = True
+    top = max(pc)
     while changed and len(pts) > 2:  # drop corners too tight for a fillet
         changed = False
         for m in range(1, len(pts) - 1):
@@ -180,7 +122,8 @@ def smooth(points: list[tuple[float, float]], blocked: npt.NDArray[np.bool_],
             # each straight segment is shared by two fillets: half of it for each
             lim1 = seg1 if m == 1 else seg1 / 2
             lim2 = seg2 if m == len(pts) - 2 else seg2 / 2
-            if need > min(lim1, lim2) and _line_free(blocked, grid, pts[m - 1], pts[m + 1]):
+            if need > min(lim1, lim2) and _line_cost_ok(cost, grid, pts[m - 1], pts[m + 1],
+                                                        top):
                 del pts[m]
                 changed = True
                 break
@@ -211,14 +154,30 @@ def smooth(points: list[tuple[float, float]], blocked: npt.NDArray[np.bool_],
     return out
 
 
-def plan(grid: OccupancyGrid, start: tuple[float, float], goal: tuple[float, float],
-         safety: float, min_radius: float) -> list[tuple[float, float]] | None:
-    """A smoothed path from start to goal around the inflated obstacles, or None."""
-    blocked = grid.blocked(safety)
+def plan(grid: OccupancyMap, start: tuple[float, float], goal: tuple[float, float],
+         safety_radius: float, safety: float, min_radius: float, unknown_cost: float = 2.0,
+         costs: CostGrid | None = None) -> list[tuple[float, float]] | None:
+    """A smoothed path from start to goal on the map's cost grid, or None (no way
+    through: the known obstacles close every way)."""
+    cg = costs or grid.costs(safety_radius, safety, unknown_cost)
+    cost = cg.cost.copy()
     s, g = grid.index(*start), grid.index(*goal)
-    blocked[s] = False  # the vehicle is where it is
-    cells = astar(blocked, s, g)
+    occ = grid.solid()
+    # The vehicle may stand inside the inflated zone of what it has just seen: the cells
+    # around it seen free may be used to leave it.
+    r = int(math.ceil((grid.core(safety_radius) + grid.cell) / grid.cell))
+    i0, i1 = max(0, s[0] - r), min(grid.ny, s[0] + r + 1)
+    j0, j1 = max(0, s[1] - r), min(grid.nx, s[1] + r + 1)
+    sub = cost[i0:i1, j0:j1]
+    escape = ~np.isfinite(sub) & ~occ[i0:i1, j0:j1] & grid.free[i0:i1, j0:j1]
+    sub[escape] = 10.0 * max(unknown_cost, 1.0)
+    if not np.isfinite(cost[s]):
+        cost[s] = 10.0 * max(unknown_cost, 1.0)  # the vehicle is there: it can leave
+    if not np.isfinite(cost[g]) and not occ[g]:
+        cost[g] = 10.0 * max(unknown_cost, 1.0)  # a goal near an obstacle is still the goal
+    cells = grid_shortest_path(cost, s, g)
     if cells is None:
         return None
     pts = [start] + [grid.centre(i, j) for i, j in cells[1:-1]] + [goal]
-    return smooth(pts, blocked, grid, min_radius)
+    path_costs = [float(cost[i, j]) for i, j in cells]
+    return smooth(pts, cost, grid, min_radius, path_costs=path_costs)

@@ -5,6 +5,7 @@
 # ZE and H2 picks the default side.  Positive = clockwise (starboard).
 name: H1
 description: turn away from the more dangerous side (left/right danger difference)
+scaling: {offset: ZE}   # feeds H2 in universe units; ZE alone (equal danger) is no turn
 inputs:
   eFL: {universe: [0, 6, 0.05], sets: {ZE: [0, 0, 2], PS: [0, 2, 4], PM: [2, 4, 6], PB: [4, 6, 6]}}
   eFR: {universe: [0, 6, 0.05], sets: {ZE: [0, 0, 2], PS: [0, 2, 4], PM: [2, 4, 6], PB: [4, 6, 6]}}

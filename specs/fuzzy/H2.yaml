@@ -4,6 +4,7 @@
 # (equal danger left and right), starboard by convention.
 name: H2
 description: yaw harder the closer the obstacle ahead, in the direction H1 chose
+scaling: {output: 10.0, offset: ZE}   # degrees of yaw per unit: up to 53° off the heading
 inputs:
   dH1: {universe: [-6, 6, 0.05], sets: {NB: [-6, -6, -4], NM: [-6, -4, -2], NS: [-4, -2, 0], ZE: [-2, 0, 2], PS: [0, 2, 4], PM: [2, 4, 6], PB: [4, 6, 6]}}
   eCF: {universe: [0, 6, 0.05], sets: {ZE: [0, 0, 2], PS: [0, 2, 4], PM: [2, 4, 6], PB: [4, 6, 6]}}

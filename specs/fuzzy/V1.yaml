@@ -4,6 +4,7 @@
 # both are high; the output never asks to descend.
 name: V1
 description: climb with the forward-down danger, more when the forward sonar agrees
+scaling: {offset: ZE}   # feeds V2 less the centroid of ZE (1/3): no danger, no climb
 inputs:
   eFD: {universe: [0, 6, 0.05], sets: {ZE: [0, 0, 2], PS: [0, 2, 4], PM: [2, 4, 6], PB: [4, 6, 6]}}
   eCF: {universe: [0, 6, 0.05], sets: {ZE: [0, 0, 2], PS: [0, 2, 4], PM: [2, 4, 6], PB: [4, 6, 6]}}

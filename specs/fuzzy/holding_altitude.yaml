@@ -3,7 +3,7 @@
 # above are ignored), on [0, 5].  Ours: rise = -(eA index + ecA index), clipped to 0..5.
 name: holding_altitude
 description: keep the safety altitude over the seabed (rise only)
-scaling: {eA: 2.0, ecA: 0.25, output: 1.0}   # metres, m/s and metres of rise per unit
+scaling: {eA: 2.0, ecA: 0.25, output: 4.0, offset: ZE}   # metres, m/s, metres of rise per unit
 inputs:
   eA: {universe: [-6, 6, 0.05], sets: {NB: [-6, -6, -4], NM: [-6, -4, -2], NS: [-4, -2, 0], ZE: [-2, 0, 2], PS: [0, 2, 4], PM: [2, 4, 6], PB: [4, 6, 6]}}
   ecA: {universe: [-6, 6, 0.05], sets: {NB: [-6, -6, -4], NM: [-6, -4, -2], NS: [-4, -2, 0], ZE: [-2, 0, 2], PS: [0, 2, 4], PM: [2, 4, 6], PB: [4, 6, 6]}}

@@ -5,7 +5,7 @@
 # drifting away, away from it when too close or closing in.
 name: holding_distance
 description: keep the safety distance to a side obstacle (fuzzy PD on distance error)
-scaling: {eD: 5.0, ecD: 0.5, output: 5.0}   # metres, m/s and degrees per unit
+scaling: {eD: 5.0, ecD: 0.5, output: 8.0, offset: ZE}   # metres, m/s and degrees per unit
 inputs:
   eD: {universe: [-6, 6, 0.05], sets: {NB: [-6, -6, -4], NM: [-6, -4, -2], NS: [-4, -2, 0], ZE: [-2, 0, 2], PS: [0, 2, 4], PM: [2, 4, 6], PB: [4, 6, 6]}}
   ecD: {universe: [-6, 6, 0.05], sets: {NB: [-6, -6, -4], NM: [-6, -4, -2], NS: [-4, -2, 0], ZE: [-2, 0, 2], PS: [0, 2, 4], PM: [2, 4, 6], PB: [4, 6, 6]}}

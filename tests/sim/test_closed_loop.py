@@ -105,21 +105,23 @@ def test_Gc_under_M_plans_near_the_trap_and_reaches_B(semi_M):
     k = load_supervisor_bound()
     # the trap detector fired after exactly k cycles: σm13, then planning (S0) and Σ01
     assert ev[:3 * k] == LIVELOCK * k and ev[3 * k:3 * k + 2] == ["s10", "s01"]
-    assert [e.event for e in run.interventions] == ["sm13"]
+    # the trap alarm first; any later σm13 is a replan of a path new returns blocked
+    assert run.interventions[0].event == "sm13"
+    assert all(e.event == "sm13" for e in run.interventions) and len(run.interventions) <= 3
     alarm = run.interventions[0]
     plan = run.plans[0]
     i = int(round(alarm.time / 0.5))
     assert math.hypot(plan["start"][0] - tr.x[i], plan["start"][1] - tr.y[i]) < 50
     # planning started near the trap, inside the U's mouth ...
     assert 650 <= plan["start"][0] <= 1100
-    # ... and the new path leads out round an arm, clear of every wall, to B
-    path = np.asarray(plan["path"])
+    # ... and the path flown last leads out round an arm, clear of every wall, to B
+    path = np.asarray(run.plans[-1]["path"])
     assert tuple(path[-1]) == pytest.approx(sc.goal[:2])
     assert path[:, 1].max() > 1510 or path[:, 1].min() < 690
-    clear = min(sc.world.clearance(x, y, sc.goal[2]) for x, y in path)
+    clear = min(float(sc.world.clearance(x, y, sc.goal[2]).min()) for x, y in path)
     assert clear > 20
     m = run_metrics(run, sc)
-    assert m["min_clearance"] > 20 and m["plans"] == 1
+    assert m["min_clearance"] > 20 and m["plans"] == len(run.interventions)
 
 
 def test_supervised_log_replays_on_a_fresh_closed_loop_and_on_Gc(semi_M):
@@ -141,25 +143,39 @@ def test_a_step_the_closed_loop_does_not_allow_stops_the_replay():
     # Σ10 is the supervisor's order: M withholds it while F is idle (X1)
     bad = [LogEntry(4.5, q0, "s10", "S0.X1.trap0.wander0")]
     with pytest.raises(RuntimeVerificationError, match=r"t = 4.5 s: M/Gc has no transition "
-                                                       r"S1.X1.trap0.wander0 --s10-->"):
+                                                       r"S1.X1.trap0.wander0.budget0 --s10-->"):
         replay(loop, bad)
 
 
+def _facing_a_wall(distance: float = 26.0):
+    from sim.experiment.scenario import parse_scenario
+
+    return parse_scenario(
+        "bounds: [-1500, 1500, -1500, 1500]\nseabed: {flat: 250}\n"
+        f"obstacles: [{{wall: [[{distance + 5:g}, -600], [{distance + 5:g}, 600]], "
+        "thickness: 10, top: 0}]\n"
+        "start: {x: 0, y: 0, depth: 100, heading: 90}\n"
+        "goal: {x: 900, y: 0, depth: 100}\nduration: 3000\n", "facing.yaml")
+
+
 def test_emergency_reverse_then_planning_when_too_close():
-    sc = load_scenario(SCENARIO_DIR / "concave_corner.yaml")
+    """Started 26 m in front of a long wall: too close (σm12) → S9 backs off astern →
+    Σ90 → S0 plans → Σ01 → S1, and the vehicle gets round the wall to the goal."""
+    sc = _facing_a_wall()
     run = run_closed_loop(sc, sc.duration, supervised=True)
     assert run.trace.outcome == "goal"
     seq = changes(run.trace.state)
     i9 = seq.index("S9")
     assert seq[i9 + 1] == "S0" and seq[i9 + 2] == "S1"  # S9 -Σ90-> S0 -Σ01-> S1
-    assert [e.event for e in run.interventions] == ["sm12"]
-    # it backed off: the vehicle moved astern while in S9
+    assert run.interventions[0].event == "sm12"
+    # it backed off: the vehicle moved astern while in S9 (the wall was dead ahead)
     k = [i for i, s in enumerate(run.trace.state) if s == "S9"]
     assert run.trace.speed[k].min() < 0
+    assert run_metrics(run, sc)["min_clearance"] >= 10
 
 
 def test_planning_time_and_reverse_distance_are_parameters():
-    sc = load_scenario(SCENARIO_DIR / "concave_corner.yaml")
+    sc = _facing_a_wall()
     run = run_closed_loop(sc, sc.duration, supervised=True,
                           sup_params=SupervisorParams(planning_time=30.0))
     t = run.trace.t
@@ -266,15 +282,23 @@ def test_max_repeats_and_time_trapped():
 
 def test_check_expectation_names_what_was_missed():
     m = {"outcome": "time", "min_clearance": 3.0, "min_altitude": 50.0, "interventions": 0,
-         "time": 900.0}
+         "time": 900.0, "safety_radius": 4.0}
     missed = check_expectation(m, {"outcome": "goal", "visits": ["S2", "S6"],
                                    "min_clearance": 5, "interventions": 1,
                                    "repeats": {"pattern": LIVELOCK, "at_least": 2}},
                                ["S1", "S2", "S4"], ["s12", "s24"])
-    assert missed == ["outcome time, expected the goal", "did not visit S2 → S6 in this order",
-                      "min clearance 3.0 m < 5 m", "0 interventions, expected at least 1",
+    assert missed == ["outcome time, expected the goal", "min clearance 3.0 m < the expected 5 m",
+                      "did not visit S2 → S6 in this order",
+                      "0 interventions, expected at least 1",
                       "s12 s24 s41 repeats 0× in a row, expected at least 2"]
-    assert check_expectation(m, {"outcome": "time"}, [], []) == []
+    # the safety radius holds whatever the scene expects
+    assert check_expectation(m, {"outcome": "time"}, [], []) == [
+        "min clearance 3.0 m < the safety radius 4 m"]
+    m = {**m, "min_clearance": 12.0, "safety_radius": 10.0}
+    assert check_expectation(m, {"outcome": "time", "min_clearance": 5}, [], []) == []
+    assert check_expectation({**m, "min_depth": 5.0, "max_depth": 90.0, "in_envelope": False},
+                             {"outcome": "time"}, [], []) == [
+        "left the depth envelope (depth 5.0 … 90.0 m)"]
     assert check_expectation({**m, "outcome": "collision"}, {"outcome": "safe"}, [], []) \
         == ["collided, expected a safe run"]
 

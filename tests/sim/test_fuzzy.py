@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from sim.control.fuzzy import FuzzySet, load_controllers
@@ -81,4 +81,60 @@ def test_equals_scikit_fuzzy_on_random_inputs(name):
     x = np.column_stack([rng.uniform(v.lo, v.hi, 200) for v in c.inputs])
     ours = c.evaluate(x)
     theirs = np.array([skfuzzy_eval(sim, c, row) for row in x])
-    assert np.max(np.abs(ours - theirs)) < 1e-3
+    # skfuzzy's control API samples the aggregate on the declared 0.05 grid: it misses
+    # kinks, so it is only a coarse check (our centroid is exact: the next test)
+    assert np.max(np.abs(ours - theirs)) < 5e-3
+
+
+def _inputs(c, rng: np.random.Generator, n: int) -> np.ndarray:
+    """Random inputs over (and a little beyond) each universe, with the sets' corners
+    and the universe's ends mixed in — where a grid-based engine goes wrong first."""
+    cols = []
+    for v in c.inputs:
+        col = rng.uniform(v.lo - 0.5, v.hi + 0.5, n)
+        corners = np.unique([p for s in v.sets for p in s.points])
+        pick = rng.random(n) < 0.1
+        col[pick] = rng.choice(corners, int(pick.sum()))
+        cols.append(col)
+    return np.column_stack(cols)
+
+
+@pytest.mark.parametrize("name", NAMES)
+@given(seed=st.integers(0, 2**32 - 1))
+@settings(max_examples=2, deadline=None)
+def test_exact_centroid_equals_scikit_fuzzy_primitives(name, seed):
+    """10,000 random inputs per controller and seed: batch and one-by-one both within
+    10⁻⁶ of scikit-fuzzy's primitives on a 50× refined output universe."""
+    from tests.sim.skfuzzy_oracle import skfuzzy_primitives_eval
+
+    c = CONTROLLERS[name]
+    x = _inputs(c, np.random.default_rng(seed), 10_000)
+    theirs = skfuzzy_primitives_eval(c, x)
+    assert np.max(np.abs(c.evaluate(x) - theirs)) < 1e-6
+    one = np.array([c.evaluate_one(row) for row in x[:2000]])
+    assert np.max(np.abs(one - theirs[:2000])) < 1e-6
+
+
+def test_zero_danger_gives_zero_correction():
+    """No danger in view: the cascaded climb (V2 of V1) and the yaw say nothing, and
+    holding a perfect distance or altitude asks for no correction."""
+    c = CONTROLLERS
+    v1, v2 = c["V1"], c["V2"]
+    assert v2.physical(v2(max(0.0, v1.corrected(v1(0, 0))), 0)) == pytest.approx(0, abs=1e-12)
+    assert c["H1"].physical(c["H1"](0, 0)) == pytest.approx(0, abs=1e-12)
+    assert c["H2"].physical(c["H2"](0, 6)) != 0  # a wall dead ahead still turns
+    for name in ("holding_distance", "holding_altitude"):
+        assert c[name].physical(c[name](0, 0)) == pytest.approx(0, abs=1e-12)
+
+
+def test_scaling_comes_from_the_yaml(tmp_path):
+    from sim.control.fuzzy import FUZZY_DIR, load_controller
+
+    text = (FUZZY_DIR / "V2.yaml").read_text()
+    assert "output: 8.0" in text
+    (tmp_path / "V2.yaml").write_text(text.replace("output: 8.0", "output: 2.0"))
+    mine, ref = load_controller(tmp_path / "V2.yaml"), CONTROLLERS["V2"]
+    assert mine.physical(mine(3, 3)) == pytest.approx(ref.physical(ref(3, 3)) / 4)
+    (tmp_path / "V2.yaml").write_text(text.replace("offset: ZE", "offset: 0.5"))
+    mine = load_controller(tmp_path / "V2.yaml")
+    assert mine.corrected(mine(3, 3)) == pytest.approx(ref(3, 3) - 0.5)

@@ -1,4 +1,4 @@
-"""The real-time planner: the occupancy grid, A* against networkx, and smoothing."""
+"""The real-time planner: Dijkstra on the cost grid against networkx, and smoothing."""
 
 from __future__ import annotations
 
@@ -10,78 +10,98 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from sim.experiment.scenario import SCENARIO_DIR, load_scenario
-from sim.physics.sonar import PAPER_SONARS
-from sim.supervision.planner import OccupancyGrid, astar, plan, smooth
+from sim.supervision.mapping import L_MAX, OccupancyMap
+from sim.supervision.planner import grid_shortest_path, plan, smooth
 
 
-def _graph(blocked: np.ndarray) -> nx.Graph:
+def _graph(cost: np.ndarray) -> nx.Graph:
+    """The same grid graph, built cell by cell: 8 neighbours, no corner cutting, a move
+    costing its length times the mean of the two cells' costs."""
     g = nx.Graph()
-    ny, nx_ = blocked.shape
+    ny, nx_ = cost.shape
+    ok = np.isfinite(cost)
     for i in range(ny):
         for j in range(nx_):
-            if blocked[i, j]:
+            if not ok[i, j]:
                 continue
             g.add_node((i, j))
             for di, dj in ((0, 1), (1, 0), (1, 1), (1, -1)):
                 a, b = i + di, j + dj
-                if 0 <= a < ny and 0 <= b < nx_ and not blocked[a, b]:
-                    if di and dj and (blocked[i, b] or blocked[a, j]):
+                if 0 <= a < ny and 0 <= b < nx_ and ok[a, b]:
+                    if di and dj and not (ok[i, b] and ok[a, j]):
                         continue
-                    g.add_edge((i, j), (a, b), weight=math.hypot(di, dj))
+                    w = math.hypot(di, dj) * 0.5 * (cost[i, j] + cost[a, b])
+                    g.add_edge((i, j), (a, b), weight=w)
     return g
 
 
-def _length(path: list[tuple[int, int]]) -> float:
-    return sum(math.dist(p, q) for p, q in zip(path, path[1:], strict=False))
+def _cost_of(path: list[tuple[int, int]], cost: np.ndarray) -> float:
+    return sum(math.dist(p, q) * 0.5 * (cost[p] + cost[q])
+               for p, q in zip(path, path[1:], strict=False))
 
 
-@given(st.integers(0, 10_000), st.floats(0.0, 0.35))
-@settings(max_examples=60)
-def test_astar_is_shortest_as_networkx_says(seed, density):
+def _valid_steps(path: list[tuple[int, int]], cost: np.ndarray) -> bool:
+    ok = np.isfinite(cost)
+    for (i, j), (a, b) in zip(path, path[1:], strict=False):
+        if max(abs(a - i), abs(b - j)) != 1 or not ok[a, b]:
+            return False
+        if a != i and b != j and not (ok[i, b] and ok[a, j]):
+            return False
+    return True
+
+
+@given(st.integers(0, 10_000), st.floats(0.0, 0.4), st.booleans())
+@settings(max_examples=80, deadline=None)
+def test_grid_path_is_as_cheap_as_networkx_says(seed, density, weighted):
     rng = np.random.default_rng(seed)
-    blocked = rng.random((14, 17)) < density
-    s, g = (0, 0), (13, 16)
-    blocked[s] = blocked[g] = False
-    ours = astar(blocked, s, g)
-    graph = _graph(blocked)
+    shape = (int(rng.integers(2, 16)), int(rng.integers(2, 19)))
+    cost = rng.uniform(1.0, 6.0, shape) if weighted else np.ones(shape)
+    cost[rng.random(shape) < density] = np.inf
+    s, g = (0, 0), (shape[0] - 1, shape[1] - 1)
+    cost[s] = cost[g] = 1.0
+    ours = grid_shortest_path(cost, s, g)
     try:
-        ref = nx.astar_path_length(graph, s, g, weight="weight")
+        ref = nx.dijkstra_path_length(_graph(cost), s, g, weight="weight")
     except nx.NetworkXNoPath:
         assert ours is None
         return
     assert ours is not None and ours[0] == s and ours[-1] == g
-    assert all(not blocked[c] for c in ours)
-    assert abs(_length(ours) - ref) < 1e-9
+    assert _valid_steps(ours, cost)
+    assert abs(_cost_of(ours, cost) - ref) < 1e-9 * max(1.0, ref)
 
 
-def test_grid_marks_sonar_returns():
-    grid = OccupancyGrid.over((0, 1000, 0, 1000), 10.0)
-    grid.add_returns(500, 500, 0.0, [50.0, 100.0, 100.0], [s.yaw_deg for s in PAPER_SONARS[:3]],
-                     [100.0] * 3)
-    assert grid.hits.sum() == 1
-    hx, hy = 500 + 50 * math.sin(math.radians(-30)), 500 + 50 * math.cos(math.radians(-30))
-    assert grid.hits[grid.index(hx, hy)] == 1
+def test_boolean_grid_is_a_map_of_blocked_cells():
+    blocked = np.zeros((5, 5), dtype=bool)
+    blocked[1:4, 2] = True
+    path = grid_shortest_path(blocked, (2, 0), (2, 4))
+    assert path is not None and all(not blocked[c] for c in path)
+    blocked[:, 2] = True
+    assert grid_shortest_path(blocked, (2, 0), (2, 4)) is None
+    assert grid_shortest_path(blocked, (2, 2), (2, 4)) is None  # starts on a wall
+
+
+def _seen(m: OccupancyMap, world, depth: float) -> None:
+    """Mark the map as if every obstacle face had been seen and all else seen free."""
+    xs = m.x0 + (np.arange(m.nx) + 0.5) * m.cell
+    ys = m.y0 + (np.arange(m.ny) + 0.5) * m.cell
+    gx, gy = np.meshgrid(xs, ys)
+    d = world.clearance(gx.ravel(), gy.ravel(), np.full(gx.size, depth)).reshape(gx.shape)
+    m.logodds[:] = np.where(d < m.cell * 0.75, L_MAX, -L_MAX)
 
 
 def test_smoothed_path_flies_with_the_minimum_radius_and_stays_clear():
     sc = load_scenario(SCENARIO_DIR / "paper_semi_closed.yaml")
-    grid = OccupancyGrid.over(sc.world.bounds, 10.0)
-    # Mark the true obstacles as if every face had been seen (the planner's map).
-    for ob in sc.world.obstacles:
-        x0, x1 = ob.xy[:, 0].min(), ob.xy[:, 0].max()
-        y0, y1 = ob.xy[:, 1].min(), ob.xy[:, 1].max()
-        for x in np.arange(x0, x1 + 1, 5.0):
-            for y in np.arange(y0, y1 + 1, 5.0):
-                grid.mark(x, y)
+    m = OccupancyMap.over(sc.world.bounds, 10.0)
+    _seen(m, sc.world, 100.0)
     start, goal = (1000.0, 1100.0), (1800.0, 1100.0)  # inside the U, goal beyond its bottom
-    path = plan(grid, start, goal, safety=30.0, min_radius=20.0)
+    path = plan(m, start, goal, safety_radius=10.0, safety=30.0, min_radius=20.0)
     assert path is not None and path[0] == start and path[-1] == goal
     # it leaves the U through its open side (the arms end at x = 700) before the goal
     assert min(x for x, _ in path) < 700
     for p, q in zip(path, path[1:], strict=False):
         for t in np.linspace(0, 1, 8):
             x, y = p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])
-            assert sc.world.clearance(x, y, 100.0) > 15.0
+            assert float(sc.world.clearance(x, y, 100.0).min()) > 10.0
     # consecutive headings change no faster than the minimum radius allows
     for a, b, c in zip(path, path[1:], path[2:], strict=False):
         h1 = math.atan2(b[0] - a[0], b[1] - a[1])
@@ -91,7 +111,21 @@ def test_smoothed_path_flies_with_the_minimum_radius_and_stays_clear():
         assert dh <= step / 20.0 + 1e-6 or dh < 1e-6
 
 
+def test_no_path_when_the_known_walls_close_every_way():
+    m = OccupancyMap.over((0, 200, 0, 200), 10.0)
+    m.logodds[:, 10] = L_MAX  # a wall across the whole map
+    assert plan(m, (50.0, 100.0), (150.0, 100.0), 10.0, 30.0, 20.0) is None
+
+
+def test_unknown_water_costs_more_than_seen_water():
+    m = OccupancyMap.over((0, 300, 0, 300), 10.0)
+    m.logodds[:, :] = 0.0
+    m.logodds[:, 20:] = -L_MAX  # the right part seen free
+    cg = m.costs(10.0, 30.0, unknown_cost=3.0)
+    assert cg.cost[5, 25] == 1.0 and cg.cost[5, 5] == 3.0
+
+
 def test_smooth_keeps_a_straight_line():
-    grid = OccupancyGrid.over((0, 100, 0, 100), 10.0)
-    blocked = grid.blocked(0.0)
-    assert smooth([(5, 5), (50, 50), (95, 95)], blocked, grid, 20.0) == [(5, 5), (95, 95)]
+    m = OccupancyMap.over((0, 100, 0, 100), 10.0)
+    cost = m.costs(10.0, 30.0).cost
+    assert smooth([(5, 5), (50, 50), (95, 95)], cost, m, 20.0) == [(5, 5), (95, 95)]

@@ -81,3 +81,53 @@ def test_G_drives_the_simulator_and_its_log_replays():
     g = des_auv.load(SPECS / "G.yaml")
     labels = dict(zip(g.states, g.state_labels, strict=True))
     assert all(labels[s] == b for s, b in zip(run.states, run.trace.behaviour, strict=True))
+
+
+# --------------------------------------------------------------------------- issue 12
+def _in(G, name: str, **kw) -> str | None:
+    rt = RuntimeAutomaton(G, state=G.state_index(name))
+    return rt.step(0.0, GuardContext(**kw))
+
+
+def test_emergency_ascend_has_an_exit_in_deep_water(G):
+    """S3 over deep water: the downward sonar hears no bottom (R_max) — Σ35 still fires
+    once forward-down is clear; and at the surface limit it fires whatever it sees."""
+    rmax = np.array([100.0] * 5)
+    assert _in(G, "S3", ranges=np.array([100.0] * 5), params=GuardParams(),
+               max_ranges=rmax) == "s35"
+    at_top = _in(G, "S3", ranges=np.array([100.0, 100.0, 100.0, 30.0, 100.0]),
+                 params=GuardParams(), max_ranges=rmax, depth=13.0, surface_limit=13.0)
+    assert at_top == "s35"
+    below = _in(G, "S3", ranges=np.array([100.0, 100.0, 100.0, 30.0, 100.0]),
+                params=GuardParams(), max_ranges=rmax, depth=60.0, surface_limit=13.0)
+    assert below is None  # still something ahead-below and room to climb: keep climbing
+
+
+def test_obstacle_passed_waits_for_the_sides_and_the_map_abeam(G):
+    gp = GuardParams()
+    passed = SensorHistory(side_clear_run=500.0, off_course=0.0)  # long clear, on course
+    clear = np.array([100.0] * 5)
+    assert _in(G, "S4", ranges=clear, params=gp, history=passed) == "s41"
+    # an obstacle abeam on the map (the side beams look 30° ahead and miss it)
+    assert _in(G, "S4", ranges=clear, params=gp, history=passed,
+               flags={"abeam_clear": False}) is None
+    # a side sonar within the safety distance
+    side = np.array([25.0, 100.0, 100.0, 100.0, 100.0])
+    assert _in(G, "S4", ranges=side, params=gp,
+               history=SensorHistory(side_clear_run=0.0, off_course=0.0)) is None
+
+
+def test_G_never_leaves_the_depth_envelope_over_deep_water():
+    """A spurious climb over 150 m of water: every behaviour and G stay inside the
+    declared envelope (min_depth … max_depth)."""
+    from sim.control.behaviours import BEHAVIOURS
+    from sim.control.loop import simulate
+    from sim.experiment.scenario import parse_scenario
+
+    sc = parse_scenario("bounds: [-3000, 3000, -3000, 3000]\nseabed: {flat: 400}\n"
+                        "obstacles: []\nstart: {x: 0, y: 0, depth: 250, heading: 90}\n"
+                        "goal: {x: 2900, y: 0, depth: 250}\n", "deep.yaml")
+    for name in BEHAVIOURS:
+        tr = simulate(sc, name, 400)
+        lo, hi = tr.meta["min_depth"], tr.meta["max_depth"]
+        assert tr.depth.min() >= lo and tr.depth.max() <= hi, name

@@ -55,7 +55,7 @@ def test_good_scene():
     (GOOD + "expect: {superviser: {outcome: goal}}\n", "s.yaml:8: expect: unknown run "
      "'superviser' (supervised or unsupervised)"),
     (GOOD + "expect:\n  supervised: {outcome: arrive}\n", "s.yaml:9: expect.supervised."
-     "outcome must be goal, time or safe, not 'arrive'"),
+     "outcome must be goal, time, surfaced or safe, not 'arrive'"),
     (GOOD + "expect:\n  supervised:\n    visit: [S2]\n", "s.yaml:10: expect.supervised: "
      "unknown key 'visit'"),
     (GOOD + "expect:\n  unsupervised: {min_clearance: -1}\n", "s.yaml:9: expect."

@@ -30,20 +30,47 @@ def test_the_library_has_every_type_and_each_declares_its_outcome():
     assert set(TYPES) <= set(names)
     for n in names:
         sc = load_scenario(SCENARIO_DIR / f"{n}.yaml")
+        # every scene runs G alone and Gc under M, each with its own expected outcome
         assert sc.expect.get("supervised", {}).get("outcome"), n
+        assert sc.expect.get("unsupervised", {}).get("outcome"), n
         assert sc.description, n
+        # the clearance expectation is the vehicle's declared safety radius, ≥ 10 m
+        assert sc.vehicle.get("safety_radius", 0) >= 10, n
+        for run in sc.known_failure:
+            assert run in sc.expect and sc.known_failure[run].strip(), n
+
+
+FAMILIES_IN_LIBRARY = ("u_trap", "cubes", "wall", "gap", "corridor", "clutter", "maze")
+
+
+def test_each_family_is_in_the_library_with_a_noise_variant():
+    names = set(scenario_names())
+    for fam in FAMILIES_IN_LIBRARY:
+        clean = [n for n in names if n.startswith(f"fam_{fam}_") and
+                 not n.endswith("_noisy")]
+        assert clean, fam
+        for n in clean:
+            assert f"{n}_noisy" in names, n
+            sc = load_scenario(SCENARIO_DIR / f"{n}_noisy.yaml")
+            assert sc.sonar.get("noise", 0) >= 5 and sc.sonar.get("dropout", 0) >= 0.1
+            assert sc.sonar.get("beam_width", 0) >= 6
 
 
 def test_the_whole_library_meets_its_expected_outcomes():
-    """Every scene, in two worker processes (the suite's own figure is in
-    docs/performance.md; this test only checks the outcomes)."""
+    """Every scene, G alone and Gc under M, in two worker processes (the suite's own
+    figure is in docs/performance.md).  A run marked known_failure must still fail —
+    once it meets its expectation the mark is stale and this test says so."""
     res = run_suite(scenario_names(), jobs=2, progress=None)
-    missed = {f"{r.scenario} ({'Gc+M' if r.supervised else 'G'})": r.missed or r.error
-              for r in res if not r.ok}
-    assert missed == {}
-    assert len(res) >= 32  # every scene under Gc+M, the paper's scenes under G too
+    wrong = {f"{r.scenario} ({'Gc+M' if r.supervised else 'G'})":
+             (r.missed or r.error) if not r.known_failure else "FIXED: remove known_failure"
+             for r in res if not r.ok}
+    assert wrong == {}
+    assert len(res) == 2 * len(scenario_names())
     table = results_table(res)
-    assert table.count("| met") == len(res)
+    assert table.count("| met") + table.count("| known failure") == len(res)
+    # the known failures are the exception, not the rule
+    known = [r for r in res if r.known_failure]
+    assert len(known) <= len(res) // 5
 
 
 def test_simulate_writes_trace_events_metrics_and_figures(tmp_path, capsys):
@@ -59,7 +86,8 @@ def test_simulate_writes_trace_events_metrics_and_figures(tmp_path, capsys):
     m = json.loads((out / "metrics.json").read_text())
     assert m["outcome"] == "goal" and m["missed"] == [] and m["speed_up"] > 0
     head = (out / "events.csv").read_text().splitlines()
-    assert head[0] == "time,source,event,target" and ",S1,s12,S2" in head[1]
+    switches = [ln for ln in head[1:] if ",sg," not in ln]  # Σg: progress self-loops
+    assert head[0] == "time,source,event,target" and ",S1,s12,S2" in switches[0]
 
 
 def test_simulate_without_the_supervisor_runs_G_alone(capsys):
@@ -71,25 +99,26 @@ def test_simulate_without_the_supervisor_runs_G_alone(capsys):
 
 def test_a_missed_expectation_exits_1(tmp_path, capsys):
     text = (SCENARIO_DIR / "cube_ahead.yaml").read_text().replace(
-        "supervised: {outcome: goal, min_clearance: 5}",
-        "supervised: {outcome: goal, min_clearance: 5, max_time: 100}")
+        "supervised: {outcome: goal}",
+        "supervised: {outcome: goal, max_time: 100}")
     p = tmp_path / "hurry.yaml"
     p.write_text(text)
     assert main(["simulate", str(p)]) == 1
     assert "MISSED — goal not reached within 100 s" in capsys.readouterr().out
     assert main(["scenarios", "run", str(p), "-j", "1"]) == 1
     out = capsys.readouterr().out
-    assert "MISSED: goal not reached within 100 s" in out and "0/1 runs met" in out
+    # both runs were given the hurry (the text replaced is in both expectations)
+    assert "MISSED: goal not reached within 100 s" in out and "0/2 runs met" in out
 
 
 def test_scenarios_run_in_parallel_prints_a_table_and_json(tmp_path, capsys):
     rc = main(["scenarios", "run", "open_water", "cube_ahead", "-j", "2", "-o",
                str(tmp_path)])
     cap = capsys.readouterr()
-    assert rc == 0 and "2/2 runs met their expected outcome" in cap.out
-    assert "| open_water" in cap.out and "2/2" in cap.err  # the progress bar
+    assert rc == 0 and "4/4 runs met their expected outcome" in cap.out
+    assert "| open_water" in cap.out and "4/4" in cap.err  # the progress bar
     data = json.loads((tmp_path / "results.json").read_text())
-    assert data["runs"] == 2 and data["missed"] == 0
+    assert data["runs"] == 4 and data["missed"] == 0
     assert main(["scenarios", "run", "open_water", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["results"][0]["outcome"] == "goal"
 

@@ -1,0 +1,340 @@
+"""The online map for real-time path planning: a log-odds occupancy grid in plan view at
+the vehicle's operating depth, fed by all five sonars (Elfes, "Using occupancy grids for
+mobile robot perception and navigation", Computer 22(6), 1989; the log-odds form of
+Thrun, Burgard & Fox, *Probabilistic Robotics*, 2005, §9.2).
+
+Each control step, every sonar beam updates the cells it crossed in plan:
+
+* the cells before the echo (or all of them, up to R_max, when there is none) are
+  evidence of free water: log-odds ``L_FREE`` — from one cell out, since the vehicle's
+  own cell may hold the face it is close to.  For the forward-down beam this holds at
+  the vehicle's depth too, since every obstacle is solid from its top down to the
+  seabed: a beam that passes below the vehicle without an echo proves the column free
+  down to the beam;
+* the cell of an echo is evidence of an obstacle (``L_OCC``) when what it hit reaches up
+  to within ``vertical_clearance`` of the vehicle's depth; an echo further below — the
+  seabed, a low obstacle the vehicle passes over — says nothing about this depth.
+
+Log-odds are clamped to ±``L_MAX`` so the map can change its mind — except that a cell
+of a seen outline (occupied, with an occupied neighbour) takes no free evidence: a beam
+meeting a face at a grazing angle crosses the face's cells just before its echo.  A cell is
+*occupied* above ``OCC``, *free* below ``FREE``, *unknown* in between.
+
+For planning, :meth:`OccupancyMap.costs` turns the map into a cost grid: occupied
+cells (with the small holes of a seen outline closed, :meth:`OccupancyMap.solid`)
+grown by the vehicle's safety radius (plus a cell) are impassable; known-free water
+costs 1, unknown water ``unknown_cost`` (the planner prefers what the sonars have
+seen, but may cross what they have not) — up to twice that within ``continuation`` of
+a seen obstacle, since an unseen stretch next to a seen wall is likely more wall;
+cells nearer an obstacle than the planning safety distance cost more, the nearer the
+more.  Before that, :meth:`OccupancyMap.continued_walls` extends every seen wall's end through the
+unknown (the planner treats the extension as wall, and drops it only when no path is
+left without it).  :meth:`OccupancyMap.path_blocked` re-checks a
+path against the current map.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+import numpy.typing as npt
+from scipy import ndimage
+
+from des_auv.errors import DesError
+from des_auv.limits import MAX_GRID_CELLS
+
+__all__ = ["OccupancyMap", "CostGrid", "grid_shape", "L_OCC", "L_FREE", "L_MAX", "OCC",
+           "FREE"]
+
+L_OCC, L_FREE, L_MAX = 0.85, -0.4, 4.0
+OCC, FREE = 0.6, -0.6
+
+
+def grid_shape(bounds: tuple[float, float, float, float], cell: float) -> tuple[int, int]:
+    """Columns and rows of a grid of ``cell``-metre cells over ``bounds``."""
+    x0, x1, y0, y1 = bounds
+    return int(math.ceil((x1 - x0) / cell)) + 1, int(math.ceil((y1 - y0) / cell)) + 1
+
+
+@dataclass
+class CostGrid:
+    """What the planner searches: per cell a traversal cost (inf: impassable), and the
+    distance (m) to the nearest occupied cell."""
+
+    cost: npt.NDArray[np.float64]
+    distance: npt.NDArray[np.float64]
+
+
+@dataclass
+class OccupancyMap:
+    x0: float
+    y0: float
+    cell: float
+    nx: int
+    ny: int
+    vertical_clearance: float = 10.0
+    logodds: npt.NDArray[np.float32] = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.logodds = np.zeros((self.ny, self.nx), dtype=np.float32)
+
+    @classmethod
+    def over(cls, bounds: tuple[float, float, float, float], cell: float = 10.0,
+             vertical_clearance: float = 10.0) -> OccupancyMap:
+        x0, _, y0, _ = bounds
+        nx, ny = grid_shape(bounds, cell)
+        if nx * ny > MAX_GRID_CELLS:
+            raise DesError(f"the occupancy grid over bounds {list(bounds)} with {cell:g} m "
+                           f"cells would have {nx * ny:,} cells (limit {MAX_GRID_CELLS:,})")
+        return cls(x0, y0, cell, nx, ny, vertical_clearance)
+
+    # ------------------------------------------------------------------ geometry
+    def index(self, x: float, y: float) -> tuple[int, int]:
+        i = min(max(int((y - self.y0) // self.cell), 0), self.ny - 1)
+        j = min(max(int((x - self.x0) // self.cell), 0), self.nx - 1)
+        return i, j
+
+    def centre(self, i: int, j: int) -> tuple[float, float]:
+        return self.x0 + (j + 0.5) * self.cell, self.y0 + (i + 0.5) * self.cell
+
+    def _cells(self, x: npt.NDArray[np.float64], y: npt.NDArray[np.float64]
+               ) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64]]:
+        # np.minimum/np.maximum: np.clip's overhead dominates on these short arrays
+        i = np.minimum(np.maximum(((y - self.y0) // self.cell).astype(np.int64), 0),
+                       self.ny - 1)
+        j = np.minimum(np.maximum(((x - self.x0) // self.cell).astype(np.int64), 0),
+                       self.nx - 1)
+        return i, j
+
+    @property
+    def occupied(self) -> npt.NDArray[np.bool_]:
+        out: npt.NDArray[np.bool_] = self.logodds > OCC
+        return out
+
+    def solid(self, hole: float = 20.0,
+              window: tuple[int, int, int, int] | None = None) -> npt.NDArray[np.bool_]:
+        """Occupied cells, and the cells of holes up to ``hole`` metres in a seen
+        obstacle's outline that the sonars did not see free (a morphological closing,
+        Serra 1982): echoes fall on a face cell by cell, and a vehicle that passes too
+        close or too fast leaves gaps no vehicle of the safety radius could use.
+        ``window`` (rows i0:i1, columns j0:j1) computes only that part."""
+        i0, i1, j0, j1 = window if window is not None else (0, self.ny, 0, self.nx)
+        r = max(1, int(round(hole / self.cell / 2)))
+        # the closing of a window needs r cells of context on each side
+        a0, a1, b0, b1 = max(0, i0 - r), min(self.ny, i1 + r), max(0, j0 - r), \
+            min(self.nx, j1 + r)
+        occ = self.logodds[a0:a1, b0:b1] > OCC
+        square = np.ones((2 * r + 1, 2 * r + 1), dtype=bool)  # a disk misses diagonals
+        closed = ndimage.binary_closing(np.pad(occ, r), structure=square)[r:-r, r:-r]
+        full: npt.NDArray[np.bool_] = occ | (closed & (self.logodds[a0:a1, b0:b1] >= FREE))
+        out: npt.NDArray[np.bool_] = full[i0 - a0:i1 - a0, j0 - b0:j1 - b0]
+        return out
+
+    @property
+    def free(self) -> npt.NDArray[np.bool_]:
+        out: npt.NDArray[np.bool_] = self.logodds < FREE
+        return out
+
+    # ------------------------------------------------------------------ sensing
+    def update(self, x: float, y: float, depth: float, heading: float, pitch: float,
+               ranges: Sequence[float], yaws_deg: Sequence[float],
+               tilts_deg: Sequence[float], max_ranges: Sequence[float]) -> None:
+        """One step of every sonar: free water along each beam, an obstacle at its echo
+        (when it reaches the vehicle's depth).  Straight-down beams see only the cell
+        below and are skipped."""
+        free_i: list[npt.NDArray[np.int64]] = []
+        free_j: list[npt.NDArray[np.int64]] = []
+        hit_cells: list[tuple[int, int]] = []
+        step = self.cell / 2
+        for r, yaw, tilt, rmax in zip(ranges, yaws_deg, tilts_deg, max_ranges, strict=True):
+            el = pitch + math.radians(tilt)
+            horiz = math.cos(el)
+            if horiz < 0.2:
+                continue  # looks (nearly) straight down
+            h = heading + math.radians(yaw)
+            ux, uy = math.sin(h) * horiz, math.cos(h) * horiz
+            echo = r < rmax - 1e-6
+            reach = (r - self.cell) if echo else r  # the free part stops a cell short
+            if reach > self.cell:
+                # from a cell out: the vehicle's own cell may hold the face it is near
+                s = np.arange(self.cell, reach, step)
+                fi, fj = self._cells(x + s * ux, y + s * uy)
+                free_i.append(fi)
+                free_j.append(fj)
+            if echo:
+                z_hit = depth - r * math.sin(el)  # depth of what the beam hit
+                if z_hit <= depth + self.vertical_clearance:
+                    hit_cells.append(self.index(x + r * ux, y + r * uy))
+        if free_i:
+            fi, fj = np.concatenate(free_i), np.concatenate(free_j)
+            flat = np.unique(fi * self.nx + fj)
+            hits = {i * self.nx + j for i, j in hit_cells}
+            if hits:
+                flat = flat[~np.isin(flat, list(hits))]
+            flat = flat[~self._in_outline(flat)]
+            v = self.logodds.reshape(-1)
+            v[flat] = np.maximum(v[flat] + L_FREE, -L_MAX)
+        for i, j in set(hit_cells):
+            self.logodds[i, j] = min(self.logodds[i, j] + L_OCC, L_MAX)
+
+    def nearest_solid(self, x: float, y: float, within: float) -> tuple[float, float]:
+        """Distance (m, to cell centres) and bearing (rad, clockwise from north, as the
+        heading) from (x, y) to the nearest occupied cell within ``within``; (inf, nan)
+        when there is none."""
+        r = int(math.ceil(within / self.cell)) + 1
+        i, j = self.index(x, y)
+        i0, i1, j0, j1 = max(0, i - r), min(self.ny, i + r + 1), max(0, j - r), \
+            min(self.nx, j + r + 1)
+        # occupied cells only (no closing): a hole of an outline is within a cell of its
+        # edge cells, and this runs every step
+        ii, jj = np.nonzero(self.logodds[i0:i1, j0:j1] > OCC)
+        if ii.size == 0:
+            return math.inf, math.nan
+        dx = self.x0 + (jj + j0 + 0.5) * self.cell - x
+        dy = self.y0 + (ii + i0 + 0.5) * self.cell - y
+        d = np.hypot(dx, dy)
+        k = int(d.argmin())
+        if d[k] > within:
+            return math.inf, math.nan
+        return float(d[k]), math.atan2(float(dx[k]), float(dy[k]))
+
+    def _in_outline(self, flat: npt.NDArray[np.int64]) -> npt.NDArray[np.bool_]:
+        """Which of these cells are occupied with an occupied neighbour: part of a seen
+        outline.  A beam that meets a face at a grazing angle crosses the face's cells
+        just before its echo — free evidence that is not — so an outline is kept; an
+        isolated echo (noise) can still be carved away."""
+        lo = self.logodds
+        out: npt.NDArray[np.bool_] = lo.reshape(-1)[flat] > OCC
+        if not out.any():
+            return out
+        k = np.nonzero(out)[0]  # only the occupied ones (few) need their neighbours
+        i, j = flat[k] // self.nx, flat[k] % self.nx
+        n = np.zeros(k.shape, dtype=np.int64)
+        for di in (-1, 0, 1):
+            for dj in (-1, 0, 1):
+                if di or dj:
+                    a, b = i + di, j + dj
+                    ok = (a >= 0) & (a < self.ny) & (b >= 0) & (b < self.nx)
+                    n[ok] += lo[a[ok], b[ok]] > OCC
+        out[k] = n > 0
+        return out
+
+    # ------------------------------------------------------------------ planning
+    def continued_walls(self, reach: float = 250.0, radius: float = 40.0
+                        ) -> npt.NDArray[np.bool_]:
+        """Unknown cells on the extension of a seen wall's end: walls go on.
+
+        Around each occupied cell the occupied neighbours within ``radius`` give, by
+        their first and second moments (six convolutions of the map), a principal
+        direction and how far their centre lies off the cell.  A cell on a line whose
+        neighbours lie all on one side is the end of a seen wall; from there the wall is
+        extended outwards through unknown cells for up to ``reach`` metres, stopping at
+        the first cell the sonars saw free (they saw past the end)."""
+        occ = self.occupied
+        out = np.zeros(occ.shape, dtype=bool)
+        if occ.sum() < 3:
+            return out
+        r = int(round(radius / self.cell))
+        yy, xx = np.mgrid[-r:r + 1, -r:r + 1].astype(float)
+        disk = (xx * xx + yy * yy <= r * r).astype(float)
+        o = occ.astype(float)
+
+        def conv(k: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+            # correlation: the window's offsets as seen from its centre cell
+            res: npt.NDArray[np.float64] = ndimage.correlate(o, k, mode="constant")
+            return res
+
+        n = conv(disk)
+        mx, my = conv(disk * xx), conv(disk * yy)
+        sxx, syy, sxy = conv(disk * xx * xx), conv(disk * yy * yy), conv(disk * xx * yy)
+        ii, jj = np.nonzero(occ & (n >= 3))
+        free = self.free
+        for i, j in zip(ii.tolist(), jj.tolist(), strict=True):
+            c = n[i, j]
+            ux, uy = mx[i, j] / c, my[i, j] / c  # where the neighbours lie, on average
+            cxx = sxx[i, j] / c - ux * ux
+            cyy = syy[i, j] / c - uy * uy
+            cxy = sxy[i, j] / c - ux * uy
+            tr, det = cxx + cyy, cxx * cyy - cxy * cxy
+            disc = math.sqrt(max(tr * tr / 4 - det, 0.0))
+            l1, l2 = tr / 2 + disc, tr / 2 - disc
+            if l1 <= 0 or l2 > 0.15 * l1:
+                continue  # not a line
+            if math.hypot(ux, uy) < 0.35 * r:
+                continue  # neighbours on both sides: not an end
+            # the principal direction, pointing away from the neighbours
+            dx, dy = (cxy, l1 - cxx) if abs(cxy) > 1e-12 else ((1.0, 0.0) if cxx >= cyy
+                                                               else (0.0, 1.0))
+            norm = math.hypot(dx, dy)
+            dx, dy = dx / norm, dy / norm
+            if dx * ux + dy * uy > 0:
+                dx, dy = -dx, -dy
+            for k in range(1, int(reach / self.cell) + 1):
+                a, b = int(round(i + dy * k)), int(round(j + dx * k))
+                if not (0 <= a < self.ny and 0 <= b < self.nx) or free[a, b]:
+                    break
+                if not occ[a, b]:
+                    out[a, b] = True
+        return out
+
+    def core(self, safety_radius: float) -> float:
+        """The impassable distance from an occupied cell's centre: the safety radius plus
+        a cell (the surface may lie anywhere in the cell, up to 0.71 cells from its
+        centre, and the vehicle tracks a path to a few metres)."""
+        return safety_radius + self.cell
+
+    def costs(self, safety_radius: float, safety: float, unknown_cost: float = 2.0,
+              near_cost: float = 4.0, continuation: float = 100.0,
+              assumed: npt.NDArray[np.bool_] | None = None) -> CostGrid:
+        """The cost grid (see the module docstring); ``assumed`` cells (continued
+        walls) count as occupied."""
+        occ = self.solid() if assumed is None else (self.solid() | assumed)
+        if occ.any():
+            dist = ndimage.distance_transform_edt(~occ) * self.cell
+        else:
+            dist = np.full(occ.shape, np.inf)
+        # Unseen water next to a seen obstacle is likely more of it (walls go on): it costs
+        # up to twice as much as unseen water far from anything.
+        prior = 1.0 + np.clip((continuation - dist) / continuation, 0.0, 1.0)
+        cost = np.where(self.free, 1.0, unknown_cost * prior)
+        near = np.clip((safety - dist) / max(safety - safety_radius, 1e-9), 0.0, 1.0)
+        cost = cost * (1.0 + near_cost * near)
+        cost[dist < self.core(safety_radius)] = np.inf
+        return CostGrid(cost.astype(np.float64), dist.astype(np.float64))
+
+    def path_blocked(self, pts: Sequence[tuple[float, float]], clearance: float,
+                     ahead: float = math.inf, start: tuple[float, float] | None = None,
+                     skip: float = 0.0) -> bool:
+        """Whether a polyline passes within ``clearance`` of an occupied cell, between
+        ``skip`` and ``ahead`` metres along it (from ``start``, when given): the first
+        metres are where the vehicle is, which the reflexes look after."""
+        seq = list(pts) if start is None else [start, *pts]
+        ii: list[npt.NDArray[np.int64]] = []
+        jj: list[npt.NDArray[np.int64]] = []
+        along = 0.0
+        for (ax, ay), (bx, by) in zip(seq[:-1], seq[1:], strict=True):
+            seg = math.hypot(bx - ax, by - ay)
+            if seg > 0 and along + seg > skip:
+                n = max(2, int(seg / (self.cell / 2)) + 1)
+                s = np.linspace(max(0.0, skip - along), min(seg, ahead - along), n)
+                i, j = self._cells(ax + s / seg * (bx - ax), ay + s / seg * (by - ay))
+                ii.append(i)
+                jj.append(j)
+            along += seg
+            if along >= ahead:
+                break
+        if not ii:
+            return False
+        i, j = np.concatenate(ii), np.concatenate(jj)
+        # only the part of the map around the samples matters
+        r = int(math.ceil(clearance / self.cell)) + 1
+        i0, i1 = max(0, int(i.min()) - r), min(self.ny, int(i.max()) + r + 1)
+        j0, j1 = max(0, int(j.min()) - r), min(self.nx, int(j.max()) + r + 1)
+        occ = self.solid(window=(i0, i1, j0, j1))
+        if not occ.any():
+            return False
+        dist = ndimage.distance_transform_edt(~occ) * self.cell
+        return bool((dist[i - i0, j - j0] < clearance).any())
