@@ -98,7 +98,8 @@ errors, the side being followed) lives in a `Memory` the run loop owns.
 | S6 holding-distance + emergency-ascend | holding-distance | emergency-ascend |
 | S7 holding-altitude + emergency-ascend | go-to-destination | the larger rise of the two |
 | S8 holding-distance + holding-altitude | holding-distance | holding-altitude |
-| S9 emergency reverse (Gc) | the nearest obstacle on the map within 60° of the bow: astern at −0.5 m/s holding the heading; beside: a slow turn away from it at 1 m/s (astern would run along it) | unchanged; the climb reflex on |
+| S9 emergency reverse (Gc) | anything the forward sonar sees within 45 m, or the map's nearest obstacle within 60° of the bow: astern at −0.5 m/s holding the heading — unless the map holds something within 30 m astern; beside: a slow turn away from it at 1 m/s (astern would run along it) | unchanged; the climb reflex on |
+| S0 hand-over | the path is handed over (Σ01) once the heading is within 30° of it **and** the forward sonar is clear (or after 60 s of turning) | |
 | S0 real-time path planning (Gc) | a slow loiter circle (1 m/s, away from the nearer side) while the planner works; once the path is there, a slow turn onto it before it is handed over; the reflexes on | unchanged |
 | SR surface and report (Gc) | the loiter, reflexes on | the envelope's surface limit; the episode ends there ("surfaced") |
 

@@ -361,6 +361,10 @@ def emergency_reverse(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Comm
     turn away from it, slowly, ahead.  The climb reflex stays on."""
     r = p.ranges
     astern = Command(p.heading, p.depth, t.reverse_speed)
+    behind = mem.threat is not None and mem.threat[0] < t.reflex_map and abs(
+        wrap_angle(mem.threat[1] - p.heading)) > math.radians(120.0)
+    if r[F] < t.reflex_forward and not behind:
+        return reflexes(p, m, mem, t, astern, yaw=False)  # never ahead into what is seen
     if mem.threat is not None:  # the map knows where it is, abeam too
         rel = wrap_angle(mem.threat[1] - p.heading)
         if abs(rel) < math.radians(t.reverse_cone_deg):

@@ -78,6 +78,7 @@ class SupervisorParams:
     reverse_distance: float = 40.0  # m from the nearest mapped obstacle before S9 ends
     reverse_time: float = 120.0  # s: S9 ends after this even if not backed off that far
     threat_range: float = 60.0  # m: the behaviours see the map's obstacles this near
+    handover_clear: bool = True  # hand the path over only with nothing close ahead
     map_every: int = 1  # control steps between map updates (2 loses walls: see choices.md)
     cell: float = 10.0  # m, the online grid's cells
     safety: float = 40.0  # m: planned paths keep this far from known obstacles (soft)
@@ -244,7 +245,12 @@ class AutomatonDriver:
                 # while facing the wall it just backed from meets the wall again.
                 bearing = _path_bearing(path, (p.x, p.y), self.sp.align_ahead)
                 off = abs(wrap_angle(bearing - p.heading))
-                flags["path_ready"] = off < math.radians(self.sp.align_deg) or \
+                # aligned, and nothing close ahead: a path handed over facing a wall
+                # within the forward sonar's "sees" range is taken from G at once (Σ12)
+                ahead_clear = GuardContext(p.ranges, self.gp, max_ranges=p.max_ranges
+                                           ).fwd_clear()
+                flags["path_ready"] = (off < math.radians(self.sp.align_deg)
+                                       and (ahead_clear or not self.sp.handover_clear)) or \
                     t - entered["t"] >= self.sp.align_time + self.sp.planning_time
                 new = Mission((p.x, p.y), mission.goal, mission.speed, mission.mode,
                               tuple(path), align=None if flags["path_ready"] else bearing)
