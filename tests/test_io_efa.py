@@ -193,8 +193,13 @@ REAL = sorted([*SURVEY.glob("wmod/*.wmod"), *SURVEY.glob("cif/*.cif")]) \
 @pytest.mark.parametrize("path", _with_data(REAL), ids=lambda p: p.name[-50:])
 def test_flattening_is_exact_on_real_models(path):
     m = _model(path)
-    if sum(1 for _ in m.components) > 8:
-        pytest.skip("state space too large for the direct explorer")
+    n = sum(1 for _ in m.components)
+    if n > 8:
+        # the oracle, not the code under test, is the limit: the direct explorer
+        # enumerates the whole product of the components' states
+        pytest.skip(f"{path.name}: {n} components — too many for the direct explorer "
+                    "(the oracle) to enumerate; flattening itself is exercised on every "
+                    "generated model")
     assert_exact(m)
 
 

@@ -28,6 +28,7 @@ from typing import Any
 
 import numpy as np
 
+from ..control.loop import vehicle_params
 from ..supervision.closed_loop import AutomatonRun
 from ..supervision.mapping import L_MAX, OccupancyMap
 from ..supervision.planner import plan
@@ -106,7 +107,8 @@ def _plan_true_map(sc: Scenario, cell: float, safety: float, min_radius: float
     for ob in sc.world.obstacles:
         grid.logodds[ob.contains(cx, cy, cz)] = L_MAX
     start = (sc.start[0], sc.start[1])
-    path = plan(grid, start, (sc.goal[0], sc.goal[1]), 10.0, safety, min_radius)
+    path = plan(grid, start, (sc.goal[0], sc.goal[1]), vehicle_params(sc).safety_radius,
+                safety, min_radius)
     return None if path is None else tuple(path)
 
 
@@ -131,7 +133,7 @@ def run_metrics(run: AutomatonRun, sc: Scenario) -> dict[str, Any]:
     travelled = float(np.hypot(np.diff(tr.x), np.diff(tr.y)).sum())
     ref = reference_path(sc)
     ref_len = _length(ref) if ref is not None else None
-    switches = [e for e in run.plant_log if e.source != e.target]
+    switches = run.switches()
     ev = [e.event for e in switches]
     times = [e.time for e in switches]
     end = float(tr.t[-1])
@@ -152,7 +154,7 @@ def run_metrics(run: AutomatonRun, sc: Scenario) -> dict[str, Any]:
         "max_depth": float(tr.depth.max()),
         "in_envelope": bool(tr.depth.min() >= lo_env and tr.depth.max() <= hi_env),
         "safety_radius": float(tr.meta.get("safety_radius", 10.0)),
-        "state_changes": sum(1 for e in run.plant_log if e.source != e.target),
+        "state_changes": len(switches),
         "interventions": len(run.interventions),
         "plans": len(run.plans),
         "time_trapped": time_trapped(times, ev, end),

@@ -145,11 +145,16 @@ class AutomatonRun:
     grid: OccupancyMap | None = None
     interventions: list[LogEntry] = field(default_factory=list)
 
+    def switches(self) -> list[LogEntry]:
+        """The plant log's entries that switch the behaviour (no self-loops such as the
+        progress event ``sg``)."""
+        return [e for e in self.plant_log if e.source != e.target]
+
     def event_string(self, self_loops: bool = False) -> list[str]:
         """The events on G or Gc in order; without ``self_loops`` only those that switch
         the behaviour (the paper's strings: a progress self-loop such as ``sg`` would
         break up Σ12 Σ24 Σ41)."""
-        return [e.event for e in self.plant_log if self_loops or e.source != e.target]
+        return [e.event for e in (self.plant_log if self_loops else self.switches())]
 
 
 class AutomatonDriver:
@@ -159,6 +164,7 @@ class AutomatonDriver:
                  sup_params: SupervisorParams, plant: Automaton | None = None,
                  supervisor: SupervisorSpec | None = None) -> None:
         self.scenario = scenario
+        self._course = 0.0  # this step's course back to the desired path (rad)
         self.gp, self.sp = guards, sup_params
         self.supervised = supervised
         self.history = SensorHistory()
@@ -285,7 +291,7 @@ class AutomatonDriver:
         d = np.hypot(cx, cy)
         b = np.arctan2(cx, cy) - p.heading
         rel = np.arctan2(np.sin(b), np.cos(b))  # + starboard, − port
-        turn = 1.0 if wrap_angle(course(p, mission) - p.heading) >= 0 else -1.0
+        turn = 1.0 if wrap_angle(self._course - p.heading) >= 0 else -1.0
         arel = np.abs(rel)
         abeam = (d < self.gp.abeam_clear) & (arel > math.radians(45)) & \
             (arel < math.radians(135))
@@ -324,7 +330,8 @@ class AutomatonDriver:
             travelled = 0.0
         self._last = (p.x, p.y)
         self.history.update(p.ranges, self.gp, travelled)
-        self.history.off_course = abs(wrap_angle(p.heading - course(p, mission)))
+        self._course = course(p, mission)  # the guards' and the abeam check's
+        self.history.off_course = abs(wrap_angle(p.heading - self._course))
         if self._step % self.sp.map_every == 0:  # a metre or two of travel between
             self.grid.update(p.x, p.y, p.depth, p.heading, p.pitch, p.ranges.tolist(),
                              self._yaws, self._tilts, p.max_ranges.tolist())
