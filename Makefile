@@ -4,9 +4,9 @@ VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test bench lint clean setup graphviz
+.PHONY: demo test bench lint clean setup graphviz spin
 
-setup: $(STAMP) graphviz
+setup: $(STAMP) graphviz spin
 
 # Graphviz's dot draws the diagrams: Debian's package when it is missing and apt-get can
 # be used, else a one-line hint.
@@ -21,12 +21,25 @@ graphviz:
 	    { echo "hint: diagrams need Graphviz: install it (Debian: apt-get install graphviz)"; \
 	      exit 2; }; }
 
+# SPIN (and gcc for its verifiers) cross-check the livelock and deadlock verdicts in the
+# tests: Debian's packages when they are missing and apt-get can be used; without them
+# those tests are skipped, saying so.
+spin:
+	@{ command -v spin >/dev/null 2>&1 && command -v gcc >/dev/null 2>&1; } || { \
+	  if command -v apt-get >/dev/null 2>&1 && [ "$$(id -u)" = 0 ]; then \
+	    echo "installing Debian's spin and gcc (the SPIN cross-check)"; \
+	    apt-get update -qq >/dev/null && DEBIAN_FRONTEND=noninteractive \
+	      apt-get install -y -qq spin gcc >/dev/null || true; \
+	  fi; \
+	  command -v spin >/dev/null 2>&1 || \
+	    echo "hint: the SPIN cross-check needs spin and gcc (Debian: apt-get install spin gcc); its tests will be skipped"; }
+
 $(STAMP): pyproject.toml
 	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info < (3, 10))' || \
 	  { echo "hint: des-auv needs Python >= 3.10 (found $$($(PYTHON) --version 2>&1))"; exit 2; }
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV) || \
 	  { echo "hint: cannot create a virtualenv; on Debian: apt-get install python3-venv"; exit 2; }
-	$(PY) -m pip install -q --disable-pip-version-check -e '.[test,oracles,dev,plots]' || \
+	$(PY) -m pip install -q --disable-pip-version-check -e '.[test,oracles,dev,plots,campaign]' || \
 	  { echo "hint: pip could not install the dependencies (is PyPI reachable?)"; exit 2; }
 	@touch $(STAMP)
 
@@ -39,13 +52,16 @@ demo: $(STAMP) graphviz
 	@echo
 	$(VENV)/bin/des-auv verify specs/Gc.yaml --supervisor specs/M.yaml
 	@echo
+	@echo "== the paper's theorems, certified and checked by proofs/checker.py (certificates in proofs/certs/)"
+	$(VENV)/bin/des-auv prove proofs/theorems.yaml
+	@echo
 	@echo "== closed loop: the paper's two scenarios, with and without the supervisor (figures in out/sim/)"
 	$(VENV)/bin/des-auv simulate paper_two_cubes -o out/sim/two_cubes
 	$(VENV)/bin/des-auv simulate paper_two_cubes --no-supervisor -o out/sim/two_cubes_G
 	$(VENV)/bin/des-auv simulate paper_semi_closed -o out/sim/semi_closed
 	$(VENV)/bin/des-auv simulate paper_semi_closed --no-supervisor -o out/sim/semi_closed_G
 
-test: $(STAMP) graphviz lint
+test: $(STAMP) graphviz spin lint
 	$(PY) -m pytest
 
 bench: $(STAMP)

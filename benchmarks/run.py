@@ -279,6 +279,63 @@ def bench_library(jobs: int = 2) -> dict[str, Any]:
             "slowest": sorted(((r.wall_time, r.scenario) for r in res), reverse=True)[:3]}
 
 
+def bench_campaign(runs: int) -> dict[str, Any]:
+    """Issue 13: the standard campaign (sim/families/standard.yaml) on a LocalCluster of
+    one worker per core, wall clock from the command's start (cluster start included)."""
+    import os
+
+    from sim.experiment.campaign import load_campaign, run_campaign
+    from sim.experiment.families import FAMILY_DIR
+
+    camp = load_campaign([str(FAMILY_DIR / "standard.yaml")])
+    with tempfile.TemporaryDirectory() as tmp:
+        t = time.perf_counter()
+        rows = run_campaign(camp, runs, Path(tmp) / "c", progress=None)
+        wall = time.perf_counter() - t
+    cores = os.cpu_count() or 1
+    simulated = sum(float(r.get("time") or 0) for r in rows)
+    worker_s = sum(float(r.get("wall_time") or 0) for r in rows)
+    return {"scenes": runs, "runs": len(rows), "workers": cores, "wall_s": wall,
+            "runs_per_s": len(rows) / wall, "simulated_h": simulated / 3600,
+            "x_real_time_per_core": simulated / wall / cores,
+            "x_real_time_per_worker_busy": simulated / worker_s if worker_s else 0.0,
+            "errors": sum(r["outcome"] == "error" for r in rows)}
+
+
+def bench_certificate(n: int) -> dict[str, Any]:
+    """Issue 14: the certificate of `check` on an n-state automaton (JSON spec) and its
+    check by the independent proofs/checker.py (a fresh process: reading the spec and
+    the certificate, building the automaton, every verdict).  The automaton: a chain
+    0 → 1 → … → n−1 with a forward jump of 7 from every state and the marked last state
+    leading back to 0 — nonblocking, deadlock-free, every cycle through a marked state."""
+    import json as _json
+
+    states = [f"q{i}" for i in range(n)]
+    trans = [[f"q{i}", "a", f"q{i + 1}"] for i in range(n - 1)]
+    trans += [[f"q{i}", "b", f"q{i + 7}"] for i in range(n - 7)]
+    trans.append([f"q{n - 1}", "c", "q0"])
+    spec = {"name": "chain", "states": states,
+            "events": [{"id": e, "controllable": False} for e in "abc"],
+            "transitions": trans, "initial": "q0", "marked": [f"q{n - 1}"]}
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "chain.json"
+        path.write_text(_json.dumps(spec))
+        cert = Path(tmp) / "chain.cert.json"
+        t = time.perf_counter()
+        r = subprocess.run([sys.executable, "-m", "des_auv", "check", str(path),
+                            "--certificate", str(cert)], capture_output=True, text=True)
+        make = time.perf_counter() - t
+        t = time.perf_counter()
+        c = subprocess.run([sys.executable, str(HERE.parent / "proofs" / "checker.py"),
+                            str(cert), "-q", "--root", "/"], capture_output=True, text=True)
+        checked = time.perf_counter() - t
+        size = cert.stat().st_size
+    return {"states": n, "transitions": len(trans), "check_exit": r.returncode,
+            "make_certificate_s": make, "checker_s": checked,
+            "checker_exit": c.returncode, "certificate_mb": size / 1e6,
+            "checker_says": c.stderr.strip()[:200]}
+
+
 def _write_wide_inputs(tmp: Path, n: int) -> dict[str, Path]:
     """Files with n events (one state, a self-loop on each) and n states (a ring), as
     .gen, YAML and (states only) TCT .ADS."""
@@ -338,6 +395,8 @@ BENCHMARKS = {
     "closed_loop": (lambda quick: bench_closed_loop()),
     "library": (lambda quick: bench_library()),
     "info": (lambda quick: bench_info(50_000 if quick else 1_000_000)),
+    "campaign": (lambda quick: bench_campaign(40 if quick else 1000)),
+    "certificate": (lambda quick: bench_certificate(50_000 if quick else 1_000_000)),
 }
 
 

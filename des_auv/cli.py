@@ -75,17 +75,28 @@ def _register_check(sub: Any) -> None:
     c.add_argument("--max-cycles", type=int, default=DEFAULT_MAX_CYCLES, metavar="N",
                    help=f"stop enumerating elementary cycles after N (default "
                         f"{DEFAULT_MAX_CYCLES})")
+    c.add_argument("--certificate", metavar="FILE",
+                   help="also write the evidence of every verdict (JSON) for "
+                        "proofs/checker.py")
     c.set_defaults(handler=_cmd_check)
 
 
 def _cmd_check(args: argparse.Namespace) -> int:
     from .report import format_check
 
+    _output(args.certificate)
     aut = load(args.file)
     progress = None if args.progress is None else args.progress.split(",")
     if args.max_witnesses < 0 or args.max_cycles < 0:
         raise UsageError("--max-witnesses and --max-cycles must not be negative")
     rep = check(aut, progress, max_witnesses=args.max_witnesses, max_cycles=args.max_cycles)
+    if args.certificate:
+        from .certificate import check_certificate, write_certificate
+
+        if args.file == "-":
+            raise UsageError("--certificate names the checked file: read it from a file, "
+                             "not standard input")
+        write_certificate(check_certificate(rep, args.file), args.certificate)
     if args.json:
         _json(rep.to_json())
     else:
@@ -111,6 +122,9 @@ def _register_verify(sub: Any) -> None:
     v.add_argument("--bound", type=int, metavar="K", help="the pattern may repeat K times")
     v.add_argument("--json", action="store_true", help="print one JSON object")
     v.add_argument("--loop", metavar="OUT", help="also write the closed loop (any format)")
+    v.add_argument("--certificate", metavar="FILE",
+                   help="also write the evidence of every verdict (JSON) for "
+                        "proofs/checker.py")
     v.set_defaults(handler=_cmd_verify)
 
 
@@ -120,8 +134,12 @@ def _cmd_verify(args: argparse.Namespace) -> int:
     from .verify import verify
 
     _output(args.loop)
+    _output(args.certificate)
     plant = load(args.plant)
     sup = load_supervisor(args.supervisor) if args.supervisor else None
+    if args.certificate and sup is None:
+        raise UsageError("--certificate needs --supervisor (for the plant alone: check "
+                         "--certificate)")
     if sup is None and (args.pattern is None or args.bound is None):
         raise UsageError("verify without --supervisor needs --pattern and --bound")
     if args.bound is not None and args.bound < 1:
@@ -129,6 +147,11 @@ def _cmd_verify(args: argparse.Namespace) -> int:
     rep = verify(plant, sup, pattern=_names(args.pattern), bound=args.bound)
     if args.loop:
         save(rep.subject, args.loop)
+    if args.certificate and sup is not None:
+        from .certificate import verify_certificate, write_certificate
+
+        write_certificate(verify_certificate(rep, args.plant, args.supervisor, sup),
+                          args.certificate)
     if args.json:
         _json(rep.to_json())
     else:
@@ -320,8 +343,50 @@ def _cmd_info(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+# --------------------------------------------------------------------------- prove
+def _register_prove(sub: Any) -> None:
+    p = sub.add_parser(
+        "prove", help="decide the theorems of a theorems file, certify each, and have the "
+                      "independent checker accept it",
+        description="For each theorem of THEOREMS (proofs/theorems.yaml): decide its "
+                    "properties with check or verify, write its certificate into the "
+                    "output folder and run the independent checker (proofs/checker.py, "
+                    "which imports nothing of des-auv) on it.  Exit 0 when every theorem "
+                    "is as stated and every certificate is accepted.",
+        epilog="example: des-auv prove proofs/theorems.yaml\n"
+               "         des-auv prove proofs/theorems.yaml -o /tmp/certs",
+        formatter_class=RAW)
+    p.add_argument("theorems", help="theorems file (YAML)")
+    p.add_argument("-o", "--output", metavar="DIR",
+                   help="where the certificates go (default: certs/ beside the theorems)")
+    p.add_argument("--checker", metavar="PY",
+                   help="the checker (default: checker.py beside the theorems)")
+    p.add_argument("--root", metavar="DIR", default=".",
+                   help="the folder the theorems' spec paths start from (default .)")
+    p.set_defaults(handler=_cmd_prove)
+
+
+def _cmd_prove(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from .outputs import check_output_dir
+    from .prove import format_results, load_theorems, prove
+
+    here = Path(args.theorems).resolve().parent
+    out = Path(args.output) if args.output else here / "certs"
+    check_output_dir(str(out))
+    checker = Path(args.checker) if args.checker else here / "checker.py"
+    if not checker.is_file():
+        raise UsageError(f"no checker at {checker} (give --checker PATH)")
+    theorems = load_theorems(args.theorems)
+    results = prove(theorems, out, checker, Path(args.root))
+    sys.stdout.write(format_results(results))
+    return EXIT_OK if all(r.ok for r in results) else EXIT_FAIL
+
+
 BUILTINS: list[Callable[[Any], None]] = [_register_check, _register_verify, _register_synth,
-                                          _register_render, _register_convert, _register_info]
+                                          _register_render, _register_convert, _register_info,
+                                          _register_prove]
 
 
 def _plugins(sub: Any) -> None:

@@ -83,6 +83,7 @@ class SupervisorSpec:
     wake_event: str
     bounded_count: tuple[str, ...] = ()  # interventions_bounded: what counts, …
     bounded_progress: tuple[str, ...] | None = None  # … and what is progress (None: the plant's)
+    transparent_reference: Path | None = None  # what Gc may do while M is idle (None: Gc)
     plant_path: Path | None = None
     path: Path | None = None
     reasons: dict[str, str] = field(default_factory=dict)
@@ -97,7 +98,8 @@ class SupervisorSpec:
 
 # --------------------------------------------------------------------------- loading
 _TOP = ("name", "description", "plant", "automaton", "control", "feedback", "detectors",
-        "livelock", "interventions", "reset", "wake", "interventions_bounded")
+        "livelock", "interventions", "reset", "wake", "interventions_bounded",
+        "transparent")
 FEEDBACK_KINDS = ("event", "detector", "internal", "sensor")
 
 
@@ -237,12 +239,22 @@ def load_supervisor(path: str | Path) -> SupervisorSpec:
         if "reason" in ib:
             reasons["interventions_bounded"] = ck.string(ib, "reason",
                                                          "interventions_bounded: reason")
+    reference = None
+    if "transparent" in doc:
+        tr = ck.mapping(doc, "transparent", "transparent", ("reference", "reason"),
+                        ("reference",))
+        # read when verified (the closed loop alone does not need it)
+        reference = p.parent / ck.string(tr, "reference", "transparent: reference")
+        lines["transparent"] = line_of(tr, "reference") or tr.line
+        if "reason" in tr:
+            reasons["transparent"] = ck.string(tr, "reason", "transparent: reason")
     return SupervisorSpec(
         name=ck.string(doc, "name", "name") if "name" in doc else p.stem, automaton=F,
         control=control, feedback=feedback, detectors=detectors, livelock_pattern=pattern,
         livelock_bound=bound, interventions=interventions, reset_event=reset,
         wake_event=wake, bounded_count=b_count, bounded_progress=b_progress,
         plant_path=plant_path, path=p, reasons=reasons, lines=lines,
+        transparent_reference=reference,
     )
 
 

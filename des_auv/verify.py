@@ -23,6 +23,14 @@ On the closed loop M/Gc (:func:`des_auv.supervisor.closed_loop`):
    one of F's: a supervisor cannot count its own orders as progress.  Witness: a lasso,
    a shortest prefix to the intervention and a cycle back to it.
 
+7. **transparent** — while M is idle it changes nothing: every string of the reference
+   (``transparent.reference``, G for M/Gc; the plant when none is declared) is allowed by
+   the closed loop until an intervention is enabled — M taking over is the other
+   properties' business.  Breadth-first over (reference state, loop state) pairs; the
+   loop's events outside the reference (a sensor's alarm, Σg, the detectors'
+   bookkeeping) move the loop alone.  Witness: a shortest string of the reference that
+   the loop refuses, and the event refused.
+
 Without a supervisor the plant itself is checked, with the pattern and bound given;
 admissible and reset then hold trivially.
 """
@@ -48,7 +56,7 @@ from .supervisor import SupervisorSpec, closed_loop
 __all__ = ["PropertyResult", "VerifyReport", "verify", "PROPERTY_NAMES"]
 
 PROPERTY_NAMES = ("admissible", "nonblocking", "deadlock_free", "livelock_bounded", "reset",
-                  "interventions_bounded")
+                  "interventions_bounded", "transparent")
 
 
 @dataclass(frozen=True)
@@ -58,6 +66,9 @@ class PropertyResult:
     detail: str = ""
     state: str | None = None
     lasso: tuple[tuple[str, ...], tuple[str, ...]] | None = None  # (prefix, cycle)
+    # what a certificate needs beyond the verdict (des_auv.certificate): the invariant a
+    # holding property rests on, or the loop's own run to a witness
+    evidence: Any = field(default=None, compare=False, repr=False)
 
     def to_json(self) -> dict[str, Any]:
         out: dict[str, Any] = {"holds": self.holds, "witness": list(self.witness)}
@@ -75,6 +86,7 @@ class VerifyReport:
     subject: Automaton  # the closed loop, or the plant alone
     properties: dict[str, PropertyResult] = field(default_factory=dict)
     supervised: bool = True
+    plant: Automaton | None = None
 
     @property
     def ok(self) -> bool:
@@ -118,8 +130,11 @@ def _livelock(subject: Automaton, pattern: Sequence[str], bound: int,
     bad = np.flatnonzero(digits[:, 1] == mon.state_index("matched"))
     label = " ".join(subject.event(p).label or p for p in pattern)
     if bad.size == 0:
+        mnames = mon.states
+        inv = [[int(q), mnames[int(m)]] for q, m in digits.tolist()]
         return PropertyResult(True, (), f"no run holds ({label})^{bound + 1} without an "
-                                        f"intervention")
+                                        f"intervention",
+                              evidence={"invariant": inv, "monitor_states": list(mnames)})
     paths = shortest_paths(prod)
     q = int(bad[np.argmin(paths.rank[bad])])
     return PropertyResult(False, paths.names(q), f"({label})^{bound + 1} with no intervention",
@@ -156,7 +171,10 @@ def _reset(plant: Automaton, loop: Automaton, sup: SupervisorSpec) -> PropertyRe
                             f"F enters its reset state with detector {names[2 + j]} at "
                             f"{det_state(d, j)}, not cleared"))
     if sup.reset_event:
-        rid = loop.event_index(sup.reset_event)
+        from .supervisor import loop_event
+
+        # a reset raised by a plant event is that event in the loop (F moves with it)
+        rid = loop.event_index(loop_event(sup, sup.reset_event))
         for t in np.flatnonzero(loop.ev == rid).tolist():
             d = int(loop.dst[t])
             if digits[d, fcol] != F.initial_index:
@@ -236,6 +254,80 @@ def _interventions_bounded(plant: Automaton, loop: Automaton, sup: SupervisorSpe
                           loop.states[int(loop.src[t])], lasso=(prefix, cycle))
 
 
+def _transparent(plant: Automaton, loop: Automaton, sup: SupervisorSpec,
+                 reference: Automaton) -> PropertyResult:
+    from collections import deque
+
+    from .errors import DesError
+
+    missing = [e for e in reference.events if e not in loop.events]
+    if missing:
+        raise DesError(f"{sup.where('transparent')}transparent: the reference "
+                       f"{reference.name} has event {missing[0]!r}, which the closed loop "
+                       f"does not know")
+    rtab, ltab = reference.delta_table(), loop.delta_table()
+    r_ev = np.array([loop.event_index(e) for e in reference.events], dtype=np.int64)
+    iv = [loop.event_index(e) for e in sup.interventions if e in loop.events]
+    in_ref = np.zeros(loop.n_events, dtype=bool)
+    in_ref[r_ev] = True
+    alone = np.flatnonzero(~in_ref & ~np.isin(np.arange(loop.n_events), iv))
+    # M takes over where a detector's alarm is pending (urgent: it withholds every
+    # controllable event until F takes it); a sensor's alarm may come at any time and is
+    # an event of the loop alone, so it is explored, not assumed
+    names, digits = component_states(loop)
+    comp_names = loop.states.component_names  # type: ignore[attr-defined]
+    taking_over = np.zeros(loop.n_states, dtype=bool)
+    for j, n in enumerate(names):
+        if n in sup.detectors and f"{n}!" in comp_names[j]:
+            taking_over |= digits[:, j] == list(comp_names[j]).index(f"{n}!")
+    start = (reference.initial_index, loop.initial_index)
+    parent: dict[tuple[int, int], tuple[tuple[int, int], int] | None] = {start: None}
+    todo = deque([start])
+    while todo:
+        r, q = todo.popleft()
+        if taking_over[q]:
+            continue  # M is taking over here: not idle any more
+        nxt: list[tuple[tuple[int, int], int]] = []
+        for k, le in enumerate(r_ev.tolist()):
+            r2 = int(rtab[r, k])
+            if r2 < 0:
+                continue
+            q2 = int(ltab[q, le])
+            if q2 < 0:
+                word: list[str] = []  # the reference's events
+                run: list[str] = []  # the loop's, the loop-alone moves included
+                node: tuple[int, int] | None = (r, q)
+                while node is not None and parent[node] is not None:
+                    prev, e = parent[node]  # type: ignore[misc]
+                    run.append(loop.events[e if e >= 0 else -1 - e])
+                    if e >= 0:
+                        word.append(loop.events[e])
+                    node = prev
+                ev = reference.events[k]
+                why = ("the plant cannot" if ev in plant.events and
+                       plant.delta_table()[int(digits[q, 0]), plant.event_index(ev)] < 0
+                       else "disabled by the supervisor")
+                return PropertyResult(
+                    False, (*reversed(word), ev),
+                    f"while idle the supervisor refuses {loop.event(ev).label or ev} after a "
+                    f"string of {reference.name} ({why})", loop.states[q],
+                    evidence={"loop_run": list(reversed(run)), "refused": ev})
+            nxt.append(((r2, q2), le))
+        for le in alone.tolist():
+            q2 = int(ltab[q, le])
+            if q2 >= 0:
+                nxt.append(((r, q2), -1 - le))
+        for node, e in nxt:
+            if node not in parent:
+                parent[node] = ((r, q), e)
+                todo.append(node)
+    return PropertyResult(True, (), f"until M takes over (a detector's alarm) the loop "
+                                    f"allows every string of {reference.name} "
+                                    f"({len(parent)} pairs)",
+                          evidence={"pairs": [[reference.states[r], loop.states[q]]
+                                              for r, q in parent]})
+
+
 def verify(plant: Automaton, supervisor: SupervisorSpec | None = None, *,
            pattern: Sequence[str] | None = None, bound: int | None = None) -> VerifyReport:
     """Verify ``supervisor`` on ``plant`` (or the plant alone), property by property.
@@ -262,7 +354,7 @@ def verify(plant: Automaton, supervisor: SupervisorSpec | None = None, *,
         pattern = tuple(pattern) if pattern is not None else supervisor.livelock_pattern
         bound = bound if bound is not None else supervisor.livelock_bound
         interventions = supervisor.interventions
-    rep = VerifyReport(subject, supervised=supervisor is not None)
+    rep = VerifyReport(subject, supervised=supervisor is not None, plant=plant)
     if supervisor is None:
         rep.properties["admissible"] = PropertyResult(True, (), "no supervisor: nothing is "
                                                                 "disabled")
@@ -282,8 +374,19 @@ def verify(plant: Automaton, supervisor: SupervisorSpec | None = None, *,
         rep.properties["reset"] = PropertyResult(True, (), "no supervisor: nothing to reset")
         rep.properties["interventions_bounded"] = PropertyResult(
             True, (), "no supervisor: nothing intervenes")
+        rep.properties["transparent"] = PropertyResult(True, (), "no supervisor: nothing "
+                                                                 "is changed")
     else:
         rep.properties["reset"] = _reset(plant, subject, supervisor)
         rep.properties["interventions_bounded"] = _interventions_bounded(plant, subject,
                                                                          supervisor)
+        from .errors import DesError
+        from .io import load
+
+        ref_path = supervisor.transparent_reference
+        if ref_path is not None and not ref_path.is_file():
+            raise DesError(f"{supervisor.where('transparent')}transparent: reference "
+                           f"{ref_path} is not a file")
+        ref = load(ref_path) if ref_path is not None else plant
+        rep.properties["transparent"] = _transparent(plant, subject, supervisor, ref)
     return rep

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import re
 import shlex
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -39,14 +40,22 @@ SECTIONS: list[tuple[str, str, list[str]]] = [
       "des-auv check specs/G.yaml --progress s41,s51,s81",
       "des-auv check tests/data/faudes_machine.gen"]),
     ("des-auv verify", "The supervisor on its plant — admissible, nonblocking, deadlock-free, "
-     "livelock bounded, reset, interventions bounded — each failure with a witness (see "
-     "[supervisor.md](supervisor.md)).  Without `--supervisor`, the plant alone against "
-     "`--pattern` repeated more than `--bound` times.",
+     "livelock bounded, reset, interventions bounded, transparent — each failure with a "
+     "witness (see [supervisor.md](supervisor.md)).  Without `--supervisor`, the plant alone "
+     "against `--pattern` repeated more than `--bound` times.  `--certificate FILE` (here and "
+     "for `check`) writes the evidence of every verdict for the independent checker "
+     "`proofs/checker.py` (see [proofs.md](proofs.md)).",
      ["des-auv verify --help",
       "des-auv verify specs/Gc.yaml --supervisor specs/M.yaml",
       "des-auv verify specs/Gc.yaml --supervisor specs/M.yaml --json",
       "des-auv verify tests/data/m_paper/Gc.yaml --supervisor tests/data/m_paper/M.yaml",
-      "des-auv verify specs/G.yaml --pattern s12,s24,s41 --bound 2"]),
+      "des-auv verify specs/G.yaml --pattern s12,s24,s41 --bound 2",
+      "des-auv verify specs/Gc.yaml --supervisor specs/M.yaml --certificate /tmp/m.cert.json"]),
+    ("des-auv prove", "The paper's theorems as data (`proofs/theorems.yaml`): each decided, "
+     "certified into `proofs/certs/` (or `-o`) and accepted or rejected by the independent "
+     "checker.",
+     ["des-auv prove --help",
+      "des-auv prove proofs/theorems.yaml -o /tmp/des-auv-certs"]),
     ("des-auv synth", "The supremal controllable nonblocking supervisor (supcon) of a plant "
      "and a specification — a file, or `--pattern`/`--bound` for \"the pattern repeats at "
      "most K times in a row\".  Exit 1 when it is empty.",
@@ -92,6 +101,19 @@ SECTIONS: list[tuple[str, str, list[str]]] = [
       "des-auv scenarios list",
       "des-auv scenarios run cube_ahead u_trap wall_across_30 concave_corner -j 1",
       "des-auv scenarios run nope"]),
+    ("des-auv campaign", "Sample scenes of scene families (`sim/families/*.yaml`, or a "
+     "campaign file weighing several: `sim/families/standard.yaml`) and run each in closed "
+     "loop on `dask.distributed` (a LocalCluster of one worker per core, or `--scheduler`). "
+     "One row per run in `rows.jsonl` as it finishes, `rows.parquet` and `rows.csv` at the "
+     "end, failing runs' traces in `traces/`; `--resume DIR` finishes a campaign that was "
+     "stopped; `campaign report DIR` prints the statistics (Markdown, PNG figures beside "
+     "it).  The standard campaign's results are in [campaigns.md](campaigns.md).",
+     ["des-auv campaign --help",
+      "des-auv campaign tests/data/families/short_cubes.yaml tests/data/families/short_u.yaml "
+      "--runs 2 --modes supervised,G -o /tmp/des-auv-cli-campaign --quiet",
+      "des-auv campaign report /tmp/des-auv-cli-campaign",
+      "des-auv campaign --resume /tmp/des-auv-cli-campaign --quiet --no-report",
+      "des-auv campaign tests/data/families/short_cubes.yaml --modes H"]),
     ("Machine-readable output", "`--json` prints one object; `ok`, `unreachable`, "
      "`blocking`, `deadlocks`, `sccs` and `livelocks` are always present (event names are "
      "the declared ids).",
@@ -110,12 +132,16 @@ SECTIONS: list[tuple[str, str, list[str]]] = [
 def stable(text: str) -> str:
     """Wall-clock figures vary from run to run; the page shows them as ‹t›."""
     text = re.sub(r"\d+(\.\d+)? s with (\d+) worker", r"‹t› s with \2 worker", text)
+    text = re.sub(r"\(\d+ s this session\)", "(‹t› s this session)", text)
+    text = re.sub(r"in [\d.]+ worker-minutes: \d+×", "in ‹t› worker-minutes: ‹x›×", text)
     return re.sub(r'"(wall_time|speed_up)": [\d.]+', r'"\1": ‹t›', text)
 
 
 def run(cmd: str) -> tuple[int, str]:
     argv = shlex.split(cmd)
     assert argv[0] == "des-auv"
+    if argv[1] == "campaign" and "-o" in argv:  # a fresh campaign folder each time
+        shutil.rmtree(argv[argv.index("-o") + 1], ignore_errors=True)
     proc = subprocess.run([sys.executable, "-m", "des_auv", *argv[1:]], cwd=ROOT,
                           capture_output=True, text=True, env={"COLUMNS": "100",
                                                                "PATH": "/usr/bin:/bin"})

@@ -277,3 +277,127 @@ def suite_command(args: argparse.Namespace) -> int:
     else:
         sys.stdout.write(table + "\n" + summary + "\n")
     return 1 if failed else 0
+
+
+def register_campaign(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        "campaign",
+        help="run sampled scenes of scene families on a Dask cluster; 'campaign report DIR'",
+        description="Run the first N scenes sampled from FAMILY files (sim/families/*.yaml)"
+                    " or a campaign file that weighs several (sim/families/standard.yaml),"
+                    " each in every mode, on dask.distributed: a LocalCluster of one worker"
+                    " per core, or --scheduler.  One row per run goes to DIR/rows.jsonl as "
+                    "it finishes (rows.parquet and rows.csv at the end), the failing runs' "
+                    "traces to DIR/traces/, the report to DIR/report/.  A campaign stopped "
+                    "midway resumes with --resume DIR.  'des-auv campaign report DIR' "
+                    "writes and prints the statistics.  Exit 0 when every run finished, 1 "
+                    "when a run raised (an 'error' row), 2 bad input, 130 interrupted.",
+        epilog="example: des-auv campaign sim/families/standard.yaml --runs 1000 -o out/std\n"
+               "example: des-auv campaign sim/families/u_trap.yaml --runs 50 --modes "
+               "supervised,G\n"
+               "example: des-auv campaign --resume out/std\n"
+               "example: des-auv campaign report out/std",
+        formatter_class=RAW,
+    )
+    p.add_argument("inputs", nargs="*", metavar="FILE",
+                   help="family or campaign files ('report DIR' for the report)")
+    p.add_argument("--runs", type=int, metavar="N", help="scenes to sample (default 20)")
+    p.add_argument("--seed", type=int, help="sampling seed (default: the campaign's, or 0)")
+    p.add_argument("--modes", metavar="M[:SHARE],…",
+                   help="supervised and/or G, each on a share of the scenes "
+                        "(e.g. supervised,G:0.2; default: the campaign's, or supervised)")
+    p.add_argument("-o", "--output", metavar="DIR",
+                   help="campaign folder (default out/campaign/NAME); for report, the "
+                        "report's folder (default DIR/report)")
+    p.add_argument("--resume", metavar="DIR", help="finish the campaign in DIR")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="a running Dask scheduler (tcp://HOST:PORT) instead of a "
+                        "LocalCluster")
+    p.add_argument("--workers", type=int, metavar="N",
+                   help="LocalCluster worker processes (default: one per core)")
+    p.add_argument("--no-report", action="store_true", help="write no report at the end")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(handler=campaign_command)
+
+
+def _modes_arg(text: str) -> dict[str, float]:
+    from des_auv.errors import UsageError
+
+    from .experiment.campaign import MODES
+
+    out: dict[str, float] = {}
+    for part in filter(None, (s.strip() for s in text.split(","))):
+        name, _, share = part.partition(":")
+        if name not in MODES:
+            raise UsageError(f"--modes: unknown mode {name!r} (known: {', '.join(MODES)})")
+        try:
+            v = float(share) if share else 1.0
+        except ValueError:
+            raise UsageError(f"--modes: share {share!r} of {name} is not a number") from None
+        if not 0 < v <= 1:
+            raise UsageError(f"--modes: share of {name} must be in (0, 1], not {share}")
+        out[name] = v
+    if not out:
+        raise UsageError("--modes: name supervised and/or G")
+    return out
+
+
+def campaign_command(args: argparse.Namespace) -> int:
+    from des_auv.errors import UsageError
+
+    from .experiment.campaign import load_campaign, load_resume, run_campaign
+    from .experiment.report import build_report
+
+    if args.inputs[:1] == ["report"]:
+        if len(args.inputs) != 2:
+            raise UsageError("campaign report: name one campaign folder (report DIR)")
+        if args.output is not None:
+            check_output_dir(args.output)
+        sys.stdout.write(build_report(args.inputs[1], args.output))
+        return 0
+    if args.resume:
+        if args.inputs or args.runs is not None or args.seed is not None or args.modes:
+            raise UsageError("--resume DIR finishes the campaign as it was started: give "
+                             "no files, --runs, --seed or --modes with it")
+        camp, runs = load_resume(args.resume)
+        folder = Path(args.resume)
+    else:
+        camp = load_campaign(args.inputs)
+        runs = 20 if args.runs is None else args.runs
+        if runs < 1:
+            raise UsageError("--runs must be at least 1")
+        if args.seed is not None:
+            if args.seed < 0:
+                raise UsageError("--seed must be >= 0")
+            camp.seed = args.seed
+        if args.modes:
+            camp.modes = _modes_arg(args.modes)
+        folder = Path(args.output or f"out/campaign/{camp.name}")
+        check_output_dir(str(folder))
+    if args.workers is not None and args.workers < 1:
+        raise UsageError("--workers must be at least 1")
+    t0 = time.perf_counter()
+    try:
+        rows = run_campaign(camp, runs, folder, scheduler=args.scheduler,
+                            workers=args.workers, resume=bool(args.resume),
+                            progress=None if args.quiet else sys.stderr)
+    except KeyboardInterrupt:
+        sys.stderr.write(f"\ninterrupted: the finished runs are in {folder}/rows.jsonl; "
+                         f"des-auv campaign --resume {folder} finishes it\n")
+        return 130
+    wall = time.perf_counter() - t0
+    errors = [r for r in rows if r["outcome"] == "error"]
+    by: dict[str, dict[str, int]] = {}
+    for r in rows:
+        d = by.setdefault(r["mode"], {})
+        d[r["outcome"]] = d.get(r["outcome"], 0) + 1
+    for mode, counts in by.items():
+        sys.stdout.write(f"{'Gc+M' if mode == 'supervised' else 'G alone'}: "
+                         + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())) + "\n")
+    sys.stdout.write(f"{len(rows)} runs in {folder}/ ({wall:.0f} s this session)\n")
+    if not args.no_report:
+        build_report(folder)
+        sys.stdout.write(f"report: {folder}/report/report.md\n")
+    for r in errors[:5]:
+        sys.stderr.write(f"error in run {r['key']}: {r.get('error')}\n")
+    return 1 if errors else 0

@@ -86,3 +86,10 @@ interventions_bounded:
   reason: >-
     a cycle of the closed loop that intervenes (reverse, plan, plan again) and never gets
     nearer the goal is the supervisor looping; progress is Σg, which only the world raises
+# transparent: while M is idle (no intervention enabled) the closed loop allows every
+# string of G — M changes nothing while Gc behaves.
+transparent:
+  reference: G.yaml
+  reason: >-
+    Gc is G plus the supervisor's orders (S0, S9, SR and the events into them); while M
+    is idle none of them is ordered and everything G can do is allowed

@@ -156,7 +156,8 @@ def test_verify_M_on_Gc(capsys):
     j = json.loads(out)
     assert rc == 0 and j["ok"] is True
     assert set(j["properties"]) == {"admissible", "nonblocking", "deadlock_free",
-                                    "livelock_bounded", "reset", "interventions_bounded"}
+                                    "livelock_bounded", "reset", "interventions_bounded",
+                                    "transparent"}
     assert all(set(p) >= {"holds", "witness"} for p in j["properties"].values())
 
 

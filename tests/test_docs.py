@@ -35,3 +35,10 @@ def test_simulator_md_rule_tables_are_current():
         assert build_simulator_md.table(c) in text, (
             f"docs/simulator.md is stale for {name}: run python docs/build_simulator_md.py")
         assert (ROOT / "docs" / "figures" / f"fuzzy_{name}.png").exists()
+
+
+def test_proofs_md_is_current():
+    import build_proofs_md
+
+    assert (ROOT / "docs" / "proofs.md").read_text() == build_proofs_md.render(), (
+        "docs/proofs.md is stale: run python docs/build_proofs_md.py")

@@ -59,7 +59,7 @@ def test_closed_loop_is_an_ordinary_automaton(loop, tmp_path: Path):
 def _variant(tmp_path: Path, old: str, new: str) -> Path:
     text = (SPECS / "M.yaml").read_text().replace(old, new)
     assert text != (SPECS / "M.yaml").read_text()
-    for f in ("F.yaml", "Gc.yaml"):
+    for f in ("F.yaml", "Gc.yaml", "G.yaml"):
         (tmp_path / f).write_text((SPECS / f).read_text())
     p = tmp_path / "M.yaml"
     p.write_text(text)
@@ -266,3 +266,38 @@ def test_a_counter_with_unknown_events_is_refused(tmp_path, Gc):
     with pytest.raises(DesError, match="counter budget: count event 'sm99' is not an event"):
         closed_loop(Gc, load_supervisor(_variant(tmp_path, "count: [sm12, sm13, sm32]",
                                                  "count: [sm12, sm99, sm32]")))
+
+
+# ------------------------------------------------------------- transparent (issue 14)
+def test_M_is_transparent_while_idle(M, Gc):
+    p = verify(Gc, M).properties["transparent"]
+    assert p.holds and "every string of G" in p.detail
+
+
+@pytest.mark.parametrize("old, new, refused", [
+    # idle that withholds every calming event
+    ("    enable: [s41, s51, s63, s81, s84, s85]\n", "    enable: []\n", "s41"),
+    # idle that drops Σ51 only
+    ("    enable: [s41, s51, s63, s81, s84, s85]\n",
+     "    enable: [s41, s63, s81, s84, s85]\n", "s51"),
+])
+def test_an_idle_M_that_withholds_is_not_transparent(tmp_path, Gc, old, new, refused):
+    sup = load_supervisor(_variant(tmp_path, old, new))
+    rep = verify(Gc, sup)
+    p = rep.properties["transparent"]
+    assert not p.holds and p.witness[-1] == refused
+    assert "disabled by the supervisor" in p.detail
+    # the witness is a string of G, refused by the loop at its last event
+    G = des_auv.load(SPECS / "G.yaml")
+    assert G.run(list(p.witness)) is not None
+    loop = closed_loop(Gc, sup)
+    assert loop.run(list(p.witness[:-1])) is not None
+    assert loop.run(list(p.witness)) is None
+    # every other property still holds: only transparency sees it
+    assert [n for n, r in rep.properties.items() if not r.holds] == ["transparent"]
+
+
+def test_transparent_reference_must_exist(tmp_path, Gc):
+    path = _variant(tmp_path, "  reference: G.yaml\n", "  reference: nowhere.yaml\n")
+    with pytest.raises(DesError, match=r"M\.yaml:\d+: transparent: reference .* is not a"):
+        verify(Gc, load_supervisor(path))

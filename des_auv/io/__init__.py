@@ -6,7 +6,7 @@ extensions, what it can carry, parser, generator); :data:`REGISTRY` is built fro
 declarations, and so are ``des-auv convert``'s notes on what a target cannot carry.
 
 >>> sorted(REGISTRY)
-['ads', 'cif', 'dot', 'fsm', 'gen', 'json', 'wmod', 'xml', 'yaml']
+['ads', 'cif', 'dot', 'fsm', 'gen', 'json', 'promela', 'wmod', 'xml', 'yaml']
 >>> REGISTRY["fsm"].lost(load("G"))
 ['the name', 'state labels', 'event labels and reasons', 'progress declarations']
 """
@@ -23,7 +23,7 @@ from ..automaton import Automaton
 from ..errors import DesError, UsageError
 from ..limits import MAX_FILE_BYTES
 from ..resources import packaged_spec, resolve_input
-from . import ads, cif, dot, fsm, gen, spec, wmod, xml_formats
+from . import ads, cif, dot, fsm, gen, promela, spec, wmod, xml_formats
 from .format import Carry, Components, Format, pick_component
 from .located import decode, read_bytes
 
@@ -32,7 +32,7 @@ __all__ = ["load", "save", "loads", "dumps", "load_components", "load_packaged",
 
 REGISTRY: dict[str, Format] = {f.name: f for f in (
     spec.FORMAT, spec.JSON_FORMAT, gen.FORMAT, wmod.FORMAT, fsm.FORMAT, ads.FORMAT,
-    cif.FORMAT, xml_formats.FORMAT, dot.FORMAT)}
+    cif.FORMAT, xml_formats.FORMAT, dot.FORMAT, promela.FORMAT)}
 EXTENSIONS: dict[str, str] = {ext: f.name for f in REGISTRY.values() for ext in f.extensions}
 # Sniffing standard input: the most specific formats first; YAML takes the rest.
 _SNIFF_ORDER = ("wmod", "xml", "gen", "ads", "fsm", "json", "cif")

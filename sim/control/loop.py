@@ -174,6 +174,7 @@ def simulate(scenario: Scenario,
     mem = Memory()
     n = int(math.ceil(duration / CONTROL_STEP)) + 1
     cols = {c: np.zeros(n) for c in Trace.COLUMNS}
+    col_list = [cols[c] for c in Trace.COLUMNS]  # written in this order each step
     ranges = np.zeros((n, 5))
     raw = np.zeros((n, 5))
     dangers = np.zeros((n, 5))
@@ -204,13 +205,11 @@ def simulate(scenario: Scenario,
             mem.notes.pop("loiter_side", None)  # each loiter picks its side afresh
         cmd = behaviour(current)(perc, mission, mem, t_)
         bottom = scenario.world.seabed_depth(state.x, state.y)
-        for c, v in (("t", t), ("x", state.x), ("y", state.y), ("depth", state.depth),
-                     ("heading", state.heading), ("pitch", state.pitch),
-                     ("speed", state.speed), ("altitude", bottom - state.depth),
-                     ("water_depth", bottom), ("cmd_heading", cmd.heading),
-                     ("cmd_depth", cmd.depth), ("cmd_speed", cmd.speed),
-                     ("rudder", state.rudder), ("planes", state.planes)):
-            cols[c][k] = v
+        for col, v in zip(col_list, (t, state.x, state.y, state.depth, state.heading,
+                                     state.pitch, state.speed, bottom - state.depth,
+                                     bottom, cmd.heading, cmd.depth, cmd.speed,
+                                     state.rudder, state.planes), strict=True):
+            col[k] = v
         ranges[k], raw[k], dangers[k] = r, r_raw, e
         names.append(current)
         if math.hypot(state.x - scenario.goal[0], state.y - scenario.goal[1]) < goal_radius:

@@ -50,7 +50,7 @@ from des_auv.errors import SpecError
 from des_auv.io.located import Checker, LocatedMap, load_located, plain, read_text
 from des_auv.limits import MAX_YAML_BYTES
 
-__all__ = ["Family", "load_family", "sample_scene", "BUILDERS", "FAMILY_DIR",
+__all__ = ["Family", "load_family", "parse_family", "sample_scene", "BUILDERS", "FAMILY_DIR",
            "DISTRIBUTIONS", "family_names"]
 
 FAMILY_DIR = Path(__file__).resolve().parent.parent / "families"
@@ -315,8 +315,12 @@ def _distribution(ck: Checker, params: LocatedMap, key: str) -> Any:
 
 def load_family(path: str | Path) -> Family:
     """A family file; every error names FILE:LINE."""
-    p = str(path)
-    doc = load_located(read_text(path, MAX_YAML_BYTES), p, "a scene family",
+    return parse_family(read_text(path, MAX_YAML_BYTES), str(path))
+
+
+def parse_family(text: str, p: str = "<family>") -> Family:
+    """A family from its text (``p`` names it in errors)."""
+    doc = load_located(text, p, "a scene family",
                        ("family", "description", "template", "parameters", "expect"),
                        ("family", "template", "parameters"))
     ck = Checker(p)

@@ -54,7 +54,8 @@ def _direction(heading: float, pitch: float, yaw: float, tilt: float) -> Array:
 
 def danger(ranges: Array, max_ranges: Array) -> Array:
     """e = k (R_max − R), k = 6 / R_max, clipped to [0, 6]."""
-    return np.clip(6.0 / max_ranges * (max_ranges - ranges), 0.0, 6.0)
+    # np.clip's semantics; minimum/maximum cost a third of it on five values
+    return np.minimum(np.maximum(6.0 / max_ranges * (max_ranges - ranges), 0.0), 6.0)
 
 
 class SonarSuite:
@@ -73,21 +74,27 @@ class SonarSuite:
             half = self.beam / 2
             offsets += [(half, 0.0), (-half, 0.0), (0.0, half), (0.0, -half)]
         self.offsets = offsets
+        self._axes = [(math.radians(s.yaw_deg) + dy, math.radians(s.pitch_deg) + dp)
+                      for s in specs for dy, dp in offsets]
+        self._rmax = np.repeat(self.max_ranges, len(offsets))
 
     def ranges(self, world: World, x: float, y: float, depth: float, heading: float,
                pitch: float) -> Array:
         k = len(self.offsets)
-        dirs = np.array([_direction(heading, pitch, math.radians(s.yaw_deg) + dy,
-                                    math.radians(s.pitch_deg) + dp)
-                         for s in self.specs for dy, dp in self.offsets])
-        origins = np.tile([x, y, depth], (dirs.shape[0], 1))
-        rmax = np.repeat(self.max_ranges, k)
+        sin, cos = math.sin, math.cos
+        rows = []
+        for yaw, tilt in self._axes:  # _direction's arithmetic, one array at the end
+            h, el = heading + yaw, pitch + tilt
+            rows.append((cos(el) * sin(h), cos(el) * cos(h), -sin(el)))
+        dirs = np.array(rows)
+        origins = np.broadcast_to(np.array([x, y, depth]), dirs.shape)  # read-only view
+        rmax = self._rmax  # per ray
         r = world.cast(origins, dirs, rmax).reshape(len(self.specs), k).min(axis=1)
         if self.noise_std > 0:
             r = r + self.rng.normal(0.0, self.noise_std, r.shape) * (r < self.max_ranges)
         if self.dropout > 0:
             r = np.where(self.rng.random(r.shape) < self.dropout, self.max_ranges, r)
-        out: Array = np.clip(r, 0.0, self.max_ranges)
+        out: Array = np.minimum(np.maximum(r, 0.0), self.max_ranges)  # np.clip, cheaper
         return out
 
     def dangers(self, ranges: Array) -> Array:

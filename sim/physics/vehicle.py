@@ -95,23 +95,36 @@ def step(s: VehicleState, cmd: Command, p: VehicleParams, duration: float,
     zd = min(max(cmd.depth, zlo), zhi)
     cx, cy, cz = current
     rudder = planes = 0.0
+    # the loop runs ~10 times a control step: locals and math.* bound once (the same
+    # arithmetic as wrap_angle and min/max clipping, in the same order)
+    sin, cos, atan2 = math.sin, math.cos, math.atan2
+    kh, rmin = p.heading_gain, p.min_turn_radius
+    kz = math.radians(p.depth_gain_deg_per_m)
+    kp, t_u, t_r, t_th = p.planes_gain, p.tau_speed, p.tau_yaw, p.tau_pitch
+    cmd_psi = cmd.heading
     for _ in range(n):
-        rudder = min(max(p.heading_gain * wrap_angle(cmd.heading - psi), -dmax), dmax)
-        rc = (rudder / dmax) * u / p.min_turn_radius
+        # v if lo <= v <= hi, else the bound: min(max(v, lo), hi) without two calls
+        a = cmd_psi - psi
+        rudder = kh * atan2(sin(a), cos(a))
+        rudder = -dmax if rudder < -dmax else (dmax if rudder > dmax else rudder)
+        rc = (rudder / dmax) * u / rmin
         # nose up to rise going ahead; going astern, nose down rises
         sign = 1.0 if u >= 0 else -1.0
-        thc = min(max(sign * math.radians(p.depth_gain_deg_per_m) * (z - zd), -tmax), tmax)
-        planes = min(max(p.planes_gain * (thc - th), -dmax), dmax)
-        u += (uc - u) / p.tau_speed * h
-        r += (rc - r) / p.tau_yaw * h
-        rmax = abs(u) / p.min_turn_radius  # no turn tighter than R_min, even while slowing
-        r = min(max(r, -rmax), rmax)
-        th += (thc - th) / p.tau_pitch * h
-        th = min(max(th, -tmax), tmax)
-        psi = wrap_angle(psi + r * h)
-        ch = math.cos(th)
-        x += (u * ch * math.sin(psi) + cx) * h
-        y += (u * ch * math.cos(psi) + cy) * h
-        z += (-u * math.sin(th) + cz) * h
+        thc = sign * kz * (z - zd)
+        thc = -tmax if thc < -tmax else (tmax if thc > tmax else thc)
+        planes = kp * (thc - th)
+        planes = -dmax if planes < -dmax else (dmax if planes > dmax else planes)
+        u += (uc - u) / t_u * h
+        r += (rc - r) / t_r * h
+        rmax = abs(u) / rmin  # no turn tighter than R_min, even while slowing
+        r = -rmax if r < -rmax else (rmax if r > rmax else r)
+        th += (thc - th) / t_th * h
+        th = -tmax if th < -tmax else (tmax if th > tmax else th)
+        a = psi + r * h
+        psi = atan2(sin(a), cos(a))
+        ch = cos(th)
+        x += (u * ch * sin(psi) + cx) * h
+        y += (u * ch * cos(psi) + cy) * h
+        z += (-u * sin(th) + cz) * h
     return replace(s, x=x, y=y, depth=z, heading=psi, pitch=th, speed=u, yaw_rate=r,
                    rudder=math.degrees(rudder), planes=math.degrees(planes))

@@ -22,6 +22,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 import numpy.typing as npt
@@ -213,8 +214,12 @@ class HeightmapSeabed:
     cell: float
     depths: tuple[tuple[float, ...], ...]
 
+    @cached_property
+    def _grid(self) -> Array:
+        return np.asarray(self.depths, dtype=float)
+
     def depth_at(self, x: Array, y: Array) -> Array:
-        g = np.asarray(self.depths, dtype=float)
+        g = self._grid  # converted once: the sonars ask every step
         fx = np.clip((np.asarray(x, float) - self.x0) / self.cell, 0, g.shape[1] - 1.000001)
         fy = np.clip((np.asarray(y, float) - self.y0) / self.cell, 0, g.shape[0] - 1.000001)
         i, j = fy.astype(int), fx.astype(int)
@@ -232,17 +237,18 @@ class HeightmapSeabed:
         below = pz >= self.depth_at(px, py)
         first = np.where(below.any(axis=1), below.argmax(axis=1), -1)
         out = np.full(o.shape[0], INF)
-        for r in np.flatnonzero(first >= 0).tolist():
-            hi = ts[first[r]]
+        rows = np.flatnonzero(first >= 0)
+        if rows.size:
+            hi = ts[first[rows]]
             lo = hi - ds
-            for _ in range(30):  # bisection to well below a millimetre
+            orr, drr = o[rows], d[rows]
+            for _ in range(30):  # bisection to well below a millimetre, all rays at once
                 mid = 0.5 * (lo + hi)
-                p = o[r] + mid * d[r]
-                if p[2] >= float(self.depth_at(np.array(p[0]), np.array(p[1]))):
-                    hi = mid
-                else:
-                    lo = mid
-            out[r] = hi
+                p = orr + mid[:, None] * drr
+                below = p[:, 2] >= self.depth_at(p[:, 0], p[:, 1])
+                hi = np.where(below, mid, hi)
+                lo = np.where(below, lo, mid)
+            out[rows] = hi
         return out
 
 
@@ -260,20 +266,27 @@ class World:
         """Range to the first surface along each ray, at most ``max_range``."""
         o = np.atleast_2d(np.asarray(origins, dtype=float))
         d = np.atleast_2d(np.asarray(directions, dtype=float))
-        rmax = np.broadcast_to(np.asarray(max_range, dtype=float), (o.shape[0],))
+        rmax = np.asarray(max_range, dtype=float)
+        if rmax.shape != (o.shape[0],):
+            rmax = np.broadcast_to(rmax, (o.shape[0],))
         reach = float(rmax.max())
         t = self.seabed.hit(o, d, reach)
-        # an obstacle whose plan bounding box lies beyond every ray's reach cannot be hit
-        plan = reach * float(np.hypot(d[:, 0], d[:, 1]).max())
-        lo_x, hi_x = float(o[:, 0].min()) - plan, float(o[:, 0].max()) + plan
-        lo_y, hi_y = float(o[:, 1].min()) - plan, float(o[:, 1].max()) + plan
-        for ob in self.obstacles:
-            x0, x1, y0, y1 = ob.plan_bbox()
-            if x1 < lo_x or x0 > hi_x or y1 < lo_y or y0 > hi_y:
-                continue
-            t = np.minimum(t, ob.hit(o, d))
+        # an obstacle whose plan bounding box lies beyond every ray's reach (a unit
+        # direction's plan part is at most 1) cannot be hit
+        if self.obstacles:
+            bb = self._bboxes
+            lo_x, hi_x = float(o[:, 0].min()) - reach, float(o[:, 0].max()) + reach
+            lo_y, hi_y = float(o[:, 1].min()) - reach, float(o[:, 1].max()) + reach
+            near = (bb[:, 1] >= lo_x) & (bb[:, 0] <= hi_x) & (bb[:, 3] >= lo_y) & \
+                (bb[:, 2] <= hi_y)
+            for k in np.flatnonzero(near).tolist():
+                t = np.minimum(t, self.obstacles[k].hit(o, d))
         out: Array = np.minimum(t, rmax)
         return out
+
+    @cached_property
+    def _bboxes(self) -> Array:
+        return np.array([ob.plan_bbox() for ob in self.obstacles], dtype=float)
 
     def seabed_depth(self, x: float, y: float) -> float:
         return float(self.seabed.depth_at(np.array(x), np.array(y)))

@@ -35,7 +35,9 @@ time, state and event (runtime verification).
 
 from __future__ import annotations
 
+import functools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -94,6 +96,11 @@ class SupervisorParams:
     align_time: float = 60.0  # … or after this long turning
     failed_route_radius: float = 80.0  # m around an intervention on a planned route …
     failed_route_cost: float = 2.0  # … made this much dearer (added to the cost factor)
+    # End the run as "livelock" once a cycle of behaviour switches has repeated this
+    # often in a row, in place: each switch of the cycle within livelock_radius of where
+    # it happened the first time (0: run to the time limit).  Campaigns use it.
+    livelock_stop: int = 0
+    livelock_radius: float = 150.0
 
 
 def _sensor(sup: SupervisorSpec, name: str, ev: str) -> Guard:
@@ -183,13 +190,19 @@ class AutomatonDriver:
         self.plans: list[dict[str, Any]] = []
         self.states: list[str] = []
         self.plant_states: list[str] = []
+        # per plant state entered: its name and where (the livelock stop's evidence)
+        self._visits: list[tuple[str, float, float]] = []
         self._last: tuple[float, float] | None = None
         self._entered: dict[str, Any] = {}
         if supervised:
-            self.plant = plant if plant is not None else load(SPEC_GC)
-            self.sup = supervisor if supervisor is not None else load_supervisor(SPEC_M)
-            self.aut = compose_closed_loop(self.plant, self.sup)
-            names, digits = component_states(self.aut)
+            if plant is None and supervisor is None:  # the packaged specs: built once
+                self.plant, self.sup, self.aut, names, digits = _packaged_closed_loop()
+            else:
+                self.plant = plant if plant is not None else load(SPEC_GC)
+                self.sup = supervisor if supervisor is not None else \
+                    load_supervisor(SPEC_M)
+                self.aut = compose_closed_loop(self.plant, self.sup)
+                names, digits = component_states(self.aut)
             self._digits = digits
             self._ip, self._if = names.index(self.plant.name), names.index(
                 self.sup.automaton.name)
@@ -351,7 +364,10 @@ class AutomatonDriver:
 
         self.states.append(self.rt.state_name)
         q = self.plant_state()
-        self.plant_states.append(self.plant.states[q])
+        here = self.plant.states[q]
+        if not self.plant_states or here != self.plant_states[-1]:
+            self._visits.append((here, p.x, p.y))
+        self.plant_states.append(here)
         name = self.plant.state_labels[q] or self.plant.states[q]
         if name not in BEHAVIOURS:
             raise KeyError(f"state {self.plant.states[q]} ({name}) has no behaviour")
@@ -365,11 +381,18 @@ class AutomatonDriver:
         return None if math.isinf(d) else (d, b)
 
     def finished(self, t: float, p: Perception) -> str | None:
-        """The episode ends at the surface in SR."""
+        """The episode ends at the surface in SR — or, with ``livelock_stop``, in a
+        cycle of switches repeated that often in place."""
         q = self.plant_state()
         if self.plant.state_labels[q] == SURFACE and \
                 p.depth <= self.vehicle.envelope()[0] + self.gp.surface_slack:
             return "surfaced"
+        k = self.sp.livelock_stop
+        if k and len(self.plant_states) > 1 and \
+                self.plant_states[-1] != self.plant_states[-2] and \
+                repeated_cycle(self._visits, k, self.sp.livelock_radius,
+                               self._goal, self.sp.progress_step):
+            return "livelock"
         return None
 
     # --- after the run
@@ -384,6 +407,59 @@ class AutomatonDriver:
                 dst = names[int(self._digits[self.aut.state_index(e.target), self._ip])]
                 out.append(LogEntry(e.time, src, e.event, dst))
         return out
+
+
+@functools.lru_cache(maxsize=1)
+def _packaged_closed_loop() -> tuple[Automaton, SupervisorSpec, Automaton, tuple[str, ...],
+                                     np.ndarray]:
+    """Gc, M and their closed loop from the packaged specs, composed once per process
+    (a campaign's worker runs hundreds of scenes on the same automaton)."""
+    plant = load(SPEC_GC)
+    sup = load_supervisor(SPEC_M)
+    aut = compose_closed_loop(plant, sup)
+    names, digits = component_states(aut)
+    return plant, sup, aut, names, digits
+
+
+def repeated_cycle(visits: Sequence[tuple[str, float, float]], repeats: int,
+                   radius: float, goal: tuple[float, float] | None = None,
+                   progress: float = 0.0, max_period: int = 8) -> int:
+    """The period of a cycle of states that the last ``repeats`` periods of ``visits``
+    (state entered, x, y where it was entered) repeat exactly, each state of the cycle
+    entered every time within ``radius`` of where it was entered the first time — a loop
+    in place, not a slide along a wall — and, with a ``goal``, the last visit no nearer
+    it than the first by ``progress`` (a chatter between two behaviours while climbing
+    a slope towards the goal is no livelock); 0 when there is none.
+
+    >>> loop = [("S2", 0.0, 0.0), ("S4", 50.0, 0.0), ("S1", 0.0, 50.0)] * 3
+    >>> repeated_cycle(loop, 3, 100.0)
+    3
+    >>> repeated_cycle([(s, x + 200 * (i // 3), y) for i, (s, x, y) in enumerate(loop)],
+    ...                3, 100.0)
+    0
+    >>> chatter = [("S3", 10.0 * i, 0.0) if i % 2 else ("S5", 10.0 * i, 0.0)
+    ...            for i in range(16)]
+    >>> repeated_cycle(chatter, 8, 150.0), repeated_cycle(chatter, 8, 150.0, (1000.0, 0.0),
+    ...                                                   50.0)
+    (2, 0)
+    """
+    n = len(visits)
+    for period in range(2, max_period + 1):
+        w = repeats * period
+        if n < w:
+            break
+        tail = visits[n - w:]
+        if all(tail[i][0] == tail[i + period][0] and
+               math.hypot(tail[i + period][1] - tail[i % period][1],
+                          tail[i + period][2] - tail[i % period][2]) <= radius
+               for i in range(w - period)):
+            if goal is not None:
+                first = math.hypot(tail[0][1] - goal[0], tail[0][2] - goal[1])
+                last = math.hypot(tail[-1][1] - goal[0], tail[-1][2] - goal[1])
+                if last < first - progress:
+                    continue  # getting nearer the goal: not a livelock
+            return period
+    return 0
 
 
 def _path_bearing(path: list[tuple[float, float]], at: tuple[float, float],

@@ -145,8 +145,8 @@ class OccupancyMap:
         """One step of every sonar: free water along each beam, an obstacle at its echo
         (when it reaches the vehicle's depth).  Straight-down beams see only the cell
         below and are skipped."""
-        free_i: list[npt.NDArray[np.int64]] = []
-        free_j: list[npt.NDArray[np.int64]] = []
+        free_x: list[npt.NDArray[np.float64]] = []
+        free_y: list[npt.NDArray[np.float64]] = []
         hit_cells: list[tuple[int, int]] = []
         step = self.cell / 2
         for r, yaw, tilt, rmax in zip(ranges, yaws_deg, tilts_deg, max_ranges, strict=True):
@@ -161,19 +161,21 @@ class OccupancyMap:
             if reach > self.cell:
                 # from a cell out: the vehicle's own cell may hold the face it is near
                 s = np.arange(self.cell, reach, step)
-                fi, fj = self._cells(x + s * ux, y + s * uy)
-                free_i.append(fi)
-                free_j.append(fj)
+                free_x.append(x + s * ux)
+                free_y.append(y + s * uy)
             if echo:
                 z_hit = depth - r * math.sin(el)  # depth of what the beam hit
                 if z_hit <= depth + self.vertical_clearance:
                     hit_cells.append(self.index(x + r * ux, y + r * uy))
-        if free_i:
-            fi, fj = np.concatenate(free_i), np.concatenate(free_j)
+        if free_x:  # every beam's samples to cells at once
+            fi, fj = self._cells(np.concatenate(free_x), np.concatenate(free_y))
             flat = np.unique(fi * self.nx + fj)
             hits = {i * self.nx + j for i, j in hit_cells}
-            if hits:
-                flat = flat[~np.isin(flat, list(hits))]
+            if hits:  # at most five: a comparison each beats np.isin's set-up
+                keep = flat != hits.pop()
+                for h in hits:
+                    keep &= flat != h
+                flat = flat[keep]
             flat = flat[~self._in_outline(flat)]
             v = self.logodds.reshape(-1)
             v[flat] = np.maximum(v[flat] + L_FREE, -L_MAX)

@@ -56,10 +56,15 @@ class RuntimeAutomaton:
         order = sorted(range(self.aut.n_events),
                        key=lambda e: (bool(self.aut.controllable_mask[e]), e))
         self._rank = {e: i for i, e in enumerate(order)}
+        self._names: dict[int, str] = {}
 
     @property
     def state_name(self) -> str:
-        return self.aut.states[self.state]
+        # a closed loop's names are built on demand: asked every step, kept once built
+        name = self._names.get(self.state)
+        if name is None:
+            name = self._names[self.state] = self.aut.states[self.state]
+        return name
 
     @property
     def label(self) -> str:

@@ -57,3 +57,5 @@ reset: sm41
 livelock:
   pattern: [s12, s24, s41]
   bound: 2
+transparent:
+  reference: ../../../specs/G.yaml

@@ -1,0 +1,271 @@
+"""Certificates: for every verdict of ``check`` and ``verify``, evidence that a small
+independent program (``proofs/checker.py``) confirms in one linear pass, without
+trusting the code that found it.
+
+A holding property comes with the invariant it rests on — the *proof*; a failing one
+with its witness — the *counterexample*:
+
+* **nonblocking** holds → a rank per state, its distance to a marked state (-1: none):
+  0 exactly on marked states, one more than the least successor's elsewhere;
+* **deadlock_free** holds → one enabled event per state (the least by name);
+* **livelock_bounded** holds → the reachable pairs (loop state, matched length of the
+  pattern monitor), closed under every transition and never at the full match;
+* **interventions_bounded** / **no non-progress cycle** holds → a ranking on the
+  non-progress part: never increasing along a non-progress transition, strictly
+  decreasing along a counted one (no cycle can take it) — for ``check``, the longest
+  non-progress path from each state, which falls along every non-progress transition
+  (no non-progress cycle at all);
+* **transparent** holds → the reachable pairs (reference state, loop state): closed
+  under the reference's events, each enabled in the loop;
+* **admissible** and **reset** are local (one look per state or transition): the
+  checker decides them itself on the loop it built;
+* a failing verdict → its witness string (or lasso) and the state it reaches, which the
+  checker replays on its own automaton.
+
+Ranks, events and sets are canonical (exact distances, least events, exactly the
+reachable pairs), so that any single change to a certificate makes the checker reject
+it — except the intervention ranking, which any valid ranking satisfies.
+
+The certificate names the spec files and their SHA-256; states are named as the closed
+loop names them (``S4.X1.trap3.wander0.budget0``), so the checker's own construction must
+agree state for state (Necula's proof-carrying code, 1997, is the pattern: the producer
+is untrusted, the checker is small).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from scipy.sparse import csgraph, csr_matrix
+
+from .automaton import Automaton
+
+__all__ = ["FORMAT", "sha256", "file_entry", "verify_certificate", "check_certificate",
+           "write_certificate", "distance_to_marked", "acyclic_rank", "dag_rank"]
+
+FORMAT = "des-auv-certificate/1"
+
+
+def sha256(path: str | Path) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def file_entry(path: str | Path) -> dict[str, str]:
+    return {"path": str(path), "sha256": sha256(path)}
+
+
+def distance_to_marked(aut: Automaton) -> npt_int:
+    """Breadth-first distance from each state to a marked state (-1: none)."""
+    n = aut.n_states
+    marked = np.flatnonzero(aut.marked_mask)
+    if n == 0 or marked.size == 0:
+        return np.full(n, -1, dtype=np.int64)
+    rev = csr_matrix((np.ones(aut.n_transitions), (aut.dst, aut.src)), shape=(n, n))
+    d = csgraph.dijkstra(rev, indices=marked, min_only=True, unweighted=True)
+    out = np.where(np.isfinite(d), d, -1).astype(np.int64)
+    return out
+
+
+npt_int = Any  # an int64 array (kept loose: numpy's typing of dijkstra is loose too)
+
+
+def _kahn(n: int, src: npt_int, dst: npt_int) -> npt_int | None:
+    """Rank per node of a directed graph: 0 on sinks, 1 + the largest successor rank
+    elsewhere (the longest path to a sink); None when the graph has a cycle.  Kahn's
+    algorithm (1962) on the reversed graph: a node is ranked once all its successors are,
+    so one pass over the edges (no pass per level: a chain of a million is one pass)."""
+    if n == 0:
+        return np.zeros(0, dtype=np.int64)
+    s_order = np.argsort(src, kind="stable")
+    s_ptr = np.concatenate([[0], np.cumsum(np.bincount(src, minlength=n))]).tolist()
+    succ = dst[s_order].tolist()
+    p_order = np.argsort(dst, kind="stable")
+    p_ptr = np.concatenate([[0], np.cumsum(np.bincount(dst, minlength=n))]).tolist()
+    pred = src[p_order].tolist()
+    outdeg = np.bincount(src, minlength=n).tolist()
+    rank = [0] * n
+    todo = [q for q in range(n) if outdeg[q] == 0]
+    done = 0
+    while todo:
+        v = todo.pop()
+        done += 1
+        a, b = s_ptr[v], s_ptr[v + 1]
+        if b > a:
+            rank[v] = 1 + max(rank[t] for t in succ[a:b])
+        for k in range(p_ptr[v], p_ptr[v + 1]):
+            u = pred[k]
+            outdeg[u] -= 1
+            if outdeg[u] == 0:
+                todo.append(u)
+    if done != n:
+        return None
+    return np.asarray(rank, dtype=np.int64)
+
+
+def acyclic_rank(aut: Automaton, keep: npt_int, nodes: npt_int) -> npt_int | None:
+    """A rank per state strictly decreasing along every kept transition between kept
+    ``nodes`` (None: those transitions hold a cycle)."""
+    use = keep & nodes[aut.src] & nodes[aut.dst]
+    return _kahn(aut.n_states, aut.src[use], aut.dst[use])
+
+
+def dag_rank(aut: Automaton, keep: npt_int) -> npt_int:
+    """A rank per state never increasing along a kept transition, equal exactly within a
+    strongly connected component of the kept transitions (the condensation's order)."""
+    n = aut.n_states
+    g = csr_matrix((np.ones(int(keep.sum())), (aut.src[keep], aut.dst[keep])), shape=(n, n))
+    nc, comp = csgraph.connected_components(g, directed=True, connection="strong")
+    cs, cd = comp[aut.src[keep]], comp[aut.dst[keep]]
+    between = cs != cd
+    crank = _kahn(nc, cs[between], cd[between])
+    assert crank is not None  # a condensation is acyclic
+    out: npt_int = crank[comp]
+    return out
+
+
+def _names(aut: Automaton) -> list[str]:
+    return [aut.states[i] for i in range(aut.n_states)]
+
+
+def _first_enabled(aut: Automaton) -> list[str | None]:
+    """Per state, the least enabled event by name (None: none) — canonical, so that a
+    changed entry is a wrong entry."""
+    out: list[str | None] = [None] * aut.n_states
+    names = aut.events
+    for q, e in zip(aut.src.tolist(), aut.ev.tolist(), strict=True):
+        cur = out[q]
+        if cur is None or names[e] < cur:
+            out[q] = names[e]
+    return out
+
+
+def _failure(p: Any) -> dict[str, Any]:
+    out: dict[str, Any] = {"holds": False, "witness": list(p.witness), "state": p.state,
+                           "detail": p.detail}
+    if p.lasso is not None:
+        out["lasso"] = {"prefix": list(p.lasso[0]), "cycle": list(p.lasso[1])}
+    if isinstance(p.evidence, dict) and "loop_run" in p.evidence:
+        out["loop_run"] = p.evidence["loop_run"]
+        out["refused"] = p.evidence["refused"]
+    return out
+
+
+def verify_certificate(rep: Any, plant_path: str | Path, supervisor_path: str | Path,
+                       supervisor: Any) -> dict[str, Any]:
+    """The certificate of a ``verify`` report of ``supervisor`` on the plant file."""
+    loop: Automaton = rep.subject
+    inputs = {"plant": file_entry(plant_path), "supervisor": file_entry(supervisor_path),
+              "automaton": file_entry(supervisor.path.parent / _spec_key(supervisor.path,
+                                                                         "automaton"))}
+    if supervisor.transparent_reference is not None:
+        inputs["reference"] = file_entry(supervisor.transparent_reference)
+    verdicts: dict[str, Any] = {}
+    props = rep.properties
+    for name, p in props.items():
+        if not p.holds:
+            verdicts[name] = _failure(p)
+            continue
+        if name == "nonblocking":
+            verdicts[name] = {"holds": True, "rank": distance_to_marked(loop).tolist()}
+        elif name == "deadlock_free":
+            verdicts[name] = {"holds": True, "enabled": _first_enabled(loop)}
+        elif name == "livelock_bounded":
+            ev = p.evidence or {}
+            verdicts[name] = {"holds": True, "pattern": list(supervisor.livelock_pattern),
+                              "bound": supervisor.livelock_bound,
+                              "invariant": [[q, int(m[1:]) if m != "matched" else -1]
+                                            for q, m in ev.get("invariant", [])]}
+        elif name == "interventions_bounded":
+            verdicts[name] = {"holds": True, **_bounded_evidence(loop, supervisor, rep)}
+        elif name == "transparent":
+            verdicts[name] = {"holds": True,
+                              "pairs": (p.evidence or {}).get("pairs", [])}
+        else:  # admissible, reset: local, decided by the checker itself
+            verdicts[name] = {"holds": True}
+    return {"format": FORMAT, "command": "verify", "inputs": inputs,
+            "subject": {"name": loop.name, "states": loop.n_states,
+                        "transitions": loop.n_transitions},
+            "states": _names(loop), "verdicts": verdicts}
+
+
+def _spec_key(path: str | Path, key: str) -> str:
+    import yaml
+
+    doc = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
+    return str(doc[key])
+
+
+def _bounded_evidence(loop: Automaton, sup: Any, rep: Any) -> dict[str, Any]:
+    from .supervisor import loop_event
+
+    # the same reading as verify: what counts, and what is progress (less the
+    # supervisor's own moves)
+    counted = [e for e in dict.fromkeys(loop_event(sup, e) for e in sup.bounded_count)
+               if e in loop.events]
+    F = sup.automaton
+    plant = rep.plant
+    declared = sup.bounded_progress if sup.bounded_progress is not None else (
+        sorted(plant.progress.events) if plant.progress is not None else [])
+    progress = [e for e in declared if e in loop.events and e not in F.events
+                and not loop.event(e).controllable]
+    keep = ~np.isin(loop.ev, [loop.event_index(e) for e in progress])
+    return {"counted": counted, "progress": progress, "rank": dag_rank(loop, keep).tolist()}
+
+
+def check_certificate(rep: Any, path: str | Path) -> dict[str, Any]:
+    """The certificate of a ``check`` report of the automaton file ``path``."""
+    a: Automaton = rep.automaton
+    v: dict[str, Any] = {}
+    if rep.blocking_count:
+        w = rep.blocking[0]
+        v["nonblocking"] = {"holds": False, "witness": list(w.path), "state": w.state}
+    else:
+        v["nonblocking"] = {"holds": True, "rank": distance_to_marked(a).tolist()}
+    if rep.deadlock_count:
+        w = rep.deadlocks[0]
+        v["deadlock_free"] = {"holds": False, "witness": list(w.path), "state": w.state}
+    else:
+        v["deadlock_free"] = {"holds": True, "enabled": _first_enabled(a)}
+    prog = rep.progress
+    from .algorithms.reach import reachable_mask
+
+    reach = reachable_mask(a)
+    if prog is None:
+        p_states = a.marked_mask.copy()
+        p_events: list[str] = []
+    else:
+        p_states = np.zeros(a.n_states, dtype=bool)
+        p_states[[a.state_index(s) for s in prog.states]] = True
+        p_events = sorted(prog.events)
+    keep = ~np.isin(a.ev, [a.event_index(e) for e in p_events])
+    nodes = reach & ~p_states
+    progress = {"events": p_events, "states": [a.states[i] for i in np.flatnonzero(
+        p_states).tolist()] if prog is not None else None}
+    if rep.livelock.found:
+        lk = rep.livelock.livelocks[0] if rep.livelock.livelocks else None
+        if lk is not None:
+            v["no_livelock"] = {
+                "holds": False, "progress": progress,
+                "lasso": {"prefix": [a.events[e] for e in lk.prefix],
+                          "cycle": [a.events[e] for e in lk.cycle.events]},
+                "state": a.states[lk.cycle.states[0]]}
+        else:  # found, but not enumerated within the budget: the region's witness
+            v["no_livelock"] = {"holds": False, "progress": progress, "lasso": None}
+    else:
+        rank = acyclic_rank(a, keep, nodes)
+        assert rank is not None
+        v["no_livelock"] = {"holds": True, "progress": progress, "rank": rank.tolist()}
+    # the evidence follows the spec file's own order of states (YAML and JSON keep it)
+    return {"format": FORMAT, "command": "check", "inputs": {"automaton": file_entry(path)},
+            "subject": {"name": a.name, "states": a.n_states,
+                        "transitions": a.n_transitions},
+            "states": None, "verdicts": v}
+
+
+def write_certificate(cert: dict[str, Any], path: str | Path) -> None:
+    Path(path).write_text(json.dumps(cert, separators=(",", ":")) + "\n", encoding="utf-8")
+
