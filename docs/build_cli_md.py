@@ -76,7 +76,9 @@ SECTIONS: list[tuple[str, str, list[str]]] = [
      ["des-auv convert --help",
       "des-auv convert specs/G.yaml /tmp/G.wmod",
       "des-auv convert tests/data/supremica_machine.wmod#machine - --to fsm",
-      "des-auv convert tests/data/tct_machine.ADS /tmp/machine.gen"]),
+      "des-auv convert tests/data/tct_machine.ADS /tmp/machine.gen",
+      "des-auv convert specs/F.yaml -"
+      " --to promela"]),
     ("des-auv info", "Sizes, the alphabet with its partition, the initial and marked states.",
      ["des-auv info specs/Gc.yaml",
       "des-auv info tests/data/supremica_machine.wmod#at_most_one_break --json"]),

@@ -84,10 +84,27 @@ certificate when told the broken property holds (`tests/test_mutants.py`).
 
 {mutants}
 
-## SPIN
+## SPIN agrees
 
-Not yet: the Promela export and the cross-check against SPIN's non-progress-cycle and
-invalid-end-state searches (issue 14, item 5) are still to be built.
+`des-auv convert FILE model.pml` (or `verify … --loop loop.pml` for a closed loop with its
+detectors) writes Promela: one process, a location per state, an option per transition
+that prints its event; marked states carry `end` labels, progress states `progress`
+labels, and a progress event's option passes a `progress` location (a `skip`: SPIN folds
+a bare `goto` and its labels away).  Then
+
+```sh
+spin -a model.pml && gcc -DNP -o pan pan.c && ./pan -l      # non-progress cycles
+spin -t model.pml                                          # the trail, event by event
+gcc -DSAFETY -o pan pan.c && ./pan                         # invalid end states
+```
+
+`tests/test_promela.py` runs both searches on G, Gc, F, M/Gc, the closed loops of the 13
+mutants, 200 seeded random automata (40 % with a declared progress of events and
+states) and Hypothesis-generated ones: SPIN finds a non-progress cycle exactly when
+`des-auv check` finds a livelock and an invalid end state exactly when it finds a
+deadlock, and every trail, replayed on des-auv's automaton, is a run whose cycle returns
+where it starts and makes no progress.  SPIN is Debian's `spin` (6.5.2) with gcc; the
+Makefile installs both when it can, and without them those tests are skipped, saying so.
 """
 
 
