@@ -77,7 +77,7 @@ class Aut:
         unknown = set(evs) - set(events)
         if unknown:
             raise Reject(f"{name}: transition on unknown event {sorted(unknown)[0]!r}")
-        for q, e, t in zip(src, evs, dst):
+        for q, e, t in zip(src, evs, dst, strict=True):
             if succ[q].setdefault(e, t) != t:
                 raise Reject(f"{name}: nondeterministic at {states[q]} on {e}")
         self.initial = self.index[initial]
