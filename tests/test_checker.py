@@ -112,7 +112,7 @@ def test_a_certificate_that_claims_too_much_is_refused(m_cert):
 
 
 # ------------------------------------------------------------ any single change rejects
-def _mutations(cert: dict[str, Any], draw: Any) -> dict[str, Any]:
+def _mutations(cert: dict[str, Any], draw: Any) -> dict[str, Any] | None:
     """One change to one piece of evidence."""
     c = copy.deepcopy(cert)
     v = c["verdicts"]
@@ -120,6 +120,8 @@ def _mutations(cert: dict[str, Any], draw: Any) -> dict[str, Any]:
              if any(k in x for x in v.values())]
     if c["states"] is not None:  # a verify certificate names its states
         kinds.append("state")
+    if not kinds:  # every verdict fails: nothing but witnesses (tested on their own)
+        return None
     kind = draw(st.sampled_from(kinds))
     if kind == "state":
         i = draw(st.integers(0, len(c["states"]) - 1))
@@ -154,7 +156,9 @@ def _mutations(cert: dict[str, Any], draw: Any) -> dict[str, Any]:
           suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(st.data())
 def test_any_single_change_to_M_certificate_is_rejected(m_cert, data):
-    _rejects(_mutations(m_cert, data.draw))
+    changed = _mutations(m_cert, data.draw)
+    assert changed is not None
+    _rejects(changed)
 
 
 @settings(max_examples=120, deadline=None)
@@ -165,7 +169,9 @@ def test_random_automata_certificates_are_accepted_and_changes_rejected(tmp_path
     des_auv.save(a, path)
     cert = _check_cert(path)
     _accepts(cert)
-    _rejects(_mutations(cert, data.draw))
+    changed = _mutations(cert, data.draw)
+    if changed is not None:
+        _rejects(changed)
 
 
 FAILING = [("G", None), ("F", None), ("Gc", None)]

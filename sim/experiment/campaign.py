@@ -532,32 +532,60 @@ def run_campaign(campaign: Campaign, runs: int, folder: str | Path, *,
 
 def _drive(client: Any, todo: list[Job], folder: Path, out: io.TextIOBase, bar: Progress,
            have: set[str], on_row: Callable[[dict[str, Any]], None] | None) -> None:
+    import signal
+    import threading
+
     from distributed import as_completed
 
     futures = client.map(run_job, todo, key=[f"run-{_token(j)}" for j in todo], pure=False)
     by_key = {f.key: j for f, j in zip(futures, todo, strict=True)}
-    for fut in as_completed(futures):  # type: ignore[no-untyped-call]
-        job = by_key[fut.key]
-        try:
-            row = fut.result()
-        except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker: the run's worker died
-            row = {"key": job.key, "family": job.entry.name, "seed": job.seed,
-                   "index": job.index, "mode": job.mode, "order": job.order,
-                   "outcome": "error", "failure": "error",
-                   "error": f"{type(exc).__name__}: {exc}"[:500]}
-        fut.release()
-        if row["key"] in have:
-            continue
-        trace = row.pop("_trace", None)
-        if trace is not None:
-            _write_trace(folder, row, trace)
-        out.write(json.dumps(row) + "\n")
-        out.flush()
-        os.fsync(out.fileno())
-        have.add(row["key"])
-        bar.update(row)
-        if on_row is not None:
-            on_row(row)
+    # Ctrl-C sets a flag the loop looks at between rows: a KeyboardInterrupt raised
+    # inside Dask's own waiting can be swallowed there
+    stop = threading.Event()
+    old = None
+    if threading.current_thread() is threading.main_thread():
+        old = signal.signal(signal.SIGINT, lambda *_: stop.set())
+    try:
+        done = as_completed(futures)  # type: ignore[no-untyped-call]
+        while not done.is_empty():  # type: ignore[no-untyped-call]
+            if stop.is_set():
+                raise KeyboardInterrupt
+            batch = done.next_batch(block=False)  # type: ignore[no-untyped-call]
+            if not batch:
+                time.sleep(0.05)
+                continue
+            for fut in batch:
+                _take(fut, by_key[fut.key], folder, out, bar, have, on_row)
+                if stop.is_set():
+                    raise KeyboardInterrupt
+    finally:
+        if old is not None:
+            signal.signal(signal.SIGINT, old)
+
+
+def _take(fut: Any, job: Job, folder: Path, out: io.TextIOBase, bar: Progress,
+          have: set[str], on_row: Callable[[dict[str, Any]], None] | None) -> None:
+    """One finished run: its row appended and flushed to disk, its trace written."""
+    try:
+        row = fut.result()
+    except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker: the run's worker died
+        row = {"key": job.key, "family": job.entry.name, "seed": job.seed,
+               "index": job.index, "mode": job.mode, "order": job.order,
+               "outcome": "error", "failure": "error",
+               "error": f"{type(exc).__name__}: {exc}"[:500]}
+    fut.release()
+    if row["key"] in have:
+        return
+    trace = row.pop("_trace", None)
+    if trace is not None:
+        _write_trace(folder, row, trace)
+    out.write(json.dumps(row) + "\n")
+    out.flush()
+    os.fsync(out.fileno())
+    have.add(row["key"])
+    bar.update(row)
+    if on_row is not None:
+        on_row(row)
 
 
 def _token(job: Job) -> str:

@@ -234,7 +234,7 @@ def test_ctrl_c_then_resume(local_run, tmp_path):
     out = tmp_path / "c"
     proc = _start(out)
     _wait_rows(out, 3, proc)
-    proc.send_signal(signal.SIGINT)
+    os.killpg(proc.pid, signal.SIGINT)  # as a terminal's Ctrl-C: the whole group
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, err
     assert f"--resume {out}" in err
