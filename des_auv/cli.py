@@ -125,6 +125,11 @@ def _register_verify(sub: Any) -> None:
     v.add_argument("--certificate", metavar="FILE",
                    help="also write the evidence of every verdict (JSON) for "
                         "proofs/checker.py")
+    v.add_argument("--maximal", metavar="SPEC",
+                   help="also compare with supcon(plant, SPEC): does the loop allow "
+                        "everything it allows?  SPEC is an automaton file, or 'livelock' "
+                        "for the supervisor's livelock declaration (the pattern at most k "
+                        "times in a row)")
     v.set_defaults(handler=_cmd_verify)
 
 
@@ -144,7 +149,18 @@ def _cmd_verify(args: argparse.Namespace) -> int:
         raise UsageError("verify without --supervisor needs --pattern and --bound")
     if args.bound is not None and args.bound < 1:
         raise UsageError("--bound must be at least 1")
-    rep = verify(plant, sup, pattern=_names(args.pattern), bound=args.bound)
+    spec = None
+    if args.maximal:
+        if sup is None:
+            raise UsageError("--maximal compares a supervisor with supcon: give --supervisor")
+        if args.maximal == "livelock":
+            from .algorithms.patterns import pattern_spec
+
+            spec = pattern_spec(plant.event_objects, list(sup.livelock_pattern),
+                                sup.livelock_bound)
+        else:
+            spec = load(args.maximal)
+    rep = verify(plant, sup, pattern=_names(args.pattern), bound=args.bound, maximal=spec)
     if args.loop:
         save(rep.subject, args.loop)
     if args.certificate and sup is not None:

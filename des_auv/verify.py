@@ -31,6 +31,11 @@ On the closed loop M/Gc (:func:`des_auv.supervisor.closed_loop`):
    bookkeeping) move the loop alone.  Witness: a shortest string of the reference that
    the loop refuses, and the event refused.
 
+8. **maximal** (with a specification only) — the loop, projected on the plant's events,
+   allows every string that supcon(plant, spec) allows: nothing a supervisor for the
+   same specification could allow is withheld.  Witness: a shortest string of supcon the
+   loop refuses.  (Said beside it: whether the loop allows more than supcon.)
+
 Without a supervisor the plant itself is checked, with the pattern and bound given;
 admissible and reset then hold trivially.
 """
@@ -328,12 +333,36 @@ def _transparent(plant: Automaton, loop: Automaton, sup: SupervisorSpec,
                                               for r, q in parent]})
 
 
+def _maximal(plant: Automaton, loop: Automaton, spec: Automaton) -> PropertyResult:
+    """L(supcon(plant, spec)) ⊆ P(L(loop)): the supervisor allows everything the supremal
+    controllable nonblocking supervisor for ``spec`` allows (Wonham & Ramadge 1987)."""
+    from .algorithms.control import supcon
+    from .algorithms.language import language_included, project
+
+    sup = supcon(plant, spec)
+    seen = project(loop, plant.events, name=f"P({loop.name})")
+    more = language_included(sup, seen, marked=False)
+    within = language_included(seen, sup, marked=False)
+    side = ("nothing beyond it" if within.holds else "more than it too, e.g. " + " ".join(
+        plant.event(e).label or e for e in within.counterexample or ()))
+    if more.holds:
+        return PropertyResult(True, (), f"the loop allows every string supcon({plant.name}, "
+                                        f"{spec.name}) allows ({sup.n_states} states), and "
+                                        f"{side}")
+    w = tuple(more.counterexample or ())
+    return PropertyResult(False, w, f"supcon({plant.name}, {spec.name}) allows "
+                                    f"{plant.event(w[-1]).label or w[-1]} there and the "
+                                    f"supervisor does not; the loop allows {side}", None)
+
+
 def verify(plant: Automaton, supervisor: SupervisorSpec | None = None, *,
-           pattern: Sequence[str] | None = None, bound: int | None = None) -> VerifyReport:
+           pattern: Sequence[str] | None = None, bound: int | None = None,
+           maximal: Automaton | None = None) -> VerifyReport:
     """Verify ``supervisor`` on ``plant`` (or the plant alone), property by property.
 
     ``pattern`` and ``bound`` override the supervisor's livelock declaration; without a
-    supervisor they are required.
+    supervisor they are required.  ``maximal`` (a specification) adds the property
+    *maximal*: the loop allows everything supcon(plant, spec) allows.
 
     >>> from des_auv import load, load_supervisor
     >>> rep = verify(load("Gc"), load_supervisor("M"))
@@ -389,4 +418,6 @@ def verify(plant: Automaton, supervisor: SupervisorSpec | None = None, *,
                            f"{ref_path} is not a file")
         ref = load(ref_path) if ref_path is not None else plant
         rep.properties["transparent"] = _transparent(plant, subject, supervisor, ref)
+    if maximal is not None:
+        rep.properties["maximal"] = _maximal(plant, subject, maximal)
     return rep

@@ -50,7 +50,8 @@ SECTIONS: list[tuple[str, str, list[str]]] = [
       "des-auv verify specs/Gc.yaml --supervisor specs/M.yaml --json",
       "des-auv verify tests/data/m_paper/Gc.yaml --supervisor tests/data/m_paper/M.yaml",
       "des-auv verify specs/G.yaml --pattern s12,s24,s41 --bound 2",
-      "des-auv verify specs/Gc.yaml --supervisor specs/M.yaml --certificate /tmp/m.cert.json"]),
+      "des-auv verify specs/Gc.yaml --supervisor specs/M.yaml --certificate /tmp/m.cert.json",
+      "des-auv verify specs/Gc.yaml --supervisor specs/M.yaml --maximal livelock"]),
     ("des-auv prove", "The paper's theorems as data (`proofs/theorems.yaml`): each decided, "
      "certified into `proofs/certs/` (or `-o`) and accepted or rejected by the independent "
      "checker.",

@@ -581,6 +581,11 @@ def check_verify_cert(cert: dict[str, Any], root: Path) -> list[str]:
     out.append("interventions_bounded: " + _bounded(v["interventions_bounded"], L, order))
     if "transparent" in v:
         out.append("transparent: " + _transparent(v["transparent"], L))
+    known = {"admissible", "nonblocking", "deadlock_free", "livelock_bounded", "reset",
+             "interventions_bounded", "transparent"}
+    for name in v:
+        if name not in known:  # e.g. maximal: a comparison with synthesis, not certified
+            out.append(f"{name}: not checked here (no certificate for it: des-auv's word)")
     return out
 
 

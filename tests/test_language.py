@@ -36,7 +36,12 @@ def test_inclusion_and_its_counterexample(a, b):
             assert la <= lb
         else:
             cex = inc.counterexample
-            assert cex is not None and cex in la and cex not in lb
+            assert cex is not None
+            # in a's language and not in b's — decided by running them (a shortest
+            # counterexample may be longer than the strings enumerated here)
+            qa, qb = a.run(list(cex)), b.run(list(cex))
+            assert qa is not None and (not marked or bool(a.marked_mask[qa]))
+            assert qb is None or (marked and not bool(b.marked_mask[qb]))
             # shortest: no shorter string of la is missing from lb
             assert all(len(s) >= len(cex) for s in la - lb)
 

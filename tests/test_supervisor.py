@@ -301,3 +301,23 @@ def test_transparent_reference_must_exist(tmp_path, Gc):
     path = _variant(tmp_path, "  reference: G.yaml\n", "  reference: nowhere.yaml\n")
     with pytest.raises(DesError, match=r"M\.yaml:\d+: transparent: reference .* is not a"):
         verify(Gc, load_supervisor(path))
+
+
+def test_maximal_compares_with_supcon(M, Gc):
+    from des_auv.algorithms.patterns import pattern_spec
+
+    spec = pattern_spec(Gc.event_objects, list(M.livelock_pattern), M.livelock_bound)
+    rep = verify(Gc, M, maximal=spec)
+    p = rep.properties["maximal"]
+    # supcon lets the vehicle leave for planning at once and surface from there; M does not
+    assert not p.holds and p.witness == ("s10", "s0r")
+    assert "allows nothing beyond it" in p.detail  # … and M stays within supcon
+    assert "maximal" not in verify(Gc, M).properties  # asked for only
+
+
+def test_maximal_needs_a_supervisor(capsys):
+    from des_auv.cli import main
+
+    assert main(["verify", str(SPECS / "G.yaml"), "--pattern", "s12,s24,s41", "--bound", "2",
+                 "--maximal", "livelock"]) == 2
+    assert "--maximal compares a supervisor" in capsys.readouterr().err
