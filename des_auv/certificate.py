@@ -48,6 +48,7 @@ __all__ = ["FORMAT", "sha256", "file_entry", "verify_certificate", "check_certif
            "write_certificate", "distance_to_marked", "acyclic_rank", "dag_rank"]
 
 FORMAT = "des-auv-certificate/1"
+npt_int = Any  # an int64 array (kept loose: numpy's typing of dijkstra is loose too)
 
 
 def sha256(path: str | Path) -> str:
@@ -68,9 +69,6 @@ def distance_to_marked(aut: Automaton) -> npt_int:
     d = csgraph.dijkstra(rev, indices=marked, min_only=True, unweighted=True)
     out = np.where(np.isfinite(d), d, -1).astype(np.int64)
     return out
-
-
-npt_int = Any  # an int64 array (kept loose: numpy's typing of dijkstra is loose too)
 
 
 def _kahn(n: int, src: npt_int, dst: npt_int) -> npt_int | None:
@@ -135,11 +133,16 @@ def _first_enabled(aut: Automaton) -> list[str | None]:
     """Per state, the least enabled event by name (None: none) — canonical, so that a
     changed entry is a wrong entry."""
     out: list[str | None] = [None] * aut.n_states
+    if not aut.n_transitions:
+        return out
     names = aut.events
-    for q, e in zip(aut.src.tolist(), aut.ev.tolist(), strict=True):
-        cur = out[q]
-        if cur is None or names[e] < cur:
-            out[q] = names[e]
+    by_name = np.empty(aut.n_events, dtype=np.int64)
+    by_name[sorted(range(aut.n_events), key=names.__getitem__)] = np.arange(aut.n_events)
+    best = np.full(aut.n_states, aut.n_events, dtype=np.int64)
+    np.minimum.at(best, aut.src, by_name[aut.ev])
+    order = sorted(names)
+    for q in np.flatnonzero(best < aut.n_events).tolist():
+        out[q] = order[int(best[q])]
     return out
 
 
@@ -159,8 +162,7 @@ def verify_certificate(rep: Any, plant_path: str | Path, supervisor_path: str | 
     """The certificate of a ``verify`` report of ``supervisor`` on the plant file."""
     loop: Automaton = rep.subject
     inputs = {"plant": file_entry(plant_path), "supervisor": file_entry(supervisor_path),
-              "automaton": file_entry(supervisor.path.parent / _spec_key(supervisor.path,
-                                                                         "automaton"))}
+              "automaton": file_entry(supervisor.automaton_path)}
     if supervisor.transparent_reference is not None:
         inputs["reference"] = file_entry(supervisor.transparent_reference)
     verdicts: dict[str, Any] = {}
@@ -180,7 +182,7 @@ def verify_certificate(rep: Any, plant_path: str | Path, supervisor_path: str | 
                               "invariant": [[q, int(m[1:]) if m != "matched" else -1]
                                             for q, m in ev.get("invariant", [])]}
         elif name == "interventions_bounded":
-            verdicts[name] = {"holds": True, **_bounded_evidence(loop, supervisor, rep)}
+            verdicts[name] = {"holds": True, **_bounded_evidence(loop, p)}
         elif name == "transparent":
             verdicts[name] = {"holds": True,
                               "pairs": (p.evidence or {}).get("pairs", [])}
@@ -192,28 +194,11 @@ def verify_certificate(rep: Any, plant_path: str | Path, supervisor_path: str | 
             "states": _names(loop), "verdicts": verdicts}
 
 
-def _spec_key(path: str | Path, key: str) -> str:
-    import yaml
-
-    doc = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
-    return str(doc[key])
-
-
-def _bounded_evidence(loop: Automaton, sup: Any, rep: Any) -> dict[str, Any]:
-    from .supervisor import loop_event
-
-    # the same reading as verify: what counts, and what is progress (less the
-    # supervisor's own moves)
-    counted = [e for e in dict.fromkeys(loop_event(sup, e) for e in sup.bounded_count)
-               if e in loop.events]
-    F = sup.automaton
-    plant = rep.plant
-    declared = sup.bounded_progress if sup.bounded_progress is not None else (
-        sorted(plant.progress.events) if plant.progress is not None else [])
-    progress = [e for e in declared if e in loop.events and e not in F.events
-                and not loop.event(e).controllable]
-    keep = ~np.isin(loop.ev, [loop.event_index(e) for e in progress])
-    return {"counted": counted, "progress": progress, "rank": dag_rank(loop, keep).tolist()}
+def _bounded_evidence(loop: Automaton, p: Any) -> dict[str, Any]:
+    """The ranking of verify's own reading (what counts, what is progress)."""
+    ev = p.evidence
+    return {"counted": ev["counted"], "progress": ev["progress"],
+            "rank": dag_rank(loop, ev["keep"]).tolist()}
 
 
 def check_certificate(rep: Any, path: str | Path) -> dict[str, Any]:

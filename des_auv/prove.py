@@ -12,6 +12,7 @@ lasso instead of the first one found, so the checker confirms the theorem's own 
 from __future__ import annotations
 
 import contextlib
+import os
 import subprocess
 import sys
 from dataclasses import dataclass, field
@@ -166,13 +167,7 @@ def _relative(cert: dict[str, Any], root: Path) -> None:
             with contextlib.suppress(ValueError):
                 entry["path"] = str(p.resolve().relative_to(base))
         else:
-            entry["path"] = str(Path(_norm(p)))
-
-
-def _norm(p: Path) -> str:
-    import os
-
-    return os.path.normpath(str(p))
+            entry["path"] = os.path.normpath(p)
 
 
 def format_results(results: list[ProofResult]) -> str:

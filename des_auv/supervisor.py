@@ -84,6 +84,7 @@ class SupervisorSpec:
     bounded_count: tuple[str, ...] = ()  # interventions_bounded: what counts, …
     bounded_progress: tuple[str, ...] | None = None  # … and what is progress (None: the plant's)
     transparent_reference: Path | None = None  # what Gc may do while M is idle (None: Gc)
+    automaton_path: Path | None = None  # F's file
     plant_path: Path | None = None
     path: Path | None = None
     reasons: dict[str, str] = field(default_factory=dict)
@@ -203,7 +204,8 @@ def load_supervisor(path: str | Path) -> SupervisorSpec:
     doc = load_located(text, str(p), "the supervisor spec", _TOP,
                        ("automaton", "control", "feedback", "livelock"))
     ck = Checker(str(p))
-    F = load(p.parent / ck.string(doc, "automaton", "automaton"))
+    f_path = p.parent / ck.string(doc, "automaton", "automaton")
+    F = load(f_path)
     lines: dict[str, int] = {k: doc.lines[k] for k in doc}
     reasons: dict[str, str] = {}
     control = _control(ck, doc, F, lines, reasons)
@@ -254,7 +256,7 @@ def load_supervisor(path: str | Path) -> SupervisorSpec:
         livelock_bound=bound, interventions=interventions, reset_event=reset,
         wake_event=wake, bounded_count=b_count, bounded_progress=b_progress,
         plant_path=plant_path, path=p, reasons=reasons, lines=lines,
-        transparent_reference=reference,
+        transparent_reference=reference, automaton_path=f_path,
     )
 
 

@@ -245,7 +245,9 @@ def _interventions_bounded(plant: Automaton, loop: Automaton, sup: SupervisorSpe
     if not inside.any():
         shown = " ".join(loop.event(e).label or e for e in progress) or "nothing"
         return PropertyResult(True, (), f"no cycle takes {labels or 'an intervention'} "
-                                        f"without progress ({shown}){note}")
+                                        f"without progress ({shown}){note}",
+                              evidence={"counted": counted, "progress": progress,
+                                        "keep": keep})
     cand = np.flatnonzero(inside)
     t = int(cand[np.argmin(paths.rank[loop.src[cand]])])
     prefix = paths.names(int(loop.src[t]))

@@ -345,7 +345,7 @@ def _modes_arg(text: str) -> dict[str, float]:
 def campaign_command(args: argparse.Namespace) -> int:
     from des_auv.errors import UsageError
 
-    from .experiment.campaign import load_campaign, load_resume, run_campaign
+    from .experiment.campaign import load_campaign, load_resume, run_campaign, summary_counts
     from .experiment.report import build_report
 
     if args.inputs[:1] == ["report"]:
@@ -387,11 +387,7 @@ def campaign_command(args: argparse.Namespace) -> int:
         return 130
     wall = time.perf_counter() - t0
     errors = [r for r in rows if r["outcome"] == "error"]
-    by: dict[str, dict[str, int]] = {}
-    for r in rows:
-        d = by.setdefault(r["mode"], {})
-        d[r["outcome"]] = d.get(r["outcome"], 0) + 1
-    for mode, counts in by.items():
+    for mode, counts in summary_counts(rows).items():
         sys.stdout.write(f"{'Gc+M' if mode == 'supervised' else 'G alone'}: "
                          + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())) + "\n")
     sys.stdout.write(f"{len(rows)} runs in {folder}/ ({wall:.0f} s this session)\n")

@@ -174,9 +174,6 @@ def test_random_automata_certificates_are_accepted_and_changes_rejected(tmp_path
         _rejects(changed)
 
 
-FAILING = [("G", None), ("F", None), ("Gc", None)]
-
-
 @pytest.mark.parametrize("name", ["G", "F", "Gc"])
 def test_every_changed_event_of_a_lasso_is_rejected(name):
     cert = _check_cert(SPECS / f"{name}.yaml")
@@ -195,8 +192,7 @@ def test_every_changed_event_of_a_lasso_is_rejected(name):
 def test_every_changed_event_of_the_paper_M_lasso_is_rejected():
     cert = _verify_cert(PAPER_M / "Gc.yaml", PAPER_M / "M.yaml")
     lasso = cert["verdicts"]["interventions_bounded"]["lasso"]
-    events = sorted({e for row in [cert["states"]] for e in []} |
-                    set(des_auv.load(PAPER_M / "Gc.yaml").events) | {"sm12", "sm13", "sm41"})
+    events = sorted(set(des_auv.load(PAPER_M / "Gc.yaml").events) | {"sm12", "sm13", "sm41"})
     for part in ("prefix", "cycle"):
         for i, e in enumerate(lasso[part]):
             for other in events:

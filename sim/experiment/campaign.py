@@ -51,6 +51,7 @@ from des_auv.io.located import Checker, LocatedMap, load_located, read_text
 from des_auv.limits import MAX_YAML_BYTES
 
 from .families import FAMILY_DIR, Family, parse_family
+from .suite import _bar
 
 __all__ = ["Campaign", "Entry", "Job", "load_campaign", "run_job", "run_campaign",
            "read_rows", "OUTCOMES", "MODES", "ROW_FIELDS"]
@@ -440,8 +441,7 @@ class Progress:
         elapsed = time.perf_counter() - self.t0
         rate = (self.done - self.start_done) / elapsed if elapsed > 0 else 0.0
         eta = (self.total - self.done) / rate if rate > 0 else math.inf
-        k = int(30 * self.done / self.total) if self.total else 30
-        line = (f"[{'#' * k}{'.' * (30 - k)}] {self.done}/{self.total} runs, "
+        line = (f"{_bar(self.done, self.total)} runs, "
                 f"{rate:.2f} runs/s, ETA {_clock(eta)} — {row['key']}: {row['outcome']}")
         pct = int(100 * self.done / self.total) if self.total else 100
         if self.tty:
