@@ -20,7 +20,17 @@ with its witness — the *counterexample*:
 * **admissible** and **reset** are local (one look per state or transition): the
   checker decides them itself on the loop it built;
 * a failing verdict → its witness string (or lasso) and the state it reaches, which the
-  checker replays on its own automaton.
+  checker replays on its own automaton;
+* **supcon** (``synth``, and ``verify --maximal``) → every state of plant ‖ spec that
+  supcon kept, with its rank (distance to a marked state among the kept), and every
+  state it removed, with the round and the reason: an uncontrollable event the plant
+  allows that the spec refuses or that leads to a state removed earlier, or *blocking* —
+  no state of the round's blocking set is marked and none leaves it except to states
+  removed earlier.  By induction on the rounds no controllable nonblocking sublanguage
+  reaches a removed state, and the kept part is controllable and nonblocking: it is the
+  supremal one (Wonham & Ramadge 1987), checked in one pass;
+* **maximal** fails → a string supcon allows (its states all kept) that the loop,
+  projected on the plant's events, refuses.
 
 Ranks, events and sets are canonical (exact distances, least events, exactly the
 reachable pairs), so that any single change to a certificate makes the checker reject
@@ -45,7 +55,8 @@ from scipy.sparse import csgraph, csr_matrix
 from .automaton import Automaton
 
 __all__ = ["FORMAT", "sha256", "file_entry", "verify_certificate", "check_certificate",
-           "write_certificate", "distance_to_marked", "acyclic_rank", "dag_rank"]
+           "synth_certificate", "supcon_evidence", "write_certificate", "distance_to_marked",
+           "acyclic_rank", "dag_rank"]
 
 FORMAT = "des-auv-certificate/1"
 npt_int = Any  # an int64 array (kept loose: numpy's typing of dijkstra is loose too)
@@ -158,8 +169,11 @@ def _failure(p: Any) -> dict[str, Any]:
 
 
 def verify_certificate(rep: Any, plant_path: str | Path, supervisor_path: str | Path,
-                       supervisor: Any) -> dict[str, Any]:
-    """The certificate of a ``verify`` report of ``supervisor`` on the plant file."""
+                       supervisor: Any, maximal: dict[str, Any] | None = None
+                       ) -> dict[str, Any]:
+    """The certificate of a ``verify`` report of ``supervisor`` on the plant file;
+    ``maximal`` describes the spec of ``--maximal`` (``{"file": PATH}`` or
+    ``{"pattern": [...], "bound": K}``) when the report has that property."""
     loop: Automaton = rep.subject
     inputs = {"plant": file_entry(plant_path), "supervisor": file_entry(supervisor_path),
               "automaton": file_entry(supervisor.automaton_path)}
@@ -168,6 +182,18 @@ def verify_certificate(rep: Any, plant_path: str | Path, supervisor_path: str | 
     verdicts: dict[str, Any] = {}
     props = rep.properties
     for name, p in props.items():
+        if name == "maximal":
+            if maximal is None:
+                raise ValueError("a maximal verdict needs the description of its spec")
+            if "file" in maximal:
+                inputs["maximal"] = file_entry(maximal["file"])
+            syn = p.evidence["synthesis"]
+            verdicts[name] = {"holds": p.holds, "witness": list(p.witness),
+                              "detail": p.detail,
+                              "spec": {k: v for k, v in maximal.items() if k != "file"},
+                              "supcon": {"holds": not syn.empty,
+                                         **supcon_evidence(rep.plant, syn)}}
+            continue
         if not p.holds:
             verdicts[name] = _failure(p)
             continue
@@ -192,6 +218,43 @@ def verify_certificate(rep: Any, plant_path: str | Path, supervisor_path: str | 
             "subject": {"name": loop.name, "states": loop.n_states,
                         "transitions": loop.n_transitions},
             "states": _names(loop), "verdicts": verdicts}
+
+
+def supcon_evidence(plant: Automaton, syn: Any) -> dict[str, Any]:
+    """The kept and removed states of a :class:`~des_auv.algorithms.control.Synthesis`
+    as (plant state, spec state) names, with ranks and (round, reason)."""
+    tr = syn.trace
+    if tr is None:
+        raise ValueError("the synthesis carries no trace")
+    p_names, s_names = plant.states, tr.spec.states
+    pairs = tr.digits.tolist()
+    rank = distance_to_marked(syn.supervisor).tolist()
+    kept = [[p_names[pairs[i][0]], s_names[pairs[i][1]], r]
+            for i, r in zip(tr.kept.tolist(), rank, strict=True)]
+    E = plant.n_events
+    removed = []
+    cause, stage = tr.cause.tolist(), tr.stage.tolist()
+    for i in np.flatnonzero(tr.cause >= 0).tolist():
+        reason = "blocking" if cause[i] == E else plant.events[cause[i]]
+        removed.append([p_names[pairs[i][0]], s_names[pairs[i][1]], stage[i], reason])
+    return {"kept": kept, "removed": removed}
+
+
+def synth_certificate(plant: Automaton, syn: Any, plant_path: str | Path,
+                      spec: dict[str, Any], uncontrollable: list[str]) -> dict[str, Any]:
+    """The certificate of ``synth``: the supervisor exists (or not) and is supcon.
+    ``spec`` is ``{"file": PATH}`` or ``{"pattern": [...], "bound": K}``;
+    ``uncontrollable`` the plant events made uncontrollable for this synthesis."""
+    inputs = {"plant": file_entry(plant_path)}
+    if "file" in spec:
+        inputs["spec"] = file_entry(spec["file"])
+    desc = {k: v for k, v in spec.items() if k != "file"}
+    v = {"holds": not syn.empty, **supcon_evidence(plant, syn)}
+    return {"format": FORMAT, "command": "synth", "inputs": inputs, "spec": desc,
+            "uncontrollable": sorted(uncontrollable),
+            "subject": {"name": syn.supervisor.name, "states": syn.supervisor.n_states,
+                        "transitions": syn.supervisor.n_transitions},
+            "verdicts": {"supervisor_exists": v}}
 
 
 def _bounded_evidence(loop: Automaton, p: Any) -> dict[str, Any]:

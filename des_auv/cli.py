@@ -150,6 +150,7 @@ def _cmd_verify(args: argparse.Namespace) -> int:
     if args.bound is not None and args.bound < 1:
         raise UsageError("--bound must be at least 1")
     spec = None
+    spec_desc: dict[str, Any] | None = None
     if args.maximal:
         if sup is None:
             raise UsageError("--maximal compares a supervisor with supcon: give --supervisor")
@@ -158,16 +159,18 @@ def _cmd_verify(args: argparse.Namespace) -> int:
 
             spec = pattern_spec(plant.event_objects, list(sup.livelock_pattern),
                                 sup.livelock_bound)
+            spec_desc = {"pattern": list(sup.livelock_pattern), "bound": sup.livelock_bound}
         else:
             spec = load(args.maximal)
+            spec_desc = {"file": args.maximal}
     rep = verify(plant, sup, pattern=_names(args.pattern), bound=args.bound, maximal=spec)
     if args.loop:
         save(rep.subject, args.loop)
     if args.certificate and sup is not None:
         from .certificate import verify_certificate, write_certificate
 
-        write_certificate(verify_certificate(rep, args.plant, args.supervisor, sup),
-                          args.certificate)
+        write_certificate(verify_certificate(rep, args.plant, args.supervisor, sup,
+                                             spec_desc), args.certificate)
     if args.json:
         _json(rep.to_json())
     else:
@@ -193,25 +196,48 @@ def _register_synth(sub: Any) -> None:
     y.add_argument("--bound", type=int, metavar="K", help="the pattern may repeat K times")
     y.add_argument("-o", "--output", metavar="OUT", help="write the supervisor here (any "
                    "format by extension; '-' for YAML on stdout)")
+    y.add_argument("--uncontrollable", metavar="EVENTS",
+                   help="make these plant events uncontrollable first (comma-separated, or "
+                        "'all'): supcon under another partition")
+    y.add_argument("--certificate", metavar="FILE",
+                   help="also write the evidence that the result is supcon (JSON) for "
+                        "proofs/checker.py")
     y.add_argument("--json", action="store_true", help="print the outcome as JSON")
     y.set_defaults(handler=_cmd_synth)
 
 
 def _cmd_synth(args: argparse.Namespace) -> int:
-    from .algorithms.control import synthesize
+    from .algorithms.control import make_uncontrollable, synthesize
     from .algorithms.patterns import pattern_spec
     from .io.spec import generate_spec
     from .report import format_synth
 
     _output(args.output)
+    _output(args.certificate)
     plant = load(args.plant)
+    made: list[str] = []
+    if args.uncontrollable:
+        made = (list(plant.events) if args.uncontrollable.strip() == "all"
+                else _names(args.uncontrollable) or [])
+        plant = make_uncontrollable(plant, made)
+    desc: dict[str, Any]
     if args.spec is not None:
         spec = load(args.spec)
+        desc = {"file": args.spec}
     elif args.pattern is not None and args.bound is not None:
-        spec = pattern_spec(plant.event_objects, _names(args.pattern) or [], args.bound)
+        if args.bound < 1:
+            raise UsageError("--bound must be at least 1")
+        pattern = _names(args.pattern) or []
+        spec = pattern_spec(plant.event_objects, pattern, args.bound)
+        desc = {"pattern": pattern, "bound": args.bound}
     else:
         raise UsageError("synth needs a SPEC file, or --pattern and --bound")
     syn = synthesize(plant, spec)
+    if args.certificate:
+        from .certificate import synth_certificate, write_certificate
+
+        write_certificate(synth_certificate(plant, syn, args.plant, desc, made),
+                          args.certificate)
     if args.output == "-":
         sys.stdout.write(generate_spec(syn.supervisor))
     elif args.output:

@@ -2,8 +2,11 @@
 the independent checker (``proofs/checker.py``, beside the theorems file unless
 ``--checker`` says) accept or reject it.
 
-A theorem (``proofs/theorems.yaml``) names its subject — ``{check: AUTOMATON}`` or
-``{verify: PLANT, supervisor: SUP}`` — and the expected verdict of each property.  A
+A theorem (``proofs/theorems.yaml``) names its subject — ``{check: AUTOMATON}``,
+``{verify: PLANT, supervisor: SUP}`` (with ``maximal: livelock`` or ``maximal: SPEC`` for
+the comparison with supcon) or ``{synth: PLANT, pattern: [...], bound: K}`` /
+``{synth: PLANT, spec: SPEC}`` (with ``uncontrollable: [...]`` or ``all`` for another
+partition; verdict ``supervisor_exists``) — and the expected verdict of each property.  A
 ``check`` theorem may name the lasso it is about (``lasso: {prefix, cycle}``): des-auv
 confirms that it is a run whose cycle makes no progress, and the certificate carries that
 lasso instead of the first one found, so the checker confirms the theorem's own witness.
@@ -32,7 +35,7 @@ VERDICTS = ("holds", "fails")
 class Theorem:
     id: str
     statement: str
-    subject: dict[str, str]
+    subject: dict[str, Any]
     expect: dict[str, str]
     paper: str = ""
     lasso: dict[str, list[str]] | None = None
@@ -72,11 +75,7 @@ def load_theorems(path: str | Path) -> list[Theorem]:
         if tid in seen:
             raise ck.fail(t, f"two theorems are named {tid!r}", "id")
         seen.add(tid)
-        subj = ck.mapping(t, "subject", f"{tid}: subject")
-        keys = set(subj)
-        if keys not in ({"check"}, {"verify", "supervisor"}):
-            raise ck.fail(t, f"{tid}: subject is {{check: FILE}} or {{verify: PLANT, "
-                             f"supervisor: SUP}}", "subject")
+        subject = _subject(ck, t, tid)
         exp = ck.mapping(t, "expect", f"{tid}: expect")
         expect = {str(k): ck.string(exp, k, f"{tid}: expect {k}") for k in exp}
         for k, v in expect.items():
@@ -87,11 +86,62 @@ def load_theorems(path: str | Path) -> list[Theorem]:
             lm = ck.mapping(t, "lasso", f"{tid}: lasso", ("prefix", "cycle"), ("cycle",))
             lasso = {"prefix": ck.names(lm, "prefix", "prefix") if "prefix" in lm else [],
                      "cycle": ck.names(lm, "cycle", "cycle")}
-        out.append(Theorem(tid, ck.string(t, "statement", "statement"),
-                           {str(k): str(plain(v)) for k, v in subj.items()}, expect,
+        out.append(Theorem(tid, ck.string(t, "statement", "statement"), subject, expect,
                            ck.string(t, "paper", "paper") if "paper" in t else "", lasso,
                            t.line if isinstance(t, LocatedMap) else 0))
     return out
+
+
+SUBJECT_FORMS = ("{check: FILE}, {verify: PLANT, supervisor: SUP[, maximal: livelock|SPEC]} "
+                 "or {synth: PLANT, pattern: [EVENTS], bound: K | spec: SPEC"
+                 "[, uncontrollable: [EVENTS]|all]}")
+
+
+def _subject(ck: Checker, t: Any, tid: str) -> dict[str, Any]:
+    subj = ck.mapping(t, "subject", f"{tid}: subject")
+    keys = set(subj)
+    what = f"{tid}: subject"
+    if keys == {"check"}:
+        return {"check": ck.string(subj, "check", what)}
+    if {"verify", "supervisor"} <= keys <= {"verify", "supervisor", "maximal"}:
+        return {k: ck.string(subj, k, f"{what} {k}") for k in keys}
+    if "synth" in keys and keys - {"synth", "uncontrollable"} in ({"pattern", "bound"},
+                                                                   {"spec"}):
+        out: dict[str, Any] = {"synth": ck.string(subj, "synth", what)}
+        if "spec" in keys:
+            out["spec"] = ck.string(subj, "spec", f"{what} spec")
+        else:
+            out["pattern"] = ck.names(subj, "pattern", f"{what} pattern")
+            out["bound"] = ck.integer(subj, "bound", f"{what} bound", lo=1)
+        if "uncontrollable" in keys:
+            u = plain(subj["uncontrollable"])
+            out["uncontrollable"] = (u if u == "all" else
+                                     ck.names(subj, "uncontrollable", f"{what} uncontrollable"))
+        return out
+    raise ck.fail(t, f"{tid}: subject is {SUBJECT_FORMS}", "subject")
+
+
+def _synth_cert(subj: dict[str, Any], root: Path) -> dict[str, Any]:
+    from .algorithms.control import make_uncontrollable, synthesize
+    from .algorithms.patterns import pattern_spec
+    from .certificate import synth_certificate
+    from .io import load
+
+    f = subj["synth"]
+    plant = load(root / f)
+    made = subj.get("uncontrollable") or []
+    if made == "all":
+        made = list(plant.events)
+    plant = make_uncontrollable(plant, made)
+    if "spec" in subj:
+        spec = load(root / subj["spec"])
+        desc: dict[str, Any] = {"file": root / subj["spec"]}
+    else:
+        spec = pattern_spec(plant.event_objects, subj["pattern"], subj["bound"])
+        desc = {"pattern": subj["pattern"], "bound": subj["bound"]}
+    cert = synth_certificate(plant, synthesize(plant, spec), root / f, desc, made)
+    _relative(cert, root)
+    return cert
 
 
 def _with_lasso(cert: dict[str, Any], aut: Any, lasso: dict[str, list[str]],
@@ -137,11 +187,15 @@ def prove(theorems: list[Theorem], out: Path, checker: Path, root: Path = Path("
             cert = check_certificate(rep, f)
             if th.lasso is not None:
                 _with_lasso(cert, aut, th.lasso, rep.progress, f"theorem {th.id}")
+        elif "synth" in th.subject:
+            cert = _synth_cert(th.subject, root)
         else:
             plant_f, sup_f = th.subject["verify"], th.subject["supervisor"]
             sup = load_supervisor(root / sup_f)
-            vrep = verify(load(root / plant_f), sup)
-            cert = verify_certificate(vrep, plant_f, sup_f, sup)
+            plant = load(root / plant_f)
+            spec, desc = _maximal_spec(th.subject.get("maximal"), plant, sup, root)
+            vrep = verify(plant, sup, maximal=spec)
+            cert = verify_certificate(vrep, root / plant_f, root / sup_f, sup, desc)
             _relative(cert, root)
         res.got = {k: "holds" if v["holds"] else "fails" for k, v in cert["verdicts"].items()}
         unknown = [k for k in th.expect if k not in res.got]
@@ -156,6 +210,20 @@ def prove(theorems: list[Theorem], out: Path, checker: Path, root: Path = Path("
         res.checker_says = (proc.stdout if res.checker_ok else proc.stderr).strip()
         results.append(res)
     return results
+
+
+def _maximal_spec(what: str | None, plant: Any, sup: Any, root: Path
+                  ) -> tuple[Any, dict[str, Any] | None]:
+    if what is None:
+        return None, None
+    from .algorithms.patterns import pattern_spec
+    from .io import load
+
+    if what == "livelock":
+        return (pattern_spec(plant.event_objects, list(sup.livelock_pattern),
+                             sup.livelock_bound),
+                {"pattern": list(sup.livelock_pattern), "bound": sup.livelock_bound})
+    return load(root / what), {"file": root / what}
 
 
 def _relative(cert: dict[str, Any], root: Path) -> None:

@@ -338,10 +338,11 @@ def _transparent(plant: Automaton, loop: Automaton, sup: SupervisorSpec,
 def _maximal(plant: Automaton, loop: Automaton, spec: Automaton) -> PropertyResult:
     """L(supcon(plant, spec)) ⊆ P(L(loop)): the supervisor allows everything the supremal
     controllable nonblocking supervisor for ``spec`` allows (Wonham & Ramadge 1987)."""
-    from .algorithms.control import supcon
+    from .algorithms.control import synthesize
     from .algorithms.language import language_included, project
 
-    sup = supcon(plant, spec)
+    syn = synthesize(plant, spec)
+    sup = syn.supervisor
     seen = project(loop, plant.events, name=f"P({loop.name})")
     more = language_included(sup, seen, marked=False)
     within = language_included(seen, sup, marked=False)
@@ -350,11 +351,12 @@ def _maximal(plant: Automaton, loop: Automaton, spec: Automaton) -> PropertyResu
     if more.holds:
         return PropertyResult(True, (), f"the loop allows every string supcon({plant.name}, "
                                         f"{spec.name}) allows ({sup.n_states} states), and "
-                                        f"{side}")
+                                        f"{side}", evidence={"synthesis": syn})
     w = tuple(more.counterexample or ())
     return PropertyResult(False, w, f"supcon({plant.name}, {spec.name}) allows "
                                     f"{plant.event(w[-1]).label or w[-1]} there and the "
-                                    f"supervisor does not; the loop allows {side}", None)
+                                    f"supervisor does not; the loop allows {side}", None,
+                          evidence={"synthesis": syn})
 
 
 def verify(plant: Automaton, supervisor: SupervisorSpec | None = None, *,

@@ -62,7 +62,10 @@ SECTIONS: list[tuple[str, str, list[str]]] = [
      "most K times in a row\".  Exit 1 when it is empty.",
      ["des-auv synth --help",
       "des-auv synth specs/G.yaml --pattern s12,s24,s41 --bound 2 -o /tmp/supG.yaml",
-      "des-auv synth tests/data/all_uncontrollable_G.yaml --pattern s12,s24,s41 --bound 2"]),
+      "des-auv synth tests/data/all_uncontrollable_G.yaml --pattern s12,s24,s41 --bound 2",
+      "des-auv synth specs/Gc.yaml --pattern s12,s24,s41 --bound 2 --uncontrollable "
+      "s12,s24,s41 --certificate /tmp/supGc.json",
+      "python proofs/checker.py /tmp/supGc.json"]),
     ("des-auv render", "Diagrams through Graphviz: marked states double, an entry arrow on the "
      "initial state, controllable events solid with a tick, uncontrollable dashed, a legend; "
      "`--highlight` draws a witness in red; `--supervisor` draws the closed loop with the "
@@ -142,6 +145,10 @@ def stable(text: str) -> str:
 
 def run(cmd: str) -> tuple[int, str]:
     argv = shlex.split(cmd)
+    if argv[:2] == ["python", "proofs/checker.py"]:  # the independent checker, beside
+        proc = subprocess.run([sys.executable, *argv[1:]], cwd=ROOT, capture_output=True,
+                              text=True)
+        return proc.returncode, proc.stdout + proc.stderr
     assert argv[0] == "des-auv"
     if argv[1] == "campaign" and "-o" in argv:  # a fresh campaign folder each time
         shutil.rmtree(argv[argv.index("-o") + 1], ignore_errors=True)

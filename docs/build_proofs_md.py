@@ -45,6 +45,8 @@ $ python proofs/checker.py /tmp/m.json
 | interventions_bounded holds | a rank per loop state | along every transition without progress the rank never rises, and along every counted intervention it falls: no cycle without progress takes an intervention |
 | transparent holds | the reachable pairs (reference state, loop state) while no detector's alarm is pending | every reference event is enabled in the loop at its pair, and the pairs are closed and reachable |
 | no_livelock holds (`check`) | the longest non-progress path from each state | it falls along every non-progress transition: no non-progress cycle |
+| supervisor_exists (`synth`), holds or fails | every pair (plant state, spec state) supcon kept, with its rank, and every pair it removed, with its round and reason | the checker builds plant ‖ spec pair by pair: each pair removed for an uncontrollable event *u* — the plant allows *u*, and the spec refuses it or it leads to a pair removed in an earlier round; each pair removed as *blocking* in round *t* — unmarked, and every move leads to a pair removed earlier or blocking in round *t*; the kept pairs hold the initial pair (or, when empty, the initial pair is removed), are closed under the uncontrollable events, ranked to a marked pair and reachable.  By induction on the rounds no controllable nonblocking sublanguage reaches a removed pair: the kept part is the supremal one |
+| maximal (`verify --maximal`) | supcon's evidence as above, and when it fails a string | fails: the string runs through kept pairs and the loop — its events outside the plant's hidden — refuses its last event, not earlier; holds: decided here, over the reachable (supcon pair, set of loop states) |
 | admissible, reset | none (local) | decided by the checker itself, state by state, transition by transition |
 | any property fails | its witness string or lasso, and the state reached | replayed on the checker's own automaton; the state reached fails the property there |
 
@@ -52,7 +54,17 @@ Ranks, events and pair sets are canonical (exact distances, least events, exactl
 reachable pairs), so any single change to a certificate makes the checker reject it —
 property-tested with Hypothesis on random automata and on M's certificate
 (`tests/test_checker.py`).  The intervention ranking is the exception: the checker
-accepts any ranking with the two rules above, since any such ranking is a proof.
+accepts any ranking with the two rules above, since any such ranking is a proof; so are
+supcon's rounds (any order of removals that justifies each is a proof of supremality) —
+for supcon the tests change a certificate into a false claim (a rank, a removed pair
+claimed kept, a kept pair claimed removed, the verdict) on 300 random plant/spec pairs,
+and every one is rejected.
+
+```console
+$ des-auv synth specs/G.yaml --pattern s12,s24,s41 --bound 2 --uncontrollable all --certificate /tmp/s.json
+$ python proofs/checker.py /tmp/s.json
+{synth}
+```
 
 ## Checking one by hand
 
@@ -126,6 +138,14 @@ def render() -> str:
         acc = subprocess.run([sys.executable, str(checker), str(cert)], cwd=ROOT,
                              capture_output=True, text=True).stdout.replace(str(cert),
                                                                           "/tmp/m.json")
+        scert = Path(tmp) / "s.json"
+        subprocess.run([sys.executable, "-m", "des_auv", "synth", "specs/G.yaml", "--pattern",
+                        "s12,s24,s41", "--bound", "2", "--uncontrollable", "all",
+                        "--certificate", str(scert)], cwd=ROOT, capture_output=True,
+                       check=False)
+        sacc = subprocess.run([sys.executable, str(checker), str(scert)], cwd=ROOT,
+                              capture_output=True, text=True).stdout.replace(str(scert),
+                                                                           "/tmp/s.json")
         proved = subprocess.run([sys.executable, "-m", "des_auv", "prove",
                                  "proofs/theorems.yaml", "-o", tmp], cwd=ROOT,
                                 capture_output=True, text=True).stdout
@@ -133,8 +153,19 @@ def render() -> str:
     rows = ["| theorem | paper | statement | subject | expected |", "|---|---|---|---|---|"]
     for t in doc["theorems"]:
         subj = t["subject"]
-        what = (f"check `{subj['check']}`" if "check" in subj else
-                f"verify `{subj['verify']}` under `{subj['supervisor']}`")
+        if "check" in subj:
+            what = f"check `{subj['check']}`"
+        elif "synth" in subj:
+            spec = (f"`{subj['spec']}`" if "spec" in subj else
+                    f"({' '.join(subj['pattern'])}) at most {subj['bound']}×")
+            made = subj.get("uncontrollable")
+            part = ("" if not made else ", every event uncontrollable" if made == "all"
+                    else f", {len(made)} events made uncontrollable")
+            what = f"supcon of `{subj['synth']}` for {spec}{part}"
+        else:
+            what = f"verify `{subj['verify']}` under `{subj['supervisor']}`"
+            if "maximal" in subj:
+                what += f", against supcon ({subj['maximal']})"
         exp = ", ".join(f"{k} {v}" for k, v in t["expect"].items())
         if t.get("lasso"):
             exp += " (lasso " + " ".join(t["lasso"].get("prefix") or ["ε"]) + " · (" + \
@@ -146,7 +177,7 @@ def render() -> str:
         encoding="utf-8"))
     mrows = ["| mutant | what it changes | breaks |", "|---|---|---|"]
     mrows += [f"| {m['name']} | {m['why']} | {', '.join(m['breaks'])} |" for m in mut]
-    return (HEAD.format(lines=lines, accepted=acc.rstrip()) + "\n".join(rows)
+    return (HEAD.format(lines=lines, accepted=acc.rstrip(), synth=sacc.rstrip()) + "\n".join(rows)
             + "\n\n```console\n$ des-auv prove proofs/theorems.yaml\n" + proved.rstrip()
             + "\n```\n" + TAIL.format(mutants="\n".join(mrows)))
 

@@ -21,7 +21,16 @@ and transitions with the certificate's evidence:
 * transparent: the (reference state, loop state) pairs are closed under the reference's
   events, each enabled in the loop, until a detector's alarm is pending;
 * admissible and reset: decided here, state by state and transition by transition;
-* a failing verdict: its witness replayed here reaches a state that fails.
+* a failing verdict: its witness replayed here reaches a state that fails;
+* supcon (``synth``, ``verify --maximal``): plant ‖ spec is built here pair by pair;
+  every removed pair is justified by its round — an uncontrollable event the plant
+  allows that the spec refuses or that leads to a pair removed in an earlier round, or
+  a blocking set: unmarked, and left only towards pairs removed earlier — and the kept
+  pairs are closed under the uncontrollable events, ranked towards a marked pair, and
+  reachable; so no controllable nonblocking sublanguage reaches a removed pair and the
+  kept part is one: the supremal;
+* maximal: a failing witness is a string of the kept part the loop (its events outside
+  the plant's hidden) refuses; a holding one is decided here, pair set by pair set.
 
 Exit 0: accepted; 1: rejected (the reason on stderr); 2: unreadable input.
 """
@@ -581,11 +590,13 @@ def check_verify_cert(cert: dict[str, Any], root: Path) -> list[str]:
     out.append("interventions_bounded: " + _bounded(v["interventions_bounded"], L, order))
     if "transparent" in v:
         out.append("transparent: " + _transparent(v["transparent"], L))
+    if "maximal" in v:
+        out.append("maximal: " + _maximal(v["maximal"], L, cert, root))
     known = {"admissible", "nonblocking", "deadlock_free", "livelock_bounded", "reset",
-             "interventions_bounded", "transparent"}
-    for name in v:
-        if name not in known:  # e.g. maximal: a comparison with synthesis, not certified
-            out.append(f"{name}: not checked here (no certificate for it: des-auv's word)")
+             "interventions_bounded", "transparent", "maximal"}
+    unknown = sorted(set(v) - known)
+    if unknown:
+        raise Reject(f"no way to check the verdict {unknown[0]!r}")
     return out
 
 
@@ -761,6 +772,236 @@ def _transparent(v: dict[str, Any], L: Loop) -> str:
     return f"fails, confirmed: {L.names[q]} refuses {refused}"
 
 
+# --------------------------------------------------------------------------- supcon
+def pattern_spec(plant: Aut, pattern: list[str], bound: int) -> Aut:
+    """Every string without pattern^(bound+1): states c0 … c(L-1), the length matched."""
+    if not pattern or bound < 1 or any(e not in plant.events for e in pattern):
+        raise Reject(f"the spec's pattern {pattern} or bound {bound} is not one of "
+                     f"{plant.name}'s events / at least 1")
+    word = pattern * (bound + 1)
+    L = len(word)
+    names = list(plant.events)
+    delta = kmp(word, names)
+    st = [f"c{j}" for j in range(L)]
+    trans = [(st[j], a, st[delta[j][a]]) for j in range(L) for a in names
+             if delta[j][a] < L]
+    return Aut("pattern spec", st, dict(plant.events), trans, "c0", set(st))
+
+
+def _spec_of(desc: dict[str, Any], plant: Aut, files: dict[str, Any], root: Path,
+             key: str) -> Aut:
+    if "pattern" in desc:
+        return pattern_spec(plant, [str(e) for e in desc["pattern"]], int(desc["bound"]))
+    if key not in files:
+        raise Reject("the spec is neither a pattern nor a file the certificate names")
+    path = root / files[key]["path"]
+    _hash(path, files[key])
+    spec = read_spec(path)
+    extra = sorted(set(spec.events) - set(plant.events))
+    if extra:
+        raise Reject(f"the spec uses {extra[0]!r}, which the plant does not have")
+    return spec
+
+
+def check_supcon(v: dict[str, Any], P: Aut, S: Aut) -> tuple[str, dict[tuple[int, int], int]]:
+    """Check that ``kept`` is supcon(P, S) and ``removed`` why nothing else is; the kept
+    pairs and their ranks are returned."""
+    def pair(p: str, q: str) -> tuple[int, int]:
+        if p not in P.index or q not in S.index:
+            raise Reject(f"supcon: ({p}, {q}) is not a state of {P.name} ‖ spec")
+        return P.index[p], S.index[q]
+
+    def step(x: tuple[int, int], e: str) -> tuple[int, int] | None:
+        """The product's successor; None where the plant does not move; (p', -1) where
+        the plant moves and the spec refuses."""
+        t = P.succ[x[0]].get(e)
+        if t is None:
+            return None
+        if e not in S.events:
+            return t, x[1]
+        u = S.succ[x[1]].get(e)
+        return (t, -1) if u is None else (t, u)
+
+    def shown(x: tuple[int, int]) -> str:
+        return f"({P.states[x[0]]}, {S.states[x[1]]})"
+
+    kept: dict[tuple[int, int], int] = {}
+    for p, q, r in v["kept"]:
+        x = pair(p, q)
+        if x in kept:
+            raise Reject(f"supcon: {shown(x)} is kept twice")
+        kept[x] = int(r)
+    removed: dict[tuple[int, int], tuple[int, str]] = {}
+    for p, q, stage, why in v["removed"]:
+        x = pair(p, q)
+        if x in kept or x in removed:
+            raise Reject(f"supcon: {shown(x)} is listed twice")
+        removed[x] = (int(stage), str(why))
+    marked = {x: P.marked[x[0]] and S.marked[x[1]] for x in [*kept, *removed]}
+    for x, (stage, why) in removed.items():
+        if why == "blocking":
+            if marked[x]:
+                raise Reject(f"supcon: {shown(x)} is marked, yet removed as blocking")
+            for e in P.succ[x[0]]:
+                y = step(x, e)
+                if y is None or y[1] < 0:
+                    continue
+                r = removed.get(y)
+                if r is None or not (r[0] < stage or (r[0] == stage and r[1] == "blocking")):
+                    raise Reject(f"supcon: {shown(x)}, removed as blocking in round {stage}, "
+                                 f"leads by {e} to {shown(y)}, which is not removed before "
+                                 f"it or with it")
+        else:
+            if P.events.get(why, True):
+                raise Reject(f"supcon: {shown(x)} is removed for {why!r}, which is not an "
+                             f"uncontrollable event of {P.name}")
+            y = step(x, why)
+            if y is None:
+                raise Reject(f"supcon: {shown(x)} is removed for {why}, which {P.name} does "
+                             f"not allow there")
+            if y[1] >= 0 and not (y in removed and removed[y][0] < stage):
+                raise Reject(f"supcon: {shown(x)} is removed for {why}, which leads to "
+                             f"{shown(y)}, not removed in an earlier round")
+    start = (P.initial, S.initial)
+    if v["holds"] != (start in kept):
+        where = "removed" if start in removed else "kept" if start in kept else "unlisted"
+        raise Reject("supcon: the certificate says the supervisor "
+                     f"{'exists' if v['holds'] else 'is empty'}, yet the initial pair is "
+                     f"{where}")
+    if not v["holds"]:
+        if kept:
+            raise Reject("supcon: an empty supervisor keeps no state")
+        if start not in removed:
+            raise Reject("supcon: the initial pair's removal is not justified")
+        return (f"fails, confirmed: the initial pair is removed "
+                f"({removed[start][1]}, round {removed[start][0]}), every removal "
+                f"justified ({len(removed)}): no controllable nonblocking supervisor"), kept
+    seen = {start}
+    todo = deque([start])
+    while todo:
+        x = todo.popleft()
+        r = kept[x]
+        best = None
+        for e, ctrl in P.events.items():
+            y = step(x, e)
+            if y is None:
+                continue
+            if y[1] < 0 or y not in kept:
+                if not ctrl:
+                    raise Reject(f"supcon: kept {shown(x)} lets the plant do the "
+                                 f"uncontrollable {e} to a state that is not kept")
+                if y[1] >= 0 and y not in removed:
+                    raise Reject(f"supcon: {shown(y)}, after kept {shown(x)} by {e}, is "
+                                 f"neither kept nor removed")
+                continue
+            best = kept[y] if best is None else min(best, kept[y])
+            if y not in seen:
+                seen.add(y)
+                todo.append(y)
+        want = 0 if marked[x] else (-1 if best is None or best < 0 else best + 1)
+        if r != want:
+            raise Reject(f"supcon: kept {shown(x)} has rank {r}; its distance to a marked "
+                         f"kept state is {want}")
+    if len(seen) != len(kept):
+        extra = next(x for x in kept if x not in seen)
+        raise Reject(f"supcon: kept {shown(extra)} is not reachable within the kept states")
+    if any(r < 0 for r in kept.values()):
+        raise Reject("supcon: a kept state reaches no marked state")
+    return (f"holds, checked: {len(kept)} states kept (controllable, nonblocking), "
+            f"{len(removed)} removals justified round by round: the supremal"), kept
+
+
+def _partition(cert: dict[str, Any], P: Aut) -> None:
+    for e in cert.get("uncontrollable") or []:
+        if e not in P.events:
+            raise Reject(f"{P.name} has no event {e!r} to make uncontrollable")
+        P.events[e] = False
+
+
+def check_synth_cert(cert: dict[str, Any], root: Path) -> list[str]:
+    ins = cert["inputs"]
+    path = root / ins["plant"]["path"]
+    _hash(path, ins["plant"])
+    P = read_spec(path)
+    _partition(cert, P)
+    S = _spec_of(cert["spec"], P, ins, root, "spec")
+    msg, kept = check_supcon(cert["verdicts"]["supervisor_exists"], P, S)
+    if len(kept) != cert["subject"]["states"]:
+        raise Reject(f"the supervisor has {len(kept)} states here, the certificate says "
+                     f"{cert['subject']['states']}")
+    return ["supervisor_exists: " + msg]
+
+
+def _maximal(v: dict[str, Any], L: Loop, cert: dict[str, Any], root: Path) -> str:
+    """Does the loop, seen on the plant's events, allow all supcon(plant, spec) allows?"""
+    P = L.plant
+    S = _spec_of(v["spec"], P, cert["inputs"], root, "maximal")
+    msg, kept = check_supcon(v["supcon"], P, S)
+    hidden = [e for e in L.events if e not in P.events]
+
+    def closure(qs: set[int]) -> frozenset[int]:
+        out, todo = set(qs), list(qs)
+        while todo:
+            q = todo.pop()
+            for e in hidden:
+                t = L.succ[q].get(e)
+                if t is not None and t not in out:
+                    out.add(t)
+                    todo.append(t)
+        return frozenset(out)
+
+    def after(qs: frozenset[int], e: str) -> frozenset[int]:
+        return closure({L.succ[q][e] for q in qs if e in L.succ[q]})
+
+    def sup_step(x: tuple[int, int], e: str) -> tuple[int, int] | None:
+        t = P.succ[x[0]].get(e)
+        if t is None:
+            return None
+        u = S.succ[x[1]].get(e) if e in S.events else x[1]
+        return None if u is None or (t, u) not in kept else (t, u)
+
+    if not kept:
+        if v["holds"]:
+            return "holds, checked: supcon is empty, so the loop allows all it allows"
+        raise Reject("maximal: supcon is empty, so nothing it allows can be refused")
+    start = (P.initial, S.initial)
+    if not v["holds"]:
+        w = [str(e) for e in v["witness"]]
+        if not w:
+            raise Reject("maximal: a failing verdict needs a witness string")
+        x: tuple[int, int] | None = start
+        qs = closure({L.initial})
+        for i, e in enumerate(w):
+            x = sup_step(x, e) if x is not None else None
+            if x is None:
+                raise Reject(f"maximal: supcon does not allow the witness (event {i + 1}, "
+                             f"{e})")
+            qs = after(qs, e)
+            if not qs and i < len(w) - 1:
+                raise Reject(f"maximal: the loop refuses the witness before its last event "
+                             f"(at event {i + 1}, {e})")
+        if qs:
+            raise Reject(f"maximal: the loop allows the witness {' '.join(w)}")
+        return (f"fails, confirmed: supcon allows {' '.join(w)}, the loop refuses "
+                f"{w[-1]} (supcon {msg.split(': ', 1)[1]})")
+    seen = {(start, closure({L.initial}))}
+    todo = deque(seen)
+    while todo:
+        x, qs = todo.popleft()
+        for e in P.events:
+            y = sup_step(x, e)
+            if y is None:
+                continue
+            nq = after(qs, e)
+            if not nq:
+                raise Reject(f"maximal: the certificate says it holds; here supcon allows "
+                             f"{e} at ({P.states[y[0]]}, …) and the loop refuses it")
+            if (y, nq) not in seen:
+                seen.add((y, nq))
+                todo.append((y, nq))
+    return f"holds, checked: {len(seen)} (supcon state, loop states) pairs ({msg})"
+
+
 # --------------------------------------------------------------------------- main
 def check_certificate(cert: dict[str, Any], root: Path) -> list[str]:
     """The checker's findings, one line per verdict; raises Reject."""
@@ -771,6 +1012,8 @@ def check_certificate(cert: dict[str, Any], root: Path) -> list[str]:
             return check_automaton_cert(cert, root)
         if cert["command"] == "verify":
             return check_verify_cert(cert, root)
+        if cert["command"] == "synth":
+            return check_synth_cert(cert, root)
     except (KeyError, TypeError, ValueError, IndexError) as exc:
         raise Reject(f"malformed certificate or spec ({type(exc).__name__}: {exc})") from None
     raise Reject(f"unknown command {cert['command']!r}")

@@ -15,16 +15,11 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 import des_auv  # noqa: E402
+from des_auv.algorithms.control import make_uncontrollable  # noqa: E402
 from des_auv.algorithms.patterns import pattern_spec  # noqa: E402
 from des_auv.report import format_string  # noqa: E402
 
 PATTERN = ["s12", "s24", "s41"]
-
-
-def all_uncontrollable(a: des_auv.Automaton, names: set[str]) -> des_auv.Automaton:
-    return a.with_changes(events=[des_auv.Event(e.name, e.controllable and e.name not in names,
-                                                e.observable, e.label, e.reason)
-                                  for e in a.event_objects])
 
 
 def withheld(plant: des_auv.Automaton, sup: des_auv.Automaton) -> list[str]:
@@ -47,9 +42,9 @@ def main() -> int:
     k = ap.parse_args().bound
     G = des_auv.load(ROOT / "specs" / "G.yaml")
     Gc = des_auv.load(ROOT / "specs" / "Gc.yaml")
-    cases = [("G", G), ("G, every event uncontrollable", all_uncontrollable(G, set(G.events))),
+    cases = [("G", G), ("G, every event uncontrollable", make_uncontrollable(G, G.events)),
              ("Gc", Gc), ("Gc, every event of G uncontrollable",
-                          all_uncontrollable(Gc, set(G.events)))]
+                          make_uncontrollable(Gc, G.events))]
     print(f"specification: (Σ12 Σ24 Σ41) repeats at most {k} times in a row\n")
     for title, plant in cases:
         spec = pattern_spec(plant.event_objects, PATTERN, k)

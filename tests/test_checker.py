@@ -226,3 +226,111 @@ def test_random_supervisors_certificates_are_accepted(tmp_path_factory, idle, k,
     assert len(lines) == 7
     # transparent exactly when idle enables every controllable event of G
     assert cert["verdicts"]["transparent"]["holds"] == (set(idle) == set(CONTROLLABLE))
+
+
+# ------------------------------------------------------------ supcon certificates
+def _synth_cert(plant_path: Path, spec: dict[str, Any], made: list[str] | None = None
+                ) -> dict[str, Any]:
+    from des_auv.algorithms.control import make_uncontrollable, synthesize
+    from des_auv.algorithms.patterns import pattern_spec
+    from des_auv.certificate import synth_certificate
+
+    plant = make_uncontrollable(des_auv.load(plant_path), made or [])
+    s = (des_auv.load(spec["file"]) if "file" in spec
+         else pattern_spec(plant.event_objects, spec["pattern"], spec["bound"]))
+    cert = synth_certificate(plant, synthesize(plant, s), plant_path, spec, made or [])
+    return json.loads(json.dumps(cert, default=str))
+
+
+def _synth_mutations(cert: dict[str, Any], draw: Any) -> list[dict[str, Any]]:
+    """Changes that each make a false claim: a wrong rank, a removed state claimed kept,
+    a kept state claimed removed, a removal for a controllable event, the verdict
+    flipped."""
+    v = cert["verdicts"]["supervisor_exists"]
+    out = []
+    c = copy.deepcopy(cert)
+    c["verdicts"]["supervisor_exists"]["holds"] = not v["holds"]
+    out.append(c)
+    if v["kept"]:
+        i = draw(st.integers(0, len(v["kept"]) - 1))
+        c = copy.deepcopy(cert)
+        c["verdicts"]["supervisor_exists"]["kept"][i][2] += draw(st.sampled_from([-1, 1]))
+        out.append(c)
+        c = copy.deepcopy(cert)
+        p, q, _ = c["verdicts"]["supervisor_exists"]["kept"].pop(i)
+        c["verdicts"]["supervisor_exists"]["removed"].append([p, q, 1, "blocking"])
+        out.append(c)
+    if v["removed"]:
+        i = draw(st.integers(0, len(v["removed"]) - 1))
+        c = copy.deepcopy(cert)
+        p, q, _, _ = c["verdicts"]["supervisor_exists"]["removed"].pop(i)
+        c["verdicts"]["supervisor_exists"]["kept"].append([p, q, draw(st.integers(0, 3))])
+        c["verdicts"]["supervisor_exists"]["holds"] = True
+        out.append(c)
+    return out
+
+
+def test_supcon_certificates_of_the_paper_partitions(tmp_path):
+    every_g = list(des_auv.load(SPECS / "G.yaml").events)
+    pattern = {"pattern": ["s12", "s24", "s41"], "bound": 2}
+    for name, made, exists, n in [("G", [], True, 16), ("G", every_g, False, 0),
+                                  ("Gc", [], True, 19), ("Gc", every_g, False, 0)]:
+        cert = _synth_cert(SPECS / f"{name}.yaml", pattern, made)
+        assert cert["verdicts"]["supervisor_exists"]["holds"] is exists
+        assert cert["subject"]["states"] == n
+        (line,) = _accepts(cert)
+        assert line.startswith("supervisor_exists: " + ("holds" if exists else "fails"))
+
+
+def test_a_partition_changed_in_the_certificate_is_rejected():
+    cert = _synth_cert(SPECS / "G.yaml", {"pattern": ["s12", "s24", "s41"], "bound": 2})
+    cert["uncontrollable"] = ["s41"]  # then Σ41 cannot be withheld: no supervisor
+    assert "uncontrollable" in _rejects(cert)
+
+
+@settings(max_examples=300, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(automata(max_states=7, max_events=4), automata(max_states=4, max_events=3), st.data())
+def test_random_supcon_certificates_are_accepted_and_false_claims_rejected(
+        tmp_path, plant, spec, data):
+    plant_path, spec_path = tmp_path / "plant.yaml", tmp_path / "spec.yaml"
+    des_auv.save(plant, plant_path)
+    des_auv.save(spec, spec_path)  # spec events e0..e2 are among the plant's or not
+    if not set(spec.events) <= set(plant.events):
+        return
+    cert = _synth_cert(plant_path, {"file": spec_path})
+    assert cert["subject"]["states"] == des_auv.supcon(plant, spec).n_states
+    _accepts(cert)
+    for changed in _synth_mutations(cert, data.draw):
+        _rejects(changed)
+
+
+def test_maximal_certificates(m_cert, tmp_path):
+    from des_auv.algorithms.language import project
+    from des_auv.algorithms.patterns import pattern_spec
+
+    Gc, sup = des_auv.load(SPECS / "Gc.yaml"), load_supervisor(SPECS / "M.yaml")
+    live = {"pattern": ["s12", "s24", "s41"], "bound": 2}
+    rep = verify(Gc, sup, maximal=pattern_spec(Gc.event_objects, live["pattern"], 2))
+    cert = json.loads(json.dumps(verify_certificate(rep, SPECS / "Gc.yaml",
+                                                    SPECS / "M.yaml", sup, live)))
+    assert _accepts(cert)[-1].startswith("maximal: fails, confirmed: supcon allows s10 s0r")
+    for bad in (["s10"], ["s10", "s0r", "s01"], ["s12", "s0r"]):
+        c = copy.deepcopy(cert)
+        c["verdicts"]["maximal"]["witness"] = bad
+        _rejects(c)
+    c = copy.deepcopy(cert)
+    c["verdicts"]["maximal"]["holds"] = True
+    assert "refuses" in _rejects(c)
+    # the loop's own language as the spec: supcon is inside the loop, maximal holds
+    seen = tmp_path / "seen.yaml"
+    des_auv.save(project(rep.subject, Gc.events, name="seen"), seen)
+    rep = verify(Gc, sup, maximal=des_auv.load(seen))
+    assert rep.properties["maximal"].holds
+    cert = json.loads(json.dumps(verify_certificate(rep, SPECS / "Gc.yaml", SPECS / "M.yaml",
+                                                    sup, {"file": seen}), default=str))
+    assert _accepts(cert)[-1].startswith("maximal: holds, checked")
+    c = copy.deepcopy(cert)
+    c["verdicts"]["maximal"]["holds"] = False
+    c["verdicts"]["maximal"]["witness"] = ["s10", "s0r"]
+    _rejects(c)

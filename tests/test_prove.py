@@ -16,10 +16,11 @@ def test_the_paper_theorems_are_proved_and_checked(tmp_path):
     r = subprocess.run([sys.executable, "-m", "des_auv", "prove", "proofs/theorems.yaml",
                         "-o", str(tmp_path)], cwd=ROOT, capture_output=True, text=True)
     assert r.returncode == 0, r.stdout + r.stderr
-    assert "5/5 theorems proved and independently checked" in r.stdout
+    assert "10/10 theorems proved and independently checked" in r.stdout
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
         f"{t}.json" for t in ("G-livelock", "Gc-alone", "F-alone", "M-on-Gc",
-                              "paper-M-loops"))
+                              "paper-M-loops", "supcon-G", "supcon-G-all-uncontrollable",
+                              "supcon-Gc", "supcon-Gc-G-uncontrollable", "M-within-supcon"))
 
 
 def test_a_theorem_stated_wrongly_is_not_proved(tmp_path, capsys, monkeypatch):
@@ -51,3 +52,14 @@ def test_theorem_file_errors_name_the_line(tmp_path, capsys):
     (tmp_path / "checker.py").write_text("")
     assert main(["prove", str(th)]) == 2
     assert f"{th}:5:" in capsys.readouterr().err
+
+
+def test_synth_subject_errors_name_the_line(tmp_path, capsys):
+    th = tmp_path / "theorems.yaml"
+    th.write_text("theorems:\n  - id: s\n    statement: x\n"
+                  "    subject: {synth: specs/G.yaml, pattern: [s12], bound: 0}\n"
+                  "    expect: {supervisor_exists: holds}\n")
+    (tmp_path / "checker.py").write_text("")
+    assert main(["prove", str(th)]) == 2
+    err = capsys.readouterr().err
+    assert f"{th}:4" in err and "bound" in err

@@ -23,13 +23,13 @@ left it is the empty automaton.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
 
-from ..automaton import Automaton, BoolArray
+from ..automaton import Automaton, BoolArray, Event
 from ..errors import DesError
 from ._graph import component_tables, restricted, search_from
 from .compose import build_composition, event_kind, explore, selfloop
@@ -151,6 +151,25 @@ def is_nonblocking(aut: Automaton) -> bool:
 
 
 @dataclass
+class SynthesisTrace:
+    """How supcon decided, state by state of the explored product plant ‖ spec: the
+    evidence of supremality a certificate carries (see des_auv.certificate).
+
+    ``digits[i]`` = (plant state, spec state) of product state i; ``cause[i]`` = -1 kept,
+    an uncontrollable event index (the plant allows it, the spec or an earlier removal
+    refuses it) or E = n_events (blocking: nothing marked reachable among the states left);
+    ``stage[i]`` = when it was removed (0: at exploration; 2t-1: blocking in round t, 2t:
+    uncontrollable in round t); ``kept`` = the supervisor's states (alive and reachable),
+    in the supervisor's order."""
+
+    spec: Automaton  # the spec over the plant's alphabet (aligned)
+    digits: npt.NDArray[np.int32]
+    cause: npt.NDArray[np.int64]
+    stage: npt.NDArray[np.int64]
+    kept: npt.NDArray[np.int64]
+
+
+@dataclass
 class Synthesis:
     """The result of :func:`synthesize`: the supervisor and why states were removed."""
 
@@ -161,6 +180,7 @@ class Synthesis:
     removed_examples: list[tuple[str, str]] = field(default_factory=list)  # (state, cause)
     iterations: int = 0
     notes: list[str] = field(default_factory=list)  # what was taken from the plant
+    trace: SynthesisTrace | None = None  # the removals, for a certificate
 
     @property
     def reason(self) -> str:
@@ -180,6 +200,18 @@ def _coreachable_within(h: Automaton, alive: BoolArray) -> BoolArray:
     back = restricted(h.src, h.dst, h.n_states, keep, reverse=True)
     return search_from(back, np.flatnonzero(h.marked_mask & alive).astype(np.int32),
                        h.n_states)
+
+
+def make_uncontrollable(plant: Automaton, names: Sequence[str]) -> Automaton:
+    """The plant with the events ``names`` uncontrollable (another partition of the same
+    model: what supcon gives when the controller may refuse less)."""
+    unknown = sorted(set(names) - set(plant.events))
+    if unknown:
+        raise DesError(f"{plant.name} has no event {unknown[0]!r}")
+    chosen = set(names)
+    return plant.with_changes(events=[
+        Event(e.name, e.controllable and e.name not in chosen, e.observable, e.label,
+              e.reason) for e in plant.event_objects])
 
 
 def synthesize(plant: Automaton, spec: Automaton, *, examples: int = 20) -> Synthesis:
@@ -205,6 +237,8 @@ def synthesize(plant: Automaton, spec: Automaton, *, examples: int = 20) -> Synt
     E = plant.n_events
     bad = np.flatnonzero(ex.stopped)
     cause[bad] = first(ex.digits[bad])
+    stage = np.full(n, -1, dtype=np.int64)
+    stage[bad] = 0
     alive = ~ex.stopped
     unc_edge = ~plant.controllable_mask[h.ev]
     iterations = 0
@@ -213,6 +247,7 @@ def synthesize(plant: Automaton, spec: Automaton, *, examples: int = 20) -> Synt
         co = _coreachable_within(h, alive)
         blocked = alive & ~co
         cause[blocked] = E
+        stage[blocked] = 2 * iterations - 1
         alive &= co
         leak = unc_edge & alive[h.src] & ~alive[h.dst]
         if not leak.any():
@@ -221,6 +256,7 @@ def synthesize(plant: Automaton, spec: Automaton, *, examples: int = 20) -> Synt
         # The first leaking uncontrollable event of each state names the cause.
         uniq, first_at = np.unique(idx, return_index=True)
         cause[uniq] = h.ev[leak][first_at]
+        stage[uniq] = 2 * iterations
         alive[uniq] = False
     removed: dict[str, int] = {}
     kinds, counts = np.unique(cause[cause >= 0], return_counts=True)
@@ -231,12 +267,14 @@ def synthesize(plant: Automaton, spec: Automaton, *, examples: int = 20) -> Synt
     ex_list = [(h.states[int(q)], "blocking" if cause[q] == E
                 else f"uncontrollable {plant.events[int(cause[q])]}") for q in gone]
     if n == 0 or not alive[0]:
+        trace = SynthesisTrace(sp, ex.digits, cause, stage, np.zeros(0, dtype=np.int64))
         return Synthesis(Automaton.empty(plant.event_objects, h.name), True, n, removed,
-                         ex_list, iterations, notes)
+                         ex_list, iterations, notes, trace)
     graph = restricted(h.src, h.dst, n, alive[h.src] & alive[h.dst])
     reach = search_from(graph, np.array([0], dtype=np.int32), n)
     sup = subautomaton(h, alive & reach)
-    return Synthesis(sup, False, n, removed, ex_list, iterations, notes)
+    trace = SynthesisTrace(sp, ex.digits, cause, stage, np.flatnonzero(alive & reach))
+    return Synthesis(sup, False, n, removed, ex_list, iterations, notes, trace)
 
 
 def supcon(plant: Automaton, spec: Automaton) -> Automaton:
