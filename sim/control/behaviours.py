@@ -64,10 +64,12 @@ class Tuning:
     reverse_speed: float = -0.5  # m/s, emergency reverse (S9) …
     reverse_cone_deg: float = 60.0  # … or, on the map, within this of the bow
     planning_speed: float = 1.0  # m/s while a new path is computed (S0): a loiter …
-    loiter_turn_deg: float = 25.0  # … turning this far off the heading each step
+    loiter_turn_deg: float = 25.0  # … turning this far off the heading each step, …
+    loiter_clear: float = 50.0  # … once the map's nearest obstacle is this far or behind
     reflex_forward: float = 45.0  # m: the yaw reflex acts on an obstacle this close ahead …
     reflex_side: float = 40.0  # … or along a side beam (20 m abeam)
-    reflex_reverse: float = 12.0  # m: closer than this ahead, back off
+    reflex_reverse: float = 12.0  # m: closer than this ahead, back off …
+    reflex_release: float = 25.0  # … until this far
     reflex_down: float = 40.0  # m: the climb reflex acts on the forward-down beam
     reflex_map: float = 30.0  # m (to a map cell's centre): go-to-destination turns no nearer …
     reflex_map_away: float = 22.0  # … and edges away within this
@@ -345,8 +347,15 @@ def reflexes(p: Perception, m: Mission, mem: Memory, t: Tuning, cmd: Command,
             away = 1.0 if r[FL] < r[FR] else -1.0
             heading = wrap_angle(p.heading + away * math.radians(30.0))
         speed = min(speed, t.planning_speed)
-        if r[F] < t.reflex_reverse:
+        # astern below reflex_reverse, and on until reflex_release: ahead again at once,
+        # the vehicle only rocks at the wall (ahead, astern, ahead) and never turns
+        if r[F] < t.reflex_reverse or (mem.notes.get("astern") and r[F] < t.reflex_release):
             speed = t.reverse_speed
+            mem.notes["astern"] = True
+        else:
+            mem.notes.pop("astern", None)
+    else:
+        mem.notes.pop("astern", None)
     if r[FD] < t.reflex_down:
         depth = min(depth, ascend_depth(p, m, t))
     return Command(heading, depth, speed)
@@ -380,7 +389,25 @@ def emergency_reverse(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Comm
     return reflexes(p, m, mem, t, cmd, yaw=False)
 
 
-def _loiter(p: Perception, m: Mission, mem: Memory, t: Tuning, depth: float) -> Command:
+def _close_ahead(p: Perception, mem: Memory, t: Tuning) -> bool:
+    """The map's nearest obstacle is nearer than ``loiter_clear`` and forward of the
+    beam: a slow turn begun there (after a reverse into a corner) drives back into it."""
+    return mem.threat is not None and mem.threat[0] < t.loiter_clear and abs(
+        wrap_angle(mem.threat[1] - p.heading)) < math.radians(90.0)
+
+
+def _loiter(p: Perception, m: Mission, mem: Memory, t: Tuning, depth: float,
+            back_off: bool = True) -> Command:
+    """Circle slowly — with ``back_off``, after backing, astern and holding heading, from
+    an obstacle close forward of the beam (:func:`_close_ahead`); without (climbing: the
+    planes need way on), heading away from it."""
+    if _close_ahead(p, mem, t):
+        if back_off:
+            return reflexes(p, m, mem, t, Command(p.heading, depth, t.reverse_speed),
+                            yaw=False)
+        assert mem.threat is not None
+        away = wrap_angle(mem.threat[1] + math.pi)
+        return reflexes(p, m, mem, t, Command(away, depth, t.planning_speed))
     if "loiter_side" not in mem.notes:  # circle away from the nearer side's obstacle
         mem.notes["loiter_side"] = 1.0 if p.ranges[FL] <= p.ranges[FR] else -1.0
     side = mem.notes["loiter_side"]
@@ -394,14 +421,33 @@ def path_planning(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Command:
     vehicle cannot hover), with the reflexes on — not straight ahead, blind; once the path
     is there, a slow turn onto it (``Mission.align``) before it is handed over."""
     if m.align is not None:
-        return reflexes(p, m, mem, t, Command(m.align, p.depth, t.planning_speed))
+        if _close_ahead(p, mem, t):
+            return reflexes(p, m, mem, t, Command(p.heading, p.depth, t.reverse_speed),
+                            yaw=False)
+        return reflexes(p, m, mem, t, Command(_align_heading(p, m.align, mem, t), p.depth,
+                                              t.planning_speed))
     return _loiter(p, m, mem, t, p.depth)
+
+
+def _align_heading(p: Perception, align: float, mem: Memory, t: Tuning) -> float:
+    """The heading to command while turning onto a new path: the short way round — unless
+    the bow would sweep across the map's nearest obstacle (within ``loiter_clear``) on
+    the way, as when the path leads back past the wall the vehicle faces in a corner;
+    then the long way round, 60° at a time (the autopilot takes a commanded heading the
+    short way)."""
+    want = wrap_angle(align - p.heading)
+    if mem.threat is None or mem.threat[0] >= t.loiter_clear or abs(want) < math.radians(60):
+        return align
+    toward = wrap_angle(mem.threat[1] - p.heading)
+    if toward * want > 0 and abs(toward) < abs(want):  # the obstacle is on the short arc
+        return wrap_angle(p.heading - math.copysign(math.radians(60.0), want))
+    return align
 
 
 def surface_and_report(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Command:
     """SR: climb to the envelope's surface limit (the autopilot clamps the depth) and
     loiter there, reflexes on, reporting."""
-    return _loiter(p, m, mem, t, 0.0)
+    return _loiter(p, m, mem, t, 0.0, back_off=False)
 
 
 BEHAVIOURS: dict[str, Behaviour] = {

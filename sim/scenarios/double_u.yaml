@@ -18,4 +18,3 @@ expect:
   unsupervised: {outcome: time, repeats: {pattern: [s12, s24, s41], at_least: 3}}
 known_failure:
   unsupervised: "G alone: min clearance 9.3 m < the safety radius 10 m"
-  supervised: "Gc under M: outcome surfaced, expected the goal; min clearance 3.8 m < the safety radius 10 m"

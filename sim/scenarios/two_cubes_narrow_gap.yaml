@@ -14,4 +14,3 @@ expect:
   unsupervised: {outcome: goal}
 known_failure:
   unsupervised: "G alone: outcome collision, expected the goal; min clearance 0.0 m < the safety radius 10 m"
-  supervised: "Gc under M: min clearance 8.7 m < the safety radius 10 m"

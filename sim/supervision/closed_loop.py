@@ -22,8 +22,11 @@ The supervisor's actions (Xu & Feng 2009, §IV), and what the world answers:
   steps; a path now blocked raises the sensor ``path_blocked`` (σm13: plan again).  Each
   intervention on a planned route makes its surroundings dearer on the map (the failed
   route is marked) so the next plan looks elsewhere;
-* Σg, when the vehicle (in S1) is nearer the goal than ever before by
-  ``progress_step``: the only progress, which clears the intervention budget;
+* Σg, when the vehicle (not planning) is nearer the goal than at the last Σg by
+  ``progress_step`` — nearer along the shortest way the current map allows
+  (:mod:`sim.supervision.progress`), so that leaving a U-trap through its mouth counts
+  once the vehicle is past where it had been: the only progress, which clears the
+  intervention budget;
 * the budget spent, F orders surface and report (X5): back off, then SR — climb to the
   envelope's surface limit, loiter and report; the run ends "surfaced";
 * reset (X4): F's internal σm41; the detectors restart with cleared history on Σ01.
@@ -56,6 +59,7 @@ from ..physics.vehicle import wrap_angle
 from .guards import GUARDS, SENSORS, Guard, GuardContext, GuardParams, SensorHistory
 from .mapping import OccupancyMap
 from .planner import plan
+from .progress import GoalDistance
 from .runtime import LogEntry, RuntimeAutomaton, replay
 
 __all__ = ["AutomatonRun", "AutomatonDriver", "SupervisorParams", "run_automaton",
@@ -86,7 +90,11 @@ class SupervisorParams:
     safety: float = 40.0  # m: planned paths keep this far from known obstacles (soft)
     unknown_cost: float = 3.0  # cost of unseen water against seen-free water (1)
     min_radius: float = 20.0  # m, the vehicle's minimum turning radius
-    progress_step: float = 50.0  # m nearer the goal than ever: Σg
+    progress_step: float = 50.0  # m nearer the goal than at the last Σg …
+    # … measured along the shortest way the map allows ("geodesic",
+    # sim.supervision.progress) or as the crow flies ("euclidean")
+    progress_measure: str = "geodesic"
+    progress_every: float = 10.0  # s between recomputations of the geodesic field
     path_check_every: int = 4  # control steps between re-checks of the path handed over
     path_check_ahead: float = 400.0  # m of that path re-checked, …
     path_check_skip: float = 120.0  # … beyond this: within sonar range it is G's own business
@@ -184,6 +192,14 @@ class AutomatonDriver:
         self._goal = (scenario.goal[0], scenario.goal[1])
         self._best = math.hypot(scenario.start[0] - self._goal[0],
                                 scenario.start[1] - self._goal[1])
+        if sup_params.progress_measure not in ("geodesic", "euclidean"):
+            raise DesError(f"progress_measure is 'geodesic' or 'euclidean', not "
+                           f"{sup_params.progress_measure!r}")
+        self._geodesic = (GoalDistance(self.grid, self._goal, scenario.start[:2],
+                                       sup_params.progress_step,
+                                       every=sup_params.progress_every,
+                                       wall_reach=sup_params.wall_reach)
+                          if sup_params.progress_measure == "geodesic" else None)
         self._following_plan = False
         self._step = 0
         self._blocked = False
@@ -275,8 +291,14 @@ class AutomatonDriver:
                               tuple(path), align=None if flags["path_ready"] else bearing)
             else:
                 flags["no_path"] = True
-        flags["progress"] = behaviour != PLANNING and math.hypot(
-            p.x - self._goal[0], p.y - self._goal[1]) < self._best - self.sp.progress_step
+        if behaviour == PLANNING:
+            flags["progress"] = False
+        elif self._geodesic is not None:
+            self._geodesic.visit(p.x, p.y)
+            flags["progress"] = self._geodesic.progress(t, p.x, p.y)
+        else:
+            flags["progress"] = math.hypot(p.x - self._goal[0], p.y - self._goal[1]) < \
+                self._best - self.sp.progress_step
         if self._following_plan and self._step % self.sp.path_check_every == 0:
             # blocked: the path now crosses a cell the planner would not enter
             self._blocked = self.grid.path_blocked(
@@ -355,6 +377,8 @@ class AutomatonDriver:
                                              self.vehicle.envelope()[0]))
         if fired == "sg":
             self._best = math.hypot(p.x - self._goal[0], p.y - self._goal[1])
+            if self._geodesic is not None:
+                self._geodesic.reached(p.x, p.y)
         if self.supervised and fired in self.sup.interventions and self._following_plan:
             self._mark_failed_route(p)  # a planned route that led into trouble again
         if self.supervised and fired == self.sup.wake_event:

@@ -1,0 +1,155 @@
+"""Σg, the supervisor's only progress: "nearer the goal than at the last progress, by
+``step`` metres" — nearer *by the shortest way the map allows*, not as the crow flies.
+
+Getting out of a U-shaped trap means first going away from the goal: measured in a
+straight line, the way out earns no progress until the vehicle is nearly round the
+arm, and the intervention budget runs out on the way.  Measured along the shortest
+path on the current map (a geodesic distance field from the goal: Dijkstra, 1959, on the
+8-connected grid of cells not known occupied — unseen water counts as free, as for the
+planner), the inside of a closed U is far from the goal once the map has seen its walls,
+and leaving it is progress as soon as the vehicle is past the places it had already
+been.
+
+Boundedness (what ``des-auv verify``'s *interventions_bounded* assumes of Σg): the
+reference is the least distance, on the current map, of every place visited up to the
+last Σg; each Σg lowers it by more than ``step``.  On a map that no longer changes the
+distance is a fixed function ≥ 0, so Σg can fire only finitely often — the map has
+finitely many cells, so it settles.
+
+The field lives on a grid ``factor`` times coarser than the map (a coarse cell is
+blocked when any of its map cells is occupied, or lies on a seen wall's continuation —
+the planner's own belief, :meth:`OccupancyMap.continued_walls`: a thin wall seen in
+pieces is no way through; gaps narrower than a coarse cell are no way for the vehicle
+anyway; where the walls' continuations leave the vehicle no way to the goal, the field
+without them) and is recomputed only when the map's occupied cells have changed,
+at most every ``every`` seconds; ``tests/sim/test_progress.py`` checks it against
+networkx on random grids.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import numpy.typing as npt
+import scipy.sparse as sp
+from scipy.sparse import csgraph
+
+from .mapping import OccupancyMap
+
+__all__ = ["GoalDistance", "geodesic_field"]
+
+_MOVES = ((0, 1, 1.0), (1, 0, 1.0), (1, 1, math.sqrt(2.0)), (1, -1, math.sqrt(2.0)))
+
+
+def geodesic_field(blocked: npt.NDArray[np.bool_], goal: tuple[int, int], cell: float
+                   ) -> npt.NDArray[np.float64]:
+    """Shortest 8-connected path length (m) from every cell to ``goal`` through cells not
+    ``blocked`` (a diagonal step needs both cells beside it free: no corner cutting);
+    inf where there is none.  A blocked goal cell counts as free (the goal may lie next
+    to what is seen)."""
+    ny, nx = blocked.shape
+    ok = ~blocked
+    ok[goal] = True
+    idx = np.arange(ny * nx).reshape(ny, nx)
+    rows, cols, weights = [], [], []
+    for di, dj, length in _MOVES:
+        a = (slice(0, ny - di), slice(max(0, -dj), nx - max(0, dj)))
+        b = (slice(di, ny), slice(max(0, dj), nx + min(0, dj)))
+        m = ok[a] & ok[b]
+        if di and dj:
+            m &= ok[(slice(0, ny - di), slice(max(0, dj), nx + min(0, dj)))]
+            m &= ok[(slice(di, ny), slice(max(0, -dj), nx - max(0, dj)))]
+        rows.append(idx[a][m])
+        cols.append(idx[b][m])
+        weights.append(np.full(int(m.sum()), length * cell))
+    r, q, w = np.concatenate(rows), np.concatenate(cols), np.concatenate(weights)
+    g = sp.csr_matrix((np.concatenate([w, w]), (np.concatenate([r, q]),
+                                                np.concatenate([q, r]))),
+                      shape=(ny * nx, ny * nx))
+    d = csgraph.dijkstra(g, directed=True, indices=int(idx[goal]))
+    out: npt.NDArray[np.float64] = np.asarray(d, dtype=np.float64).reshape(ny, nx)
+    return out
+
+
+class GoalDistance:
+    """The distance to the goal along the map, and Σg's test."""
+
+    def __init__(self, grid: OccupancyMap, goal: tuple[float, float],
+                 start: tuple[float, float], step: float, factor: int = 2,
+                 every: float = 10.0, wall_reach: float = 250.0) -> None:
+        self.grid, self.goal, self.step = grid, goal, step
+        self.factor, self.every, self.wall_reach = max(1, factor), every, wall_reach
+        self._plain: npt.NDArray[np.float64] | None = None  # without the continuations
+        self.cny = -(-grid.ny // self.factor)
+        self.cnx = -(-grid.nx // self.factor)
+        self._goal_cell = self._coarse(*goal)
+        self._field: npt.NDArray[np.float64] | None = None
+        self._occupied = -1
+        self._computed_at = -math.inf
+        self._visited: set[tuple[int, int]] = {self._coarse(*start)}
+        self._anchor = np.array([self._coarse(*start)], dtype=np.int64).reshape(-1, 2)
+        self.recomputed = 0
+
+    def _coarse(self, x: float, y: float) -> tuple[int, int]:
+        i, j = self.grid.index(x, y)
+        return min(i // self.factor, self.cny - 1), min(j // self.factor, self.cnx - 1)
+
+    def _blocked(self, walls: bool = True) -> npt.NDArray[np.bool_]:
+        occ = self.grid.occupied
+        if walls and self.wall_reach > 0:
+            occ = np.logical_or(occ, self.grid.continued_walls(self.wall_reach))
+        f = self.factor
+        pad = np.zeros((self.cny * f, self.cnx * f), dtype=bool)
+        pad[:occ.shape[0], :occ.shape[1]] = occ
+        out: npt.NDArray[np.bool_] = pad.reshape(self.cny, f, self.cnx, f).any(axis=(1, 3))
+        return out
+
+    def field(self, t: float) -> npt.NDArray[np.float64]:
+        n = int(np.count_nonzero(self.grid.logodds > 0.6))
+        if self._field is None or (n != self._occupied and t - self._computed_at >= self.every):
+            self._field = geodesic_field(self._blocked(), self._goal_cell,
+                                         self.grid.cell * self.factor)
+            self._occupied, self._computed_at = n, t
+            self._plain = None
+            self.recomputed += 1
+        return self._field
+
+    def distance(self, t: float, x: float, y: float) -> float:
+        """From (x, y): its coarse cell's distance; when that cell is blocked (the vehicle
+        beside a wall), the nearest free neighbour's plus the step to it."""
+        d = self._at(self.field(t), x, y)
+        if math.isfinite(d) or self.wall_reach <= 0:
+            return d
+        if self._plain is None:
+            self._plain = geodesic_field(self._blocked(walls=False), self._goal_cell,
+                                         self.grid.cell * self.factor)
+        return self._at(self._plain, x, y)
+
+    def _at(self, f: npt.NDArray[np.float64], x: float, y: float) -> float:
+        i, j = self._coarse(x, y)
+        d = float(f[i, j])
+        if math.isfinite(d):
+            return d
+        i0, i1, j0, j1 = max(0, i - 1), min(self.cny, i + 2), max(0, j - 1), \
+            min(self.cnx, j + 2)
+        return float(f[i0:i1, j0:j1].min()) + self.grid.cell * self.factor
+
+    def reference(self, t: float) -> float:
+        """The least distance, on the current map, of every place visited up to the last
+        Σg."""
+        f = self.field(t)
+        vals = f[self._anchor[:, 0], self._anchor[:, 1]]
+        return float(vals.min()) if vals.size else math.inf
+
+    def visit(self, x: float, y: float) -> None:
+        self._visited.add(self._coarse(x, y))
+
+    def progress(self, t: float, x: float, y: float) -> bool:
+        """Nearer the goal than the reference by more than ``step``."""
+        return self.distance(t, x, y) < self.reference(t) - self.step
+
+    def reached(self, x: float, y: float) -> None:
+        """Σg fired here: every place visited so far becomes the reference."""
+        self.visit(x, y)
+        self._anchor = np.array(sorted(self._visited), dtype=np.int64).reshape(-1, 2)
