@@ -102,7 +102,7 @@ class GoalDistance:
         f = self.factor
         pad = np.zeros((self.cny * f, self.cnx * f), dtype=bool)
         pad[:occ.shape[0], :occ.shape[1]] = occ
-        out: npt.NDArray[np.bool_] = pad.reshape(self.cny, f, self.cnx, f).any(axis=(1, 3))
+        out = np.asarray(pad.reshape(self.cny, f, self.cnx, f).any(axis=(1, 3)), dtype=bool)
         return out
 
     def field(self, t: float) -> npt.NDArray[np.float64]:
