@@ -267,8 +267,11 @@ def guards_section() -> str:
         f"| unknown_cost | {sp.unknown_cost:g} | the cost of unseen water (seen-free: 1) |\n"
         f"| min_radius | {sp.min_radius:g} m | the vehicle's minimum turning radius, for "
         "smoothing |\n"
-        f"| progress_step | {sp.progress_step:g} m | Σg: nearer the goal than ever by this "
-        "|\n"
+        f"| progress_step | {sp.progress_step:g} m | Σg: nearer the goal than at the last Σg "
+        "by this … |\n"
+        f"| progress_measure, _every | {sp.progress_measure}, {sp.progress_every:g} s | … "
+        "along the shortest way the map allows (sim/supervision/progress.py; or "
+        "`euclidean`), the field recomputed at most this often |\n"
         f"| path_check_every, _ahead, _skip | {sp.path_check_every} steps, "
         f"{sp.path_check_ahead:g} m, {sp.path_check_skip:g} m | the path handed over is "
         "re-checked against the map: blocked → σm13 (replan) |\n"
@@ -291,7 +294,7 @@ def guards_section() -> str:
         "detectors with their history cleared and F resets (σm41).  The world answers "
         "the supervisor: the planner may find no path (Σ0f, uncontrollable: back to the "
         "reverse and plan again), a path handed over may get blocked by new returns "
-        "(σm13 again), and Σg reports progress (nearer the goal than ever by 50 m).  After "
+        "(σm13 again), and Σg reports progress (nearer the goal, along the map, than at the last Σg by 50 m).  After "
         "six interventions without Σg the budget is spent and M ends the episode: back "
         "off, surface and report (SR, Σ9r / Σ0r) — docs/supervisor.md says why.\n")
     lines.append(

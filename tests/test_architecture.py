@@ -46,7 +46,7 @@ SIM_LAYERS = [
     ["control.loop"],
     ["control"],
     ["supervision.mapping"],
-    ["supervision.guards", "supervision.planner"],
+    ["supervision.guards", "supervision.planner", "supervision.progress"],
     ["supervision.runtime"],
     ["supervision.closed_loop"],
     ["supervision"],

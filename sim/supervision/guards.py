@@ -223,7 +223,8 @@ GUARDS: dict[str, tuple[Guard, str]] = {
     "s9r": (lambda c: c.flag("surface") and c.flag("backed_off"),
             "backed off, the supervisor ends the episode: surface and report"),
     "sg": (lambda c: c.flag("progress"),
-           "nearer the goal than ever before by the progress step (the world's say)"),
+           "nearer the goal, along the shortest way the map allows, than at the last Σg by the "
+           "progress step (the world's say)"),
 }
 
 
