@@ -375,9 +375,17 @@ def emergency_reverse(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Comm
     if r[F] < t.reflex_forward and not behind:
         return reflexes(p, m, mem, t, astern, yaw=False)  # never ahead into what is seen
     if mem.threat is not None:  # the map knows where it is, abeam too
-        rel = wrap_angle(mem.threat[1] - p.heading)
-        if abs(rel) < math.radians(t.reverse_cone_deg):
+        rel = abs(wrap_angle(mem.threat[1] - p.heading))
+        # hysteresis: astern on while the obstacle is within the cone, turning on until
+        # it is well inside it again — else the vehicle rocks at the cone's edge (astern
+        # a metre, ahead a metre) for the whole reverse.  Not wider: astern with the
+        # obstacle abeam runs along it, and a current sets the vehicle onto it.
+        was_astern = mem.notes.get("reverse_mode", "astern") == "astern"
+        cone = math.radians(t.reverse_cone_deg if was_astern else t.reverse_cone_deg / 2)
+        if rel < cone:
+            mem.notes["reverse_mode"] = "astern"
             return reflexes(p, m, mem, t, astern, yaw=False)
+        mem.notes["reverse_mode"] = "turn"
         away = wrap_angle(mem.threat[1] + math.pi)
         return reflexes(p, m, mem, t, Command(away, p.depth, t.planning_speed), yaw=False)
     beside = min(r[FL], r[FR])
@@ -391,9 +399,18 @@ def emergency_reverse(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Comm
 
 def _close_ahead(p: Perception, mem: Memory, t: Tuning) -> bool:
     """The map's nearest obstacle is nearer than ``loiter_clear`` and forward of the
-    beam: a slow turn begun there (after a reverse into a corner) drives back into it."""
-    return mem.threat is not None and mem.threat[0] < t.loiter_clear and abs(
-        wrap_angle(mem.threat[1] - p.heading)) < math.radians(90.0)
+    beam: a slow turn begun there (after a reverse into a corner) drives back into it.
+    Once backing, on until it is ``loiter_clear`` + 15 m away or abaft 100° (hysteresis:
+    no rocking at the edge)."""
+    backing = bool(mem.notes.get("backing"))
+    clear, cone = (t.loiter_clear + 15.0, 100.0) if backing else (t.loiter_clear, 90.0)
+    out = mem.threat is not None and mem.threat[0] < clear and abs(
+        wrap_angle(mem.threat[1] - p.heading)) < math.radians(cone)
+    if out:
+        mem.notes["backing"] = True
+    else:
+        mem.notes.pop("backing", None)
+    return out
 
 
 def _loiter(p: Perception, m: Mission, mem: Memory, t: Tuning, depth: float,

@@ -202,7 +202,9 @@ def simulate(scenario: Scenario,
         else:
             current = select(t, r)
         if names and current != names[-1]:
-            mem.notes.pop("loiter_side", None)  # each loiter picks its side afresh
+            # each loiter picks its side afresh; backing and reversing start afresh
+            for note in ("loiter_side", "backing", "reverse_mode", "astern"):
+                mem.notes.pop(note, None)
         cmd = behaviour(current)(perc, mission, mem, t_)
         bottom = scenario.world.seabed_depth(state.x, state.y)
         for col, v in zip(col_list, (t, state.x, state.y, state.depth, state.heading,

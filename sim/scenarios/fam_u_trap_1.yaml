@@ -17,4 +17,3 @@ expect:
   unsupervised: {outcome: time, repeats: {pattern: [s12, s24, s41], at_least: 3}}
 known_failure:
   unsupervised: "G alone: outcome collision, expected the time limit (no goal, no collision); min clearance 0.0 m < the safety radius 10 m"
-  supervised: "Gc under M: outcome surfaced, expected the goal; min clearance 6.2 m < the safety radius 10 m"

@@ -14,5 +14,4 @@ expect:
   supervised: {outcome: goal}
   unsupervised: {outcome: time, repeats: {pattern: [s12, s24, s41], at_least: 3}}
 known_failure:
-  supervised: "Gc under M: outcome surfaced, expected the goal; min clearance 7.3 m < the safety radius 10 m (stuck in the corner of the arm and the bottom: the reverse and the planning loiter alternate astern and ahead on whichever wall is nearest; each path handed over meets the wall at once)"
   unsupervised: "G alone: outcome collision, expected the time limit (no goal, no collision); min clearance 0.0 m < the safety radius 10 m"

@@ -11,5 +11,3 @@ vehicle: {safety_radius: 10}
 expect:
   supervised: {outcome: goal}
   unsupervised: {outcome: goal}
-known_failure:
-  unsupervised: "G alone: outcome time, expected the goal"

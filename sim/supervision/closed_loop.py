@@ -399,9 +399,10 @@ class AutomatonDriver:
 
     def threat(self, p: Perception) -> tuple[float, float] | None:
         """The nearest obstacle on the online map within ``threat_range``: (distance,
-        bearing), for the behaviours' map reflex and the reverse (sim.control.loop
+        bearing of the obstacles near it — :meth:`OccupancyMap.threat`), for the
+        behaviours' map reflex, the reverse and the planning loiter (sim.control.loop
         hands it to them)."""
-        d, b = self.grid.nearest_solid(p.x, p.y, self.sp.threat_range)
+        d, b = self.grid.threat(p.x, p.y, self.sp.threat_range)
         return None if math.isinf(d) else (d, b)
 
     def finished(self, t: float, p: Perception) -> str | None:

@@ -203,6 +203,32 @@ class OccupancyMap:
             return math.inf, math.nan
         return float(d[k]), math.atan2(float(dx[k]), float(dy[k]))
 
+    def threat(self, x: float, y: float, within: float, spread: float = 30.0
+               ) -> tuple[float, float]:
+        """Distance to the nearest occupied cell within ``within`` (as
+        :meth:`nearest_solid`) and the bearing of the obstacles near it: the resultant of
+        the unit vectors to every occupied cell no more than ``spread`` beyond the
+        nearest, weighted by 1/d².  Along one wall it is the nearest cell's bearing; in a
+        concave corner it is the bisector, not whichever face happens to be a metre
+        nearer this step — an escape steered by the nearest cell alone flips between
+        the faces and rocks in place."""
+        r = int(math.ceil(within / self.cell)) + 1
+        i, j = self.index(x, y)
+        i0, i1, j0, j1 = max(0, i - r), min(self.ny, i + r + 1), max(0, j - r), \
+            min(self.nx, j + r + 1)
+        ii, jj = np.nonzero(self.logodds[i0:i1, j0:j1] > OCC)
+        if ii.size == 0:
+            return math.inf, math.nan
+        dx = self.x0 + (jj + j0 + 0.5) * self.cell - x
+        dy = self.y0 + (ii + i0 + 0.5) * self.cell - y
+        d = np.hypot(dx, dy)
+        near = float(d.min())
+        if near > within:
+            return math.inf, math.nan
+        use = d <= near + spread
+        w = 1.0 / np.maximum(d[use], 1e-6) ** 3  # unit vector (1/d) times 1/d²
+        return near, math.atan2(float((dx[use] * w).sum()), float((dy[use] * w).sum()))
+
     def _in_outline(self, flat: npt.NDArray[np.int64]) -> npt.NDArray[np.bool_]:
         """Which of these cells are occupied with an occupied neighbour: part of a seen
         outline.  A beam that meets a face at a grazing angle crosses the face's cells
