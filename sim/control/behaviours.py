@@ -351,7 +351,7 @@ def reflexes(p: Perception, m: Mission, mem: Memory, t: Tuning, cmd: Command,
         # the vehicle only rocks at the wall (ahead, astern, ahead) and never turns
         if r[F] < t.reflex_reverse or (mem.notes.get("astern") and r[F] < t.reflex_release):
             speed = t.reverse_speed
-            mem.notes["astern"] = True
+            mem.notes["astern"] = 1.0
         else:
             mem.notes.pop("astern", None)
     else:
@@ -380,12 +380,12 @@ def emergency_reverse(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Comm
         # it is well inside it again — else the vehicle rocks at the cone's edge (astern
         # a metre, ahead a metre) for the whole reverse.  Not wider: astern with the
         # obstacle abeam runs along it, and a current sets the vehicle onto it.
-        was_astern = mem.notes.get("reverse_mode", "astern") == "astern"
+        was_astern = mem.notes.get("reverse_astern", 1.0) > 0
         cone = math.radians(t.reverse_cone_deg if was_astern else t.reverse_cone_deg / 2)
         if rel < cone:
-            mem.notes["reverse_mode"] = "astern"
+            mem.notes["reverse_astern"] = 1.0
             return reflexes(p, m, mem, t, astern, yaw=False)
-        mem.notes["reverse_mode"] = "turn"
+        mem.notes["reverse_astern"] = 0.0
         away = wrap_angle(mem.threat[1] + math.pi)
         return reflexes(p, m, mem, t, Command(away, p.depth, t.planning_speed), yaw=False)
     beside = min(r[FL], r[FR])
@@ -407,7 +407,7 @@ def _close_ahead(p: Perception, mem: Memory, t: Tuning) -> bool:
     out = mem.threat is not None and mem.threat[0] < clear and abs(
         wrap_angle(mem.threat[1] - p.heading)) < math.radians(cone)
     if out:
-        mem.notes["backing"] = True
+        mem.notes["backing"] = 1.0
     else:
         mem.notes.pop("backing", None)
     return out
