@@ -361,6 +361,8 @@ class OccupancyMap:
         r = int(math.ceil(clearance / self.cell)) + 1
         i0, i1 = max(0, int(i.min()) - r), min(self.ny, int(i.max()) + r + 1)
         j0, j1 = max(0, int(j.min()) - r), min(self.nx, int(j.max()) + r + 1)
+        if not (self.logodds[i0:i1, j0:j1] > OCC).any():
+            return False  # nothing seen there: the closing of nothing is nothing
         occ = self.solid(window=(i0, i1, j0, j1))
         if not occ.any():
             return False

@@ -28,18 +28,40 @@ networkx on random grids.
 
 from __future__ import annotations
 
+import functools
 import math
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 import scipy.sparse as sp
 from scipy.sparse import csgraph
 
-from .mapping import OccupancyMap
+from .mapping import OCC, OccupancyMap
 
 __all__ = ["GoalDistance", "geodesic_field"]
 
 _MOVES = ((0, 1, 1.0), (1, 0, 1.0), (1, 1, math.sqrt(2.0)), (1, -1, math.sqrt(2.0)))
+
+
+@functools.lru_cache(maxsize=8)
+def _edges(ny: int, nx: int) -> tuple[npt.NDArray[np.int64], ...]:
+    """The 8-connected grid's edges once per shape: ends a, b, the two cells beside a
+    diagonal (a and b themselves for a straight step) and the step's length in cells."""
+    idx = np.arange(ny * nx).reshape(ny, nx)
+    parts: list[list[npt.NDArray[Any]]] = [[], [], [], [], []]
+    for di, dj, length in _MOVES:
+        sa = (slice(0, ny - di), slice(max(0, -dj), nx - max(0, dj)))
+        sb = (slice(di, ny), slice(max(0, dj), nx + min(0, dj)))
+        ea, eb = idx[sa].reshape(-1), idx[sb].reshape(-1)
+        if di and dj:
+            e1 = idx[(slice(0, ny - di), slice(max(0, dj), nx + min(0, dj)))].reshape(-1)
+            e2 = idx[(slice(di, ny), slice(max(0, -dj), nx - max(0, dj)))].reshape(-1)
+        else:
+            e1, e2 = ea, eb
+        for k, arr in enumerate((ea, eb, e1, e2, np.full(ea.size, length))):
+            parts[k].append(arr)
+    return tuple(np.concatenate(p) for p in parts)
 
 
 def geodesic_field(blocked: npt.NDArray[np.bool_], goal: tuple[int, int], cell: float
@@ -49,25 +71,15 @@ def geodesic_field(blocked: npt.NDArray[np.bool_], goal: tuple[int, int], cell: 
     inf where there is none.  A blocked goal cell counts as free (the goal may lie next
     to what is seen)."""
     ny, nx = blocked.shape
-    ok = ~blocked
-    ok[goal] = True
-    idx = np.arange(ny * nx).reshape(ny, nx)
-    rows, cols, weights = [], [], []
-    for di, dj, length in _MOVES:
-        a = (slice(0, ny - di), slice(max(0, -dj), nx - max(0, dj)))
-        b = (slice(di, ny), slice(max(0, dj), nx + min(0, dj)))
-        m = ok[a] & ok[b]
-        if di and dj:
-            m &= ok[(slice(0, ny - di), slice(max(0, dj), nx + min(0, dj)))]
-            m &= ok[(slice(di, ny), slice(max(0, -dj), nx - max(0, dj)))]
-        rows.append(idx[a][m])
-        cols.append(idx[b][m])
-        weights.append(np.full(int(m.sum()), length * cell))
-    r, q, w = np.concatenate(rows), np.concatenate(cols), np.concatenate(weights)
+    ok = (~blocked).reshape(-1)
+    ok[goal[0] * nx + goal[1]] = True
+    a, b, s1, s2, length = _edges(ny, nx)
+    m = ok[a] & ok[b] & ok[s1] & ok[s2]  # s1, s2: the cells beside a diagonal (else a, b)
+    r, q, w = a[m], b[m], length[m] * cell
     g = sp.csr_matrix((np.concatenate([w, w]), (np.concatenate([r, q]),
                                                 np.concatenate([q, r]))),
                       shape=(ny * nx, ny * nx))
-    d = csgraph.dijkstra(g, directed=True, indices=int(idx[goal]))
+    d = csgraph.dijkstra(g, directed=True, indices=goal[0] * nx + goal[1])
     out: npt.NDArray[np.float64] = np.asarray(d, dtype=np.float64).reshape(ny, nx)
     return out
 
@@ -81,6 +93,7 @@ class GoalDistance:
         self.grid, self.goal, self.step = grid, goal, step
         self.factor, self.every, self.wall_reach = max(1, factor), every, wall_reach
         self._plain: npt.NDArray[np.float64] | None = None  # without the continuations
+        self._walls: npt.NDArray[np.bool_] | None = None
         self.cny = -(-grid.ny // self.factor)
         self.cnx = -(-grid.nx // self.factor)
         self._goal_cell = self._coarse(*goal)
@@ -98,7 +111,11 @@ class GoalDistance:
     def _blocked(self, walls: bool = True) -> npt.NDArray[np.bool_]:
         occ = self.grid.occupied
         if walls and self.wall_reach > 0:
-            occ = np.logical_or(occ, self.grid.continued_walls(self.wall_reach))
+            # the continuations (six convolutions of the map) change slowly: renewed at
+            # every third recomputation of the field
+            if self._walls is None or self.recomputed % 3 == 0:
+                self._walls = self.grid.continued_walls(self.wall_reach)
+            occ = np.logical_or(occ, self._walls)
         f = self.factor
         pad = np.zeros((self.cny * f, self.cnx * f), dtype=bool)
         pad[:occ.shape[0], :occ.shape[1]] = occ
@@ -106,13 +123,17 @@ class GoalDistance:
         return out
 
     def field(self, t: float) -> npt.NDArray[np.float64]:
-        n = int(np.count_nonzero(self.grid.logodds > 0.6))
-        if self._field is None or (n != self._occupied and t - self._computed_at >= self.every):
-            self._field = geodesic_field(self._blocked(), self._goal_cell,
-                                         self.grid.cell * self.factor)
-            self._occupied, self._computed_at = n, t
-            self._plain = None
-            self.recomputed += 1
+        if self._field is not None and t - self._computed_at < self.every:
+            return self._field  # not due yet: no need to look at the map
+        n = int(np.count_nonzero(self.grid.logodds > OCC))
+        if self._field is not None and n == self._occupied:
+            self._computed_at = t  # looked: unchanged
+            return self._field
+        self._field = geodesic_field(self._blocked(), self._goal_cell,
+                                     self.grid.cell * self.factor)
+        self._occupied, self._computed_at = n, t
+        self._plain = None
+        self.recomputed += 1
         return self._field
 
     def distance(self, t: float, x: float, y: float) -> float:
