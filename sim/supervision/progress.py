@@ -12,7 +12,9 @@ been.
 
 Boundedness (what ``des-auv verify``'s *interventions_bounded* assumes of Σg): the
 reference is the least distance, on the current map, of every place visited up to the
-last Σg; each Σg lowers it by more than ``step``.  On a map that no longer changes the
+last Σg; each Σg lowers it by more than ``step``.  And Σg needs the vehicle's place to
+be the best it has visited (on the current map): in a trap whose walls were just
+learnt, the turn nearest the mouth is not, since the way in was better.  On a map that no longer changes the
 distance is a fixed function ≥ 0, so Σg can fire only finitely often — the map has
 finitely many cells, so it settles.
 
@@ -94,6 +96,7 @@ class GoalDistance:
         self.factor, self.every, self.wall_reach = max(1, factor), every, wall_reach
         self._plain: npt.NDArray[np.float64] | None = None  # without the continuations
         self._walls: npt.NDArray[np.bool_] | None = None
+        self._visited_arr: npt.NDArray[np.int64] | None = None
         self.cny = -(-grid.ny // self.factor)
         self.cnx = -(-grid.nx // self.factor)
         self._goal_cell = self._coarse(*goal)
@@ -167,8 +170,19 @@ class GoalDistance:
         self._visited.add(self._coarse(x, y))
 
     def progress(self, t: float, x: float, y: float) -> bool:
-        """Nearer the goal than the reference by more than ``step``."""
-        return self.distance(t, x, y) < self.reference(t) - self.step
+        """Nearer the goal than the reference by more than ``step`` — and nearer than
+        every place visited since: circling in a trap whose walls the map has just
+        learnt, the turn nearest the mouth may be well below a deeper reference, but it
+        is not the best place the vehicle has been (the way in was better), so no Σg
+        breaks the trap's history (Σ12 Σ24 Σ41 must repeat as it does)."""
+        d = self.distance(t, x, y)
+        if d >= self.reference(t) - self.step:
+            return False
+        f = self.field(t)
+        if self._visited_arr is None or self._visited_arr.shape[0] != len(self._visited):
+            self._visited_arr = np.array(sorted(self._visited), dtype=np.int64).reshape(-1, 2)
+        best = float(f[self._visited_arr[:, 0], self._visited_arr[:, 1]].min())
+        return d <= best + 1e-9
 
     def reached(self, x: float, y: float) -> None:
         """Σg fired here: every place visited so far becomes the reference."""
