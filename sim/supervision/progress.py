@@ -14,9 +14,9 @@ Boundedness (what ``des-auv verify``'s *interventions_bounded* assumes of Σg): 
 reference is the least distance, on the current map, of every place visited up to the
 last Σg; each Σg lowers it by more than ``step``.  And Σg needs the vehicle's place to
 be the best it has visited (on the current map): in a trap whose walls were just
-learnt, the turn nearest the mouth is not, since the way in was better.  On a map that no longer changes the
-distance is a fixed function ≥ 0, so Σg can fire only finitely often — the map has
-finitely many cells, so it settles.
+learnt, the turn nearest the mouth is not, since the way in was better.  On a map that
+no longer changes the distance is a fixed function ≥ 0, so Σg can fire only finitely
+often — the map has finitely many cells, so it settles.
 
 The field lives on a grid ``factor`` times coarser than the map (a coarse cell is
 blocked when any of its map cells is occupied, or lies on a seen wall's continuation —
