@@ -31,6 +31,7 @@ from .errors import DesError, ValidationError
 from .limits import MAX_NAME_LENGTH
 
 __all__ = ["Automaton", "Event", "State", "Progress", "LazyNames", "Derived", "csr_indptr",
+           "event_dtype",
            "counting_sort", "NondeterminismError", "require_deterministic", "nondeterminism"]
 
 IntArray = npt.NDArray[np.int32]
@@ -95,6 +96,11 @@ def _indexed_triples(triples: list[Any], sidx: Mapping[str, int], eidx: Mapping[
 class LazyNames(Sequence[str]):
     """Base of name sequences computed on demand (e.g. composite state names), which an
     Automaton keeps as they are instead of turning them into a tuple."""
+
+    def subset(self, kept: npt.NDArray[np.integer]) -> LazyNames | None:
+        """The names of the states ``kept`` (ascending), still made on demand — or None
+        when this kind cannot say (the caller then lists them)."""
+        return None
 
 
 def _readonly(a: np.ndarray[Any, Any]) -> np.ndarray[Any, Any]:
@@ -164,7 +170,7 @@ class Automaton:
         "_state_names",
         "_state_labels",
         "_events",
-        "src",
+        "_src",
         "ev",
         "dst",
         "indptr",
@@ -183,10 +189,10 @@ class Automaton:
     _state_names: Sequence[str]
     _state_labels: Sequence[str | None] | None
     _events: tuple[Event, ...]
-    src: IntArray
-    ev: IntArray
+    _src: IntArray | None  # made from indptr when first asked for (the src property)
+    ev: npt.NDArray[np.signedinteger[Any]]  # the smallest signed dtype for the alphabet
     dst: IntArray
-    indptr: npt.NDArray[np.int64]
+    indptr: npt.NDArray[np.signedinteger[Any]]  # int64, or int32 from the compositions
     initial_states: IntArray  # sorted; at most one when deterministic
     _initial: int  # the initial state, -1 for none, -2 for several
     deterministic: bool
@@ -322,7 +328,7 @@ class Automaton:
         cls,
         state_names: Sequence[str],
         events: Sequence[Event],
-        src: npt.ArrayLike,
+        src: npt.ArrayLike | None,
         ev: npt.ArrayLike,
         dst: npt.ArrayLike,
         initial: int | Sequence[int] | npt.NDArray[np.integer] | None,
@@ -333,20 +339,31 @@ class Automaton:
         progress: Progress | None = None,
         meta: Mapping[str, Any] | None = None,
         deterministic: bool = True,
+        indptr: npt.NDArray[np.signedinteger[Any]] | None = None,
     ) -> Automaton:
         """Build from arrays that are valid by construction: the output of an algorithm,
         sorted by (source, event, target), in range, with unique names, held by nobody
         else, and deterministic unless said otherwise.  Nothing but the shapes is checked
-        — use :meth:`from_arrays` for anything read or given."""
+        — use :meth:`from_arrays` for anything read or given.  ``src`` may be None when
+        ``indptr`` (the CSR row pointer) is given: the sources are then made on demand."""
         n = len(state_names)
-        s, e, d = (np.asarray(a, dtype=np.int32) for a in (src, ev, dst))
+        e = np.asarray(ev)
+        if not np.issubdtype(e.dtype, np.integer):
+            e = e.astype(np.int32)
+        d = np.asarray(dst, dtype=np.int32)
+        s = None if src is None else np.asarray(src, dtype=np.int32)
         init = _initial_array(initial, n)
-        if not (s.shape == e.shape == d.shape and s.ndim == 1):
+        if s is None and (indptr is None or indptr.shape != (n + 1,)
+                          or int(indptr[-1]) != d.size):
+            raise ValidationError("a trusted automaton without sources needs its row "
+                                  "pointer", "transition")
+        if not (e.shape == d.shape and d.ndim == 1 and (s is None or s.shape == d.shape)):
             raise ValidationError("inconsistent arrays for a trusted automaton", "transition")
         names = state_names if isinstance(state_names, (tuple, LazyNames)) else tuple(state_names)
         self = cls.__new__(cls)
         self._assign(name, names, _labels(state_labels, n), tuple(events), s, e, d, init,
-                     deterministic and init.size <= 1, _marked(marked, n), progress, meta)
+                     deterministic and init.size <= 1, _marked(marked, n), progress, meta,
+                     indptr)
         return self
 
     @classmethod
@@ -363,19 +380,23 @@ class Automaton:
 
     def _assign(self, name: str, state_names: Sequence[str],
                 state_labels: Sequence[str | None] | None, events: tuple[Event, ...],
-                src: IntArray, ev: IntArray, dst: IntArray, initial: IntArray,
-                deterministic: bool, marked_mask: BoolArray, progress: Progress | None,
-                meta: Mapping[str, Any] | None) -> None:
+                src: IntArray | None, ev: npt.NDArray[np.integer[Any]], dst: IntArray,
+                initial: IntArray, deterministic: bool, marked_mask: BoolArray,
+                progress: Progress | None, meta: Mapping[str, Any] | None,
+                indptr: npt.NDArray[np.signedinteger[Any]] | None = None) -> None:
         n = len(state_names)
         set_ = object.__setattr__
         set_(self, "name", name)
         set_(self, "_state_names", state_names)
         set_(self, "_state_labels", state_labels)
         set_(self, "_events", events)
-        set_(self, "src", _readonly(src))
-        set_(self, "ev", _readonly(ev))
+        set_(self, "_src", None if src is None else _readonly(src))
+        set_(self, "ev", _readonly(ev.astype(event_dtype(len(events)), copy=False)))
         set_(self, "dst", _readonly(dst))
-        set_(self, "indptr", _readonly(csr_indptr(src, n)))
+        if indptr is None:
+            assert src is not None
+            indptr = csr_indptr(src, n)
+        set_(self, "indptr", _readonly(indptr))
         set_(self, "initial_states", _readonly(initial))
         set_(self, "_initial", int(initial[0]) if initial.size == 1 else -1 if initial.size == 0
              else -2)
@@ -406,7 +427,19 @@ class Automaton:
 
     @property
     def n_transitions(self) -> int:
-        return int(self.src.size)
+        return int(self.dst.size)
+
+    @property
+    def src(self) -> IntArray:
+        """The source of each transition (int32) — made from ``indptr`` the first time it
+        is asked for: a large composition keeps only its row pointer until then."""
+        if self._src is None:
+            n = self.n_states
+            counts = np.diff(self.indptr)
+            object.__setattr__(self, "_src", _readonly(
+                np.repeat(np.arange(n, dtype=np.int32), counts)))
+        assert self._src is not None
+        return self._src
 
     @property
     def is_empty(self) -> bool:
@@ -579,10 +612,11 @@ class Automaton:
         if "progress" in changes:
             _check_progress(progress, events, {s: i for i, s in enumerate(self._state_names)})
         return Automaton.trusted(
-            self._state_names, events, self.src, self.ev, self.dst, self.initial_states,
+            self._state_names, events, self._src, self.ev, self.dst, self.initial_states,
             self.marked_mask, name=changes.get("name", self.name),
             state_labels=self._state_labels, progress=progress,
-            meta=changes.get("meta", self.meta), deterministic=self.deterministic)
+            meta=changes.get("meta", self.meta), deterministic=self.deterministic,
+            indptr=self.indptr)
 
     def __eq__(self, other: object) -> bool:
         """Structural equality: same names, attributes, transitions, marking, progress."""
@@ -596,7 +630,7 @@ class Automaton:
             and np.array_equal(self.initial_states, other.initial_states)
             and self.deterministic == other.deterministic
             and np.array_equal(self.marked_mask, other.marked_mask)
-            and np.array_equal(self.src, other.src)
+            and np.array_equal(self.indptr, other.indptr)  # the same sources
             and np.array_equal(self.ev, other.ev)
             and np.array_equal(self.dst, other.dst)
             and self.progress == other.progress
@@ -653,6 +687,16 @@ def _initial_array(initial: int | Sequence[int] | npt.NDArray[np.integer] | None
     if arr.size and (int(arr.min()) < 0 or int(arr.max()) >= n):
         raise ValidationError("initial state index out of range", "initial")
     return np.unique(arr).astype(np.int32)
+
+
+def event_dtype(n_events: int) -> np.dtype[np.signedinteger[Any]]:
+    """The smallest signed integer dtype that numbers ``n_events`` events: a transition's
+    event costs one byte for alphabets up to 127 events (signed, so that arithmetic on
+    it stays ordinary; every key built from it is widened to int64 first)."""
+    for dt in (np.int8, np.int16):
+        if n_events <= np.iinfo(dt).max:
+            return np.dtype(dt)
+    return np.dtype(np.int32)
 
 
 def csr_indptr(rows: npt.NDArray[Any], n: int) -> npt.NDArray[np.int64]:

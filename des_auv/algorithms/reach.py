@@ -16,13 +16,14 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 import scipy.sparse as sp
 from scipy.sparse import csgraph
 
-from ..automaton import Automaton, BoolArray, IntArray, Progress
+from ..automaton import Automaton, BoolArray, IntArray, LazyNames, Progress
 from ._graph import backward_graph, forward_graph, search_from
 
 __all__ = [
@@ -89,32 +90,54 @@ def subautomaton(aut: Automaton, keep: BoolArray, name: str | None = None) -> Au
     State indices are renumbered in their old order, so names and order are preserved.
     When ``keep`` drops the initial state the result has no initial state.
     """
-    newidx = np.cumsum(keep, dtype=np.int64) - 1
-    tkeep = keep[aut.src] & keep[aut.dst]
+    name = aut.name if name is None else name
+    if bool(keep.all()):  # nothing to drop: the same arrays (a large trim builds nothing)
+        return aut if name == aut.name else aut.with_changes(name=name)
+    newidx = (np.cumsum(keep, dtype=np.int64) - 1).astype(np.int32)
+    # a transition stays when both ends do; its source from the row pointer, not an array
+    tkeep = np.repeat(keep, np.diff(aut.indptr))
+    tkeep &= keep[aut.dst]
     names = aut.states
     kept = np.flatnonzero(keep)
-    if kept.size == aut.n_states:
-        new_names: Sequence[str] = names
-        labels: Sequence[str | None] | None = aut._state_labels
-    else:
-        new_names = [names[i] for i in kept.tolist()]
-        labels = (None if aut._state_labels is None
-                  else [aut._state_labels[i] for i in kept.tolist()])
+    new_names: Sequence[str] = _subset(names, kept)
+    labels = None if aut._state_labels is None else _subset(aut._state_labels, kept)
+    meta = dict(aut.meta)
+    if "composite" in meta:  # the components of the states kept (component_states)
+        meta["composite"] = meta["composite"].subset(kept)
+    indptr = np.zeros(kept.size + 1, dtype=np.int64)
+    np.cumsum(_row_counts(tkeep, aut.indptr)[kept], out=indptr[1:])
     # A renumbering that keeps order: still sorted and deterministic.
     return Automaton.trusted(
         new_names,
         aut.event_objects,
-        newidx[aut.src[tkeep]].astype(np.int32),
+        None,
         aut.ev[tkeep],
-        newidx[aut.dst[tkeep]].astype(np.int32),
+        newidx[aut.dst[tkeep]],
         newidx[aut.initial_states[keep[aut.initial_states]]],
         aut.marked_mask[keep],
-        name=aut.name if name is None else name,
+        name=name,
         state_labels=labels,
         progress=_restrict_progress(aut, keep),
-        meta=aut.meta,
+        meta=meta,
         deterministic=aut.deterministic,
+        indptr=indptr,
     )
+
+
+def _subset(names: Sequence[Any], kept: npt.NDArray[np.integer]) -> Sequence[Any]:
+    lazy = names.subset(kept) if isinstance(names, LazyNames) else None
+    return lazy if lazy is not None else [names[i] for i in kept.tolist()]
+
+
+def _row_counts(mask: BoolArray, indptr: npt.NDArray[np.integer]) -> npt.NDArray[np.int64]:
+    """Per row of the CSR, how many of its entries ``mask`` holds."""
+    n = indptr.size - 1
+    out = np.zeros(n, dtype=np.int64)
+    starts = indptr[:-1]
+    nonempty = indptr[1:] > starts
+    if nonempty.any():  # consecutive non-empty rows: each segment is exactly one row
+        out[nonempty] = np.add.reduceat(mask, starts[nonempty], dtype=np.int64)
+    return out
 
 
 def _restrict_progress(aut: Automaton, keep: BoolArray) -> Progress | None:
