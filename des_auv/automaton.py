@@ -291,17 +291,21 @@ class Automaton:
         progress: Progress | None = None,
         meta: Mapping[str, Any] | None = None,
         deterministic: bool = True,
+        names_checked: bool = False,
     ) -> Automaton:
         """Build from integer arrays, validated; ``marked`` is a boolean mask or an index
         array; ``initial`` an index (or several, when not deterministic), or None (or -1)
-        for no initial state."""
+        for no initial state.  ``names_checked``: the caller has made sure the state names
+        are distinct, non-empty strings within MAX_NAME_LENGTH (a fast reader that has
+        already seen them), so no name → index table is built now (it is made on first
+        use)."""
         n = len(state_names)
         init = _initial_array(initial, n)
         if deterministic and init.size > 1:
             raise ValidationError(f"{init.size} initial states (exactly one is allowed in a "
                                   f"deterministic automaton)", "initial")
         names = state_names if isinstance(state_names, (tuple, LazyNames)) else tuple(state_names)
-        sidx = _index_names(names, "state")
+        sidx = None if names_checked else _index_names(names, "state")
         evs = tuple(events)
         _index_names([e.name for e in evs], "event", list(evs))
         s, e, d = (np.asarray(a, dtype=np.int64) for a in (src, ev, dst))
@@ -315,6 +319,8 @@ class Automaton:
                                       "transition", bad)
         s32, e32, d32, det = _sort_and_check(s.astype(np.int32), e.astype(np.int32),
                                              d.astype(np.int32), names, evs, deterministic)
+        if progress is not None and sidx is None:
+            sidx = _index_names(names, "state")
         _check_progress(progress, evs, sidx)
         labels = _labels(state_labels, n)
         self = cls.__new__(cls)

@@ -154,6 +154,45 @@ def test_large_plain_sections_take_the_fast_path_and_agree():
         parse_gen(bad, "big.gen")
 
 
+def _big(n: int = 3000, marked: str | None = None, init: str = "s0") -> str:
+    names = [f"s{i}" for i in range(n)]
+    trans = [(f"s{i}", "a" if i % 2 else "bb", f"s{(i * 7) % n}") for i in range(n)]
+    return ("<Generator name=\"big\">\n<Alphabet> a +C+ bb </Alphabet>\n<States>\n"
+            + "\n".join(names) + "\n</States>\n<TransRel>\n"
+            + "\n".join(" ".join(t) for t in trans) + f"\n</TransRel>\n<InitStates> {init} "
+            "</InitStates>\n<MarkedStates>\n"
+            + ("\n".join(names[::3]) if marked is None else marked)
+            + "\n</MarkedStates>\n</Generator>\n")
+
+
+def test_fast_state_sets_by_name_and_index_agree_with_the_token_reader():
+    """The fast path's <InitStates>/<MarkedStates>: names or indices (1-based) looked up
+    at once; a quote anywhere sends the whole file token by token — same automaton."""
+    by_name = parse_gen(_big(), "big.gen")
+    assert by_name.initial == "s0" and by_name.marked == frozenset(
+        f"s{i}" for i in range(0, 3000, 3))
+    by_index = parse_gen(_big(marked="\n".join(str(i + 1) for i in range(0, 3000, 3)),
+                              init="1"), "big.gen")
+    assert by_index == by_name
+    slow = parse_gen(_big().replace("s1 a", '"s1" a'), "big.gen")
+    assert slow == by_name
+    assert by_name.state_index("s2999") == 2999  # the name table is made on first use
+
+
+@pytest.mark.parametrize("marked, message", [
+    ("s1\nnope", "<MarkedStates> names unknown state 'nope'"),
+    ("1\n3001", "<MarkedStates> names state index 3001, which is not a state"),
+])
+def test_fast_state_sets_name_the_culprit(marked: str, message: str) -> None:
+    with pytest.raises(SpecError, match=re.escape(message)):
+        parse_gen(_big(marked=marked), "big.gen")
+
+
+def test_fast_states_then_mixed_state_set_falls_back():
+    a = parse_gen(_big(marked="s3\n7"), "big.gen")  # a name and an index: token by token
+    assert a.marked == frozenset({"s3", "s6"})
+
+
 @given(automata(labels=True))
 def test_gen_round_trip_is_exact(a):
     back = parse_gen(generate_gen(a), "x.gen")

@@ -56,7 +56,7 @@ import numpy as np
 
 from ..automaton import Automaton, Event
 from ..errors import DesError, SpecError, ValidationError
-from ..limits import MAX_DECLARED_STATES
+from ..limits import MAX_DECLARED_STATES, MAX_NAME_LENGTH
 from .format import Carry, Format
 from .gen_tokens import BEGIN, END, INTEGER, STRING, Tok, TokenReader
 
@@ -72,8 +72,11 @@ class _Generator:
 
     name: str = "generator"
     events: dict[str, int] = field(default_factory=dict)  # name -> flags, in order
-    state_name: dict[int, str | None] = field(default_factory=dict)  # index -> name
-    by_name: dict[str, int] = field(default_factory=dict)
+    _state_name: dict[int, str | None] = field(default_factory=dict)  # index -> name
+    _by_name: dict[str, int] = field(default_factory=dict)
+    # the fast path's states: indices 1 … n with these (distinct, plain) names — the two
+    # dictionaries are made from it only if a token-by-token reader asks for them
+    dense: list[str] | None = None
     src: list[int] = field(default_factory=list)
     ev: list[str] = field(default_factory=list)
     dst: list[int] = field(default_factory=list)
@@ -81,6 +84,26 @@ class _Generator:
     event_index_order: list[str] | None = None
     init: set[int] = field(default_factory=set)
     marked: set[int] = field(default_factory=set)
+
+    @property
+    def state_name(self) -> dict[int, str | None]:
+        self._materialise()
+        return self._state_name
+
+    @property
+    def by_name(self) -> dict[str, int]:
+        self._materialise()
+        return self._by_name
+
+    def _materialise(self) -> None:
+        if self.dense is not None:
+            names, self.dense = self.dense, None
+            self._state_name.update(zip(range(1, len(names) + 1), names, strict=True))
+            self._by_name.update(zip(names, range(1, len(names) + 1), strict=True))
+
+    @property
+    def has_states(self) -> bool:
+        return self.dense is not None or bool(self._state_name)
 
     def ins_state(self, index: int | None, name: str | None) -> int:
         if index is None:
@@ -344,6 +367,9 @@ def _read_transrel(tr: TokenReader, g: _Generator, label: str) -> None:
 
 def _read_state_set(tr: TokenReader, g: _Generator, label: str) -> set[int]:
     tr.read_begin(label)
+    fast = _fast_state_set(tr, g, label)
+    if fast is not None:
+        return fast
     out: set[int] = set()
     while not tr.eos(label):
         t = tr.peek()
@@ -500,9 +526,11 @@ def _read_generator(text: str, path: str, raw: bytes | None) -> _Generator:
     return g
 
 
-def _names(g: _Generator) -> tuple[list[int], list[str]]:
+def _names(g: _Generator) -> tuple[list[int] | range, list[str]]:
     """The states in index order and their names here (an anonymous state by its index;
     ``#index`` where a named state already has that name)."""
+    if g.dense is not None:
+        return range(1, len(g.dense) + 1), g.dense
     order = sorted(g.state_name)
     taken = {nm for nm in g.state_name.values() if nm}
     out = []
@@ -528,9 +556,11 @@ class _SparsePositions:
         return np.searchsorted(self.order, idx)
 
 
-def _positions(order: list[int]) -> np.ndarray | _SparsePositions:
+def _positions(order: list[int] | range) -> np.ndarray | _SparsePositions:
     """A table from libFAUDES index to position in the sorted ``order`` (indices that
     occur in transitions are all declared by now)."""
+    if isinstance(order, range):  # 1 … n
+        return np.arange(-1, len(order), dtype=np.int64)
     top = max(order, default=0)
     if top > 4 * len(order) + 1024:
         return _SparsePositions(order)
@@ -567,8 +597,10 @@ def _automaton(g: _Generator, path: str) -> Automaton:
         if pair.size > 1 else init.size <= 1
     marked = pos[sorted(g.marked)] if g.marked else np.empty(0, dtype=np.int64)
     try:
+        # the fast path's names are checked distinct and plain: no dictionary of them now
         return Automaton.from_arrays(names, events, src, ev, dst, init, marked, name=g.name,
-                                     deterministic=deterministic)
+                                     deterministic=deterministic,
+                                     names_checked=g.dense is not None)
     except ValidationError as exc:
         raise SpecError(path, None, exc.message) from None
 
@@ -620,9 +652,22 @@ def _plain_section(tr: TokenReader, label: str) -> tuple[str, int] | None:
     if end < 0 or end - start < _FAST_MIN:
         return None
     body = text[start:end]
-    if _PLAIN_BAD.search(body) or _NOT_PLAIN_TEXT.search(body):
+    if not _plain_text(tr, body, start):
         return None
     return body, start
+
+
+# printable ASCII and the usual blanks, but none of _PLAIN_BAD's characters
+_PLAIN_BYTES = bytes(sorted(set(range(33, 127)) - set(b"\"'%<>+&=#") | set(b" \t\r\n")))
+
+
+def _plain_text(tr: TokenReader, body: str, start: int) -> bool:
+    """No character of _PLAIN_BAD, nothing but printable ASCII and blanks: on the raw
+    bytes, by deleting every allowed byte (C speed) and seeing whether any is left."""
+    raw: bytes | None = getattr(tr, "raw", None)
+    if raw is not None:
+        return not raw[start:start + len(body)].translate(None, _PLAIN_BYTES)
+    return not (_PLAIN_BAD.search(body) or _NOT_PLAIN_TEXT.search(body))
 
 
 _ALPHA_BAD = re.compile(r"[\"'%<>&=#]")
@@ -696,13 +741,53 @@ def _fast_states(tr: TokenReader, g: _Generator, label: str) -> bool:
             g.state_name[i] = None
     else:
         names = body.split()
-        if not _all_plain_names(first, digits) or any(w in _RESERVED for w in names) or \
-                len(set(names)) != len(names) or len(names) != lens.size:
+        if not _all_plain_names(first, digits) or len(names) != lens.size or \
+                int(lens.max(initial=0)) > MAX_NAME_LENGTH or \
+                not _RESERVED.isdisjoint(names) or len(set(names)) != len(names):
             return False
-        g.state_name.update(zip(range(1, len(names) + 1), names, strict=True))
-        g.by_name.update(zip(names, range(1, len(names) + 1), strict=True))
+        if g.has_states:
+            g.state_name.update(zip(range(1, len(names) + 1), names, strict=True))
+            g.by_name.update(zip(names, range(1, len(names) + 1), strict=True))
+        else:
+            g.dense = names
     _leave(tr, label, start, body)
     return True
+
+
+def _fast_state_set(tr: TokenReader, g: _Generator, label: str) -> set[int] | None:
+    """<InitStates>/<MarkedStates> of plain tokens over the fast path's states: all
+    indices or all names, looked up at once; None (read token by token, which names any
+    culprit) otherwise."""
+    if g.dense is None or tr._peek is not None or tr._pending_end is not None:
+        return None
+    text, start = tr.lex.text, tr.lex.pos
+    end = text.find(f"</{label}>", start)
+    if end < 0:
+        return None
+    body = text[start:end]
+    if not _plain_text(tr, body, start):
+        return None
+    toks = _tokens(_section_bytes(tr, body, start))
+    if toks is None:
+        return None
+    words, lens, first, digits = toks
+    n = len(g.dense)
+    if lens.size == 0:
+        found = np.empty(0, dtype=np.int64)
+    elif digits.all():
+        vals = _parse_ints(words, lens)
+        if vals is None or int(vals.min()) < 1 or int(vals.max()) > n:
+            return None
+        found = vals
+    elif _all_plain_names(first, digits):
+        got = _lookup(_table_for(_keys_for(g.dense)), words)
+        if got is None:
+            return None
+        found = got.astype(np.int64) + 1
+    else:
+        return None
+    _leave(tr, label, start, body)
+    return set(np.unique(found).tolist())
 
 
 def _all_plain_names(first: np.ndarray, digits: np.ndarray) -> bool:
@@ -712,19 +797,22 @@ def _all_plain_names(first: np.ndarray, digits: np.ndarray) -> bool:
 
 def _fast_transitions(tr: TokenReader, g: _Generator, label: str) -> bool:
     """<TransRel> of plain tokens: states as indices or names, events by name."""
-    if not g.state_name or not g.events:
+    if not g.has_states or not g.events:
         return False
     got = _plain_section(tr, label)
     if got is None:
         return False
     body, start = got
     buf = _section_bytes(tr, body, start)
-    named = [nm for nm in g.state_name.values() if nm]
-    if named and len(named) != len(g.state_name):
+    dense = g.dense is not None
+    named = g.dense if g.dense is not None else \
+        [nm for nm in g.state_name.values() if nm]
+    if not dense and named and len(named) != len(g.state_name):
         return False  # mixed anonymous and named states: token by token
     event_names = list(g.events)
-    with ThreadPoolExecutor(max_workers=_WORKERS) as pool:
-        chunks = list(pool.map(_chunk_tokens, _chunk_views(buf)))
+    with ThreadPoolExecutor(max_workers=_WORKERS) as pool:  # numpy lets go of the GIL
+        chunks = list(pool.map(lambda v: _chunk_tokens(v, True, not named),
+                               _chunk_views(buf)))
     if any(c is None for c in chunks):
         return False
     # Regroup the tokens into whole triples across chunk borders.
@@ -733,8 +821,6 @@ def _fast_transitions(tr: TokenReader, g: _Generator, label: str) -> bool:
         if chunks else np.empty((0, 1), dtype="<u8")
     lens = np.concatenate([c[1] for c in chunks if c is not None]) if chunks else \
         np.empty(0, dtype=np.int64)
-    first = np.concatenate([c[2] for c in chunks if c is not None]) if chunks else \
-        np.empty(0, dtype=np.uint8)
     digits = np.concatenate([c[3] for c in chunks if c is not None]) if chunks else \
         np.empty(0, dtype=bool)
     if lens.size % 3:
@@ -747,12 +833,14 @@ def _fast_transitions(tr: TokenReader, g: _Generator, label: str) -> bool:
     cols: list[np.ndarray] = []
     for rows in state_cols:
         if named:
-            if not _all_plain_names(first[rows], digits[rows]):
-                return False
+            # found among the names, a token is one of them (plain names all)
             keys = _keys_for(named)
             found = _lookup(_table_for(keys), words[rows], runs=True)
             if found is None:
                 return False
+            if dense:  # the k-th name is state k + 1
+                cols.append(found.astype(np.int64) + 1)
+                continue
             idx_of = np.fromiter((g.by_name[nm] for nm in named), dtype=np.int64,
                                  count=len(named))
             cols.append(idx_of[found])
@@ -796,18 +884,21 @@ def _widen(rows: np.ndarray, width: int) -> np.ndarray:
     return np.pad(rows, ((0, 0), (0, width - rows.shape[1])))
 
 
-def _chunk_tokens(u: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray,
-                                          np.ndarray] | None:
+def _chunk_tokens(u: np.ndarray, checked: bool = False, with_digits: bool = True
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
     """The white-space separated tokens of a chunk: (rows of little-endian uint64 words,
-    lengths, first bytes, all-digits); None with control characters other than white
-    space."""
+    zero past the token's end; lengths; first bytes; all-digits, or an empty array
+    without ``with_digits``); None with control characters other than white space —
+    unless ``checked`` (the caller has seen printable ASCII and blanks only)."""
     ws = u <= 32
-    if np.count_nonzero(u < 9) or np.count_nonzero((u - np.uint8(14)) < 18) or \
-            np.count_nonzero(u == 127):
+    if not checked and (np.count_nonzero(u < 9) or np.count_nonzero((u - np.uint8(14)) < 18)
+                        or np.count_nonzero(u == 127)):
         return None
     edges = np.flatnonzero(ws[1:] != ws[:-1])
-    starts = edges[ws[edges]] + 1  # white space followed by a token
-    ends = edges[~ws[edges]] + 1  # a token followed by white space
+    at_ws = ws[edges]
+    starts = edges[at_ws] + 1  # white space followed by a token
+    ends = edges[~at_ws] + 1  # a token followed by white space
+    del edges, at_ws
     if u.size and not ws[0]:
         starts = np.concatenate(([0], starts))
     if u.size and not ws[-1]:
@@ -819,12 +910,21 @@ def _chunk_tokens(u: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray,
     width = ((int(lens.max()) + 7) // 8) * 8
     padded = np.concatenate((u, np.zeros(width, dtype=np.uint8)))
     rows = np.ascontiguousarray(np.lib.stride_tricks.sliding_window_view(padded, width)[starts])
-    inside = np.arange(width)[None, :] < lens[:, None]
-    rows[~inside] = 0
-    isdig = (rows >= 48) & (rows <= 57)
-    digits = (isdig | ~inside).all(axis=1)
     words = rows.view("<u8")
-    return words, lens, rows[:, 0].copy(), np.asarray(digits, dtype=bool)
+    # zero the bytes past each token's end, a word at a time (cheaper than a byte mask)
+    full = np.uint64(0xFFFFFFFFFFFFFFFF)
+    for j in range(width // 8):
+        keep = np.clip(lens - 8 * j, 0, 8).astype(np.uint64)
+        words[:, j] &= np.where(keep == 8, full, (np.uint64(1) << (keep * np.uint64(8)
+                                                                    % np.uint64(64))) -
+                                np.uint64(1))
+    first = rows[:, 0].copy()
+    if not with_digits:
+        return words, lens, first, np.empty(0, dtype=bool)
+    isdig = (rows - np.uint8(48)) < 10  # '0'…'9'; the zero padding wraps to 208
+    inside = np.arange(width)[None, :] < lens[:, None]
+    digits = (isdig | ~inside).all(axis=1)
+    return words, lens, first, np.asarray(digits, dtype=bool)
 
 
 def _parse_ints(words: np.ndarray, lens: np.ndarray) -> np.ndarray | None:
