@@ -386,6 +386,48 @@ print(json.dumps({{"exit": rc, "peak_mb": int(hwm) / 1024}}))
     return {"n": n, "rows": rows}
 
 
+def bench_scale(quick: bool) -> dict[str, Any]:
+    """Issue 16: lean exploration and bigger models, each in a fresh process (peak RSS
+    of that process): the full parallel composition of the transfer line (bytes per
+    state at N = 12, time and memory at N = 13), supcon at N = 14, and the nonblocking
+    and deadlock checks of the N = 13 product without its state names."""
+    n_mem, n_big, n_sup = (8, 9, 10) if quick else (12, 13, 14)
+    res: dict[str, Any] = {"rows": []}
+    for n in (n_mem, n_big):
+        row = _run_child(f"""
+import json, resource, sys, time
+sys.path.insert(0, {str(HERE)!r})
+from transfer_line import machines, buffers
+import des_auv
+from des_auv.algorithms.reach import blocking_states, deadlock_states
+parts = machines({n}) + buffers({n})
+t0 = time.perf_counter(); g = des_auv.parallel(*parts); t1 = time.perf_counter()
+peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+nb, _ = blocking_states(g, 1); nd, _ = deadlock_states(g, 1); t2 = time.perf_counter()
+print(json.dumps({{"op": "parallel + nonblocking + deadlock", "N": {n},
+                   "states": g.n_states, "transitions": g.n_transitions,
+                   "parallel_s": t1 - t0, "parallel_peak_mb": peak / 2**20,
+                   "bytes_per_state": peak / g.n_states, "check_s": t2 - t1,
+                   "blocking": nb, "deadlocks": nd,
+                   "names_made": g._state_names._names is not None,
+                   "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}}))
+""", timeout=1800)
+        res["rows"].append(row)
+    row = _run_child(f"""
+import json, resource, sys, time
+sys.path.insert(0, {str(HERE)!r})
+from transfer_line import plant_and_spec
+import des_auv
+p, k = plant_and_spec({n_sup})
+t0 = time.perf_counter(); sup = des_auv.supcon(p, k); t1 = time.perf_counter()
+print(json.dumps({{"op": "supcon", "N": {n_sup}, "states": sup.n_states,
+                   "expected": 2 * 3 ** ({n_sup} - 1), "supcon_s": t1 - t0,
+                   "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}}))
+""", timeout=1800)
+    res["rows"].append(row)
+    return res
+
+
 BENCHMARKS = {
     "trim": (lambda quick: bench_trim(50_000 if quick else 1_000_000)),
     "supcon": (lambda quick: bench_supcon([6, 8] if quick else [8, 9, 10, 11, 12],
@@ -397,6 +439,7 @@ BENCHMARKS = {
     "info": (lambda quick: bench_info(50_000 if quick else 1_000_000)),
     "campaign": (lambda quick: bench_campaign(40 if quick else 1000)),
     "certificate": (lambda quick: bench_certificate(50_000 if quick else 1_000_000)),
+    "scale": bench_scale,
 }
 
 

@@ -193,6 +193,21 @@ def _child(code: str, limit: float) -> dict[str, Any]:
     return res
 
 
+def _states_of(op: str, n: int) -> float:
+    """How many states size ``n`` of operation ``op`` has (for the prediction)."""
+    if op in ("parallel", "project"):
+        return 2.0 ** (2 * n - 1)
+    if op == "supcon":
+        return 2.0 * 3.0 ** (n - 1)
+    return float(n)
+
+
+def _predicted(op: str, n0: int, seconds: float, n: int) -> float:
+    """A lower estimate of the time at size ``n`` from the time at ``n0``: linear in the
+    states (every operation here is at least linear)."""
+    return seconds * _states_of(op, n) / _states_of(op, n0)
+
+
 def faudes_available() -> bool:
     try:
         import faudes  # noqa: F401
@@ -208,16 +223,26 @@ def run(ops: list[str], quick: bool, limit: float, faudes_limit: float) -> dict[
     for op in ops:
         rows = []
         ours_alive = faudes_alive = True
+        last: dict[str, tuple[int, float]] = {}
         for n in sizes[op]:
             row: dict[str, Any] = {"size": n}
-            if ours_alive:
-                got = _child(PRELUDE + OURS[op].format(n=n), limit)
-                row["ours"] = got
-                ours_alive = "seconds" in got
-            if have_faudes and op in FAUDES and faudes_alive:
-                got = _child(PRELUDE + FAUDES_GEN + FAUDES[op].format(n=n), faudes_limit)
-                row["faudes"] = got
-                faudes_alive = "seconds" in got
+            for who, alive, prefix, code, lim in (
+                    ("ours", ours_alive, "", OURS[op], limit),
+                    ("faudes", faudes_alive and have_faudes and op in FAUDES,
+                     FAUDES_GEN, FAUDES.get(op, ""), faudes_limit)):
+                if not alive:
+                    continue
+                if who in last and _predicted(op, *last[who], n) > lim:
+                    # at least linear growth from the last size: it would pass the limit
+                    row[who] = {"skipped": f"predicted over {lim:.0f} s"}
+                else:
+                    row[who] = _child(PRELUDE + prefix + code.format(n=n), lim)
+                if "seconds" in row[who]:
+                    last[who] = (n, row[who]["seconds"])
+                elif who == "ours":
+                    ours_alive = False
+                else:
+                    faudes_alive = False
             rows.append(row)
             print(op, json.dumps(row), flush=True)
             if not ours_alive and not faudes_alive:
@@ -247,6 +272,8 @@ def _fmt_s(v: dict[str, Any] | None) -> str:
         return f"{s * 1000:.1f} ms" if s < 1 else f"{s:.2f} s"
     if "timeout" in v:
         return f"> {v['timeout']:.0f} s"
+    if "skipped" in v:
+        return "(> limit)"
     return "error"
 
 

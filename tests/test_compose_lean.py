@@ -168,3 +168,14 @@ def test_transfer_line_counts(n: int) -> None:
     order, trans = reference_bfs(machines(n) + buffers(n))
     assert g.n_transitions == len(trans)
     assert list(g.states)[:50] == [".".join(q) for q in order[:50]]
+
+
+def test_column_grows_in_place_and_widens() -> None:
+    col = compose._Column(np.int32, bound=3)
+    for k in range(50):
+        col.append(np.arange(k, dtype=np.int32))
+    col.widen(np.int64)
+    col.append(np.array([2**40], dtype=np.int64))
+    out = col.finish()
+    assert out.dtype == np.int64
+    assert out.tolist() == [i for k in range(50) for i in range(k)] + [2**40]

@@ -98,3 +98,30 @@ def test_equality_verdicts_equal_libfaudes(a, b):
                                                                           to_faudes(b))
     assert bool(des_auv.language_included(a, b)) == faudes.LanguageInclusion(to_faudes(a),
                                                                               to_faudes(b))
+
+
+@given(automata(max_states=9, max_events=3))
+def test_moore_and_hopcroft_give_the_same_quotient(a):
+    """The vectorised refinement (Moore) and the preimage one (Hopcroft) it hands over
+    to on long chains: the same coarsest partition, so the same automaton."""
+    from des_auv.algorithms import language
+
+    if not a.deterministic:
+        return
+    fast = des_auv.minimize(a)
+    saved = language.MOORE_ROUNDS
+    try:
+        language.MOORE_ROUNDS = 0  # straight to Hopcroft
+        slow = des_auv.minimize(a)
+    finally:
+        language.MOORE_ROUNDS = saved
+    assert fast == slow
+
+
+def test_a_long_chain_falls_back_to_hopcroft():
+    n = 200  # distinguishing the chain takes n rounds of Moore
+    states = [f"c{i}" for i in range(n)]
+    trans = [(states[i], "x", states[i + 1]) for i in range(n - 1)]
+    a = Automaton(states, ["x"], trans, "c0", [states[-1]])
+    m = des_auv.minimize(a)
+    assert m.n_states == n and m.states == tuple(states)

@@ -148,21 +148,26 @@ def nontrivial_sccs(
 class _Neighbours:
     """Lazy successor lists of the graph restricted to ``node_mask`` and ``edge_mask``."""
 
+    # Rows are read from Python lists made once (numpy's cost per call on a row of a few
+    # entries is several microseconds; a search visits tens of thousands of rows).
     def __init__(self, aut: Automaton, node_mask: BoolArray, edge_mask: BoolArray | None):
         self.aut = aut
         self.node_mask = node_mask
         self.edge_mask = edge_mask
         self._cache: dict[int, list[int]] = {}
+        self._rows: tuple[list[int], list[int], bytes] | None = None
 
     def __call__(self, v: int) -> list[int]:
         got = self._cache.get(v)
         if got is None:
-            a, b = int(self.aut.indptr[v]), int(self.aut.indptr[v + 1])
-            d = self.aut.dst[a:b]
-            ok = self.node_mask[d]
-            if self.edge_mask is not None:
-                ok &= self.edge_mask[a:b]
-            got = sorted(set(d[ok].tolist()))
+            if self._rows is None:
+                ok = self.node_mask[self.aut.dst]
+                if self.edge_mask is not None:
+                    ok &= self.edge_mask
+                self._rows = (self.aut.indptr.tolist(), self.aut.dst.tolist(), ok.tobytes())
+            ip, dst, okb = self._rows
+            a, b = ip[v], ip[v + 1]
+            got = sorted({w for w, o in zip(dst[a:b], okb[a:b], strict=True) if o})
             self._cache[v] = got
         return got
 
@@ -567,10 +572,10 @@ def _shortest_cycle_through(aut: Automaton, v: int, emask: BoolArray,
         raise ValueError("no cycle through the state")
     dist, pred = csgraph.shortest_path(graph, method="D", unweighted=True, indices=v,
                                        return_predecessors=True)
-    lo_hi = aut.reverse_csr()
-    into = lo_hi[1][lo_hi[0][v]:lo_hi[0][v + 1]]
-    into = into[emask[into]]
-    us = aut.src[into]
+    # the transitions into v: one comparison over the targets (no reverse index, no
+    # source array: a transition's source is the row the pointer puts it in)
+    into = np.flatnonzero((aut.dst == v) & emask)
+    us = (np.searchsorted(aut.indptr, into, side="right") - 1).astype(np.int64)
     us = us[np.isfinite(dist[us])]
     u = int(us[np.argmin(dist[us])])
     seq = [u]

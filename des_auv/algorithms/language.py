@@ -19,6 +19,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from ..automaton import Automaton, require_deterministic
 from ..errors import DesError
@@ -210,6 +211,47 @@ def minimize(aut: Automaton, name: str | None = None) -> Automaton:
     table = np.full((n + 1, max(k, 1)), dead, dtype=np.int64)
     if a.n_transitions:
         table[a.src, a.ev] = a.dst
+    marked = np.concatenate((a.marked_mask, [False]))
+    start = np.where(marked, 0, 1)
+    start[dead] = 2
+    labels = _moore(table, start, MOORE_ROUNDS)
+    block_of = _hopcroft(table, start) if labels is None else labels
+    return _quotient(a, table, block_of, marked, name)
+
+
+MOORE_ROUNDS = 64  # rounds of signature refinement before Hopcroft takes over
+
+
+def _relabel(key: npt.NDArray[np.int64]) -> tuple[npt.NDArray[np.int64], int]:
+    uniq, inv = np.unique(key, return_inverse=True)
+    return inv.astype(np.int64).reshape(-1), int(uniq.size)
+
+
+def _moore(table: npt.NDArray[np.int64], start: npt.NDArray[np.int64], rounds: int
+           ) -> npt.NDArray[np.int64] | None:
+    """Moore's partition refinement, vectorised: each round a state's block becomes the
+    class of (its block, the blocks of its successors on every event), until the count
+    of blocks stops growing — the coarsest partition compatible with the transitions
+    (Moore 1956; Hopcroft & Ullman 1979, §3.4).  Each round is k sorts of n keys;
+    None after ``rounds`` rounds (a long chain: Hopcroft's O(k n log n) is then the
+    right tool, and starts from scratch)."""
+    lab, count = _relabel(start)
+    for _ in range(rounds):
+        new = lab
+        nb = count
+        for e in range(table.shape[1]):
+            new, nb = _relabel(new * (count + 1) + lab[table[:, e]])
+        if nb == count:
+            return lab
+        lab, count = new, nb
+    return None
+
+
+def _hopcroft(table: npt.NDArray[np.int64], start: npt.NDArray[np.int64]
+              ) -> npt.NDArray[np.int64]:
+    """Hopcroft's algorithm (1971) over preimage lists: the smaller half of each split
+    goes back on the work list."""
+    n1, k = table.shape
     # Preimages per event: pre[e][t] = sources with δ(s, e) = t (dead included).
     pre: list[dict[int, list[int]]] = []
     for e in range(k):
@@ -217,10 +259,8 @@ def minimize(aut: Automaton, name: str | None = None) -> Automaton:
         for s_, t in enumerate(table[:, e].tolist()):
             d.setdefault(t, []).append(s_)
         pre.append(d)
-    block_of = np.empty(n + 1, dtype=np.int64)
-    marked = np.concatenate((a.marked_mask, [False]))
-    initial = [set(np.flatnonzero(marked).tolist()),
-               set(np.flatnonzero(~marked[:n]).tolist()), {dead}]
+    block_of = np.empty(n1, dtype=np.int64)
+    initial = [set(np.flatnonzero(start == b).tolist()) for b in range(3)]
     blocks: list[set[int]] = [b for b in initial if b]
     for i, members in enumerate(blocks):
         for q in members:
@@ -249,23 +289,30 @@ def minimize(aut: Automaton, name: str | None = None) -> Automaton:
                     work.add(nb)
                 else:
                     work.add(bi if len(inter) <= len(rest) else nb)
+    return block_of
+
+
+def _quotient(a: Automaton, table: npt.NDArray[np.int64], block_of: npt.NDArray[np.int64],
+              marked: npt.NDArray[np.bool_], name: str | None) -> Automaton:
+    """The automaton of the classes: each named after its first state, in the order of
+    those states; the dead state's class dropped."""
+    n, k = a.n_states, a.n_events
+    dead = n
     dead_block = int(block_of[dead])
-    live = [i for i in range(len(blocks)) if i != dead_block]
-    reps = {i: min(blocks[i]) for i in live}
-    live.sort(key=lambda i: reps[i])  # keep the original order of first states
-    new = {b: j for j, b in enumerate(live)}
-    src, ev, dst = [], [], []
-    for b in live:
-        r = reps[b]
-        for e in range(k):
-            t = int(table[r, e])
-            tb = int(block_of[t])
-            if tb != dead_block:
-                src.append(new[b])
-                ev.append(e)
-                dst.append(new[tb])
-    names = [a.states[reps[b]] for b in live]
-    mk = np.array([bool(marked[reps[b]]) for b in live], dtype=bool)
-    return Automaton.trusted(names, list(a.event_objects), src, ev, dst,
-                             new[int(block_of[a.initial_index])], mk, name=name or a.name)
+    # the first state of each class, in state order (np.unique's first occurrences)
+    blocks, first = np.unique(block_of[:n], return_index=True)
+    keep = blocks != dead_block
+    blocks, reps = blocks[keep], first[keep]
+    order = np.argsort(reps, kind="stable")  # keep the original order of first states
+    blocks, reps = blocks[order], reps[order]
+    new = np.full(int(block_of.max()) + 1, -1, dtype=np.int64)
+    new[blocks] = np.arange(blocks.size)
+    tgt = new[block_of[table[reps, :k]]] if k else np.empty((reps.size, 0), np.int64)
+    has = tgt >= 0  # row-major: sorted by (class, event)
+    src = np.repeat(np.arange(reps.size, dtype=np.int64), has.sum(axis=1))
+    ev = np.broadcast_to(np.arange(k, dtype=np.int64), tgt.shape)[has]
+    names = [a.states[int(r)] for r in reps.tolist()]
+    return Automaton.trusted(names, list(a.event_objects), src, ev, tgt[has],
+                             int(new[block_of[a.initial_index]]), marked[reps],
+                             name=name or a.name)
 

@@ -729,7 +729,7 @@ def _fast_states(tr: TokenReader, g: _Generator, label: str) -> bool:
     if got is None:
         return False
     body, start = got
-    toks = _tokens(_section_bytes(tr, body, start))
+    toks = _tokens(_section_bytes(tr, body, start), checked=True)
     if toks is None:
         return False
     words, lens, first, digits = toks
@@ -750,6 +750,7 @@ def _fast_states(tr: TokenReader, g: _Generator, label: str) -> bool:
             g.by_name.update(zip(names, range(1, len(names) + 1), strict=True))
         else:
             g.dense = names
+            _KEY_CACHE[id(names)] = (names, words)  # the names' tokens: read just now
     _leave(tr, label, start, body)
     return True
 
@@ -767,7 +768,7 @@ def _fast_state_set(tr: TokenReader, g: _Generator, label: str) -> set[int] | No
     body = text[start:end]
     if not _plain_text(tr, body, start):
         return None
-    toks = _tokens(_section_bytes(tr, body, start))
+    toks = _tokens(_section_bytes(tr, body, start), checked=True)
     if toks is None:
         return None
     words, lens, first, digits = toks
@@ -825,34 +826,39 @@ def _fast_transitions(tr: TokenReader, g: _Generator, label: str) -> bool:
         np.empty(0, dtype=bool)
     if lens.size % 3:
         return False
-    state_cols = [np.arange(0, lens.size, 3), np.arange(2, lens.size, 3)]
-    ev_rows = np.arange(1, lens.size, 3)
-    evs = _lookup(_table_for(_keys_for(event_names)), words[ev_rows])
-    if evs is None:
-        return False
-    cols: list[np.ndarray] = []
-    for rows in state_cols:
-        if named:
-            # found among the names, a token is one of them (plain names all)
-            keys = _keys_for(named)
-            found = _lookup(_table_for(keys), words[rows], runs=True)
-            if found is None:
-                return False
-            if dense:  # the k-th name is state k + 1
-                cols.append(found.astype(np.int64) + 1)
-                continue
+    ev_table = _table_for(_keys_for(event_names))
+    if named:
+        name_table = _table_for(_keys_for(named))  # built here: the cache is not shared
+
+        def find(col: int) -> np.ndarray | None:
+            return _lookup(name_table, words[col::3], col == 0)  # sources come in runs
+        # the three columns looked up at once (numpy lets go of the GIL); a token found
+        # among the names is one of them (plain names all)
+        with ThreadPoolExecutor(max_workers=3) as pool:
+            jobs = [pool.submit(_lookup, ev_table, words[1::3]),
+                    pool.submit(find, 0), pool.submit(find, 2)]
+            evs, found_src, found_dst = (j.result() for j in jobs)
+        if evs is None or found_src is None or found_dst is None:
+            return False
+        if dense:  # the k-th name is state k + 1
+            cols = [found_src.astype(np.int64) + 1, found_dst.astype(np.int64) + 1]
+        else:
             idx_of = np.fromiter((g.by_name[nm] for nm in named), dtype=np.int64,
                                  count=len(named))
-            cols.append(idx_of[found])
-        else:
-            if not digits[rows].all():
+            cols = [idx_of[found_src], idx_of[found_dst]]
+    else:
+        evs = _lookup(ev_table, words[1::3])
+        if evs is None:
+            return False
+        cols = []
+        known = np.zeros(max(g.state_name) + 1, dtype=bool)
+        known[list(g.state_name)] = True
+        for col in (0, 2):
+            if not digits[col::3].all():
                 return False
-            vals = _parse_ints(words[rows], lens[rows])
-            if vals is None:
-                return False
-            known = np.zeros(max(g.state_name) + 1, dtype=bool)
-            known[list(g.state_name)] = True
-            if int(vals.max(initial=0)) >= known.size or not known[vals].all():
+            vals = _parse_ints(words[col::3], lens[col::3])
+            if vals is None or int(vals.max(initial=0)) >= known.size or \
+                    not known[vals].all():
                 return False
             cols.append(vals)
     g.arrays = (cols[0], evs.astype(np.int64), cols[1])
@@ -927,17 +933,19 @@ def _chunk_tokens(u: np.ndarray, checked: bool = False, with_digits: bool = True
     return words, lens, first, np.asarray(digits, dtype=bool)
 
 
-def _parse_ints(words: np.ndarray, lens: np.ndarray) -> np.ndarray | None:
-    """Decimal tokens (all digits) as integers; None beyond 18 digits."""
+def _parse_ints(words: np.ndarray, lens: np.ndarray, skip: int = 0) -> np.ndarray | None:
+    """Decimal tokens (all digits after the first ``skip`` bytes) as integers; None
+    beyond 18 digits.  Column by column, in arithmetic (no masked copies)."""
     if lens.size == 0:
         return np.empty(0, dtype=np.int64)
-    if int(lens.max()) > 18:
+    top = int(lens.max())
+    if top - skip > 18:
         return None
-    rows = np.ascontiguousarray(words).view(np.uint8)[:, :int(lens.max())]
+    rows = np.ascontiguousarray(words).view(np.uint8).reshape(lens.size, -1)
     val = np.zeros(lens.size, dtype=np.int64)
-    for j in range(rows.shape[1]):
-        live = lens > j
-        val[live] = val[live] * 10 + (rows[live, j].astype(np.int64) - 48)
+    for j in range(skip, top):
+        d = rows[:, j].astype(np.int64) - 48
+        val = np.where(lens > j, val * 10 + d, val)
     return val
 
 
@@ -1058,8 +1066,9 @@ def _keys_for(names: list[str]) -> np.ndarray:
     return keys
 
 
-def _tokens(buf: bytes) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
-    parts = [_chunk_tokens(v) for v in _chunk_views(buf)]
+def _tokens(buf: bytes, checked: bool = False
+            ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
+    parts = [_chunk_tokens(v, checked) for v in _chunk_views(buf)]
     if any(p is None for p in parts):
         return None
     ok = [p for p in parts if p is not None]
