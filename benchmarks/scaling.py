@@ -216,6 +216,19 @@ def faudes_available() -> bool:
     return True
 
 
+def _save(res: dict[str, Any], quick: bool) -> dict[str, Any]:
+    """Write the results (after each operation: a long run stopped keeps what it did);
+    a partial run updates its operations only."""
+    path = RESULTS.with_name("scaling-quick.json") if quick else RESULTS
+    if not quick and RESULTS.exists():
+        old = json.loads(RESULTS.read_text())
+        old["ops"].update(res["ops"])
+        res = {**old, **{k: v for k, v in res.items() if k != "ops"}, "ops": old["ops"]}
+    path.parent.mkdir(exist_ok=True)  # (a quick run writes what it measured, nothing else)
+    path.write_text(json.dumps(res, indent=2) + "\n")
+    return res
+
+
 def run(ops: list[str], quick: bool, limit: float, faudes_limit: float) -> dict[str, Any]:
     sizes = QUICK if quick else SIZES
     have_faudes = faudes_available()
@@ -248,6 +261,7 @@ def run(ops: list[str], quick: bool, limit: float, faudes_limit: float) -> dict[
             if not ours_alive and not faudes_alive:
                 break
         out["ops"][op] = rows
+        _save(out, quick)
     return out
 
 
@@ -284,12 +298,16 @@ def table(res: dict[str, Any]) -> str:
     for op, rows in res["ops"].items():
         for r in rows:
             o, f = r.get("ours", {}), r.get("faudes")
-            ratio = (f"{f['seconds'] / o['seconds']:.0f}×" if f and "seconds" in f and
-                     "seconds" in o and o["seconds"] > 0 else "")
+            ratio = ""
+            if f and "seconds" in f and "seconds" in o and o["seconds"] > 0:
+                q = f["seconds"] / o["seconds"]
+                ratio = f"{q:.0f}×" if q >= 10 else f"{q:.1f}×"
             size = f"{SIZE_OF.get(op, 'n')} = {r['size']:,}"
-            lines.append(f"| {op} | {size} | {o.get('states', 0):,} | "
-                         f"{o.get('transitions', 0):,} | {_fmt_s(o)} | "
-                         f"{o.get('peak_mb', 0):,.0f} MB | {_fmt_s(f)} | {ratio} |")
+            states = f"{o['states']:,}" if "states" in o else ""
+            trans = f"{o['transitions']:,}" if o.get("transitions") else ""
+            peak = f"{o['peak_mb']:,.0f} MB" if "peak_mb" in o else ""
+            lines.append(f"| {op} | {size} | {states} | {trans} | {_fmt_s(o)} | {peak} | "
+                         f"{_fmt_s(f)} | {ratio} |")
         x = "states"
         so = slope(rows, "ours", x)
         sf = None
@@ -323,15 +341,9 @@ def main() -> int:
         print(f"error: unknown operation {unknown[0]!r} (one of {', '.join(OURS)})",
               file=sys.stderr)
         return 2
-    res = run(ops, args.quick, args.limit, args.faudes_limit)
+    run(ops, args.quick, args.limit, args.faudes_limit)
     path = RESULTS.with_name("scaling-quick.json") if args.quick else RESULTS
-    if not args.quick and RESULTS.exists():  # a partial run updates its operations only
-        old = json.loads(RESULTS.read_text())
-        old["ops"].update(res["ops"])
-        res = {**old, **{k: v for k, v in res.items() if k != "ops"}, "ops": old["ops"]}
-    path.parent.mkdir(exist_ok=True)
-    path.write_text(json.dumps(res, indent=2) + "\n")
-    print(table(res))
+    print(table(json.loads(path.read_text())))
     return 0
 
 

@@ -91,8 +91,8 @@ errors, the side being followed) lives in a `Memory` the run loop owns.
 | behaviour | heading | depth |
 |---|---|---|
 | go-to-destination | PCLC: the bearing to the goal; TCLC: that bearing − (Kp·Di + Ki∫Di + Kd·Di'), Di the signed cross-track distance to S→T (positive to starboard), limited to ±60° | the mission depth |
-| emergency-yaw | current heading + 10°·H2(H1(eFL, eFR), eCF) | unchanged |
-| emergency-ascend | unchanged | current depth − 8 m·(V2(V1(eFD, eCF) − c(ZE), eCD) − c(ZE)), c(ZE) the centroid of ZE alone (1/3): zero danger, zero rise |
+| emergency-yaw | current heading + 10°·H2(H1(eFL, eFR), eCF); with the forward sonar within 45 m at 1 m/s, within 20 m astern (−0.5 m/s) holding the heading until 30 m (below) | unchanged |
+| emergency-ascend | unchanged; the same slow-down and astern as emergency-yaw with something close dead ahead | current depth − 8 m·(V2(V1(eFD, eCF) − c(ZE), eCD) − c(ZE)), c(ZE) the centroid of ZE alone (1/3): zero danger, zero rise |
 | holding-distance | current heading ± 8°·(HD(eD, ecD) − c(ZE)), towards the side obstacle (the side chosen by emergency-yaw, or the sonar seeing more) | unchanged |
 | holding-altitude | as go-to-destination | a rise 4 m·(HA(eA, ecA) − c(ZE)) when low; otherwise the mission depth, but never nearer the bottom than the safety altitude |
 | S6 holding-distance + emergency-ascend | holding-distance | emergency-ascend |
@@ -102,6 +102,21 @@ errors, the side being followed) lives in a `Memory` the run loop owns.
 | S0 hand-over | the path is handed over (Σ01) once the heading is within 30° of it **and** the forward sonar is clear (or after 60 s of turning) | |
 | S0 real-time path planning (Gc) | a slow loiter circle (1 m/s, away from the nearer side) while the planner works; once the path is there, a slow turn onto it before it is handed over; the reflexes on | unchanged |
 | SR surface and report (Gc) | the loiter, reflexes on | the envelope's surface limit; the episode ends there ("surfaced") |
+
+**The emergency behaviours slow down.**  The paper's emergency-yaw turns at the mission
+speed; a turn that meets a second face — a U's corner, the far side of a pocket — then
+has no room left (G alone collided in the corner of `u_trap`, and of two U-traps of the
+families, after three rounds of Σ12 Σ24 Σ41).  So with the forward sonar within 45 m
+emergency-yaw turns at 1 m/s, and within 20 m it goes astern at −0.5 m/s holding its
+heading (a rudder astern swings the bow back towards the face) until the forward range
+is 30 m again; emergency-ascend, which holds its heading while it climbs, does the same
+when something is close dead ahead (a spurious forward-down return must not carry the
+vehicle into a wall the climb cannot clear).  The events are unchanged.  With it G alone
+no longer collides anywhere in the library (five known failures fixed: `u_trap`,
+`box_canyon`, `two_cubes_narrow_gap` and the noisy `fam_u_trap_0`, `fam_maze_0`), and
+the cycle Σ12 Σ24 Σ41 repeats in every U-trap but one: in `fam_u_trap_1` (a rotated,
+shallow U) G follows the lower arm out through the mouth and round its outside to the
+goal — still a known failure, since G is expected to livelock there.
 
 **Reflexes never switch off.**  In S0, S9 and SR the sonar reflexes stay on: emergency-
 yaw's H1/H2 turn away from anything within 45 m ahead or 40 m along a side beam, a slow

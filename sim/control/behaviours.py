@@ -70,6 +70,8 @@ class Tuning:
     reflex_side: float = 40.0  # … or along a side beam (20 m abeam)
     reflex_reverse: float = 12.0  # m: closer than this ahead, back off …
     reflex_release: float = 25.0  # … until this far
+    yaw_reverse: float = 20.0  # m: emergency-yaw goes astern closer than this ahead …
+    yaw_release: float = 30.0  # … until this far (it turns at speed: more room)
     reflex_down: float = 40.0  # m: the climb reflex acts on the forward-down beam
     reflex_map: float = 30.0  # m (to a map cell's centre): go-to-destination turns no nearer …
     reflex_map_away: float = 22.0  # … and edges away within this
@@ -301,11 +303,31 @@ def side_guard(p: Perception, heading: float, t: Tuning) -> float:
 
 
 def emergency_yaw(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Command:
-    return Command(yaw_heading(p, mem, t), p.depth, m.speed)
+    """H1/H2's turn; and, with the obstacle close ahead, the reflexes' speed: slow within
+    ``reflex_forward``, astern holding the heading within ``yaw_reverse`` (until
+    ``yaw_release``) — at full speed a turn that meets a second face (a corner, a U's
+    end) has no room left, and turning the rudder astern swings the bow back."""
+    return _close_ahead_speed(p, m, mem, t, Command(yaw_heading(p, mem, t), p.depth,
+                                                    m.speed))
+
+
+def _close_ahead_speed(p: Perception, m: Mission, mem: Memory, t: Tuning,
+                       cmd: Command) -> Command:
+    r = p.ranges
+    if r[F] < t.yaw_reverse or (mem.notes.get("astern") and r[F] < t.yaw_release):
+        mem.notes["astern"] = 1.0
+        return Command(p.heading, cmd.depth, t.reverse_speed)
+    mem.notes.pop("astern", None)
+    if r[F] < t.reflex_forward:
+        return Command(cmd.heading, cmd.depth, min(cmd.speed, t.planning_speed))
+    return cmd
 
 
 def emergency_ascend(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Command:
-    return Command(p.heading, ascend_depth(p, m, t), m.speed)
+    """The climb, holding the heading — and emergency-yaw's speed with something close
+    dead ahead (a wall the climb cannot clear: astern rather than into it)."""
+    return _close_ahead_speed(p, m, mem, t, Command(p.heading, ascend_depth(p, m, t),
+                                                    m.speed))
 
 
 def _holding(p: Perception, mem: Memory, t: Tuning) -> float:

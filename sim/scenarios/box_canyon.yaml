@@ -13,5 +13,3 @@ vehicle: {safety_radius: 10}
 expect:
   supervised: {outcome: goal}
   unsupervised: {outcome: time, repeats: {pattern: [s12, s24, s41], at_least: 3}}
-known_failure:
-  unsupervised: "G alone: min clearance 7.7 m < the safety radius 10 m; s12 s24 s41 repeats 1× in a row, expected at least 3"

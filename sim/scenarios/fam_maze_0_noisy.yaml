@@ -21,5 +21,3 @@ duration: 7000
 expect:
   supervised: {outcome: goal}
   unsupervised: {outcome: safe}
-known_failure:
-  unsupervised: "G alone: collided, expected a safe run; min clearance 0.0 m < the safety radius 10 m"

@@ -16,4 +16,4 @@ expect:
   supervised: {outcome: goal}
   unsupervised: {outcome: time, repeats: {pattern: [s12, s24, s41], at_least: 3}}
 known_failure:
-  unsupervised: "G alone: outcome collision, expected the time limit (no goal, no collision); min clearance 0.0 m < the safety radius 10 m"
+  unsupervised: "G alone: outcome goal, expected the time limit (no goal, no collision); min clearance 9.4 m < the safety radius 10 m"

@@ -15,4 +15,4 @@ expect:
   supervised: {outcome: goal}
   unsupervised: {outcome: goal}
 known_failure:
-  unsupervised: "G alone: outcome collision, expected the goal; min clearance 0.0 m < the safety radius 10 m"
+  unsupervised: "G alone: outcome time, expected the goal"

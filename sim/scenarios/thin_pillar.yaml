@@ -13,4 +13,4 @@ expect:
   unsupervised: {outcome: goal}
 known_failure:
   unsupervised: "G alone: min clearance 3.8 m < the safety radius 10 m"
-  supervised: "Gc under M: min clearance 4.1 m < the safety radius 10 m"
+  supervised: "Gc under M: min clearance 5.7 m < the safety radius 10 m"

@@ -12,5 +12,3 @@ vehicle: {safety_radius: 10}
 expect:
   supervised: {outcome: goal}
   unsupervised: {outcome: goal}
-known_failure:
-  unsupervised: "G alone: outcome collision, expected the goal; min clearance 0.0 m < the safety radius 10 m"

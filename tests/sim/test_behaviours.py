@@ -144,3 +144,21 @@ def test_emergency_reverse_backs_off_from_a_wall():
     i = 20  # t = 10 s
     assert tr.speed[-1] < 0 and tr.x[-1] < tr.x[i]  # going astern, away from the wall
     assert tr.outcome != "collision"
+
+
+@pytest.mark.parametrize("behaviour", ["emergency-yaw", "emergency-ascend"])
+def test_emergency_behaviours_back_off_from_a_face_they_cannot_turn_or_climb_from(behaviour):
+    """A pocket: walls ahead and on both sides, up to the surface.  Slow within 45 m,
+    astern within 20 m until 30 m — never into the face (at the mission speed the turn
+    used to run into the pocket's corner)."""
+    walls = ("{wall: [[80, -60], [80, 60]], thickness: 4, top: 0}, "
+             "{wall: [[-20, 40], [80, 40]], thickness: 4, top: 0}, "
+             "{wall: [[-20, -40], [80, -40]], thickness: 4, top: 0}")
+    tr = simulate(scene(walls), behaviour, 120)
+    assert tr.outcome != "collision"
+    close = tr.ranges[:, 1] < 45
+    assert (tr.cmd_speed[close] <= 1.0 + 1e-9).all()  # F is the second sonar
+    assert (tr.cmd_speed < 0).any()  # it went astern at some point
+    astern = np.flatnonzero(tr.cmd_speed < 0)
+    assert (tr.ranges[astern, 1] < 30 + 1e-9).all()  # and only within the release range
+    assert (tr.ranges[:, 1] > 5).all()
