@@ -155,27 +155,10 @@ print(json.dumps({{"supcon_s": t1 - t0, "states": sup.n_states,
         row: dict[str, Any] = {"N": n, **ours, "expected_states": 2 * 3 ** (n - 1)}
         if n in faudes_sizes and _faudes_available():
             fa = _run_child(f"""
-import json, time, faudes
-def gen(states, evs, trans, name):
-    g = faudes.System(); g.Name(name)
-    for e, c in evs:
-        (g.InsControllableEvent if c else g.InsUncontrollableEvent)(e)
-    for s in states:
-        g.InsState(s)
-    g.SetInitState(states[0]); g.SetMarkedState(states[0])
-    for t in trans:
-        g.SetTransition(*t)
-    return g
-def par(gs):
-    r = gs[0]
-    for g in gs[1:]:
-        out = faudes.System(); faudes.Parallel(r, g, out); r = out
-    return r
-n = {n}
-ms = [gen(["I", "W"], [(f"s{{i}}", True), (f"f{{i}}", False)],
-          [("I", f"s{{i}}", "W"), ("W", f"f{{i}}", "I")], f"M{{i}}") for i in range(1, n + 1)]
-bs = [gen(["E", "F"], [(f"f{{i}}", False), (f"s{{i+1}}", True)],
-          [("E", f"f{{i}}", "F"), ("F", f"s{{i+1}}", "E")], f"B{{i}}") for i in range(1, n)]
+import json, sys, time, faudes
+sys.path.insert(0, {str(HERE)!r})
+from faudes_models import line, par
+ms, bs = line({n})
 p, k = par(ms), par(bs)
 faudes.InvProject(k, p.Alphabet())
 r = faudes.System()

@@ -91,33 +91,7 @@ done(seconds=s, states={n}, transitions=0, result=int(r.ok))
 
 FAUDES_GEN = """
 import faudes
-def gen(states, evs, trans, name):
-    g = faudes.System(); g.Name(name)
-    for e, c in evs:
-        (g.InsControllableEvent if c else g.InsUncontrollableEvent)(e)
-    for s in states:
-        g.InsState(s)
-    g.SetInitState(states[0]); g.SetMarkedState(states[0])
-    for t in trans:
-        g.SetTransition(*t)
-    return g
-def par(gs):
-    r = gs[0]
-    for g in gs[1:]:
-        out = faudes.System(); faudes.Parallel(r, g, out); r = out
-    return r
-def line(n):
-    ms = [gen(["I", "W"], [(f"s{i}", True), (f"f{i}", False)],
-              [("I", f"s{i}", "W"), ("W", f"f{i}", "I")], f"M{i}") for i in range(1, n + 1)]
-    bs = [gen(["E", "F"], [(f"f{i}", False), (f"s{i+1}", True)],
-              [("E", f"f{i}", "F"), ("F", f"s{i+1}", "E")], f"B{i}") for i in range(1, n)]
-    return ms, bs
-def random_gen(n):
-    from random_automata import random_automaton
-    import des_auv, tempfile, os
-    path = os.path.join(tempfile.mkdtemp(), "r.gen")
-    des_auv.save(random_automaton(n), path)
-    return faudes.System(path)
+from faudes_models import line, par, random_gen
 """
 
 FAUDES = {
