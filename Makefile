@@ -61,8 +61,9 @@ demo: $(STAMP) graphviz
 	$(VENV)/bin/des-auv simulate paper_semi_closed -o out/sim/semi_closed
 	$(VENV)/bin/des-auv simulate paper_semi_closed --no-supervisor -o out/sim/semi_closed_G
 
+# two workers (pytest-xdist): the suite's two halves on this 2-core machine's two cores
 test: $(STAMP) graphviz spin lint
-	$(PY) -m pytest
+	$(PY) -m pytest -n 2
 
 bench: $(STAMP)
 	$(PY) benchmarks/run.py
