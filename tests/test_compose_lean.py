@@ -179,3 +179,14 @@ def test_column_grows_in_place_and_widens() -> None:
     out = col.finish()
     assert out.dtype == np.int64
     assert out.tolist() == [i for k in range(50) for i in range(k)] + [2**40]
+
+
+def test_many_refusals_do_not_wrap_round() -> None:
+    """61 two-state components (2^61 codes: the refusals' sum is clamped): the first
+    refuses x where it starts, the other 60 would take it — so x is never enabled, and
+    a clamp that let a later part's move lift the sum back above zero would invent it."""
+    first = Automaton(["0", "1"], ["x"], [("1", "x", "0")], "0", ["0"], name="A0")
+    rest = [Automaton(["0", "1"], ["x"], [("0", "x", "1")], "0", ["0"], name=f"A{i}")
+            for i in range(1, 61)]
+    g = parallel(first, *rest)
+    assert g.n_states == 1 and g.n_transitions == 0

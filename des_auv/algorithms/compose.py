@@ -61,14 +61,6 @@ class CompositeIndex:
         return [c // int(r) % int(s) for r, s in zip(self.radix.tolist(), self.sizes.tolist(),
                                                      strict=True)]
 
-    def rows(self, rows: npt.NDArray[np.integer]) -> npt.NDArray[np.int32]:
-        """The (len(rows), k) component states of some states."""
-        k = self.radix.size
-        out = np.empty((len(rows), k), dtype=np.int32)
-        for j in range(k):
-            out[:, j] = self.column(j, rows)
-        return out
-
     @property
     def digits(self) -> npt.NDArray[np.int32]:
         """The (n, k) component states of every state (made once, then kept)."""
@@ -197,12 +189,6 @@ class Exploration:
     @property
     def digits(self) -> npt.NDArray[np.int32]:
         return self.index.digits
-
-    @property
-    def src(self) -> npt.NDArray[np.int32]:
-        out: npt.NDArray[np.int32] = np.repeat(np.arange(self.n_states, dtype=np.int32),
-                                               np.diff(self.indptr))
-        return out
 
 
 # Rows of a BFS level expanded at once: bounds the per-level scratch (a row costs about
@@ -343,11 +329,10 @@ def explore(
         delta = np.where(t >= 0, (t - here) * radix[j], -total)
         moves.append((gcols, np.ascontiguousarray(delta.T)))  # (events of j, states of j)
         known[gcols] = True
-    max_parts = max([int((c >= 0).sum()) for _, c in tables] + [1])
-    # with many components refusing at once the sum of the -total could overflow: clamp
+    # with many components refusing at once the sum of the -total could overflow: after
+    # each component, clamp to -total (later parts add less than total: still negative)
     clamp = max(1, k) * total >= (1 << 62)
     unknown = np.flatnonzero(~known)
-    del max_parts
     marked_of = [a.marked_mask for a in automata]
     init = int(sum(a.initial_index * int(r) for a, r in zip(automata, radix.tolist(),
                                                               strict=True)))
@@ -379,8 +364,8 @@ def explore(
                 gcols, delta = moves[j]
                 for i, g in enumerate(gcols.tolist()):
                     target[g] += delta[i].take(dj)
-                    if clamp:
-                        np.maximum(target, -1, out=target)
+                if clamp and gcols.size:
+                    np.maximum(target, -total, out=target)
                 if stop is not None:
                     digs.append(dj.astype(np.int32))
             marked_out.append(mk)

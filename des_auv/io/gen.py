@@ -933,17 +933,17 @@ def _chunk_tokens(u: np.ndarray, checked: bool = False, with_digits: bool = True
     return words, lens, first, np.asarray(digits, dtype=bool)
 
 
-def _parse_ints(words: np.ndarray, lens: np.ndarray, skip: int = 0) -> np.ndarray | None:
-    """Decimal tokens (all digits after the first ``skip`` bytes) as integers; None
-    beyond 18 digits.  Column by column, in arithmetic (no masked copies)."""
+def _parse_ints(words: np.ndarray, lens: np.ndarray) -> np.ndarray | None:
+    """Decimal tokens (all digits) as integers; None beyond 18 digits.  Column by
+    column, in arithmetic (no masked copies)."""
     if lens.size == 0:
         return np.empty(0, dtype=np.int64)
     top = int(lens.max())
-    if top - skip > 18:
+    if top > 18:
         return None
     rows = np.ascontiguousarray(words).view(np.uint8).reshape(lens.size, -1)
     val = np.zeros(lens.size, dtype=np.int64)
-    for j in range(skip, top):
+    for j in range(top):
         d = rows[:, j].astype(np.int64) - 48
         val = np.where(lens > j, val * 10 + d, val)
     return val
