@@ -29,7 +29,19 @@ from .algorithms.cycles import (
     simple_cycles,
     strongly_connected_components,
 )
+from .algorithms.diagnosis import diagnosability, is_diagnosable
 from .algorithms.language import determinize, language_equal, language_included, minimize, project
+from .algorithms.modular import modular_nonblocking
+from .algorithms.observation import (
+    is_normal,
+    is_observable,
+    normality,
+    observability,
+    observer,
+    supcon_normal,
+    supnorm,
+)
+from .algorithms.omega import supcon_complete, supcon_live, synthesize_complete
 from .algorithms.reach import (
     accessible,
     blocking_states,
@@ -38,6 +50,7 @@ from .algorithms.reach import (
     is_trim,
     trim,
 )
+from .algorithms.reduction import reduce_supervisor
 from .automaton import Automaton, Event, NondeterminismError, Progress, State
 from .check import CheckReport, check
 from .errors import DesError, SpecError, UsageError, ValidationError
@@ -47,6 +60,20 @@ from .verify import VerifyReport, verify
 from .version import __version__
 
 __all__ = [
+    "diagnosability",
+    "is_diagnosable",
+    "modular_nonblocking",
+    "is_normal",
+    "is_observable",
+    "normality",
+    "observability",
+    "observer",
+    "supcon_normal",
+    "supnorm",
+    "supcon_complete",
+    "supcon_live",
+    "synthesize_complete",
+    "reduce_supervisor",
     "Automaton",
     "CheckReport",
     "NondeterminismError",

@@ -186,7 +186,10 @@ def _register_synth(sub: Any) -> None:
         description="Synthesise the supremal controllable nonblocking supervisor of PLANT "
                     "for the specification SPEC (a file, or --pattern/--bound for 'the "
                     "pattern repeats at most K times in a row') and write it to OUT.  "
-                    "Controllability is the plant's.  Exit 1 when the supervisor is empty.",
+                    "Controllability is the plant's.  --live: every closed-loop run passes "
+                    "progress infinitely often (cycles no supervisor can break are "
+                    "reported, as lassos); --complete: no deadlock either; --observable: "
+                    "under partial observation.  Exit 1 when the supervisor is empty.",
         epilog="example: des-auv synth specs/G.yaml --pattern s12,s24,s41 --bound 2 "
                "-o out/sup.yaml",
         formatter_class=RAW)
@@ -202,6 +205,26 @@ def _register_synth(sub: Any) -> None:
     y.add_argument("--certificate", metavar="FILE",
                    help="also write the evidence that the result is supcon (JSON) for "
                         "proofs/checker.py")
+    kind = y.add_mutually_exclusive_group()
+    kind.add_argument("--live", action="store_true",
+                      help="a live supervisor: every closed-loop run passes progress "
+                           "infinitely often (Büchi synthesis; SPEC optional)")
+    kind.add_argument("--complete", action="store_true",
+                      help="supremal controllable, complete and nonblocking (no deadlock)")
+    kind.add_argument("--observable", metavar="EVENTS",
+                      help="under partial observation: supremal controllable and normal, "
+                           "observing only EVENTS (comma-separated; 'declared' for the "
+                           "plant's observable attributes)")
+    y.add_argument("--progress", metavar="NAMES",
+                   help="with --live: progress events and/or states of the plant "
+                        "(default: the plant's declared progress, else libFAUDES's "
+                        "acceptance: plant and spec marked states)")
+    y.add_argument("--forcible", metavar="EVENTS",
+                   help="with --live: events the supervisor may force, preempting the "
+                        "uncontrollable ones (the supervisor's orders)")
+    y.add_argument("--strict", action="store_true",
+                   help="with --live: a cycle no supervisor can break, once reachable "
+                        "uncontrollably, leaves no supervisor (default: reported, tolerated)")
     y.add_argument("--json", action="store_true", help="print the outcome as JSON")
     y.set_defaults(handler=_cmd_synth)
 
@@ -230,8 +253,17 @@ def _cmd_synth(args: argparse.Namespace) -> int:
         pattern = _names(args.pattern) or []
         spec = pattern_spec(plant.event_objects, pattern, args.bound)
         desc = {"pattern": pattern, "bound": args.bound}
+    elif args.live:
+        spec = None
     else:
         raise UsageError("synth needs a SPEC file, or --pattern and --bound")
+    if (args.progress or args.forcible or args.strict) and not args.live:
+        raise UsageError("--progress, --forcible and --strict go with --live")
+    if args.certificate and (args.live or args.complete or args.observable):
+        raise UsageError("--certificate is written for supcon only")
+    if args.live or args.complete or args.observable:
+        return _synth_variant(args, plant, spec)
+    assert spec is not None
     syn = synthesize(plant, spec)
     if args.certificate:
         from .certificate import synth_certificate, write_certificate
@@ -249,6 +281,173 @@ def _cmd_synth(args: argparse.Namespace) -> int:
     elif args.output != "-":
         sys.stdout.write(format_synth(plant, spec, syn, args.output))
     return EXIT_FAIL if syn.empty else EXIT_OK
+
+
+def _write_result(aut: Any, output: str | None) -> None:
+    from .io.spec import generate_spec
+
+    if output == "-":
+        sys.stdout.write(generate_spec(aut))
+    elif output:
+        save(aut, output)
+
+
+def _progress_arg(plant: Any, names: str | None) -> Any:
+    from .automaton import Progress
+
+    if names is None:
+        return None
+    evs, sts = [], []
+    for x in _names(names) or []:
+        if x in plant.events:
+            evs.append(x)
+        elif plant.has_state(x):
+            sts.append(x)
+        else:
+            raise UsageError(f"--progress: {x!r} is neither an event nor a state of "
+                             f"{plant.name}")
+    return Progress(events=frozenset(evs), states=frozenset(sts))
+
+
+def _synth_variant(args: argparse.Namespace, plant: Any, spec: Any) -> int:
+    from .algorithms.observation import supcon_normal
+    from .algorithms.omega import supcon_live, synthesize_complete
+
+    out: dict[str, Any]
+    if args.live:
+        res = supcon_live(plant, spec, _progress_arg(plant, args.progress),
+                          forcible=_names(args.forcible) or [],
+                          tolerate_unbreakable=not args.strict)
+        result, empty = res.supervisor, res.empty
+        out = {"kind": "live", **res.to_json(), "reason": res.reason}
+        lines = [f"supcon_live({plant.name}{', ' + spec.name if spec else ''}): "
+                 f"{res.reason}", f"  acceptance: {res.acceptance}"]
+        lines += [f"  note: {n}" for n in res.notes]
+        for x in res.unbreakable:
+            lines.append(f"  cycle no supervisor can break: {x}")
+    elif args.complete:
+        cres = synthesize_complete(plant, spec)
+        result, empty = cres.supervisor, cres.empty
+        out = {"kind": "complete", "empty": empty, "reason": cres.reason,
+               "states": result.n_states, "explored": cres.product_states,
+               "notes": cres.notes}
+        lines = [f"supcon_complete({plant.name}, {spec.name}): {cres.reason}"]
+        lines += [f"  note: {n}" for n in cres.notes]
+    else:
+        obs = None if args.observable.strip() == "declared" else _names(args.observable)
+        result = supcon_normal(plant, spec, obs)
+        empty = result.n_states == 0
+        seen = [e.name for e in plant.event_objects if e.observable] if obs is None else obs
+        reason = ("the supervisor is empty: no controllable and normal sublanguage"
+                  if empty else f"supervisor with {result.n_states} states")
+        out = {"kind": "normal", "empty": empty, "reason": reason, "observable": seen,
+               "states": result.n_states}
+        lines = [f"supcon_normal({plant.name}, {spec.name}): {reason}",
+                 f"  observed: {', '.join(seen) or 'nothing'}"]
+    _write_result(result, args.output)
+    out["output"] = args.output
+    if args.json:
+        _json(out)
+    elif args.output != "-":
+        if args.output:
+            lines.append(f"  written to {args.output}")
+        sys.stdout.write("\n".join(lines) + "\n")
+    return EXIT_FAIL if empty else EXIT_OK
+
+
+# --------------------------------------------------------------------------- reduce
+def _register_reduce(sub: Any) -> None:
+    r = sub.add_parser(
+        "reduce", help="a smaller supervisor with the same closed loop (Su & Wonham)",
+        description="Reduce SUPERVISOR (over the plant's alphabet, e.g. what synth wrote) "
+                    "for PLANT: merge control-consistent states (Su & Wonham 2004).  The "
+                    "closed loop PLANT ‖ result is compared with PLANT ‖ SUPERVISOR "
+                    "(marked and generated languages) before anything is written.",
+        epilog="example: des-auv reduce /tmp/supG.yaml specs/G.yaml -o /tmp/red.yaml",
+        formatter_class=RAW)
+    r.add_argument("supervisor", help="the supervisor automaton")
+    r.add_argument("plant", help="the plant automaton")
+    r.add_argument("-o", "--output", metavar="OUT", help="write the reduced supervisor")
+    r.add_argument("--json", action="store_true", help="print the outcome as JSON")
+    r.set_defaults(handler=_cmd_reduce)
+
+
+def _cmd_reduce(args: argparse.Namespace) -> int:
+    from .algorithms.compose import parallel
+    from .algorithms.language import language_equal
+    from .algorithms.reduction import reduce_supervisor
+
+    _output(args.output)
+    sup, plant = load(args.supervisor), load(args.plant)
+    red = reduce_supervisor(sup, plant)
+    a, b = parallel(plant, sup), parallel(plant, red.supervisor)
+    same = language_equal(a, b)
+    same_closed = language_equal(a, b, marked=False)
+    if not (same and same_closed):  # a bug, not a user error
+        raise AssertionError(f"reduction changed the closed loop: "
+                             f"{same.counterexample or same_closed.counterexample}")
+    _write_result(red.supervisor, args.output)
+    cells = {f"r{i}": c for i, c in enumerate(red.cells)}
+    if args.json:
+        _json({"states": red.supervisor.n_states, "original_states": red.original_states,
+               "closed_loop_unchanged": True, "cells": cells if len(cells) <= 200 else None,
+               "output": args.output})
+    elif args.output != "-":
+        lines = [f"reduce({sup.name}) for {plant.name}: {red.reason}",
+                 "  closed loop unchanged (marked and generated languages compared)"]
+        for k, c in list(cells.items())[:20]:
+            lines.append(f"  {k} = {{{', '.join(c[:8])}{', …' if len(c) > 8 else ''}}}")
+        if len(cells) > 20:
+            lines.append(f"  … {len(cells) - 20} more")
+        if args.output:
+            lines.append(f"  written to {args.output}")
+        sys.stdout.write("\n".join(lines) + "\n")
+    return EXIT_OK
+
+
+# ------------------------------------------------------------------------- diagnose
+def _register_diagnose(sub: Any) -> None:
+    d = sub.add_parser(
+        "diagnose", help="is a fault event diagnosable? (witness: two runs that look alike)",
+        description="Decide whether every occurrence of a fault event of FILE is detected "
+                    "after finitely many observations (Sampath et al. 1995; verifier of "
+                    "Jiang et al. 2001).  Exit 1 with an ambiguous pair of runs when not.",
+        epilog="example: des-auv diagnose tests/data/diagnosis/sonar_silent.yaml "
+               "--fault sonar_fail",
+        formatter_class=RAW)
+    d.add_argument("file", help="the automaton")
+    d.add_argument("--fault", metavar="EVENTS", required=True,
+                   help="the fault event(s), comma-separated (one fault class)")
+    d.add_argument("--observable", metavar="EVENTS",
+                   help="the observable events (default: the events' attributes)")
+    d.add_argument("--json", action="store_true", help="print the outcome as JSON")
+    d.set_defaults(handler=_cmd_diagnose)
+
+
+def _cmd_diagnose(args: argparse.Namespace) -> int:
+    from .algorithms.diagnosis import diagnosability
+
+    aut = load(args.file)
+    res = diagnosability(aut, _names(args.fault) or [], _names(args.observable))
+    if args.json:
+        _json(res.to_json())
+        return EXIT_OK if res.holds else EXIT_FAIL
+    fault = ", ".join(res.fault)
+    if res.holds:
+        lines = [f"{aut.name}: the fault {fault} is diagnosable "
+                 f"({res.verifier_states} verifier states)"]
+    else:
+        def lasso(x: tuple[tuple[str, ...], tuple[str, ...]]) -> str:
+            return f"{' '.join(x[0]) or 'ε'} ({' '.join(x[1])})^ω"
+
+        lines = [f"{aut.name}: the fault {fault} is NOT diagnosable — two runs look alike "
+                 f"for ever:",
+                 f"  faulty:   {lasso(res.faulty)}",
+                 f"  normal:   {lasso(res.normal)}",
+                 f"  observed: {lasso(res.observed)}"]
+    lines += [f"  note: {n}" for n in res.notes]
+    sys.stdout.write("\n".join(lines) + "\n")
+    return EXIT_OK if res.holds else EXIT_FAIL
 
 
 # --------------------------------------------------------------------------- render
@@ -427,6 +626,7 @@ def _cmd_prove(args: argparse.Namespace) -> int:
 
 
 BUILTINS: list[Callable[[Any], None]] = [_register_check, _register_verify, _register_synth,
+                                          _register_reduce, _register_diagnose,
                                           _register_render, _register_convert, _register_info,
                                           _register_prove]
 

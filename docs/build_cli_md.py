@@ -59,13 +59,39 @@ SECTIONS: list[tuple[str, str, list[str]]] = [
       "des-auv prove proofs/theorems.yaml -o /tmp/des-auv-certs"]),
     ("des-auv synth", "The supremal controllable nonblocking supervisor (supcon) of a plant "
      "and a specification — a file, or `--pattern`/`--bound` for \"the pattern repeats at "
-     "most K times in a row\".  Exit 1 when it is empty.",
+     "most K times in a row\".  `--live`: a supervisor under which every run passes "
+     "progress infinitely often (Büchi synthesis; cycles no supervisor can break are "
+     "reported as lassos; `--forcible` lets it force its orders); `--complete`: no "
+     "deadlock either (libFAUDES's SupConCmpl); `--observable`: under partial observation "
+     "(supremal controllable and normal, libFAUDES's SupConNorm).  See "
+     "[synthesis.md](synthesis.md).  Exit 1 when it is empty.",
      ["des-auv synth --help",
       "des-auv synth specs/G.yaml --pattern s12,s24,s41 --bound 2 -o /tmp/supG.yaml",
       "des-auv synth tests/data/all_uncontrollable_G.yaml --pattern s12,s24,s41 --bound 2",
       "des-auv synth specs/Gc.yaml --pattern s12,s24,s41 --bound 2 --uncontrollable "
       "s12,s24,s41 --certificate /tmp/supGc.json",
-      "python proofs/checker.py /tmp/supGc.json"]),
+      "python proofs/checker.py /tmp/supGc.json",
+      "des-auv synth specs/G.yaml --live --progress S5 --json",
+      "des-auv synth specs/Gc.yaml --live --progress sg,SR --forcible "
+      "s10,s40,s50,s80,s01,s19,s29,s39,s49,s59,s69,s79,s89,s90,s0r,s9r",
+      "des-auv synth specs/G.yaml --complete --pattern s12,s24,s41 --bound 2",
+      "des-auv synth specs/G.yaml --observable s12,s13,s41,s51 --pattern s12,s24,s41 "
+      "--bound 2"]),
+    ("des-auv reduce", "Supervisor reduction (Su & Wonham 2004): merge control-consistent "
+     "states; the closed loop with the plant is compared (marked and generated languages) "
+     "before anything is written.  The cells say which states were merged.",
+     ["des-auv reduce --help",
+      "des-auv synth specs/G.yaml --pattern s12,s24,s41 --bound 2 -o /tmp/supG.yaml",
+      "des-auv reduce /tmp/supG.yaml specs/G.yaml -o /tmp/supG-reduced.yaml",
+      "des-auv reduce /tmp/supG.yaml specs/G.yaml --json"]),
+    ("des-auv diagnose", "Diagnosability of a fault event (Sampath et al. 1995) with the "
+     "verifier of Jiang et al. (2001); when it fails, a faulty run and a fault-free run "
+     "that look alike for ever.",
+     ["des-auv diagnose --help",
+      "des-auv diagnose tests/data/diagnosis/sonar_silent.yaml --fault sonar_fail",
+      "des-auv diagnose tests/data/diagnosis/sonar_watchdog.yaml --fault sonar_fail",
+      "des-auv diagnose tests/data/diagnosis/sonar_watchdog.yaml --fault sonar_fail "
+      "--observable cruise,obstacle,turn --json"]),
     ("des-auv render", "Diagrams through Graphviz: marked states double, an entry arrow on the "
      "initial state, controllable events solid with a tick, uncontrollable dashed, a legend; "
      "`--highlight` draws a witness in red; `--supervisor` draws the closed loop with the "

@@ -143,10 +143,16 @@ def is_controllable(plant: Automaton, spec: Automaton) -> bool:
     return controllability(plant, spec).holds
 
 
-def is_nonblocking(aut: Automaton) -> bool:
-    """Every reachable state can reach a marked state."""
+def is_nonblocking(aut: Automaton | Sequence[Automaton]) -> bool:
+    """Every reachable state can reach a marked state.  Given several automata, of their
+    parallel composition — decided compositionally, without building the product
+    (:func:`des_auv.algorithms.modular.modular_nonblocking`)."""
     from .reach import blocking_states
 
+    if not isinstance(aut, Automaton):
+        from .modular import is_nonblocking_modular
+
+        return is_nonblocking_modular(list(aut))
     return blocking_states(aut, 0)[0] == 0
 
 

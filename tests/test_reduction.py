@@ -1,0 +1,75 @@
+"""Supervisor reduction: the closed loop is unchanged (marked and generated languages),
+the transfer line reduces to 2^(N-1), and sizes against libFAUDES's SupReduce."""
+
+from __future__ import annotations
+
+import pytest
+
+import des_auv
+from des_auv.algorithms.patterns import pattern_spec
+from des_auv.algorithms.reduction import reduce_supervisor
+from tests.faudes_oracle import to_faudes
+from tests.oracle_cases import plant_and_spec
+from tests.test_control import transfer_line
+
+ORACLE_CASES = 600  # seeds; about 225 give a nonempty supervisor
+
+
+def _same_loop(plant, a, b) -> bool:
+    x, y = des_auv.parallel(plant, a), des_auv.parallel(plant, b)
+    return bool(des_auv.language_equal(x, y) and des_auv.language_equal(x, y, marked=False))
+
+
+@pytest.mark.parametrize("n", [2, 3, 4, 5, 6])
+def test_transfer_line_reduces_to_two_to_the_n_minus_one(n):
+    plant, spec = transfer_line(n)
+    sup = des_auv.supcon(plant, spec)
+    red = reduce_supervisor(sup, plant)
+    assert red.supervisor.n_states == 2 ** (n - 1)
+    assert _same_loop(plant, sup, red.supervisor)
+    assert sorted(s for c in red.cells for s in c) == sorted(sup.states)
+
+
+def test_paper_supervisor_reduces_and_keeps_the_closed_loop():
+    G = des_auv.load("G")
+    sup = des_auv.supcon(G, pattern_spec(G.event_objects, ["s12", "s24", "s41"], 2))
+    red = reduce_supervisor(sup, G)
+    assert red.supervisor.n_states == 4 < sup.n_states
+    assert _same_loop(G, sup, red.supervisor)
+
+
+def test_empty_supervisor():
+    G = des_auv.load("G")
+    red = reduce_supervisor(des_auv.Automaton.empty(G.event_objects), G)
+    assert red.supervisor.n_states == 0
+
+
+faudes = pytest.importorskip("faudes", reason="libFAUDES oracle: pip install faudes")
+
+
+def test_closed_loop_kept_and_sizes_against_libfaudes_supreduce():
+    """Ours is never larger than SupReduce's result except where SupReduce's result
+    changes the marked closed loop (it keeps only the generated one): there ours keeps
+    a state libFAUDES merges away, and the test shows libFAUDES's loop differs."""
+    cases = smaller = equal = 0
+    for seed in range(ORACLE_CASES):
+        g, k = plant_and_spec(seed, max_plant=8, max_spec=6)
+        sup = des_auv.supcon(g, k)
+        if sup.n_states == 0:
+            continue
+        cases += 1
+        red = reduce_supervisor(sup, g).supervisor
+        assert _same_loop(g, sup, red), seed
+        fg = to_faudes(g)
+        r = faudes.System()
+        faudes.SupReduce(fg, to_faudes(sup), r)
+        if red.n_states > r.Size():
+            a, b = faudes.System(), faudes.System()
+            faudes.Parallel(fg, to_faudes(sup), a)
+            faudes.Parallel(fg, r, b)
+            assert not faudes.LanguageEquality(a, b), seed
+        else:
+            smaller += red.n_states < r.Size()
+            equal += red.n_states == r.Size()
+    assert cases >= 200
+    assert equal >= 0.8 * cases
