@@ -47,6 +47,7 @@ demo: $(STAMP) graphviz
 	@mkdir -p out
 	$(PY) proofs/paper_claims.py --out out
 	$(PY) proofs/synthesis_study.py > out/synthesis.txt
+	$(PY) proofs/derive_supervisor.py > out/derived_supervisor.txt
 	@echo
 	@$(VENV)/bin/des-auv check specs/G.yaml || test $$? -eq 1  # exit 1: G fails, as the paper says
 	@echo

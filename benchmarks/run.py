@@ -423,7 +423,16 @@ BENCHMARKS = {
     "campaign": (lambda quick: bench_campaign(40 if quick else 1000)),
     "certificate": (lambda quick: bench_certificate(50_000 if quick else 1_000_000)),
     "scale": bench_scale,
+    "synthesis": (lambda quick: _synthesis(quick)),
 }
+
+
+def _synthesis(quick: bool) -> dict[str, Any]:
+    """Issue 15: supcon_live, reduce, supcon_normal, modular nonblocking against
+    libFAUDES (benchmarks/synthesis.py; `--table` there for docs/performance.md)."""
+    import synthesis
+
+    return synthesis.run([], quick)
 
 
 def main() -> int:

@@ -195,3 +195,29 @@ def test_supcon_normal_equals_libfaudes():
             disagree.append(seed)
     assert disagree == []
     assert nonempty > ORACLE_PAIRS // 10
+
+
+@pytest.mark.parametrize("ext", ["gen", "wmod", "fsm", "json", "yaml"])
+def test_observability_survives_every_format_that_carries_it(tmp_path, ext):
+    a = des_auv.load("tests/data/diagnosis/sonar_silent.yaml")
+    p = tmp_path / f"m.{ext}"
+    des_auv.save(a, p)
+    b = des_auv.load(p)
+    assert [e.name for e in b.event_objects if not e.observable] == ["sonar_fail"]
+
+
+@pytest.mark.parametrize("xml", [True, False])
+def test_observability_read_from_libfaudes_files(tmp_path, xml):
+    g = faudes.System()
+    g.InsControllableEvent("c")
+    g.InsEvent("u")
+    g.ClrObservable("u")
+    g.InsState("a")
+    g.SetInitState("a")
+    g.SetTransition("a", "u", "a")
+    g.SetTransition("a", "c", "a")
+    path = str(tmp_path / "f.gen")
+    (g.XWrite if xml else g.Write)(path)
+    b = des_auv.load(path)
+    assert {e.name: (e.controllable, e.observable) for e in b.event_objects} == \
+        {"c": (True, True), "u": (False, False)}

@@ -10,7 +10,9 @@ from scipy.sparse import csgraph
 import des_auv
 from des_auv import Automaton, Event, Progress
 from des_auv.algorithms._graph import restricted
+from des_auv.algorithms.control import align_spec
 from des_auv.algorithms.omega import supcon_live, synthesize_complete
+from des_auv.algorithms.reach import shortest_paths
 from tests.faudes_oracle import to_faudes
 from tests.oracle_cases import plant_and_spec
 
@@ -50,6 +52,42 @@ def _progress_case(seed: int) -> tuple[Automaton, Automaton, Progress]:
     states = frozenset(s for s in g.states if rng.random() < 0.3)
     events = frozenset(e for e in g.events if rng.random() < 0.3)
     return g, k, Progress(events=events, states=states)
+
+
+@pytest.mark.parametrize("seed", range(120))
+def test_live_supervisor_with_forcing_laws(seed):
+    """A forced order preempts the uncontrollable events: wherever the live supervisor
+    refuses an uncontrollable event the plant allows, it enables a forcible one; no
+    cycle avoids progress through a controllable event or a state that could force."""
+    g, k, p = _progress_case(seed)
+    rng = np.random.default_rng(30_000 + seed)
+    forc = [e.name for e in g.event_objects if e.controllable and rng.random() < 0.5]
+    res = supcon_live(g, k, p, forcible=forc)
+    if res.empty:
+        return
+    sup = res.supervisor
+    assert not _breakable_cycles_outside(sup, sup.marked_mask)
+    comp = des_auv.component_states(sup)[1]
+    fset = set(forc)
+    for q in range(sup.n_states):
+        here = {sup.events[e] for e, _ in sup.successors(q)}
+        gq = int(comp[q, 0])
+        refused = {g.events[e] for e, _ in g.successors(gq)} - here
+        if any(not g.event(e).controllable for e in refused):
+            assert here & fset, (seed, sup.states[q])
+    off = ~sup.marked_mask
+    keep = off[sup.src] & off[sup.dst]
+    graph = restricted(sup.src, sup.dst, sup.n_states, keep)
+    _, label = csgraph.connected_components(graph, directed=True, connection="strong")
+    on_cycle = keep & (label[sup.src] == label[sup.dst])
+    aligned, _ = align_spec(g, k)
+    paths = shortest_paths(sup)
+    for q in set(sup.src[on_cycle].tolist()):  # no state on such a cycle could force
+        gq = int(comp[q, 0])
+        kq = aligned.run(paths.names(q))
+        legal = {g.events[e] for e, _ in g.successors(gq)
+                 if aligned.step(kq, aligned.event_index(g.events[e])) is not None}
+        assert not (legal & fset), (seed, q)
 
 
 @pytest.mark.parametrize("seed", range(150))
@@ -130,6 +168,8 @@ def test_gc_needs_forced_orders_to_be_live():
     assert not res.empty and not res.unbreakable
     sup = res.supervisor
     assert _acyclic_outside(sup, sup.marked_mask)
+    # it does not give up at once: the vehicle may still turn away from the first wall
+    assert "s12" in {e for _, e, _ in sup.transitions}
     q: int | None = sup.initial_index
     for _ in range(sup.n_states + 1):  # (Σ12 Σ24 Σ41)^ω is not a closed-loop run
         for e in ("s12", "s24", "s41"):

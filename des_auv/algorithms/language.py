@@ -129,51 +129,82 @@ def project(aut: Automaton, keep: Iterable[str], name: str | None = None) -> Aut
     if unknown:
         raise DesError(f"project: {sorted(unknown)} are not events of {aut.name}")
     kept_idx = [i for i, e in enumerate(aut.events) if e in keep_set]
+    events = [aut.event_objects[j] for j in kept_idx]
     if aut.initial_states.size == 0:
-        return Automaton.empty([aut.event_objects[j] for j in kept_idx],
-                               name or f"P({aut.name})")
-    erased = np.array([e not in keep_set for e in aut.events], dtype=bool)
+        return Automaton.empty(events, name or f"P({aut.name})")
+    order, src, ev, dst, marked = subset_construction(aut, keep_set)
+    names = ["{" + ",".join(aut.states[q] for q in sorted(s)) + "}" for s in order]
+    return Automaton.trusted(names, events, src, ev, dst, 0, marked,
+                             name=name or f"P({aut.name})")
 
-    def closure(states: Iterable[int]) -> frozenset[int]:
-        seen = set(states)
-        stack = list(seen)
-        while stack:
-            q = stack.pop()
-            for e, d in aut.successors(q):
-                if erased[e] and d not in seen:
-                    seen.add(d)
-                    stack.append(d)
-        return frozenset(seen)
 
-    start = closure(aut.initial_states.tolist())
+def subset_construction(aut: Automaton, keep: set[str]
+                        ) -> tuple[list[frozenset[int]], list[int], list[int], list[int],
+                                   npt.NDArray[np.bool_]]:
+    """The reachable subsets of the projection onto ``keep`` (ε-closures over the other
+    events), their transitions (events numbered among the kept ones) and marking.
+
+    Each state's ε-closure is computed once; a subset's successor on an event is the
+    union of the closures of its members' targets."""
+    n = aut.n_states
+    erased = np.array([e not in keep for e in aut.events], dtype=bool)
+    new_event = np.cumsum(~erased) - 1
+    ev_all = aut.ev.astype(np.int64)
+    er = erased[ev_all]
+    indptr = aut.indptr.tolist()
+    dst_all = aut.dst.tolist()
+    er_l = er.tolist()
+    ev_l = ev_all.tolist()
+    silent: list[list[int]] = [[] for _ in range(n)]
+    moves_of: list[list[tuple[int, int]]] = [[] for _ in range(n)]
+    for q in range(n):
+        for k in range(indptr[q], indptr[q + 1]):
+            if er_l[k]:
+                silent[q].append(dst_all[k])
+            else:
+                moves_of[q].append((ev_l[k], dst_all[k]))
+    clo: list[frozenset[int] | None] = [None] * n
+
+    def closure_of(q: int) -> frozenset[int]:
+        c = clo[q]
+        if c is None:
+            seen = {q}
+            stack = [q]
+            while stack:
+                u = stack.pop()
+                for d in silent[u]:
+                    if d not in seen:
+                        seen.add(d)
+                        stack.append(d)
+            c = clo[q] = frozenset(seen)
+        return c
+
+    start = frozenset().union(*(closure_of(q) for q in aut.initial_states.tolist()))
     index = {start: 0}
     order = [start]
     src: list[int] = []
     ev: list[int] = []
     dst: list[int] = []
-    new_event = {old: j for j, old in enumerate(kept_idx)}
+    mk = aut.marked_mask
     i = 0
     while i < len(order):
-        cur = order[i]
         moves: dict[int, set[int]] = {}
-        for q in cur:
-            for e, d in aut.successors(q):
-                if not erased[e]:
-                    moves.setdefault(e, set()).add(d)
+        for q in order[i]:
+            for e, d in moves_of[q]:
+                moves.setdefault(e, set()).add(d)
         for e in sorted(moves):
-            nxt = closure(moves[e])
-            if nxt not in index:
-                index[nxt] = len(order)
+            targets = moves[e]
+            nxt = frozenset().union(*(closure_of(d) for d in targets))
+            j = index.get(nxt)
+            if j is None:
+                j = index[nxt] = len(order)
                 order.append(nxt)
             src.append(i)
-            ev.append(new_event[e])
-            dst.append(index[nxt])
+            ev.append(int(new_event[e]))
+            dst.append(j)
         i += 1
-    names = ["{" + ",".join(aut.states[q] for q in sorted(s)) + "}" for s in order]
-    marked = np.array([bool(aut.marked_mask[list(s)].any()) for s in order], dtype=bool)
-    events = [aut.event_objects[j] for j in kept_idx]
-    return Automaton.trusted(names, events, src, ev, dst, 0, marked,
-                             name=name or f"P({aut.name})")
+    marked = np.array([bool(mk[list(s)].any()) for s in order], dtype=bool)
+    return order, src, ev, dst, marked
 
 
 def determinize(aut: Automaton, name: str | None = None) -> Automaton:

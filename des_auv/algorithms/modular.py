@@ -6,10 +6,11 @@ exactly when a *conflict-equivalent* abstraction of it is.  Repeatedly
 
 1. hide (relabel τ) the events that only one component uses — nothing else can
    synchronise on them;
-2. abstract each component by observation equivalence (weak bisimulation, Milner 1989),
-   with the marking as an event ω looped on marked states so that equivalent states
-   agree on reaching a marked state silently — observation equivalence is a congruence
-   for ‖ and preserves conflicts; cycles of τ collapse first (τ-loop removal);
+2. abstract each component: the states from which it can never reach a marked state
+   become one dead state (certain conflicts), cycles of τ collapse (τ-loop removal), and
+   the rest is reduced by observation equivalence (weak bisimulation, Milner 1989) with
+   the marking as an event ω looped on marked states, so that equivalent states agree on
+   reaching a marked state silently — a congruence for ‖ that preserves conflicts;
 3. compose the two components that share the largest part of their alphabets (fewest
    states on a tie) and go on,
 
@@ -196,8 +197,26 @@ def _observation_equivalence(t: _LTS) -> _LTS:
     return _quotient(t, block, t.marked, t.name)
 
 
+def _certain_conflicts(t: _LTS) -> _LTS:
+    """States from which the component itself can never reach a marked state block the
+    product wherever it reaches them, whatever the others do: one dead state stands for
+    all of them (their own transitions dropped) — a conflict-preserving simplification
+    (Malik, "Conflicts and certain conflicts", 2011)."""
+    if t.n == 0:
+        return t
+    back = restricted(t.src, t.dst, t.n, reverse=True)
+    co = search_from(back, np.flatnonzero(t.marked).astype(np.int32), t.n)
+    if co.all():
+        return t
+    dead = ~co
+    block = np.where(dead, t.n, np.arange(t.n))
+    keep = ~dead[t.src]
+    cut = _LTS(t.n, t.src[keep], t.ev[keep], t.dst[keep], t.marked, t.alphabet, t.name)
+    return _quotient(cut, block, t.marked, t.name)
+
+
 def _abstract(t: _LTS) -> _LTS:
-    return _observation_equivalence(_tau_loops(_accessible(t)))
+    return _observation_equivalence(_tau_loops(_certain_conflicts(_accessible(t))))
 
 
 def _compose(a: _LTS, b: _LTS) -> _LTS:

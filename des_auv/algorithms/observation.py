@@ -30,7 +30,7 @@ from ..automaton import Automaton, Event, require_deterministic
 from ..errors import DesError
 from .compose import parallel, product, selfloop
 from .control import align_spec, supcon
-from .language import language_equal, language_included, minimize, project
+from .language import language_included, minimize, project, subset_construction
 from .reach import accessible, trim
 
 __all__ = ["observer", "observable_events", "is_normal", "normality", "Normality", "supnorm",
@@ -134,6 +134,16 @@ def _numbered(aut: Automaton, name: str) -> Automaton:
                              name=name, indptr=aut.indptr)
 
 
+def _projected(aut: Automaton, obs: list[str], name: str) -> Automaton:
+    """The projection onto ``obs``, states numbered (the sets are not needed here)."""
+    kept = [e for e in aut.event_objects if e.name in set(obs)]
+    if aut.initial_states.size == 0:
+        return Automaton.empty(kept, name)
+    order, src, ev, dst, marked = subset_construction(aut, set(obs))
+    return Automaton.trusted([f"x{i}" for i in range(len(order))], kept, src, ev, dst, 0,
+                             marked, name=name)
+
+
 def _inverse_projection(aut: Automaton, events: list[Event]) -> Automaton:
     return selfloop(aut, [e for e in events if e.name not in aut.events])
 
@@ -172,7 +182,7 @@ def normality(plant: Automaton, k: Automaton, observable: Iterable[str] | None =
         lp = generated(plant)
     else:
         lp = trim(plant)
-    looks = _inverse_projection(project(kk, obs), list(plant.event_objects))
+    looks = _inverse_projection(_projected(kk, obs, "P(K)"), list(plant.event_objects))
     big = trim(product(lp, looks))
     inc = language_included(big, kk)
     if inc.holds:
@@ -223,12 +233,12 @@ def supnorm(plant: Automaton, k: Automaton, observable: Iterable[str] | None = N
     kk, _ = align_spec(plant, k)
     kl = generated(product(plant, kk, name=k.name))
     outside = difference(generated(plant), kl)  # L − K
-    tainted = project(outside, obs)
+    tainted = _projected(outside, obs, "P(L-K)")
     if closed:
         tainted = _then_anything(tainted)
     tainted = _inverse_projection(tainted, list(plant.event_objects))
     res = difference(kl, tainted) if not tainted.is_empty else trim(kl)
-    res = minimize(res) if res.n_states else res
+    res = minimize(_numbered(res, "K")) if res.n_states else res
     return _numbered(res, name or f"supnorm({plant.name},{k.name})")
 
 
@@ -236,7 +246,7 @@ def _sup_closure_normal(plant: Automaton, m: Automaton, obs: list[str]) -> Autom
     """Lm(m) ∩ (L − P⁻¹(P(L − closure(m)))Σ*): the strings of m whose every prefix is in
     the supremal closed normal sublanguage of m's closure — one step of the fixpoint."""
     outside = difference(generated(plant), prefix_closure(m))
-    tainted = _inverse_projection(_then_anything(project(outside, obs)),
+    tainted = _inverse_projection(_then_anything(_projected(outside, obs, "P(L-K)")),
                                   list(plant.event_objects))
     return trim(difference(m, tainted)) if not tainted.is_empty else trim(m)
 
@@ -249,12 +259,15 @@ def supcon_normal(plant: Automaton, spec: Automaton,
     supcon and the closure-normal step alternated until neither changes."""
     obs = observable_events(plant, observable)
     cur, _ = align_spec(plant, spec)
-    cur = _numbered(minimize(trim(product(plant, cur))), "K")
+    cur = _numbered(minimize(_numbered(trim(product(plant, cur)), "K")), "K")
     for _ in range(max_rounds):
         nxt = supcon(plant, cur)
         nxt = _sup_closure_normal(plant, nxt, obs) if nxt.n_states else nxt
-        nxt = _numbered(minimize(nxt), "K") if nxt.n_states else nxt
-        if language_equal(nxt, cur) and language_equal(nxt, cur, marked=False):
+        nxt = _numbered(minimize(_numbered(nxt, "K")), "K") if nxt.n_states else nxt
+        # nxt ⊆ cur always (both steps only remove strings) and both are trim and
+        # minimal: equal languages have equally many states, and then one inclusion of
+        # the marked languages decides (the closed ones are their prefix closures)
+        if nxt.n_states == cur.n_states and language_included(cur, nxt):
             return _numbered(nxt, name or f"supcon_normal({plant.name},{spec.name})")
         cur = nxt
     raise DesError(f"supcon_normal did not settle in {max_rounds} rounds")

@@ -182,7 +182,8 @@ def _arena(plant: Automaton, spec: Automaton, progress: Progress | None) -> _Gam
 
 def _remark(h: Automaton, marked: BoolArray) -> Automaton:
     return Automaton.trusted(h.states, list(h.event_objects), None, h.ev, h.dst,
-                             h.initial_states, marked, name=h.name, indptr=h.indptr)
+                             h.initial_states, marked, name=h.name, indptr=h.indptr,
+                             meta=h.meta)
 
 
 def _flagged(h: Automaton, f0: BoolArray, f1: BoolArray) -> Automaton:
@@ -432,27 +433,108 @@ def supcon_live(plant: Automaton, spec: Automaton | None = None,
     # The positional winning strategy: accepting successors anywhere in W, fair ones in a
     # lower μ-layer, the others in the same or a lower layer.  Where an uncontrollable
     # event would leave the strategy the supervisor forces one of its orders instead and
-    # only that transition remains.  Elsewhere the live supervisor keeps every transition
-    # between winning states except the controllable ones that leave the strategy inside
-    # a region of non-accepting states that could be circled for ever (strongly connected
-    # without accepting states); a run that avoids acceptance for ever ends in one such
-    # region, where only the strategy's transitions are left, and they lower the layer.
+    # only that transition remains.  Outside the regions of non-accepting states that a
+    # run could circle for ever (strongly connected without accepting states) every
+    # transition between winning states stays.  Inside one, the strategy's transitions
+    # stay and the others are added back greedily (in transition order) while no cycle
+    # through a controllable transition closes — a run that avoids acceptance for ever
+    # ends in a region and then only on cycles no supervisor could break.
     c = colour
     step = inside & ((c == 2) | ((c == 1) & (layer[dst] < layer[src]))
                      | ((c == 0) & (layer[dst] <= layer[src])))
     unc = ~aut.controllable_mask[aut.ev]
-    must = np.zeros(aut.n_states, dtype=bool)
+    if g.forcible is not None:
+        # force only where it is needed: a state that wins without forcing keeps the
+        # strategy of the game without forcing (which never leaves that region)
+        free = _Game(g.aut, g.accepting, g.fair, g.bad, g.acceptance, g.notes,
+                     g.plant_marked, g.spec_marked, None, g.rest, g.excused)
+        win0, layer0, colour0, _ = _solve(free, bad)
+        win0 &= win
+        in0 = win0[src] & win0[dst]
+        step0 = in0 & ((colour0 == 2) | ((colour0 == 1) & (layer0[dst] < layer0[src]))
+                       | ((colour0 == 0) & (layer0[dst] <= layer0[src])))
+        step = np.where(win0[src], step0, step)
+        inside = np.where(win0[src], in0, inside)
+    must = np.zeros(aut.n_states, dtype=bool)  # states that must force an order
     must[src[unc & inside & ~step]] = True
     must[src[unc & ~inside]] = True
     must &= win
-    region = _non_accepting_regions(aut, inside, g.accepting | ~g.fair)
-    keep = inside & ~(~step & (region[src] > 0) & (region[src] == region[dst]) & ~unc)
+    region = _non_accepting_regions(aut, inside, g.accepting)
+    same = (region[src] > 0) & (region[src] == region[dst])
+    keep = inside & ~(~step & same & ~unc)
     if g.forcible is not None:
         keep &= ~must[src] | (g.forcible[aut.ev] & step)
+    if g.plant_marked is None:  # every state fair: add back what closes no cycle
+        groups: list[npt.NDArray[np.int64]] = []
+        if g.forcible is not None:
+            # a state that must force may still let the plant move, when none of its
+            # moves stays in W-less territory or closes a cycle
+            leaves = np.zeros(aut.n_states, dtype=bool)
+            leaves[src[unc & ~inside]] = True
+            for q in np.flatnonzero(must & ~leaves).tolist():
+                lo, hi = int(aut.indptr[q]), int(aut.indptr[q + 1])
+                e = np.arange(lo, hi)
+                groups.append(e[inside[lo:hi] & ~keep[lo:hi]])
+        cand = np.flatnonzero(inside & ~keep & same & ~unc & ~must[src])
+        groups += [np.array([k]) for k in cand.tolist()]
+        keep = _add_back(aut, keep & same, groups, keep, same)
     step = keep
     live, _ = _kept_edges(aut, step, g.accepting, name)
     return LiveSynthesis(live, omega, False, g.acceptance, aut.n_states,
                          int(win.sum()), rounds, unbreakable, g.notes)
+
+
+GREEDY_LIMIT = 20_000_000  # candidate transitions × region transitions beyond which the
+# live supervisor keeps the strategy's transitions only in that region
+
+
+def _add_back(aut: Automaton, base: BoolArray, groups: list[npt.NDArray[np.int64]],
+              keep: BoolArray, same: BoolArray) -> BoolArray:
+    """``keep`` plus each group of transitions (in order) none of which closes a cycle
+    with ``base``, the groups added so far and the group itself (transitions between
+    different regions — ``same`` False — cannot close one)."""
+    if not groups:
+        return keep
+    if sum(x.size for x in groups) * max(int(base.sum()), 1) > GREEDY_LIMIT:
+        return keep
+    out: BoolArray = keep.copy()
+    succ: dict[int, list[int]] = {}
+    for k in np.flatnonzero(base).tolist():
+        succ.setdefault(int(aut.src[k]), []).append(int(aut.dst[k]))
+
+    def reaches(v: int, u: int) -> bool:
+        if u == v:
+            return True
+        seen = {v}
+        stack = [v]
+        while stack:
+            x = stack.pop()
+            for y in succ.get(x, ()):
+                if y == u:
+                    return True
+                if y not in seen:
+                    seen.add(y)
+                    stack.append(y)
+        return False
+
+    for group in groups:
+        added: list[tuple[int, int]] = []
+        ok = True
+        for k in group.tolist():
+            if not same[k]:
+                continue
+            u, v = int(aut.src[k]), int(aut.dst[k])
+            if reaches(v, u):
+                ok = False
+                break
+            succ.setdefault(u, []).append(v)
+            added.append((u, v))
+        if ok:
+            out[group] = True
+        else:
+            for u, v in added:
+                succ[u].remove(v)
+    return out
 
 
 def _non_accepting_regions(aut: Automaton, edge: BoolArray, accepting: BoolArray
@@ -477,7 +559,7 @@ def _kept_edges(aut: Automaton, keep_edge: BoolArray, marked: BoolArray,
     ev, dst = aut.ev[keep_edge], aut.dst[keep_edge]
     src = aut.src[keep_edge]
     cut = Automaton.trusted(aut.states, list(aut.event_objects), src, ev, dst,
-                            aut.initial_states, marked, name=name)
+                            aut.initial_states, marked, name=name, meta=aut.meta)
     reach = search_from(csr(cut.indptr, cut.dst, n), aut.initial_states.astype(np.int32), n)
     return subautomaton(cut, reach, name), np.flatnonzero(reach)
 

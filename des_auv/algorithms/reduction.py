@@ -20,7 +20,6 @@ two cells is four integer operations however many states they hold.
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -105,7 +104,11 @@ def reduce_supervisor(supervisor: Automaton, plant: Automaton) -> Reduction:
         for j in range(i + 1, n):
             if find(j) != j:
                 continue
-            merged = _try_merge(i, j, find, e_mask, d_mask, must, must_not, succ)
+            # the pair itself first: most pairs fail here, before any scratch state
+            if e_mask[i] & d_mask[j] or e_mask[j] & d_mask[i] or \
+                    (must[i] and must_not[j]) or (must_not[i] and must[j]):
+                continue
+            merged = _try_merge(i, j, parent, e_mask, d_mask, must, must_not, succ)
             if merged is not None:
                 for a, b in merged:
                     ra, rb = find(a), find(b)
@@ -121,53 +124,52 @@ def reduce_supervisor(supervisor: Automaton, plant: Automaton) -> Reduction:
     return _quotient(sup, [find(q) for q in range(n)], must)
 
 
-def _try_merge(i: int, j: int, find: Callable[[int], int], e_mask: list[int],
+def _try_merge(i: int, j: int, parent: list[int], e_mask: list[int],
                d_mask: list[int], must: list[bool], must_not: list[bool],
                succ: list[dict[int, int]]) -> list[tuple[int, int]] | None:
     """The cell merges that merging i and j forces, or None when one is inconsistent.
-    Works on overlays; the caller applies the merges."""
+    Works on a scratch overlay of the partition (``parent`` is only read); the caller
+    applies the merges.  A merged cell's successors are the chain of its parts' tables
+    (no copying: most attempts fail within a few steps)."""
     over: dict[int, int] = {}  # scratch parent links between cell representatives
-    em: dict[int, int] = {}
-    dm: dict[int, int] = {}
-    mm: dict[int, bool] = {}
-    mn: dict[int, bool] = {}
-    sc: dict[int, dict[int, int]] = {}
-
-    def rep(a: int) -> int:
-        r = find(a)
-        while r in over:
-            r = over[r]
-        return r
-
+    agg: dict[int, tuple[int, int, bool, bool, list[dict[int, int]]]] = {}
     done: list[tuple[int, int]] = []
     stack = [(i, j)]
     while stack:
         a, b = stack.pop()
-        ra, rb = rep(a), rep(b)
+        ra = a
+        while parent[ra] != ra:
+            ra = parent[ra]
+        while ra in over:
+            ra = over[ra]
+        rb = b
+        while parent[rb] != rb:
+            rb = parent[rb]
+        while rb in over:
+            rb = over[rb]
         if ra == rb:
             continue
         if ra < i or rb < i:  # a cell already settled in an earlier round
             return None
-        ea, eb = em.get(ra, e_mask[ra]), em.get(rb, e_mask[rb])
-        da, db = dm.get(ra, d_mask[ra]), dm.get(rb, d_mask[rb])
-        if ea & db or eb & da:
-            return None
-        ma, mb = mm.get(ra, must[ra]), mm.get(rb, must[rb])
-        na, nb = mn.get(ra, must_not[ra]), mn.get(rb, must_not[rb])
-        if (ma and nb) or (na and mb):
+        A = agg.get(ra)
+        ea, da, ma, na, ca = A if A is not None else (e_mask[ra], d_mask[ra], must[ra],
+                                                      must_not[ra], [succ[ra]])
+        B = agg.get(rb)
+        eb, db, mb, nb, cb = B if B is not None else (e_mask[rb], d_mask[rb], must[rb],
+                                                      must_not[rb], [succ[rb]])
+        if ea & db or eb & da or (ma and nb) or (na and mb):
             return None
         lo, hi = (ra, rb) if ra < rb else (rb, ra)
         over[hi] = lo
-        em[lo], dm[lo] = ea | eb, da | db
-        mm[lo], mn[lo] = ma or mb, na or nb
-        sa, sb = sc.get(ra, succ[ra]), sc.get(rb, succ[rb])
-        both = dict(sa)
-        for ev, t in sb.items():
-            if ev in both:
-                stack.append((both[ev], t))
-            else:
-                both[ev] = t
-        sc[lo] = both
+        for table in cb:
+            for ev, t in table.items():
+                for other in ca:
+                    u = other.get(ev)
+                    if u is not None:
+                        if u != t:
+                            stack.append((u, t))
+                        break
+        agg[lo] = (ea | eb, da | db, ma or mb, na or nb, ca + cb)
         done.append((a, b))
     return done
 
