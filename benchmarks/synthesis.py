@@ -261,7 +261,8 @@ def table(path: Path) -> str:
             fa = f"crashed ({r['faudes_error']})"
         else:
             fa = "not run"
-        sp = f"{r['speedup']:.0f}×" if "speedup" in r else ""
+        sp = "" if "speedup" not in r else (f"{r['speedup']:.0f}×" if r["speedup"] >= 10
+                                            else f"{r['speedup']:.1f}×")
         res_o = r.get("ours_states", r.get("ours_holds", ""))
         res_f = r.get("faudes_states", r.get("faudes_holds", ""))
         if "ours_from" in r:
