@@ -375,8 +375,12 @@ def supcon_live(plant: Automaton, spec: Automaton | None = None,
     >>> plant = Automaton(["a", "b"], [go, spin, "back"],
     ...                   [("a", "spin", "a"), ("a", "go", "b"), ("b", "back", "a")], "a")
     >>> live = supcon_live(plant, progress=Progress(events=frozenset({"back"})))
-    >>> sorted(live.supervisor.transitions)  # spin^ω is cut, go·back kept
-    [('a.*.n', 'go', 'b.*.n'), ('a.*.p', 'go', 'b.*.n'), ('b.*.n', 'back', 'a.*.p')]
+    >>> for t in sorted(live.supervisor.transitions):  # spin^ω cut: one spin per return
+    ...     print(*t)
+    a.*.n go b.*.n
+    a.*.p go b.*.n
+    a.*.p spin a.*.n
+    b.*.n back a.*.p
     """
     if spec is None:
         spec = Automaton(["*"], list(plant.event_objects),

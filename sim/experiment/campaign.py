@@ -41,6 +41,7 @@ import math
 import os
 import sys
 import time
+import warnings
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -488,10 +489,14 @@ def dask_client(scheduler: str | None, workers: int | None) -> Iterator[Any]:
             client.close()  # type: ignore[no-untyped-call]
         return
     n = workers or os.cpu_count() or 1
-    with LocalCluster(n_workers=n, threads_per_worker=1,  # type: ignore[no-untyped-call]
-                      processes=True, dashboard_address=None,
-                      silence_logs=logging.ERROR) as cluster, \
-            Client(cluster) as client:  # type: ignore[no-untyped-call]
+    with warnings.catch_warnings():
+        # the scheduler's HTTP server (metrics, health) binds :8787 even without a
+        # dashboard, and says so when another cluster holds it; it then takes a free port
+        warnings.filterwarnings("ignore", message=r"Port \d+ is already in use")
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1,  # type: ignore[no-untyped-call]
+                               processes=True, dashboard_address=None,
+                               silence_logs=logging.ERROR)
+    with cluster, Client(cluster) as client:  # type: ignore[no-untyped-call]
         yield client
 
 
