@@ -99,10 +99,10 @@ def reduce_supervisor(supervisor: Automaton, plant: Automaton) -> Reduction:
         return root
 
     for i in range(n):
-        if find(i) != i:
+        if parent[i] != i:  # a root is its own parent; anything else was merged away
             continue
         for j in range(i + 1, n):
-            if find(j) != j:
+            if parent[j] != j:
                 continue
             # the pair itself first: most pairs fail here, before any scratch state
             if e_mask[i] & d_mask[j] or e_mask[j] & d_mask[i] or \
