@@ -38,7 +38,7 @@
 from __future__ import annotations
 
 from collections.abc import Iterable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import numpy.typing as npt
@@ -450,8 +450,7 @@ def supcon_live(plant: Automaton, spec: Automaton | None = None,
     if g.forcible is not None:
         # force only where it is needed: a state that wins without forcing keeps the
         # strategy of the game without forcing (which never leaves that region)
-        free = _Game(g.aut, g.accepting, g.fair, g.bad, g.acceptance, g.notes,
-                     g.plant_marked, g.spec_marked, None, g.rest, g.excused)
+        free = replace(g, forcible=None)
         win0, layer0, colour0, _ = _solve(free, bad)
         win0 &= win
         in0 = win0[src] & win0[dst]
