@@ -285,8 +285,12 @@ def main() -> int:
         return 0
     res = run(args.ops, args.quick)
     RESULTS.mkdir(exist_ok=True)
-    (RESULTS / ("synthesis-quick.json" if args.quick else "synthesis.json")).write_text(
-        json.dumps(res, indent=2) + "\n")
+    out = RESULTS / ("synthesis-quick.json" if args.quick else "synthesis.json")
+    if args.ops and out.exists():  # the other operations' rows stay as they were measured
+        kept = [r for r in json.loads(out.read_text())["rows"] if r["op"] not in args.ops]
+        order = [op for op, *_ in PLAN]
+        res["rows"] = sorted(kept + res["rows"], key=lambda r: order.index(r["op"]))
+    out.write_text(json.dumps(res, indent=2) + "\n")
     return 0
 
 

@@ -6,6 +6,8 @@ from __future__ import annotations
 import pytest
 
 import des_auv
+from benchmarks.random_automata import random_automaton, random_spec
+from des_auv.algorithms import reduction
 from des_auv.algorithms.patterns import pattern_spec
 from des_auv.algorithms.reduction import reduce_supervisor
 from tests.faudes_oracle import to_faudes
@@ -42,6 +44,30 @@ def test_empty_supervisor():
     G = des_auv.load("G")
     red = reduce_supervisor(des_auv.Automaton.empty(G.event_objects), G)
     assert red.supervisor.n_states == 0
+
+
+def _without_look_ahead(monkeypatch: pytest.MonkeyPatch) -> None:
+    # every pair above i goes to the closure: Su & Wonham's procedure as written
+    monkeypatch.setattr(reduction._LookAhead, "candidates",
+                        lambda self, i: list(range(i + 1, self.n)))
+
+
+@pytest.mark.parametrize("n", [30, 60, 100])
+def test_look_ahead_changes_no_result(n, monkeypatch):
+    """The numpy look-ahead only spares closures that would fail: the cells found with
+    it are exactly those found trying every pair (random supervisors of a few hundred
+    states, where it spares most closures; and the small oracle cases)."""
+    cases = [(p, des_auv.supcon(p, random_spec(6, seed=2)))
+             for p in (random_automaton(n, marked=0.3, seed=s) for s in (1, 2))]
+    cases += [(g, des_auv.supcon(g, k)) for g, k in
+              (plant_and_spec(seed, max_plant=8, max_spec=6) for seed in range(150))]
+    cases = [(p, s) for p, s in cases if s.n_states]
+    fast = [reduce_supervisor(s, p).cells for p, s in cases]
+    with monkeypatch.context() as m:
+        _without_look_ahead(m)
+        slow = [reduce_supervisor(s, p).cells for p, s in cases]
+    assert fast == slow
+    assert max(s.n_states for _, s in cases) > 100
 
 
 faudes = pytest.importorskip("faudes", reason="libFAUDES oracle: pip install faudes")
