@@ -14,8 +14,9 @@ it can be flown with the vehicle's minimum turning radius.
   can be flown.
 * :func:`plan` — both, from the vehicle's position to the goal.  The vehicle may stand
   inside the inflated zone of something it has just seen; the cells around it that the
-  sonars saw free are passable (dearly) for the start — not unknown ones, which may be
-  the inside of what it is next to.
+  sonars saw free and that it can reach straight without coming nearer an obstacle are
+  passable (dearly) for the start — not unknown ones, which may be the inside of what it
+  is next to, nor ones past the obstacle, which would lead it by inside the safety zone.
 """
 
 from __future__ import annotations
@@ -154,6 +155,34 @@ def smooth(points: list[tuple[float, float]], cost: npt.NDArray[np.float64],
     return out
 
 
+def _away(grid: OccupancyMap, occ: npt.NDArray[np.bool_], start: tuple[float, float],
+          window: tuple[int, int, int, int], reach: float) -> npt.NDArray[np.bool_]:
+    """The cells of ``window`` the vehicle at ``start`` can go to in a straight line
+    without coming nearer any occupied cell (centres within ``reach`` of the window)
+    than it is now: the ways out of an inflated zone that lead away from what inflated
+    it, not past it (a thin obstacle's zone is a few cells; crossing it would pass the
+    obstacle inside the safety radius)."""
+    i0, i1, j0, j1 = window
+    pad = int(math.ceil(reach / grid.cell)) + 1
+    a0, a1 = max(0, i0 - pad), min(grid.ny, i1 + pad)
+    b0, b1 = max(0, j0 - pad), min(grid.nx, j1 + pad)
+    oi, oj = np.nonzero(occ[a0:a1, b0:b1])
+    out = np.ones((i1 - i0, j1 - j0), dtype=bool)
+    if oi.size == 0:
+        return out
+    ox = grid.x0 + (oj + b0 + 0.5) * grid.cell - start[0]  # obstacles, from the start
+    oy = grid.y0 + (oi + a0 + 0.5) * grid.cell - start[1]
+    here = float(np.hypot(ox, oy).min())
+    ci, cj = np.mgrid[i0:i1, j0:j1]
+    cx = (grid.x0 + (cj + 0.5) * grid.cell - start[0]).reshape(-1, 1)  # cells, likewise
+    cy = (grid.y0 + (ci + 0.5) * grid.cell - start[1]).reshape(-1, 1)
+    cc = np.maximum(cx * cx + cy * cy, 1e-12)
+    t = np.clip((ox[None, :] * cx + oy[None, :] * cy) / cc, 0.0, 1.0)  # nearest point
+    d = np.hypot(t * cx - ox[None, :], t * cy - oy[None, :]).min(axis=1)
+    out[:] = (d >= here - 1e-6).reshape(out.shape)
+    return out
+
+
 def plan(grid: OccupancyMap, start: tuple[float, float], goal: tuple[float, float],
          safety_radius: float, safety: float, min_radius: float, unknown_cost: float = 2.0,
          costs: CostGrid | None = None) -> list[tuple[float, float]] | None:
@@ -170,6 +199,7 @@ def plan(grid: OccupancyMap, start: tuple[float, float], goal: tuple[float, floa
     j0, j1 = max(0, s[1] - r), min(grid.nx, s[1] + r + 1)
     sub = cost[i0:i1, j0:j1]
     escape = ~np.isfinite(sub) & ~occ[i0:i1, j0:j1] & grid.free[i0:i1, j0:j1]
+    escape &= _away(grid, occ, start, (i0, i1, j0, j1), grid.core(safety_radius))
     sub[escape] = 10.0 * max(unknown_cost, 1.0)
     if not np.isfinite(cost[s]):
         cost[s] = 10.0 * max(unknown_cost, 1.0)  # the vehicle is there: it can leave

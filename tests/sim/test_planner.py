@@ -129,3 +129,32 @@ def test_smooth_keeps_a_straight_line():
     m = OccupancyMap.over((0, 100, 0, 100), 10.0)
     cost = m.costs(10.0, 30.0).cost
     assert smooth([(5, 5), (50, 50), (95, 95)], cost, m, 20.0) == [(5, 5), (95, 95)]
+
+
+def _nearest_approach(path: list[tuple[float, float]], c: tuple[float, float]) -> float:
+    best = math.inf
+    for p, q in zip(path, path[1:], strict=False):
+        for t in np.linspace(0, 1, 50):
+            best = min(best, math.dist((p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])), c))
+    return best
+
+
+def test_a_vehicle_inside_a_thin_obstacles_zone_leaves_it_away_from_it():
+    """The vehicle stands inside the inflated zone of a one-cell obstacle (a pillar) that
+    lies between it and the goal: the way out goes away from the pillar and round it at
+    the zone's distance, never past it nearer than the vehicle already is (the cells
+    seen free around the pillar used to be a short cut through its safety zone)."""
+    m = OccupancyMap.over((0, 400, -200, 200), 10.0)
+    m.logodds[:, :] = -L_MAX  # all seen free ...
+    pillar = m.index(205.0, 5.0)
+    m.logodds[pillar] = L_MAX  # ... but the pillar's cell
+    centre = m.centre(*pillar)
+    for start in [(190.0, 1.0), (188.0, 10.0), (193.0, -4.0), (196.0, -8.0), (200.0, -10.0)]:
+        here = math.dist(start, centre)
+        assert here < m.core(10.0)  # inside the impassable zone
+        path = plan(m, start, (390.0, 0.0), safety_radius=10.0, safety=30.0,
+                    min_radius=20.0)
+        assert path is not None and path[0] == start
+        # within a metre: the fillets' arcs, and a start off its cell's centre (the old
+        # short cut came to 7.6 m of the pillar's cell from 15.5 m)
+        assert _nearest_approach(path, centre) >= here - 1.0, start
