@@ -157,14 +157,32 @@ def cross_track(p: Perception, a: tuple[float, float], b: tuple[float, float]) -
     return ((p.x - a[0]) * uy - (p.y - a[1]) * ux) / n
 
 
+_LEGS: dict[tuple[tuple[float, float], ...], list[tuple[float, float, float, float, float]]] \
+    = {}
+
+
+def _legs(pts: tuple[tuple[float, float], ...]
+          ) -> list[tuple[float, float, float, float, float]]:
+    """Each leg of a path as (ax, ay, ux, uy, length): the same every step of a mission
+    (a planned path has dozens of legs), so made once per path."""
+    got = _LEGS.get(pts)
+    if got is None:
+        if len(_LEGS) > 256:
+            _LEGS.clear()
+        got = []
+        for (ax, ay), (bx, by) in zip(pts[:-1], pts[1:], strict=True):
+            ux, uy = bx - ax, by - ay
+            got.append((ax, ay, ux, uy, math.hypot(ux, uy) or 1.0))
+        _LEGS[pts] = got
+    return got
+
+
 def course(p: Perception, m: Mission) -> float:
     """The bearing to the nearest point 100 m further along the desired path: where
     go-to-destination would steer (without changing any behaviour's memory)."""
     pts = m.path()
     best, best_d = pts[-1], math.inf
-    for (ax, ay), (bx, by) in zip(pts[:-1], pts[1:], strict=True):
-        ux, uy = bx - ax, by - ay
-        n = math.hypot(ux, uy) or 1.0
+    for ax, ay, ux, uy, n in _legs(pts):
         s = min(max(((p.x - ax) * ux + (p.y - ay) * uy) / n, 0.0), n)
         d = math.hypot(p.x - (ax + ux * s / n), p.y - (ay + uy * s / n))
         if d < best_d:

@@ -34,25 +34,33 @@ class RangeFilter:
         self.max_ranges = np.asarray(max_ranges, dtype=float)
         self.hold = hold
         self.window = window
-        self._last_echo = self.max_ranges.copy()
-        self._held = np.zeros(self.max_ranges.size, dtype=np.int64)
-        self._recent: list[Array] = []
+        # five floats a step: plain Python lists (numpy's cost per call dominates here;
+        # the comparisons and min/max are the same operations on the same doubles)
+        self._rmax: list[float] = self.max_ranges.tolist()
+        self._last_echo: list[float] = list(self._rmax)
+        self._held: list[int] = [0] * len(self._rmax)
+        self._recent: list[list[float]] = []
 
     def update(self, raw: Array) -> Array:
-        r = np.asarray(raw, dtype=float).copy()
-        none = r >= self.max_ranges - 1e-9
-        bridge = none & (self._last_echo < self.max_ranges) & (self._held < self.hold)
-        r[bridge] = self._last_echo[bridge]
-        self._held = np.where(bridge, self._held + 1, 0)
-        echo = ~none
-        self._last_echo = np.where(echo, r, np.where(bridge, self._last_echo,
-                                                     self.max_ranges))
+        r: list[float] = np.asarray(raw, dtype=float).tolist()
+        last, held, hold = self._last_echo, self._held, self.hold
+        for i, rmax in enumerate(self._rmax):
+            if r[i] >= rmax - 1e-9:  # no echo
+                if last[i] < rmax and held[i] < hold:  # bridged: the last echo held
+                    r[i] = last[i]
+                    held[i] += 1
+                else:
+                    held[i] = 0
+                    last[i] = rmax
+            else:
+                held[i] = 0
+                last[i] = r[i]
         self._recent.append(r)
         if len(self._recent) > self.window:
             self._recent.pop(0)
         if len(self._recent) == 3:  # the usual window: the median of three, directly
             a, b, c = self._recent
-            med: Array = np.maximum(np.minimum(a, b), np.minimum(np.maximum(a, b), c))
-            return med
-        out: Array = np.median(np.stack(self._recent), axis=0)
+            return np.array([max(min(x, y), min(max(x, y), z))
+                             for x, y, z in zip(a, b, c, strict=True)])
+        out: Array = np.median(np.array(self._recent), axis=0)
         return out

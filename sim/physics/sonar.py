@@ -87,7 +87,8 @@ class SonarSuite:
             h, el = heading + yaw, pitch + tilt
             rows.append((cos(el) * sin(h), cos(el) * cos(h), -sin(el)))
         dirs = np.array(rows)
-        origins = np.broadcast_to(np.array([x, y, depth]), dirs.shape)  # read-only view
+        origins = np.empty_like(dirs)  # one row per ray (cheaper than a broadcast view)
+        origins[:] = (x, y, depth)
         rmax = self._rmax  # per ray
         r = world.cast(origins, dirs, rmax).reshape(len(self.specs), k).min(axis=1)
         if self.noise_std > 0:

@@ -25,7 +25,7 @@ responses with time constants of seconds integrate well.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 __all__ = ["VehicleParams", "VehicleState", "Command", "step", "wrap_angle"]
 
@@ -126,5 +126,5 @@ def step(s: VehicleState, cmd: Command, p: VehicleParams, duration: float,
         x += (u * ch * sin(psi) + cx) * h
         y += (u * ch * cos(psi) + cy) * h
         z += (-u * sin(th) + cz) * h
-    return replace(s, x=x, y=y, depth=z, heading=psi, pitch=th, speed=u, yaw_rate=r,
-                   rudder=math.degrees(rudder), planes=math.degrees(planes))
+    # every field is new: built directly (dataclasses.replace costs more than the loop)
+    return VehicleState(x, y, z, psi, th, u, r, math.degrees(rudder), math.degrees(planes))

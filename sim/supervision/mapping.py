@@ -77,6 +77,8 @@ class OccupancyMap:
     ny: int
     vertical_clearance: float = 10.0
     logodds: npt.NDArray[np.float32] = field(init=False)
+    _sample_cache: npt.NDArray[np.float64] | None = field(default=None, init=False,
+                                                          repr=False, compare=False)
 
     def __post_init__(self) -> None:
         self.logodds = np.zeros((self.ny, self.nx), dtype=np.float32)
@@ -145,8 +147,9 @@ class OccupancyMap:
         """One step of every sonar: free water along each beam, an obstacle at its echo
         (when it reaches the vehicle's depth).  Straight-down beams see only the cell
         below and are skipped."""
-        free_x: list[npt.NDArray[np.float64]] = []
-        free_y: list[npt.NDArray[np.float64]] = []
+        counts: list[int] = []  # samples of each beam's free part ...
+        dir_x: list[float] = []  # ... and its direction
+        dir_y: list[float] = []
         hit_cells: list[tuple[int, int]] = []
         step = self.cell / 2
         for r, yaw, tilt, rmax in zip(ranges, yaws_deg, tilts_deg, max_ranges, strict=True):
@@ -159,17 +162,24 @@ class OccupancyMap:
             echo = r < rmax - 1e-6
             reach = (r - self.cell) if echo else r  # the free part stops a cell short
             if reach > self.cell:
-                # from a cell out: the vehicle's own cell may hold the face it is near
-                s = np.arange(self.cell, reach, step)
-                free_x.append(x + s * ux)
-                free_y.append(y + s * uy)
+                # from a cell out: the vehicle's own cell may hold the face it is near;
+                # np.arange(cell, reach, step) has this many samples
+                counts.append(math.ceil((reach - self.cell) / step))
+                dir_x.append(ux)
+                dir_y.append(uy)
             if echo:
                 z_hit = depth - r * math.sin(el)  # depth of what the beam hit
                 if z_hit <= depth + self.vertical_clearance:
                     hit_cells.append(self.index(x + r * ux, y + r * uy))
-        if free_x:  # every beam's samples to cells at once
-            fi, fj = self._cells(np.concatenate(free_x), np.concatenate(free_y))
-            flat = np.unique(fi * self.nx + fj)
+        if counts:  # every beam's samples to cells at once
+            # the samples cell, cell + step, … of each beam: a prefix of one arange
+            base = self._samples(max(counts))
+            s = np.concatenate([base[:k] for k in counts])
+            fi, fj = self._cells(x + s * np.repeat(dir_x, counts),
+                                 y + s * np.repeat(dir_y, counts))
+            # repeated cells need no np.unique: each copy reads the same old value and
+            # writes the same new one
+            flat = fi * self.nx + fj
             hits = {i * self.nx + j for i, j in hit_cells}
             if hits:  # at most five: a comparison each beats np.isin's set-up
                 keep = flat != hits.pop()
@@ -181,6 +191,16 @@ class OccupancyMap:
             v[flat] = np.maximum(v[flat] + L_FREE, -L_MAX)
         for i, j in set(hit_cells):
             self.logodds[i, j] = min(self.logodds[i, j] + L_OCC, L_MAX)
+
+    def _samples(self, n: int) -> npt.NDArray[np.float64]:
+        """np.arange(cell, …, cell / 2) with at least n samples, kept (a prefix of it is
+        the arange of any shorter beam: its values do not depend on where it stops)."""
+        got = self._sample_cache
+        if got is None or got.size < n:
+            step = self.cell / 2
+            got = np.arange(self.cell, self.cell + step * max(n, 64), step)
+            self._sample_cache = got
+        return got
 
     def nearest_solid(self, x: float, y: float, within: float) -> tuple[float, float]:
         """Distance (m, to cell centres) and bearing (rad, clockwise from north, as the

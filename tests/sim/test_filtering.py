@@ -61,3 +61,34 @@ def test_wide_noisy_beam_still_reports_the_wall_near_its_true_range():
     got = np.array(got[3:])
     assert np.abs(np.median(got) - 50.0) < 2.0
     assert (got < 100.0).mean() > 0.99  # dropouts bridged
+
+
+def _reference(raws: np.ndarray, rmax: np.ndarray, hold: int = 3) -> list[np.ndarray]:
+    """The filter as the module docstring says it, in numpy, array at a time."""
+    last, held, recent, out = rmax.copy(), np.zeros(rmax.size, dtype=int), [], []
+    for raw in raws:
+        r = raw.astype(float).copy()
+        none = r >= rmax - 1e-9
+        bridge = none & (last < rmax) & (held < hold)
+        r[bridge] = last[bridge]
+        held = np.where(bridge, held + 1, 0)
+        last = np.where(~none, r, np.where(bridge, last, rmax))
+        recent = (recent + [r])[-3:]
+        out.append(np.median(np.stack(recent), axis=0))
+    return out
+
+
+@given(st.integers(0, 2**32 - 1), st.floats(0.0, 0.6))
+@settings(max_examples=60, deadline=None)
+def test_equals_the_array_reference_exactly(seed, dropout):
+    """Dropouts (R_max), echoes, rounds of R_max in a row: the filter's output equals the
+    array-at-a-time reference bit for bit (the runtime's speed comes from plain floats,
+    not from other arithmetic)."""
+    rng = np.random.default_rng(seed)
+    rmax = np.array([100.0, 120.0, 100.0, 80.0, 150.0])
+    raws = rng.uniform(0.0, 1.0, (40, 5)) * rmax
+    raws[rng.random((40, 5)) < dropout] = np.inf
+    raws = np.minimum(raws, rmax)
+    f = RangeFilter(rmax)
+    for got, want in zip((f.update(r) for r in raws), _reference(raws, rmax), strict=True):
+        assert got.dtype == np.float64 and np.array_equal(got, want)
