@@ -47,10 +47,12 @@ class Reduction:
                 f"(from {self.original_states})")
 
 
-def _control_data(plant: Automaton, sup: Automaton
-                  ) -> tuple[list[int], list[int], list[bool], list[bool]]:
-    """Per supervisor state: enabled and disabled events (bit masks) and whether it must
-    be marked / must not be."""
+def _control_data(plant: Automaton, sup: Automaton) -> tuple[list[int], list[int]]:
+    """Per supervisor state, as bit masks over the events and one more bit for the
+    marking: what it enables (and "must be marked": a marked plant state is paired with
+    it and it is marked), and what it disables (and "must not be": a marked plant state
+    is paired with it and it is not) — so consistency is two ANDs, Su & Wonham's four
+    tests."""
     loop = parallel(plant, sup, name="loop")
     n, k = sup.n_states, sup.n_events
     if set(sup.events) != set(plant.events):
@@ -75,7 +77,10 @@ def _control_data(plant: Automaton, sup: Automaton
     np.logical_or.at(must_not, x, pm & ~sm)
     e_mask = [int(v) for v in (enabled.astype(object) * weights).sum(axis=1)] if k else [0] * n
     d_mask = [int(v) for v in (refused.astype(object) * weights).sum(axis=1)] if k else [0] * n
-    return e_mask, d_mask, must.tolist(), must_not.tolist()
+    mark_bit = 1 << k
+    enab = [e | mark_bit if m else e for e, m in zip(e_mask, must.tolist(), strict=True)]
+    dis = [d | mark_bit if m else d for d, m in zip(d_mask, must_not.tolist(), strict=True)]
+    return enab, dis
 
 
 def reduce_supervisor(supervisor: Automaton, plant: Automaton) -> Reduction:
@@ -87,12 +92,8 @@ def reduce_supervisor(supervisor: Automaton, plant: Automaton) -> Reduction:
     n = sup.n_states
     if n == 0:
         return Reduction(sup, 0, [])
-    e_mask, d_mask, must, must_not = _control_data(plant, sup)
-    # the marking joins the masks as one more bit: "must be marked" among the enabled,
-    # "must not" among the disabled, so consistency is two ANDs (Su & Wonham's four tests)
+    enab, dis = _control_data(plant, sup)
     mark_bit = 1 << sup.n_events
-    enab = [e | mark_bit if m else e for e, m in zip(e_mask, must, strict=True)]
-    dis = [d | mark_bit if m else d for d, m in zip(d_mask, must_not, strict=True)]
     succ: list[dict[int, int]] = [dict() for _ in range(n)]
     for s, e, d in zip(sup.src.tolist(), sup.ev.tolist(), sup.dst.tolist(), strict=True):
         succ[s][e] = d
@@ -222,22 +223,14 @@ def _try_merge(i: int, j: int, root: list[int], enab: list[int], dis: list[int],
         else:
             over[ra] = rb
             lo = rb
-        if len(ca) == 1:
-            first = ca[0]
-            for table in cb:
-                for ev, t in table.items():
-                    u = first.get(ev)
-                    if u is not None and u != t and root[u] != root[t]:
-                        push((u, t))
-        else:
-            for table in cb:
-                for ev, t in table.items():
-                    for other in ca:
-                        u = other.get(ev)
-                        if u is not None:
-                            if u != t and root[u] != root[t]:
-                                push((u, t))
-                            break
+        for table in cb:
+            for ev, t in table.items():
+                for other in ca:  # the first of A's tables that has ev: A's successor
+                    u = other.get(ev)
+                    if u is not None:
+                        if u != t and root[u] != root[t]:
+                            push((u, t))
+                        break
         agg[lo] = (ea | eb, da | db, ca + cb)
         done.append((ra, rb))
     return done

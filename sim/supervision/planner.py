@@ -167,9 +167,8 @@ def _away(grid: OccupancyMap, occ: npt.NDArray[np.bool_], start: tuple[float, fl
     a0, a1 = max(0, i0 - pad), min(grid.ny, i1 + pad)
     b0, b1 = max(0, j0 - pad), min(grid.nx, j1 + pad)
     oi, oj = np.nonzero(occ[a0:a1, b0:b1])
-    out = np.ones((i1 - i0, j1 - j0), dtype=bool)
     if oi.size == 0:
-        return out
+        return np.ones((i1 - i0, j1 - j0), dtype=bool)
     ox = grid.x0 + (oj + b0 + 0.5) * grid.cell - start[0]  # obstacles, from the start
     oy = grid.y0 + (oi + a0 + 0.5) * grid.cell - start[1]
     here = float(np.hypot(ox, oy).min())
@@ -179,7 +178,7 @@ def _away(grid: OccupancyMap, occ: npt.NDArray[np.bool_], start: tuple[float, fl
     cc = np.maximum(cx * cx + cy * cy, 1e-12)
     t = np.clip((ox[None, :] * cx + oy[None, :] * cy) / cc, 0.0, 1.0)  # nearest point
     d = np.hypot(t * cx - ox[None, :], t * cy - oy[None, :]).min(axis=1)
-    out[:] = (d >= here - 1e-6).reshape(out.shape)
+    out: npt.NDArray[np.bool_] = (d >= here - 1e-6).reshape(i1 - i0, j1 - j0)
     return out
 
 
