@@ -65,12 +65,17 @@ def bench_trim(n: int) -> dict[str, Any]:
     des_auv.save(a, gen)
     res: dict[str, Any] = {"states": n, "events": 8, "transitions": a.n_transitions,
                            "file_mb": round(gen.stat().st_size / 2**20, 1)}
-    runs = [_run_child(f"""
+    child = f"""
 import json, time, des_auv
 t0 = time.perf_counter(); a = des_auv.load({str(gen)!r}); t1 = time.perf_counter()
 b = des_auv.trim(a); t2 = time.perf_counter()
 print(json.dumps({{"load_s": t1 - t0, "trim_s": t2 - t1, "trimmed_states": b.n_states}}))
-""") for _ in range(3)]  # three fresh processes; the median is reported
+"""
+    # A first process compiles the numba kernels if their cache is cold (once per
+    # install); it is reported apart.  Then three fresh processes; the median is reported.
+    first = _run_child(child)
+    res["first_process_s"] = first["load_s"] + first["trim_s"]
+    runs = [_run_child(child) for _ in range(3)]
     runs.sort(key=lambda r: r["load_s"] + r["trim_s"])
     ours = runs[1]
     res["ours_load_s"], res["ours_trim_s"] = ours["load_s"], ours["trim_s"]

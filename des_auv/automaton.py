@@ -19,7 +19,7 @@ nothing is left.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from . import _native
 from .errors import DesError, ValidationError
 from .limits import MAX_NAME_LENGTH
 
@@ -95,12 +96,29 @@ def _indexed_triples(triples: list[Any], sidx: Mapping[str, int], eidx: Mapping[
 
 class LazyNames(Sequence[str]):
     """Base of name sequences computed on demand (e.g. composite state names), which an
-    Automaton keeps as they are instead of turning them into a tuple."""
+    Automaton keeps as they are instead of turning them into a tuple.  A subclass makes
+    them all at once in :meth:`materialise`; iteration and equality go through it."""
 
     def subset(self, kept: npt.NDArray[np.integer]) -> LazyNames | None:
         """The names of the states ``kept`` (ascending), still made on demand — or None
         when this kind cannot say (the caller then lists them)."""
         return None
+
+    def materialise(self) -> list[str]:
+        """Every name in a list (a subclass makes them its fastest way and keeps them)."""
+        return [self[i] for i in range(len(self))]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self.materialise())
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, Sequence) and not isinstance(other, str):
+            return len(other) == len(self) and all(a == b for a, b in zip(self, other,
+                                                                           strict=True))
+        return NotImplemented
+
+    def __hash__(self) -> int:
+        return hash(len(self))
 
 
 def _readonly(a: np.ndarray[Any, Any]) -> np.ndarray[Any, Any]:
@@ -308,7 +326,7 @@ class Automaton:
         sidx = None if names_checked else _index_names(names, "state")
         evs = tuple(events)
         _index_names([e.name for e in evs], "event", list(evs))
-        s, e, d = (np.asarray(a, dtype=np.int64) for a in (src, ev, dst))
+        s, e, d = (_int_array(a) for a in (src, ev, dst))
         if not (s.shape == e.shape == d.shape and s.ndim == 1):
             raise ValidationError("transition arrays differ in shape", "transition")
         for arr, bound, what in ((s, n, "source state"), (d, n, "target state"),
@@ -317,8 +335,11 @@ class Automaton:
                 bad = int(np.flatnonzero((arr < 0) | (arr >= bound))[0])
                 raise ValidationError(f"transition {bad + 1} has an out-of-range {what} index",
                                       "transition", bad)
-        s32, e32, d32, det = _sort_and_check(s.astype(np.int32), e.astype(np.int32),
-                                             d.astype(np.int32), names, evs, deterministic)
+        # (in range, so int32 holds them; _sort_and_check makes the fresh copies)
+        s32, e32, d32, det = _sort_and_check(s.astype(np.int32, copy=False),
+                                             e.astype(np.int32, copy=False),
+                                             d.astype(np.int32, copy=False), names, evs,
+                                             deterministic)
         if progress is not None and sidx is None:
             sidx = _index_names(names, "state")
         _check_progress(progress, evs, sidx)
@@ -708,6 +729,9 @@ def event_dtype(n_events: int) -> np.dtype[np.signedinteger[Any]]:
 def csr_indptr(rows: npt.NDArray[Any], n: int) -> npt.NDArray[np.int64]:
     """The CSR row pointer of entries grouped by ``rows`` (values in 0..n-1): entries of
     row q are ``indptr[q]:indptr[q+1]`` once the entries are sorted by row."""
+    if _native.wanted(rows.size):
+        out: npt.NDArray[np.int64] = _native.kernels().row_pointer(rows, n)
+        return out
     indptr = np.zeros(n + 1, dtype=np.int64)
     if n:
         np.cumsum(np.bincount(rows, minlength=n), out=indptr[1:])
@@ -766,6 +790,14 @@ def _check_progress(progress: Progress | None, events: Sequence[Event],
                                   "progress", i)
 
 
+def _int_array(a: npt.ArrayLike) -> npt.NDArray[np.integer[Any]]:
+    """``a`` as an integer array: as it is when it is one already (no int64 copy)."""
+    arr = np.asarray(a)
+    if arr.dtype.kind in "iu" and arr.dtype.itemsize <= 8:
+        return arr
+    return np.asarray(a, dtype=np.int64)
+
+
 def _sort_and_check(
     src: IntArray, ev: IntArray, dst: IntArray, state_names: Sequence[str],
     events: Sequence[Event], deterministic: bool = True,
@@ -773,6 +805,10 @@ def _sort_and_check(
     """Transitions sorted by (source, event, target), as fresh arrays, and whether they
     are deterministic.  A transition listed twice is rejected; so is nondeterminism (two
     targets on one event) unless ``deterministic`` is False."""
+    if _native.wanted(src.size):  # one compiled pass when the rows are in order already
+        increasing, pair = _native.kernels().triples_order(src, ev, dst)
+        if increasing and (pair < 0 or not deterministic):
+            return src.copy(), ev.copy(), dst.copy(), pair < 0
     n = max(len(state_names), 1)
     key = (src.astype(np.int64) * max(len(events), 1) + ev) * n + dst
     if key.size > 1 and not bool((key[1:] >= key[:-1]).all()):

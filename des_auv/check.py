@@ -28,7 +28,7 @@ from .algorithms.reach import (
     deadlock_states,
     reachable_mask,
 )
-from .automaton import Automaton, Progress
+from .automaton import Automaton, LazyNames, Progress
 from .errors import UsageError
 
 __all__ = ["CheckReport", "check", "parse_progress", "DEFAULT_WITNESSES"]
@@ -183,7 +183,7 @@ def check(
     nb, blocking = blocking_states(a, max_witnesses)
     nd, deadlocks = deadlock_states(a, max_witnesses)
     comps = nontrivial_sccs(a, within=reach)
-    sn = a.states
+    sn = list(a.states) if isinstance(a.states, LazyNames) else a.states  # all made once
     sccs = [[sn[q] for q in c.tolist()] for c in comps]
     lv = livelocks(a, prog, max_cycles=max_cycles, budget=budget, reachable_sccs=comps)
     return CheckReport(

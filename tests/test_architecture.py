@@ -14,7 +14,8 @@ from tests.conftest import ROOT
 
 # Lowest first.  A module may import modules of earlier layers only.
 DES_AUV_LAYERS = [
-    ["errors", "limits", "version"],
+    ["errors", "limits", "version", "_kernels"],
+    ["_native"],
     ["automaton", "outputs"],
     ["resources"],
     ["algorithms._graph"],
@@ -26,7 +27,8 @@ DES_AUV_LAYERS = [
     ["algorithms.diagnosis"],
     ["algorithms"],
     ["io.bulk"],
-    ["io.located", "io.format", "io.xmlsafe", "io.gen_tokens"],
+    ["io.located", "io.format", "io.xmlsafe", "io.gen_tokens", "io.gen_fast",
+     "io.token_names"],
     ["io.efa", "io.spec", "io.gen", "io.fsm", "io.ads", "io.dot", "io.promela"],
     ["io.wmod", "io.cif"],
     ["io.xml_formats"],
@@ -90,12 +92,13 @@ def _imports(pkg: str, path: Path) -> set[str]:
                 target = node.module[len(pkg) + 1:]
             else:
                 continue
-            out.add(target)
-            for alias in node.names:  # "from . import gen" names a module
+            for alias in node.names:  # "from . import gen" names a module, not the package
                 cand = f"{target}.{alias.name}" if target else alias.name
                 if (ROOT / pkg / Path(*cand.split("."))).with_suffix(".py").exists() or \
                         (ROOT / pkg / Path(*cand.split(".")) / "__init__.py").exists():
                     out.add(cand)
+                else:
+                    out.add(target)
         elif isinstance(node, ast.Import):
             for alias in node.names:
                 if alias.name == pkg or alias.name.startswith(pkg + "."):

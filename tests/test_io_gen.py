@@ -9,7 +9,7 @@ from hypothesis import given
 
 import des_auv
 from des_auv import DesError, SpecError
-from des_auv.io.gen import generate_gen, parse_gen
+from des_auv.io.gen import generate_gen, parse_gen, read_gen_bytes
 from tests.conftest import DATA, ROOT
 from tests.faudes_oracle import closure, lists, to_faudes
 from tests.strategies import automata
@@ -282,3 +282,80 @@ def test_we_read_what_libfaudes_writes(tmp_path: Path, G):
     back = des_auv.load(path)
     assert set(back.transitions) == set(G.transitions)
     assert back.controllable == G.controllable and back.marked == G.marked
+
+
+def _random_gen(seed: int, mutation: str) -> str:
+    """A large generator of plain tokens (names of 1–24 bytes, many sharing their first
+    eight, or bare indices), with one mutation that the fast path must treat exactly as
+    the token reader does."""
+    import numpy as np
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(2500, 4000))
+    k = int(rng.integers(1, 12))
+    by_index = mutation == "indices"
+    names = [str(i + 1) for i in range(n)] if by_index else [
+        ("longprefix_" if i % 3 else "") + ("_" if i % 7 == 0 else "q") + str(i)
+        + ("x" * int(rng.integers(0, 8)) if i % 5 == 0 else "") for i in range(n)]
+    events = [("ev_long_name_" if j % 2 else "e") + str(j) for j in range(k)]
+    rows = sorted({(int(rng.integers(n)), int(rng.integers(k)), int(rng.integers(n)))
+                   for _ in range(3 * n)})
+    seen: set[tuple[int, int]] = set()
+    rows = [r for r in rows if (r[0], r[1]) not in seen and not seen.add((r[0], r[1]))]
+    lines = [f"{names[s]} {events[e]} {names[d]}" for s, e, d in rows]
+    if mutation == "duplicate transition":
+        lines.insert(len(lines) // 2, lines[len(lines) // 3])
+    if mutation == "unsorted":
+        rng.shuffle(lines)
+    if mutation == "nondeterministic":
+        s, e, d = rows[len(rows) // 2]
+        lines.append(f"{names[s]} {events[e]} {names[(d + 1) % n]}")
+    if mutation == "unknown state":
+        lines[len(lines) // 2] = lines[len(lines) // 2].replace(" ", " ", 1) + "zz"
+    if mutation == "unknown event":
+        s, _, d = rows[1]
+        lines[1] = f"{names[s]} nope {names[d]}"
+    if mutation == "index among names":
+        lines[5] = "7 " + lines[5].split(" ", 1)[1]
+    if mutation == "reserved name":
+        names[len(names) // 2] = "inf"
+    if mutation == "duplicate name":
+        names[len(names) - 1] = names[0]
+    if mutation == "ragged":
+        lines.append(names[0])
+    marked = " ".join(names[i] for i in range(0, n, 4))
+    return (f'<Generator name="r{seed}">\n<Alphabet>\n'
+            + " ".join(e + (" +C+" if j % 3 == 0 else "") for j, e in enumerate(events))
+            + "\n</Alphabet>\n<States>\n" + "\n".join(names) + "\n</States>\n<TransRel>\n"
+            + "\n".join(lines) + f"\n</TransRel>\n<InitStates> {names[0]} </InitStates>\n"
+            f"<MarkedStates>\n{marked}\n</MarkedStates>\n</Generator>\n")
+
+
+@pytest.mark.parametrize("mutation", [
+    "none", "indices", "duplicate transition", "unsorted", "nondeterministic",
+    "unknown state", "unknown event", "index among names", "reserved name",
+    "duplicate name", "ragged"])
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_fast_path_reads_what_the_token_reader_reads(monkeypatch, mutation, seed):
+    """The compiled fast path (des_auv.io.gen_fast) against the token-by-token reader on
+    the same bytes: the same automaton, or the same error naming the same culprit."""
+    from des_auv.io import gen as gen_module
+    from des_auv.io import gen_fast
+    text = _random_gen(seed, mutation)
+    took: list[bool] = []
+    real = gen_fast.transitions
+    monkeypatch.setattr(gen_fast, "transitions",
+                        lambda *a: took.append((got := real(*a)) is not None) or got)
+
+    def read() -> object:
+        try:
+            a = read_gen_bytes(text.encode(), "r.gen")
+        except SpecError as exc:
+            return str(exc)
+        return (list(a.states), a.event_objects, a.transitions, a.initial, a.marked)
+
+    fast = read()
+    monkeypatch.setattr(gen_module, "_FAST_MIN", 10**12)  # every section token by token
+    slow = read()
+    assert fast == slow
+    if mutation in ("none", "indices", "duplicate transition", "unsorted", "nondeterministic"):
+        assert took == [True]  # the fast path read the transitions itself

@@ -21,6 +21,7 @@ import numpy.typing as npt
 import scipy.sparse as sp
 from scipy.sparse import csgraph
 
+from .. import _native
 from ..automaton import Automaton, BoolArray, Event, IntArray, csr_indptr
 
 __all__ = ["csr", "forward_graph", "backward_graph", "restricted", "search_from", "level_search",
@@ -46,6 +47,9 @@ def forward_graph(aut: Automaton) -> sp.csr_matrix:
 def backward_graph(aut: Automaton) -> sp.csr_matrix:
     """The transitions reversed, target → source: the forward matrix transposed (scipy's
     CSR → CSC conversion, a counting sort in C — 5 bytes a transition, no source array)."""
+    if _native.wanted(aut.n_transitions):  # the same counting sort, compiled
+        indptr, indices = _native.kernels().csr_transpose(aut.indptr, aut.dst, aut.n_states)
+        return csr(indptr, indices, aut.n_states)
     out: sp.csr_matrix = forward_graph(aut).T.tocsr()
     return out
 
@@ -103,6 +107,9 @@ def search_from(graph: sp.csr_matrix, starts: npt.NDArray[np.integer], n: int) -
     mask = np.zeros(n, dtype=bool)
     if starts.size == 0 or n == 0:
         return mask
+    if _native.wanted(graph.nnz):
+        return np.asarray(_native.kernels().csr_reach(graph.indptr, graph.indices,
+                                                      np.asarray(starts), n))
     if graph.nnz >= LEVEL_SEARCH_EDGES:
         return level_search(graph.indptr, graph.indices, starts, n)
     if starts.size == 1:

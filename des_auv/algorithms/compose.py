@@ -16,7 +16,7 @@ produced lazily from the component states, which stay recoverable through
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any, overload
 
@@ -127,18 +127,6 @@ class CompositeNames(LazyNames):
                     joined = joined + self.sep + c
                 self._names = list(joined)
         return self._names
-
-    def __iter__(self) -> Iterator[str]:
-        return iter(self.materialise())
-
-    def __eq__(self, other: object) -> bool:
-        if isinstance(other, Sequence) and not isinstance(other, str):
-            return len(other) == len(self) and all(a == b for a, b in zip(self, other,
-                                                                           strict=True))
-        return NotImplemented
-
-    def __hash__(self) -> int:
-        return hash(len(self))
 
     def __repr__(self) -> str:
         return f"CompositeNames({len(self)} states)"

@@ -25,7 +25,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -34,6 +34,7 @@ import numpy.typing as npt
 import scipy.sparse as sp
 from scipy.sparse import csgraph
 
+from .. import _native
 from ..automaton import Automaton, BoolArray, Event, IntArray, Progress, State
 from ._graph import restricted
 from .reach import reachable_mask, shortest_paths
@@ -125,14 +126,22 @@ def nontrivial_sccs(
     """
     if aut.n_states == 0:
         return []
-    g = _edge_graph(aut, edge_mask)
-    _, labels = csgraph.connected_components(g, directed=True, connection="strong")
+    native = _native.wanted(aut.n_transitions)
+    if native:  # Tarjan on the CSR as it is: no restricted copy, no index sort
+        ok = np.ones(aut.n_transitions, dtype=bool) if edge_mask is None else edge_mask
+        labels = _native.kernels().scc_labels(aut.indptr, aut.dst, ok)
+    else:
+        g = _edge_graph(aut, edge_mask)
+        _, labels = csgraph.connected_components(g, directed=True, connection="strong")
     sizes = np.bincount(labels)
     good = sizes > 1
     loops = _self_loop_states(aut, edge_mask)
     good[labels[loops]] = True
     if within is not None:
         good[labels[~within]] = False
+    if native:
+        flat, offs = _native.kernels().group_components(labels, good)
+        return [flat[a:b] for a, b in zip(offs[:-1].tolist(), offs[1:].tolist(), strict=True)]
     sel = np.flatnonzero(good[labels])
     if sel.size == 0:
         return []
@@ -181,6 +190,11 @@ class _Hops:
     """
 
     def __init__(self, aut: Automaton, edge_mask: BoolArray | None) -> None:
+        self.rows: tuple[Any, ...] | None = None
+        if _native.wanted(aut.n_transitions):  # no sort: each hop read off its row, compiled
+            ok = np.ones(aut.n_transitions, dtype=bool) if edge_mask is None else edge_mask
+            self.rows = (aut.indptr, aut.dst, aut.ev, ok, aut.controllable_mask)
+            return
         ids = np.flatnonzero(edge_mask) if edge_mask is not None else np.arange(aut.n_transitions)
         n, k = np.int64(aut.n_states), np.int64(max(aut.n_events, 1))
         key = aut.src[ids].astype(np.int64) * n + aut.dst[ids]
@@ -191,7 +205,19 @@ class _Hops:
         self.key = key[order]
         self.ev = ev[order]
 
+    def _row_hops(self, states: Sequence[int]) -> tuple[list[int], list[int]] | None:
+        assert self.rows is not None
+        flat = np.asarray(states, dtype=np.int64)
+        events, counts, ok = _native.kernels().hop_events(
+            *self.rows, flat, np.array([0, flat.size], dtype=np.int64))
+        return (events.tolist(), counts.tolist()) if ok else None
+
     def cycle(self, states: list[int]) -> Cycle:
+        if self.rows is not None:
+            got = self._row_hops(states)
+            if got is None:
+                raise ValueError("not a cycle of the graph")
+            return Cycle(tuple(states), tuple(got[0]), math.prod(got[1]))
         a = np.asarray(states, dtype=np.int64)
         k = a * self.n + np.roll(a, -1)
         lo = np.searchsorted(self.key, k, "left")
@@ -201,6 +227,8 @@ class _Hops:
         return Cycle(tuple(states), tuple(self.ev[lo].tolist()), math.prod((hi - lo).tolist()))
 
     def has_cycle(self, states: tuple[int, ...]) -> bool:
+        if self.rows is not None:
+            return self._row_hops(states) is not None
         a = np.asarray(states, dtype=np.int64)
         k = a * self.n + np.roll(a, -1)
         lo = np.searchsorted(self.key, k, "left")
@@ -356,7 +384,8 @@ def _collect(
     bound: str | None = None
     complete = True
     gen = _enumerate(aut, node_mask, edge_mask, length_bound=length_bound, budget=bud,
-                     rank=rank, components=components, hops=hops)
+                     rank=rank, components=components, hops=hops,
+                     cap=None if max_cycles is None else max_cycles + 1)
     for c in gen:
         if c is None:
             complete, bound = False, f"work budget of {budget} edge visits"
@@ -383,12 +412,15 @@ def _enumerate(
     length_bound: int | None, budget: _Budget,
     rank: npt.NDArray[np.integer[Any]] | None = None,
     components: list[IntArray] | None = None, hops: _Hops | None = None,
+    cap: int | None = None,
 ) -> Iterator[Cycle | None]:
     """Elementary cycles of the restricted graph; None once when the budget runs out.
 
     ``rank`` orders the roots of the bounded search (default: index order);
     ``components`` are the restricted graph's non-trivial SCCs and ``hops`` its
-    :class:`_Hops` index, when the caller has them.
+    :class:`_Hops` index, when the caller has them.  ``cap``: the caller takes at most
+    this many cycles (a large bounded search then runs compiled, :mod:`des_auv._kernels`,
+    the same search in the same order).
     """
     n = aut.n_states
     nmask = np.ones(n, dtype=bool) if node_mask is None else node_mask
@@ -401,6 +433,10 @@ def _enumerate(
     comps = nontrivial_sccs(aut, emask) if components is None else components
     if length_bound is not None:
         order = np.arange(n) if rank is None else rank
+        if cap is not None and _native.wanted(aut.n_transitions):
+            yield from _bounded_native(aut, emask, comps, order, length_bound, budget, cap,
+                                       hops)
+            return
         for comp_arr in comps:
             comp = set(comp_arr.tolist())
             roots = comp_arr[np.argsort(order[comp_arr], kind="stable")].tolist()
@@ -426,6 +462,33 @@ def _enumerate(
             yield None
             return
         pending.extend(subs)
+
+
+def _bounded_native(aut: Automaton, emask: BoolArray, comps: list[IntArray],
+                    order: npt.NDArray[np.integer[Any]], length_bound: int, budget: _Budget,
+                    cap: int, hops: _Hops) -> Iterator[Cycle | None]:
+    """:func:`_bounded` over every component, compiled: the same cycles in the same
+    order, the same edge visits charged to ``budget``."""
+    comp_of = np.full(aut.n_states, -1, dtype=np.int64)
+    roots, comp_ids = [], []
+    for i, comp_arr in enumerate(comps):
+        comp_of[comp_arr] = i
+        roots.append(comp_arr[np.argsort(order[comp_arr], kind="stable")])
+        comp_ids.append(np.full(comp_arr.size, i, dtype=np.int64))
+    flat, offs, left, ran_out = _native.kernels().bounded_cycles(
+        aut.indptr, aut.dst, emask, comp_of, _joined(comp_ids), _joined(roots),
+        np.asarray(order, dtype=np.int64), length_bound, max(budget.left, 0), cap)
+    budget.left = int(left)
+    bounds = offs.tolist()
+    states = flat.tolist()
+    for a, b in zip(bounds[:-1], bounds[1:], strict=True):
+        yield hops.cycle(states[a:b])
+    if ran_out:
+        yield None
+
+
+def _joined(parts: Sequence[npt.NDArray[Any]]) -> npt.NDArray[np.int64]:
+    return np.concatenate(parts).astype(np.int64) if parts else np.empty(0, dtype=np.int64)
 
 
 def _sub_sccs(nodes: set[int], nbrs: Callable[[int], list[int]],
@@ -551,6 +614,11 @@ def _shortest_cycle_through(aut: Automaton, v: int, emask: BoolArray,
     restricted graph stays correct.  Small searches run in Python over the CSR rows;
     ``graph`` (the restricted CSR) switches to scipy's breadth-first search in C.
     """
+    if _native.wanted(aut.n_transitions):
+        seq = _native.kernels().shortest_cycle(aut.indptr, aut.dst, emask, v)
+        if seq.size == 0:
+            raise ValueError("no cycle through the state")
+        return [int(x) for x in seq.tolist()]
     if graph is None:
         parent = {v: -1}
         frontier = [v]
@@ -647,7 +715,7 @@ def livelocks(
     witness_regions = regions if max_cycles is None else regions[:max_cycles]
     for comp in witness_regions:
         entry = int(comp[np.argmin(rank[comp])])
-        big = comp.size > C_SEARCH_ABOVE
+        big = comp.size > C_SEARCH_ABOVE and not _native.wanted(aut.n_transitions)
         if big and graph is None:
             graph = _edge_graph(aut, emask)
         cyc = hops.cycle(_shortest_cycle_through(aut, entry, emask, graph if big else None))

@@ -15,6 +15,7 @@ they follow the BFS tree from q0.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Any
 
@@ -23,6 +24,7 @@ import numpy.typing as npt
 import scipy.sparse as sp
 from scipy.sparse import csgraph
 
+from .. import _native
 from ..automaton import Automaton, BoolArray, IntArray, LazyNames, Progress
 from ._graph import backward_graph, forward_graph, search_from
 
@@ -94,9 +96,6 @@ def subautomaton(aut: Automaton, keep: BoolArray, name: str | None = None) -> Au
     if bool(keep.all()):  # nothing to drop: the same arrays (a large trim builds nothing)
         return aut if name == aut.name else aut.with_changes(name=name)
     newidx = (np.cumsum(keep, dtype=np.int64) - 1).astype(np.int32)
-    # a transition stays when both ends do; its source from the row pointer, not an array
-    tkeep = np.repeat(keep, np.diff(aut.indptr))
-    tkeep &= keep[aut.dst]
     names = aut.states
     kept = np.flatnonzero(keep)
     new_names: Sequence[str] = _subset(names, kept)
@@ -104,15 +103,22 @@ def subautomaton(aut: Automaton, keep: BoolArray, name: str | None = None) -> Au
     meta = dict(aut.meta)
     if "composite" in meta:  # the components of the states kept (component_states)
         meta["composite"] = meta["composite"].subset(kept)
-    indptr = np.zeros(kept.size + 1, dtype=np.int64)
-    np.cumsum(_row_counts(tkeep, aut.indptr)[kept], out=indptr[1:])
+    if _native.wanted(aut.n_transitions):
+        indptr, ev, dst = _native.kernels().restrict_csr(aut.indptr, aut.ev, aut.dst, keep)
+    else:
+        # a transition stays when both ends do; its source from the row pointer
+        tkeep = np.repeat(keep, np.diff(aut.indptr))
+        tkeep &= keep[aut.dst]
+        indptr = np.zeros(kept.size + 1, dtype=np.int64)
+        np.cumsum(_row_counts(tkeep, aut.indptr)[kept], out=indptr[1:])
+        ev, dst = aut.ev[tkeep], newidx[aut.dst[tkeep]]
     # A renumbering that keeps order: still sorted and deterministic.
     return Automaton.trusted(
         new_names,
         aut.event_objects,
         None,
-        aut.ev[tkeep],
-        newidx[aut.dst[tkeep]],
+        ev,
+        dst,
         newidx[aut.initial_states[keep[aut.initial_states]]],
         aut.marked_mask[keep],
         name=name,
@@ -176,7 +182,12 @@ def trim(aut: Automaton) -> Automaton:
     >>> trim(Automaton(["p"], ["x"], [], "p")).n_states   # nothing marked: empty
     0
     """
-    keep = reachable_mask(aut) & coreachable_mask(aut)
+    if _native.wanted(aut.n_transitions):  # the two searches at once, one a thread
+        with ThreadPoolExecutor(max_workers=1) as pool:
+            forward = pool.submit(reachable_mask, aut)
+            keep = coreachable_mask(aut) & forward.result()
+    else:
+        keep = reachable_mask(aut) & coreachable_mask(aut)
     if not keep[aut.initial_states].any():
         keep = np.zeros(aut.n_states, dtype=bool)
     return subautomaton(aut, keep)

@@ -45,20 +45,20 @@ names (and integer parsing for indices), a million states in about a second.
 
 from __future__ import annotations
 
-import os
 import re
-from collections.abc import Iterator
-from concurrent.futures import ThreadPoolExecutor
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
+from .. import _native
 from ..automaton import Automaton, Event
 from ..errors import DesError, SpecError, ValidationError
 from ..limits import MAX_DECLARED_STATES, MAX_NAME_LENGTH
 from .format import Carry, Format
 from .gen_tokens import BEGIN, END, INTEGER, STRING, Tok, TokenReader
+from .token_names import TokenNames
 
 __all__ = ["parse_gen", "read_gen_bytes", "generate_gen", "FORMAT", "gen_name_problem"]
 
@@ -76,14 +76,18 @@ class _Generator:
     _by_name: dict[str, int] = field(default_factory=dict)
     # the fast path's states: indices 1 … n with these (distinct, plain) names — the two
     # dictionaries are made from it only if a token-by-token reader asks for them
-    dense: list[str] | None = None
+    dense: TokenNames | None = None
     src: list[int] = field(default_factory=list)
     ev: list[str] = field(default_factory=list)
     dst: list[int] = field(default_factory=list)
     arrays: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None  # fast path: idx, ev, idx
+    name_table: Any = None  # the fast path's hash table of ``dense`` (gen_fast.KeyTable)
     event_index_order: list[str] | None = None
-    init: set[int] = field(default_factory=set)
-    marked: set[int] = field(default_factory=set)
+    arrays_are_positions: bool = False  # arrays' states as positions 0 … n-1, not indices
+    # indices; the fast path's as a sorted array (a set of a million costs more than it is
+    # used for)
+    init: set[int] | np.ndarray = field(default_factory=set)
+    marked: set[int] | np.ndarray = field(default_factory=set)
 
     @property
     def state_name(self) -> dict[int, str | None]:
@@ -365,7 +369,7 @@ def _read_transrel(tr: TokenReader, g: _Generator, label: str) -> None:
     tr.read_end(label)
 
 
-def _read_state_set(tr: TokenReader, g: _Generator, label: str) -> set[int]:
+def _read_state_set(tr: TokenReader, g: _Generator, label: str) -> set[int] | np.ndarray:
     tr.read_begin(label)
     fast = _fast_state_set(tr, g, label)
     if fast is not None:
@@ -467,7 +471,9 @@ def _read_xml(tr: TokenReader, g: _Generator) -> None:
             if u.is_begin("Initial") or u.is_begin("Marked"):
                 tr.get()
                 if u.attr_int("value") != 0:
-                    (g.init if u.value == "Initial" else g.marked).add(idx)
+                    into = g.init if u.value == "Initial" else g.marked
+                    assert isinstance(into, set)  # the XML reader makes sets
+                    into.add(idx)
                 tr.read_end(u.value)
                 continue
             break
@@ -526,7 +532,7 @@ def _read_generator(text: str, path: str, raw: bytes | None) -> _Generator:
     return g
 
 
-def _names(g: _Generator) -> tuple[list[int] | range, list[str]]:
+def _names(g: _Generator) -> tuple[list[int] | range, Sequence[str]]:
     """The states in index order and their names here (an anonymous state by its index;
     ``#index`` where a named state already has that name)."""
     if g.dense is not None:
@@ -579,23 +585,19 @@ def _automaton(g: _Generator, path: str) -> Automaton:
         s_idx, ev_local, d_idx = g.arrays
         assert g.event_index_order is not None
         remap = np.array([eidx[nm] for nm in g.event_index_order], dtype=np.int64)
-        src, ev, dst = pos[s_idx], remap[ev_local], pos[d_idx]
+        ev = ev_local if bool((remap == np.arange(remap.size)).all()) else remap[ev_local]
+        if g.arrays_are_positions:
+            src, dst = s_idx, d_idx
+        else:
+            src, dst = pos[s_idx], pos[d_idx]
     else:
         src = pos[np.asarray(g.src, dtype=np.int64)]
         ev = np.array([eidx[e] for e in g.ev], dtype=np.int64)
         dst = pos[np.asarray(g.dst, dtype=np.int64)]
-    # A transition listed twice is one transition (libFAUDES's TransSet is a set).
-    n, k = max(len(names), 1), max(len(events), 1)
-    key = (src * k + ev) * n + dst
-    if key.size > 1 and not bool((key[1:] > key[:-1]).all()):
-        key = np.unique(key)
-        dst, rest = key % n, key // n
-        src, ev = rest // k, rest % k
-    init = pos[sorted(g.init)] if g.init else np.empty(0, dtype=np.int64)
-    pair = src * k + ev
-    deterministic = init.size <= 1 and not bool((pair[1:] == pair[:-1]).any()) \
-        if pair.size > 1 else init.size <= 1
-    marked = pos[sorted(g.marked)] if g.marked else np.empty(0, dtype=np.int64)
+    init = pos[_sorted(g.init)] if len(g.init) else np.empty(0, dtype=np.int64)
+    src, ev, dst, deterministic = _as_set(src, ev, dst, len(names), len(events))
+    deterministic = deterministic and init.size <= 1
+    marked = pos[_sorted(g.marked)] if len(g.marked) else np.empty(0, dtype=np.int64)
     try:
         # the fast path's names are checked distinct and plain: no dictionary of them now
         return Automaton.from_arrays(names, events, src, ev, dst, init, marked, name=g.name,
@@ -603,6 +605,29 @@ def _automaton(g: _Generator, path: str) -> Automaton:
                                      names_checked=g.dense is not None)
     except ValidationError as exc:
         raise SpecError(path, None, exc.message) from None
+
+
+def _sorted(indices: set[int] | np.ndarray) -> np.ndarray:
+    return indices if isinstance(indices, np.ndarray) else np.array(sorted(indices),
+                                                                   dtype=np.int64)
+
+
+def _as_set(src: np.ndarray, ev: np.ndarray, dst: np.ndarray, n_states: int,
+            n_events: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
+    """The transitions sorted, a transition listed twice kept once (libFAUDES's TransSet
+    is a set), and whether no (source, event) pair has two targets."""
+    if _native.wanted(src.size):
+        increasing, pair_at = _native.kernels().triples_order(src, ev, dst)
+        if increasing:
+            return src, ev, dst, pair_at < 0
+    n, k = max(n_states, 1), max(n_events, 1)
+    key = (src.astype(np.int64) * k + ev) * n + dst
+    if key.size > 1 and not bool((key[1:] > key[:-1]).all()):
+        key = np.unique(key)
+        dst, rest = key % n, key // n
+        src, ev = rest // k, rest % k
+    pair = src.astype(np.int64) * k + ev
+    return src, ev, dst, not bool((pair[1:] == pair[:-1]).any())
 
 
 def parse_gen(text: str, path: str = "<gen>", raw: bytes | None = None) -> Automaton:
@@ -617,11 +642,7 @@ def parse_gen(text: str, path: str = "<gen>", raw: bytes | None = None) -> Autom
     >>> sorted(a.marked), sorted(a.controllable)
     (['3'], ['a'])
     """
-    try:
-        return _automaton(_read_generator(text, path, raw), path)
-    finally:
-        _KEY_CACHE.clear()
-        _TABLE_CACHE.clear()
+    return _automaton(_read_generator(text, path, raw), path)
 
 
 def read_gen_bytes(data: bytes, path: str) -> Automaton:
@@ -635,39 +656,46 @@ def read_gen_bytes(data: bytes, path: str) -> Automaton:
 
 
 # --------------------------------------------------------------------------- fast path
-_PLAIN_BAD = re.compile(r"[\"'%<>+&=#]")
 _NOT_PLAIN_TEXT = re.compile(r"[^!-~ \t\r\n]")  # printable ASCII and the usual blanks
 _FAST_MIN = 20_000  # characters: smaller sections are read token by token
 _RESERVED = {"true", "True", "false", "False", "inf"}
 
 
-def _plain_section(tr: TokenReader, label: str) -> tuple[str, int] | None:
-    """The body of the section just entered when it holds plain tokens only (then it is
-    consumed whole), else None."""
+@dataclass
+class _Section:
+    """A section's body: text offsets, and its bytes as a uint8 view (no copy when the
+    file's raw bytes are at hand)."""
+
+    start: int
+    end: int
+    data: bytes  # holds the body at [offset, offset + end - start)
+    offset: int
+
+    @property
+    def array(self) -> np.ndarray:
+        return np.frombuffer(self.data, dtype=np.uint8, count=self.end - self.start,
+                             offset=self.offset)
+
+    def bytes(self) -> bytes:
+        return self.data[self.offset:self.offset + self.end - self.start]
+
+
+def _plain_section(tr: TokenReader, label: str, least: int = 0) -> _Section | None:
+    """The body of the section just entered, if it is at least ``least`` characters of
+    plain tokens (printable ASCII and blanks, none of ``"'%<>+&=#``: gen_fast._PLAIN), else
+    None.  The check runs compiled over the bytes."""
     if tr._peek is not None or tr._pending_end is not None:
         return None
     text = tr.lex.text
     start = tr.lex.pos
     end = text.find(f"</{label}>", start)
-    if end < 0 or end - start < _FAST_MIN:
+    if end < 0 or end - start < least:
         return None
-    body = text[start:end]
-    if not _plain_text(tr, body, start):
-        return None
-    return body, start
-
-
-# printable ASCII and the usual blanks, but none of _PLAIN_BAD's characters
-_PLAIN_BYTES = bytes(sorted(set(range(33, 127)) - set(b"\"'%<>+&=#") | set(b" \t\r\n")))
-
-
-def _plain_text(tr: TokenReader, body: str, start: int) -> bool:
-    """No character of _PLAIN_BAD, nothing but printable ASCII and blanks: on the raw
-    bytes, by deleting every allowed byte (C speed) and seeing whether any is left."""
     raw: bytes | None = getattr(tr, "raw", None)
-    if raw is not None:
-        return not raw[start:start + len(body)].translate(None, _PLAIN_BYTES)
-    return not (_PLAIN_BAD.search(body) or _NOT_PLAIN_TEXT.search(body))
+    section = _Section(start, end, raw, start) if raw is not None else \
+        _Section(start, end, text[start:end].encode("utf-8"), 0)
+    from . import gen_fast as fast
+    return section if fast.plain(section.array) else None
 
 
 _ALPHA_BAD = re.compile(r"[\"'%<>&=#]")
@@ -708,377 +736,125 @@ def _fast_alphabet(tr: TokenReader, g: _Generator, label: str) -> bool:
         events[tok] = DEFAULT_FLAGS
         last = tok
     g.events.update(events)
-    _leave(tr, label, start, body)
+    _leave(tr, label, start + len(body))
     return True
 
 
-def _leave(tr: TokenReader, label: str, start: int, body: str) -> None:
-    tr.lex.pos = start + len(body) + len(label) + 3
+def _leave(tr: TokenReader, label: str, end: int) -> None:
+    """Past the closing tag of the section whose body ends at ``end``."""
+    tr.lex.pos = end + len(label) + 3
     tr.level -= 1
 
 
-def _section_bytes(tr: TokenReader, body: str, start: int) -> bytes:
-    raw: bytes | None = getattr(tr, "raw", None)
-    if raw is not None:
-        return raw[start:start + len(body)]
-    return body.encode("utf-8")
-
-
 def _fast_states(tr: TokenReader, g: _Generator, label: str) -> bool:
-    got = _plain_section(tr, label)
+    got = _plain_section(tr, label, _FAST_MIN)
     if got is None:
         return False
-    body, start = got
-    toks = _tokens(_section_bytes(tr, body, start), checked=True)
-    if toks is None:
-        return False
-    words, lens, first, digits = toks
-    if digits.all():
-        idx = _parse_ints(words, lens)
-        if idx is None or np.unique(idx).size != idx.size:
+    from . import gen_fast as fast  # numba: compiled only when a large file asks
+    section = got.bytes()
+    buf = np.frombuffer(section, dtype=np.uint8)
+    starts, ends, kind, longest, reserved, slots, dup = fast.read_names(buf)
+    if kind == 1:  # anonymous states by index
+        idx, ok = fast.parse_ints(buf, starts, ends)
+        if not ok or np.unique(idx).size != idx.size:
             return False
         for i in idx.tolist():
             g.state_name[i] = None
-    else:
-        names = body.split()
-        if not _all_plain_names(first, digits) or len(names) != lens.size or \
-                int(lens.max(initial=0)) > MAX_NAME_LENGTH or \
-                not _RESERVED.isdisjoint(names) or len(set(names)) != len(names):
+    elif kind == 2:  # plain names, the k-th is state k
+        if longest > MAX_NAME_LENGTH or reserved or dup >= 0:
             return False
+        names = TokenNames(section, starts, ends)  # decoded when someone asks
         if g.has_states:
             g.state_name.update(zip(range(1, len(names) + 1), names, strict=True))
             g.by_name.update(zip(names, range(1, len(names) + 1), strict=True))
         else:
             g.dense = names
-            _KEY_CACHE[id(names)] = (names, words)  # the names' tokens: read just now
-    _leave(tr, label, start, body)
+            g.name_table = fast.KeyTable(buf, starts, ends, slots, dup)
+    else:
+        return False
+    _leave(tr, label, got.end)
     return True
 
 
-def _fast_state_set(tr: TokenReader, g: _Generator, label: str) -> set[int] | None:
+def _fast_state_set(tr: TokenReader, g: _Generator, label: str) -> np.ndarray | None:
     """<InitStates>/<MarkedStates> of plain tokens over the fast path's states: all
     indices or all names, looked up at once; None (read token by token, which names any
     culprit) otherwise."""
-    if g.dense is None or tr._peek is not None or tr._pending_end is not None:
+    if g.dense is None:
         return None
-    text, start = tr.lex.text, tr.lex.pos
-    end = text.find(f"</{label}>", start)
-    if end < 0:
+    got = _plain_section(tr, label)
+    if got is None:
         return None
-    body = text[start:end]
-    if not _plain_text(tr, body, start):
-        return None
-    toks = _tokens(_section_bytes(tr, body, start), checked=True)
-    if toks is None:
-        return None
-    words, lens, first, digits = toks
+    from . import gen_fast as fast
+    buf = got.array
+    starts, ends = fast.tokens(buf)
+    kind, _, _ = fast.classify(buf, starts, ends)
     n = len(g.dense)
-    if lens.size == 0:
-        found = np.empty(0, dtype=np.int64)
-    elif digits.all():
-        vals = _parse_ints(words, lens)
-        if vals is None or int(vals.min()) < 1 or int(vals.max()) > n:
+    if kind == 1:
+        vals, ok = fast.parse_ints(buf, starts, ends)
+        if not ok or (vals.size and (int(vals.min()) < 1 or int(vals.max()) > n)):
             return None
         found = vals
-    elif _all_plain_names(first, digits):
-        got = _lookup(_table_for(_keys_for(g.dense)), words)
-        if got is None:
+    elif kind == 2:
+        table = g.name_table if g.name_table is not None else \
+            fast.KeyTable.of_names(list(g.dense))
+        g.name_table = table
+        rows = table.find(buf, starts, ends)
+        if rows is None:
             return None
-        found = got.astype(np.int64) + 1
+        found = rows + 1
     else:
         return None
-    _leave(tr, label, start, body)
-    return set(np.unique(found).tolist())
-
-
-def _all_plain_names(first: np.ndarray, digits: np.ndarray) -> bool:
-    letter = ((first >= 65) & (first <= 90)) | ((first >= 97) & (first <= 122)) | (first == 95)
-    return bool((letter & ~digits).all())
+    _leave(tr, label, got.end)
+    return np.unique(found)
 
 
 def _fast_transitions(tr: TokenReader, g: _Generator, label: str) -> bool:
     """<TransRel> of plain tokens: states as indices or names, events by name."""
     if not g.has_states or not g.events:
         return False
-    got = _plain_section(tr, label)
+    got = _plain_section(tr, label, _FAST_MIN)
     if got is None:
         return False
-    body, start = got
-    buf = _section_bytes(tr, body, start)
+    from . import gen_fast as fast
+    buf = got.array
     dense = g.dense is not None
     named = g.dense if g.dense is not None else \
         [nm for nm in g.state_name.values() if nm]
     if not dense and named and len(named) != len(g.state_name):
         return False  # mixed anonymous and named states: token by token
     event_names = list(g.events)
-    with ThreadPoolExecutor(max_workers=_WORKERS) as pool:  # numpy lets go of the GIL
-        chunks = list(pool.map(lambda v: _chunk_tokens(v, True, not named),
-                               _chunk_views(buf)))
-    if any(c is None for c in chunks):
-        return False
-    # Regroup the tokens into whole triples across chunk borders.
-    width = max(c[0].shape[1] for c in chunks if c is not None) if chunks else 1
-    words = np.concatenate([_widen(c[0], width) for c in chunks if c is not None]) \
-        if chunks else np.empty((0, 1), dtype="<u8")
-    lens = np.concatenate([c[1] for c in chunks if c is not None]) if chunks else \
-        np.empty(0, dtype=np.int64)
-    digits = np.concatenate([c[3] for c in chunks if c is not None]) if chunks else \
-        np.empty(0, dtype=bool)
-    if lens.size % 3:
-        return False
-    ev_table = _table_for(_keys_for(event_names))
+    events = fast.KeyTable.of_names(event_names)
     if named:
-        name_table = _table_for(_keys_for(named))  # built here: the cache is not shared
-
-        def find(col: int) -> np.ndarray | None:
-            return _lookup(name_table, words[col::3], col == 0)  # sources come in runs
-        # the three columns looked up at once (numpy lets go of the GIL); a token found
-        # among the names is one of them (plain names all)
-        with ThreadPoolExecutor(max_workers=3) as pool:
-            jobs = [pool.submit(_lookup, ev_table, words[1::3]),
-                    pool.submit(find, 0), pool.submit(find, 2)]
-            evs, found_src, found_dst = (j.result() for j in jobs)
-        if evs is None or found_src is None or found_dst is None:
+        states = g.name_table if dense and g.name_table is not None else \
+            fast.KeyTable.of_names(list(named))
+        if states.duplicate >= 0:
             return False
-        if dense:  # the k-th name is state k + 1
-            cols = [found_src.astype(np.int64) + 1, found_dst.astype(np.int64) + 1]
-        else:
-            idx_of = np.fromiter((g.by_name[nm] for nm in named), dtype=np.int64,
-                                 count=len(named))
-            cols = [idx_of[found_src], idx_of[found_dst]]
+        known = np.zeros(1, dtype=bool)
     else:
-        evs = _lookup(ev_table, words[1::3])
-        if evs is None:
-            return False
-        cols = []
-        known = np.zeros(max(g.state_name) + 1, dtype=bool)
+        states = fast.KeyTable.of_names([])
+        top = max(g.state_name)
+        if top > 4 * len(g.state_name) + 1024:
+            return False  # sparse indices: a table as large as the largest is too big
+        known = np.zeros(top + 1, dtype=bool)
         known[list(g.state_name)] = True
-        for col in (0, 2):
-            if not digits[col::3].all():
-                return False
-            vals = _parse_ints(words[col::3], lens[col::3])
-            if vals is None or int(vals.max(initial=0)) >= known.size or \
-                    not known[vals].all():
-                return False
-            cols.append(vals)
-    g.arrays = (cols[0], evs.astype(np.int64), cols[1])
+    triples = fast.transitions(buf, bool(named), states, known, events)
+    if triples is None:
+        return False
+    src, ev, dst = triples
+    if not named:
+        cols = [src, dst]
+    elif dense:  # the k-th name is state k + 1: the rows are the positions
+        cols = [src, dst]
+        g.arrays_are_positions = True
+    else:
+        idx_of = np.fromiter((g.by_name[nm] for nm in named), dtype=np.int64,
+                             count=len(named))
+        cols = [idx_of[src], idx_of[dst]]
+    g.arrays = (cols[0], ev, cols[1])
     g.event_index_order = event_names
-    _leave(tr, label, start, body)
+    _leave(tr, label, got.end)
     return True
-
-
-_CHUNK = 1 << 22  # 4 MiB: temporaries stay in cache and need no fresh pages
-_WORKERS = max(1, min(4, os.cpu_count() or 1))
-_WS_BYTE = re.compile(rb"\s")
-
-
-def _chunk_views(buf: bytes) -> Iterator[np.ndarray]:
-    """``buf`` as uint8 views of a few MiB each, cut at white space."""
-    pos, n = 0, len(buf)
-    while pos < n:
-        end = min(pos + _CHUNK, n)
-        if end < n:  # move the cut to white space so no token is split
-            m = _WS_BYTE.search(buf, end)
-            end = m.start() if m else n
-        yield np.frombuffer(buf, dtype=np.uint8, count=end - pos, offset=pos)
-        pos = end
-
-
-def _widen(rows: np.ndarray, width: int) -> np.ndarray:
-    if rows.shape[1] >= width:
-        return rows
-    return np.pad(rows, ((0, 0), (0, width - rows.shape[1])))
-
-
-def _chunk_tokens(u: np.ndarray, checked: bool = False, with_digits: bool = True
-                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
-    """The white-space separated tokens of a chunk: (rows of little-endian uint64 words,
-    zero past the token's end; lengths; first bytes; all-digits, or an empty array
-    without ``with_digits``); None with control characters other than white space —
-    unless ``checked`` (the caller has seen printable ASCII and blanks only)."""
-    ws = u <= 32
-    if not checked and (np.count_nonzero(u < 9) or np.count_nonzero((u - np.uint8(14)) < 18)
-                        or np.count_nonzero(u == 127)):
-        return None
-    edges = np.flatnonzero(ws[1:] != ws[:-1])
-    at_ws = ws[edges]
-    starts = edges[at_ws] + 1  # white space followed by a token
-    ends = edges[~at_ws] + 1  # a token followed by white space
-    del edges, at_ws
-    if u.size and not ws[0]:
-        starts = np.concatenate(([0], starts))
-    if u.size and not ws[-1]:
-        ends = np.concatenate((ends, [u.size]))
-    if starts.size == 0:
-        return (np.empty((0, 1), dtype="<u8"), np.empty(0, dtype=np.int64),
-                np.empty(0, dtype=np.uint8), np.empty(0, dtype=bool))
-    lens = (ends - starts).astype(np.int64)
-    width = ((int(lens.max()) + 7) // 8) * 8
-    padded = np.concatenate((u, np.zeros(width, dtype=np.uint8)))
-    rows = np.ascontiguousarray(np.lib.stride_tricks.sliding_window_view(padded, width)[starts])
-    words = rows.view("<u8")
-    # zero the bytes past each token's end, a word at a time (cheaper than a byte mask)
-    full = np.uint64(0xFFFFFFFFFFFFFFFF)
-    for j in range(width // 8):
-        keep = np.clip(lens - 8 * j, 0, 8).astype(np.uint64)
-        words[:, j] &= np.where(keep == 8, full, (np.uint64(1) << (keep * np.uint64(8)
-                                                                    % np.uint64(64))) -
-                                np.uint64(1))
-    first = rows[:, 0].copy()
-    if not with_digits:
-        return words, lens, first, np.empty(0, dtype=bool)
-    isdig = (rows - np.uint8(48)) < 10  # '0'…'9'; the zero padding wraps to 208
-    inside = np.arange(width)[None, :] < lens[:, None]
-    digits = (isdig | ~inside).all(axis=1)
-    return words, lens, first, np.asarray(digits, dtype=bool)
-
-
-def _parse_ints(words: np.ndarray, lens: np.ndarray) -> np.ndarray | None:
-    """Decimal tokens (all digits) as integers; None beyond 18 digits.  Column by
-    column, in arithmetic (no masked copies)."""
-    if lens.size == 0:
-        return np.empty(0, dtype=np.int64)
-    top = int(lens.max())
-    if top > 18:
-        return None
-    rows = np.ascontiguousarray(words).view(np.uint8).reshape(lens.size, -1)
-    val = np.zeros(lens.size, dtype=np.int64)
-    for j in range(top):
-        d = rows[:, j].astype(np.int64) - 48
-        val = np.where(lens > j, val * 10 + d, val)
-    return val
-
-
-_MIX = np.uint64(0x9E3779B97F4A7C15)
-
-
-def _hash_rows(rows: np.ndarray, bits: int) -> np.ndarray:
-    h = np.zeros(rows.shape[0], dtype=np.uint64)
-    with np.errstate(over="ignore"):
-        for j in range(rows.shape[1]):
-            h = (h ^ rows[:, j]) * _MIX
-            h ^= h >> np.uint64(29)
-        out: np.ndarray = (h * _MIX) >> np.uint64(64 - bits)
-        return out
-
-
-_SLOT = np.dtype([("word", "<u8"), ("row", "<i8")])
-
-
-class _KeyTable:
-    """Row index of unique uint64-word keys: a vectorised open-addressing hash table.
-
-    Linear probing, with every pending key placed or probed at once per round, so the
-    cost is a few long gathers rather than a Python loop over keys.  Each slot holds
-    the key's first word beside its row, so a probe costs one cache line.
-    """
-
-    def __init__(self, keys: np.ndarray) -> None:
-        self.keys = keys
-        n = keys.shape[0]
-        self.bits = max(4, int(n).bit_length() + 1)
-        self.mask = np.int64((1 << self.bits) - 1)
-        slots = np.zeros(1 << self.bits, dtype=_SLOT)
-        slots["row"] = -1
-        rows = slots["row"]
-        pos = _hash_rows(keys, self.bits).astype(np.int64)
-        pending = np.arange(n)
-        while pending.size:
-            p = pos[pending]
-            free = rows[p] < 0
-            cand, cpos = pending[free], p[free]
-            rows[cpos] = cand  # where several claim one slot, one of them wins ...
-            won = np.zeros(n, dtype=bool)
-            won[cand[rows[cpos] == cand]] = True  # ... and the others see it
-            pending = pending[~won[pending]]
-            pos[pending] = (pos[pending] + 1) & self.mask
-        used = rows >= 0
-        slots["word"][used] = keys[rows[used], 0]
-        self.slots = slots
-
-    def find(self, query: np.ndarray) -> np.ndarray | None:
-        """Index of each query row, or None if one is not in the table."""
-        w = self.keys.shape[1]
-        if query.shape[1] > w:
-            if query[:, w:].any():
-                return None  # longer than every key
-            query = query[:, :w]
-        query = _widen(query, w)
-        m = query.shape[0]
-        out = np.empty(m, dtype=np.int32)
-        if self.keys.shape[0] == 0:
-            return None if m else out
-        step = 1 << 19
-        for lo in range(0, m, step):  # in slices: the temporaries stay small and warm
-            q = query[lo:lo + step]
-            qpos = _hash_rows(q, self.bits).astype(np.int64)
-            todo = np.arange(q.shape[0])
-            while todo.size:
-                rec = self.slots[qpos[todo]]
-                row = rec["row"]
-                if (row < 0).any():
-                    return None  # an empty slot: that key is not in the table
-                hit = rec["word"] == q[todo, 0]
-                if w > 1:
-                    hit[hit] = (self.keys[row[hit], 1:] == q[todo[hit], 1:]).all(axis=1)
-                out[lo + todo[hit]] = row[hit]
-                todo = todo[~hit]
-                qpos[todo] = (qpos[todo] + 1) & self.mask
-        return out
-
-
-def _lookup(table: _KeyTable, query: np.ndarray, runs: bool = False) -> np.ndarray | None:
-    """:meth:`_KeyTable.find`; with ``runs``, each run of equal rows looked up once
-    (sources come grouped in the files libFAUDES and we write)."""
-    if not runs or query.shape[0] < 2:
-        return table.find(query)
-    head = np.ones(query.shape[0], dtype=bool)
-    head[1:] = (query[1:] != query[:-1]).any(axis=1)
-    found = table.find(query[head])
-    if found is None:
-        return None
-    out: np.ndarray = found[np.cumsum(head) - 1]
-    return out
-
-
-_TABLE_CACHE: dict[int, tuple[np.ndarray, _KeyTable]] = {}
-_KEY_CACHE: dict[int, tuple[list[str], np.ndarray]] = {}
-
-
-def _table_for(keys: np.ndarray) -> _KeyTable:
-    """One hash table per key array (the state names are looked up more than once)."""
-    hit = _TABLE_CACHE.get(id(keys))
-    if hit is not None and hit[0] is keys:
-        return hit[1]
-    table = _KeyTable(keys)
-    _TABLE_CACHE[id(keys)] = (keys, table)
-    return table
-
-
-def _keys_for(names: list[str]) -> np.ndarray:
-    """Token keys of a list of plain names, remembered while one file is parsed."""
-    hit = _KEY_CACHE.get(id(names))
-    if hit is not None and hit[0] is names:
-        return hit[1]
-    got = _tokens(" ".join(names).encode("utf-8"))
-    keys = got[0] if got is not None else np.empty((0, 1), dtype="<u8")
-    _KEY_CACHE[id(names)] = (names, keys)  # cleared when the parse ends
-    return keys
-
-
-def _tokens(buf: bytes, checked: bool = False
-            ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
-    parts = [_chunk_tokens(v, checked) for v in _chunk_views(buf)]
-    if any(p is None for p in parts):
-        return None
-    ok = [p for p in parts if p is not None]
-    if not ok:
-        return (np.empty((0, 1), dtype="<u8"), np.empty(0, dtype=np.int64),
-                np.empty(0, dtype=np.uint8), np.empty(0, dtype=bool))
-    width = max(p[0].shape[1] for p in ok)
-    return (np.concatenate([_widen(p[0], width) for p in ok]),
-            np.concatenate([p[1] for p in ok]), np.concatenate([p[2] for p in ok]),
-            np.concatenate([p[3] for p in ok]))
 
 
 # --------------------------------------------------------------------------- writing

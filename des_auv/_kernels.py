@@ -1,0 +1,420 @@
+"""Compiled kernels for large inputs (numba): one pass where numpy needs several.
+
+Imported through :mod:`des_auv._native` only for large inputs, so a small model never
+pays numba's start-up; the numpy paths these stand in for stay the reference the tests
+compare them with.
+
+- :func:`triples_order` — whether (source, event, target) rows are strictly increasing
+  and whether two share (source, event): the validity checks of a transition list.
+- :func:`csr_reach` — breadth-first search over a CSR graph from several roots (Moore
+  1959), a FIFO queue in one array.
+- :func:`csr_transpose` — the reverse CSR by a counting sort (stable: sources ascending
+  within each target's row, as scipy's CSR → CSC conversion gives).
+- :func:`bounded_cycles` — the elementary cycles of at most L states whose lowest-ranked
+  state is the root, a depth-bounded DFS (as networkx's ``simple_cycles`` with a
+  ``length_bound``), under an edge-visit budget.
+
+Kernels are compiled on first use and cached beside this file (``cache=True``).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True, nogil=True)
+def triples_order(src: Any, ev: Any, dst: Any) -> tuple[bool, int]:
+    """(strictly increasing by (source, event, target), first row whose (source, event)
+    equals the previous row's, or -1)."""
+    first_pair = -1
+    for i in range(1, src.size):
+        s0, e0, d0, s1, e1, d1 = src[i - 1], ev[i - 1], dst[i - 1], src[i], ev[i], dst[i]
+        if s1 < s0 or (s1 == s0 and (e1 < e0 or (e1 == e0 and d1 <= d0))):
+            return False, first_pair
+        if first_pair < 0 and s1 == s0 and e1 == e0:
+            first_pair = i
+    return True, first_pair
+
+
+@njit(cache=True, nogil=True)
+def csr_reach(indptr: Any, indices: Any, roots: Any, n: int) -> Any:
+    """Mask of the states reachable from ``roots`` along the CSR graph."""
+    seen = np.zeros(n, dtype=np.bool_)
+    queue = np.empty(n, dtype=np.int32)
+    tail = 0
+    for r in roots:
+        if not seen[r]:
+            seen[r] = True
+            queue[tail] = r
+            tail += 1
+    head = 0
+    while head < tail:
+        v = queue[head]
+        head += 1
+        for k in range(indptr[v], indptr[v + 1]):
+            w = indices[k]
+            if not seen[w]:
+                seen[w] = True
+                queue[tail] = w
+                tail += 1
+    return seen
+
+
+@njit(cache=True, nogil=True)
+def csr_transpose(indptr: Any, indices: Any, n: int) -> tuple[Any, Any]:
+    """(row pointer, column indices) of the transposed graph."""
+    m = indices.size
+    counts = np.zeros(n + 1, dtype=np.int64)
+    for k in range(m):
+        counts[indices[k] + 1] += 1
+    for v in range(n):
+        counts[v + 1] += counts[v]
+    out = np.empty(m, dtype=np.int32)
+    fill = counts[:-1].copy()
+    for v in range(n):
+        for k in range(indptr[v], indptr[v + 1]):
+            w = indices[k]
+            out[fill[w]] = v
+            fill[w] += 1
+    return counts, out
+
+
+@njit(cache=True, nogil=True)
+def bounded_cycles(indptr: Any, dst: Any, edge_ok: Any, comp_of: Any, comp_ids: Any,
+                   roots: Any, rank: Any, max_length: int, budget: int, cap: int
+                   ) -> tuple[Any, Any, int, bool]:
+    """Elementary cycles of at most ``max_length`` states, root by root.
+
+    ``roots`` lists, component by component (``comp_ids[i]`` the component of root i,
+    ``comp_of`` every state's component or -1), the roots in their search order; a
+    cycle found from a root enters only states of its component ranked above it.  A
+    state's successors are its distinct targets over the transitions ``edge_ok``
+    allows, ascending.  Each successor looked at spends one unit of ``budget``; the
+    search stops after ``cap`` cycles.  Returns (the cycles' states laid end to end,
+    their start offsets, the budget left, whether it ran out).
+    """
+    n = indptr.size - 1
+    out = np.empty(1024, dtype=np.int64)
+    offs = np.zeros(1024, dtype=np.int64)
+    n_out, n_cyc = 0, 0
+    # successor lists of the states on the path: distinct, ascending; one slice per depth
+    succ = np.empty(1024, dtype=np.int64)
+    s_lo = np.empty(max_length + 1, dtype=np.int64)
+    s_hi = np.empty(max_length + 1, dtype=np.int64)
+    s_at = np.empty(max_length + 1, dtype=np.int64)
+    path = np.empty(max_length + 1, dtype=np.int64)
+    on_path = np.zeros(n, dtype=np.bool_)
+    left = budget
+    for i in range(roots.size):
+        root, comp = roots[i], comp_ids[i]
+        r0 = rank[root]
+        depth = 0
+        path[0] = root
+        on_path[root] = True
+        succ, top = _successors(succ, 0, indptr, dst, edge_ok, root)
+        s_lo[0], s_hi[0], s_at[0] = 0, top, 0
+        while depth >= 0:
+            advanced = False
+            while s_at[depth] < s_hi[depth]:
+                w = succ[s_at[depth]]
+                s_at[depth] += 1
+                left -= 1
+                if left < 0:
+                    return out[:n_out], offs[:n_cyc + 1], left, True
+                if w == root:
+                    need = n_out + depth + 1
+                    while need > out.size:
+                        out = _grow(out)
+                    for j in range(depth + 1):
+                        out[n_out + j] = path[j]
+                    n_out = need
+                    n_cyc += 1
+                    if n_cyc >= offs.size:
+                        offs = _grow(offs)
+                    offs[n_cyc] = n_out
+                    if n_cyc >= cap:
+                        return out[:n_out], offs[:n_cyc + 1], left, False
+                elif (depth + 1 < max_length and comp_of[w] == comp and not on_path[w]
+                      and rank[w] > r0):
+                    depth += 1
+                    path[depth] = w
+                    on_path[w] = True
+                    lo = s_hi[depth - 1]
+                    succ, top = _successors(succ, lo, indptr, dst, edge_ok, w)
+                    s_lo[depth], s_hi[depth], s_at[depth] = lo, top, lo
+                    advanced = True
+                    break
+            if not advanced:
+                on_path[path[depth]] = False
+                depth -= 1
+    return out[:n_out], offs[:n_cyc + 1], left, False
+
+
+@njit(cache=True, nogil=True)
+def _successors(succ: Any, lo: int, indptr: Any, dst: Any, edge_ok: Any, v: int
+                ) -> tuple[Any, int]:
+    """v's distinct targets over the allowed transitions, ascending, written at
+    succ[lo:]: (the buffer, grown if need be, and the end of what was written)."""
+    top = lo
+    for k in range(indptr[v], indptr[v + 1]):
+        if edge_ok[k]:
+            if top >= succ.size:
+                succ = _grow(succ)
+            succ[top] = dst[k]
+            top += 1
+    _sort_unique(succ, lo, top)
+    return succ, lo + _unique_len(succ, lo, top)
+
+
+@njit(cache=True, nogil=True)
+def _grow(a: Any) -> Any:
+    b = np.empty(2 * a.size, dtype=a.dtype)
+    b[:a.size] = a
+    return b
+
+
+@njit(cache=True, nogil=True)
+def _sort_unique(a: Any, lo: int, hi: int) -> None:
+    """Sort a[lo:hi]: by insertion for the few entries of a usual row."""
+    if hi - lo > 32:
+        a[lo:hi] = np.sort(a[lo:hi])
+        return
+    for i in range(lo + 1, hi):
+        x = a[i]
+        j = i - 1
+        while j >= lo and a[j] > x:
+            a[j + 1] = a[j]
+            j -= 1
+        a[j + 1] = x
+
+
+@njit(cache=True, nogil=True)
+def _unique_len(a: Any, lo: int, hi: int) -> int:
+    """Drop repeats from the sorted a[lo:hi] in place; the number left."""
+    if hi <= lo:
+        return 0
+    k = lo
+    for i in range(lo + 1, hi):
+        if a[i] != a[k]:
+            k += 1
+            a[k] = a[i]
+    return k - lo + 1
+
+
+@njit(cache=True, nogil=True)
+def restrict_csr(indptr: Any, ev: Any, dst: Any, keep: Any) -> tuple[Any, Any, Any]:
+    """The CSR of the transitions between kept states, renumbered in order: (row
+    pointer, events, targets)."""
+    n = keep.size
+    newidx = np.empty(n, dtype=np.int32)
+    k = 0
+    for v in range(n):
+        newidx[v] = k
+        if keep[v]:
+            k += 1
+    m = 0
+    for v in range(n):
+        if keep[v]:
+            for j in range(indptr[v], indptr[v + 1]):
+                if keep[dst[j]]:
+                    m += 1
+    out_ptr = np.zeros(k + 1, dtype=np.int64)
+    out_ev = np.empty(m, dtype=ev.dtype)
+    out_dst = np.empty(m, dtype=np.int32)
+    m = 0
+    for v in range(n):
+        if keep[v]:
+            for j in range(indptr[v], indptr[v + 1]):
+                w = dst[j]
+                if keep[w]:
+                    out_ev[m] = ev[j]
+                    out_dst[m] = newidx[w]
+                    m += 1
+            out_ptr[newidx[v] + 1] = m
+    return out_ptr, out_ev, out_dst
+
+
+@njit(cache=True, nogil=True)
+def scc_labels(indptr: Any, dst: Any, edge_ok: Any) -> Any:
+    """The strongly connected component of every state over the transitions ``edge_ok``
+    allows (Pearce 2016's iterative form of Tarjan's algorithm, one array per state):
+    label = the component's number, in the order components are completed."""
+    n = indptr.size - 1
+    index = np.full(n, -1, dtype=np.int64)
+    low = np.empty(n, dtype=np.int64)
+    label = np.full(n, -1, dtype=np.int64)
+    stack = np.empty(n, dtype=np.int64)  # Tarjan's stack
+    call = np.empty(n, dtype=np.int64)  # the DFS path
+    edge = np.empty(n, dtype=np.int64)  # next transition to look at, per path entry
+    top = 0
+    counter = 0
+    comps = 0
+    for root in range(n):
+        if index[root] >= 0:
+            continue
+        depth = 0
+        call[0] = root
+        edge[0] = indptr[root]
+        index[root] = low[root] = counter
+        counter += 1
+        stack[top] = root
+        top += 1
+        while depth >= 0:
+            v = call[depth]
+            k = edge[depth]
+            pushed = False
+            while k < indptr[v + 1]:
+                w = dst[k]
+                ok = edge_ok[k]
+                k += 1
+                if not ok:
+                    continue
+                if index[w] < 0:
+                    edge[depth] = k
+                    depth += 1
+                    call[depth] = w
+                    edge[depth] = indptr[w]
+                    index[w] = low[w] = counter
+                    counter += 1
+                    stack[top] = w
+                    top += 1
+                    pushed = True
+                    break
+                if label[w] < 0 and index[w] < low[v]:  # on the stack
+                    low[v] = index[w]
+            if pushed:
+                continue
+            edge[depth] = k
+            if low[v] == index[v]:
+                while True:
+                    top -= 1
+                    w = stack[top]
+                    label[w] = comps
+                    if w == v:
+                        break
+                comps += 1
+            depth -= 1
+            if depth >= 0:
+                u = call[depth]
+                if low[v] < low[u]:
+                    low[u] = low[v]
+    return label
+
+
+@njit(cache=True, nogil=True)
+def group_components(label: Any, good: Any) -> tuple[Any, Any]:
+    """The states of the components ``good`` marks, each ascending, the components in
+    the order of their smallest state: (states end to end, start offsets)."""
+    n = label.size
+    n_comp = good.size
+    size = np.zeros(n_comp, dtype=np.int64)
+    first = np.full(n_comp, -1, dtype=np.int64)
+    rank = np.full(n_comp, -1, dtype=np.int64)
+    n_good = 0
+    for v in range(n):
+        c = label[v]
+        if good[c]:
+            if first[c] < 0:
+                first[c] = v
+                rank[c] = n_good
+                n_good += 1
+            size[c] += 1
+    offs = np.zeros(n_good + 1, dtype=np.int64)
+    for c in range(n_comp):
+        if rank[c] >= 0:
+            offs[rank[c] + 1] = size[c]
+    for i in range(n_good):
+        offs[i + 1] += offs[i]
+    fill = offs[:-1].copy()
+    out = np.empty(offs[n_good], dtype=np.int32)
+    for v in range(n):
+        c = label[v]
+        if good[c]:
+            out[fill[rank[c]]] = v
+            fill[rank[c]] += 1
+    return out, offs
+
+
+@njit(cache=True, nogil=True)
+def shortest_cycle(indptr: Any, dst: Any, edge_ok: Any, v: int) -> Any:
+    """A shortest cycle through ``v`` (its states from v on): breadth-first from v,
+    successors in transition order, the first transition back into v found closing it;
+    empty if there is none."""
+    n = indptr.size - 1
+    parent = np.full(n, -2, dtype=np.int64)
+    queue = np.empty(n, dtype=np.int64)
+    parent[v] = -1
+    queue[0] = v
+    head, tail = 0, 1
+    while head < tail:
+        u = queue[head]
+        head += 1
+        for k in range(indptr[u], indptr[u + 1]):
+            if not edge_ok[k]:
+                continue
+            w = dst[k]
+            if w == v:
+                length = 1
+                x = u
+                while x != v:
+                    x = parent[x]
+                    length += 1
+                seq = np.empty(length, dtype=np.int64)
+                x = u
+                j = length - 1
+                while True:
+                    seq[j] = x
+                    if x == v:
+                        break
+                    x = parent[x]
+                    j -= 1
+                return seq
+            if parent[w] == -2:
+                parent[w] = u
+                queue[tail] = w
+                tail += 1
+    return np.empty(0, dtype=np.int64)
+
+
+@njit(cache=True, nogil=True)
+def hop_events(indptr: Any, dst: Any, ev: Any, edge_ok: Any, controllable: Any,
+               flat: Any, offs: Any) -> tuple[Any, Any, bool]:
+    """For the cycles ``flat[offs[i]:offs[i+1]]``: each hop's event — its smallest
+    uncontrollable one if it has one, else its smallest — and its number of parallel
+    transitions; False if a hop is not a transition ``edge_ok`` allows."""
+    events = np.empty(flat.size, dtype=np.int64)
+    counts = np.empty(flat.size, dtype=np.int64)
+    for i in range(offs.size - 1):
+        a, b = offs[i], offs[i + 1]
+        for j in range(a, b):
+            u = flat[j]
+            w = flat[j + 1] if j + 1 < b else flat[a]
+            best = -1
+            best_c = True
+            count = 0
+            for k in range(indptr[u], indptr[u + 1]):
+                if edge_ok[k] and dst[k] == w:
+                    e = ev[k]
+                    c = controllable[e]
+                    count += 1
+                    if best < 0 or (best_c and not c) or (c == best_c and e < best):
+                        best, best_c = e, c
+            if count == 0:
+                return events, counts, False
+            events[j] = best
+            counts[j] = count
+    return events, counts, True
+
+
+@njit(cache=True, nogil=True)
+def row_pointer(rows: Any, n: int) -> Any:
+    """The CSR row pointer of entries grouped by ``rows`` (a count per row, summed)."""
+    ptr = np.zeros(n + 1, dtype=np.int64)
+    for r in rows:
+        ptr[r + 1] += 1
+    for q in range(n):
+        ptr[q + 1] += ptr[q]
+    return ptr

@@ -1,0 +1,439 @@
+"""Compiled kernels of the ``.gen`` reader's fast path (numba).
+
+A large section of plain tokens (``<States>``, ``<TransRel>``, ``<InitStates>``,
+``<MarkedStates>``) is read here in one pass over its bytes: token boundaries, decimal
+values, and names looked up in an open-addressing hash table (linear probing, FNV-1a;
+Knuth, TAOCP vol. 3, 6.4).  A slot keeps the key's first eight bytes and its length beside
+its row, so a name of up to eight bytes is matched without touching the key buffer.
+
+Every kernel answers "could not" (a status, never an exception) for anything it does not
+expect; the caller then reads the section token by token, which names the culprit.  The
+bytes have been checked to be printable ASCII and blanks before any kernel sees them, so
+a byte ``<= 32`` is white space.
+
+The helpers are inlined (``inline="always"``): a call that passes arrays otherwise
+costs their reference counting, several times the work of a lookup.  The kernels are
+compiled on first use and cached beside this file (``cache=True``): the
+first load of a large file in a fresh checkout pays a few seconds once.
+"""
+
+from __future__ import annotations
+
+from concurrent.futures import ThreadPoolExecutor
+from typing import Any
+
+import numpy as np
+from numba import njit
+
+_FNV_OFFSET = np.uint64(0xCBF29CE484222325)
+_FNV_PRIME = np.uint64(0x100000001B3)
+_MIX = np.uint64(0x9E3779B97F4A7C15)
+
+# slot columns: first eight bytes (little endian, zero padded), row | length << 32
+_EMPTY = np.uint64(0xFFFFFFFFFFFFFFFF)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _key(buf: Any, a: int, b: int) -> tuple[Any, Any]:
+    """(FNV-1a hash, first eight bytes) of buf[a:b]."""
+    h = _FNV_OFFSET
+    w = np.uint64(0)
+    for i in range(a, b):
+        c = np.uint64(buf[i])
+        h = (h ^ c) * _FNV_PRIME
+        if i - a < 8:
+            w |= c << np.uint64(8 * (i - a))
+    return h, w
+
+
+# printable ASCII and the usual blanks, but none of "'%<>+&=# (quotes, entities,
+# options, markup and index marks need the token reader)
+_PLAIN = np.zeros(256, dtype=np.bool_)
+_PLAIN[33:127] = True
+_PLAIN[np.frombuffer(b"\"'%<>+&=#", dtype=np.uint8)] = False
+_PLAIN[np.frombuffer(b" \t\r\n", dtype=np.uint8)] = True
+
+
+@njit(cache=True, nogil=True)
+def _plain(buf: Any, table: Any) -> bool:
+    for i in range(buf.size):  # noqa: SIM110 (numba compiles no generator in all())
+        if not table[buf[i]]:
+            return False
+    return True
+
+
+def plain(buf: np.ndarray) -> bool:
+    """Whether the bytes are plain tokens and white space only (see _PLAIN)."""
+    return bool(_plain(buf, _PLAIN))
+
+
+@njit(cache=True, nogil=True)
+def count_tokens(buf: Any) -> int:
+    n = 0
+    inside = False
+    for i in range(buf.size):
+        t = buf[i] > 32
+        if t and not inside:
+            n += 1
+        inside = t
+    return n
+
+
+@njit(cache=True, nogil=True)
+def tokens(buf: Any) -> tuple[Any, Any]:
+    """Start and end offsets of the white-space separated tokens."""
+    n = count_tokens(buf)
+    starts = np.empty(n, dtype=np.int64)
+    ends = np.empty(n, dtype=np.int64)
+    k = 0
+    inside = False
+    for i in range(buf.size):
+        t = buf[i] > 32
+        if t and not inside:
+            starts[k] = i
+        elif inside and not t:
+            ends[k] = i
+            k += 1
+        inside = t
+    if inside:
+        ends[k] = buf.size
+    return starts, ends
+
+
+@njit(cache=True, nogil=True)
+def classify(buf: Any, starts: Any, ends: Any) -> tuple[int, int, bool]:
+    """(kind, longest token, a reserved word among them): kind 1 all decimal digits, 2 all
+    names (first byte a letter or '_'), 0 a mixture or anything else; an empty list is
+    kind 1.  The reserved words are libFAUDES's true, True, false, False and inf."""
+    digits = True
+    names = True
+    longest = 0
+    reserved = False
+    for k in range(starts.size):
+        a, b = starts[k], ends[k]
+        if b - a > longest:
+            longest = b - a
+        c = buf[a]
+        if not ((65 <= c <= 90) or (97 <= c <= 122) or c == 95):
+            names = False
+        if digits:
+            for i in range(a, b):
+                if not (48 <= buf[i] <= 57):
+                    digits = False
+                    break
+        if not digits and not names:
+            return 0, longest, reserved
+        if names and 3 <= b - a <= 5 and not reserved:
+            reserved = _reserved(buf, a, b)
+    return (1 if digits else 2), longest, reserved
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _reserved(buf: Any, a: int, b: int) -> bool:
+    n = b - a
+    c0 = buf[a]
+    if n == 3:
+        return bool(c0 == 105 and buf[a + 1] == 110 and buf[a + 2] == 102)  # inf
+    if n == 4:  # true, True
+        return bool((c0 == 116 or c0 == 84) and buf[a + 1] == 114 and buf[a + 2] == 117
+                    and buf[a + 3] == 101)
+    # false, False
+    return bool((c0 == 102 or c0 == 70) and buf[a + 1] == 97 and buf[a + 2] == 108
+                and buf[a + 3] == 115 and buf[a + 4] == 101)
+
+
+@njit(cache=True, nogil=True)
+def read_names(buf: Any) -> tuple[Any, Any, int, int, bool, Any, int]:
+    """A section's tokens in one call: (starts, ends, kind, longest, reserved — see
+    :func:`classify` —, the hash table of the names and the first duplicate, see
+    :func:`build_table`; an empty table unless kind is 2)."""
+    starts, ends = tokens(buf)
+    kind, longest, reserved = classify(buf, starts, ends)
+    if kind == 2:
+        slots, dup = build_table(buf, starts, ends)
+    else:
+        slots, dup = build_table(buf, starts[:0], ends[:0])
+    return starts, ends, kind, longest, reserved, slots, dup
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _int_at(buf: Any, a: int, b: int) -> int:
+    """The decimal value of buf[a:b]; -1 if it is not 1 to 18 digits."""
+    if b - a > 18 or b <= a:
+        return -1
+    v = 0
+    for i in range(a, b):
+        d = buf[i] - 48
+        if d < 0 or d > 9:
+            return -1
+        v = v * 10 + d
+    return v
+
+
+@njit(cache=True, nogil=True)
+def parse_ints(buf: Any, starts: Any, ends: Any) -> tuple[Any, bool]:
+    out = np.empty(starts.size, dtype=np.int64)
+    for k in range(starts.size):
+        v = _int_at(buf, starts[k], ends[k])
+        if v < 0:
+            return out, False
+        out[k] = v
+    return out, True
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _bits(n_slots: int) -> int:
+    bits = 0
+    while (1 << bits) < n_slots:
+        bits += 1
+    return bits
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _find(slots: Any, bits: int, kbuf: Any, kstarts: Any, qbuf: Any, a: int, b: int) -> int:
+    """Row of qbuf[a:b] among the keys, or -1.  One function with the comparison
+    written out: a helper of its own, even inlined, cost 5x the whole lookup."""
+    mask = np.int64(slots.shape[0] - 1)
+    h, w = _key(qbuf, a, b)
+    p = np.int64((h * _MIX) >> np.uint64(64 - bits))
+    n = np.uint64(b - a)
+    while True:
+        tag = slots[p, 1]
+        if tag == _EMPTY:
+            return -1
+        if slots[p, 0] == w and (tag >> np.uint64(32)) == n:
+            row = np.int64(tag & np.uint64(0xFFFFFFFF))
+            same = True
+            if b - a > 8:  # the first eight bytes are equal: compare the rest
+                ka = kstarts[row]
+                for i in range(8, b - a):
+                    if kbuf[ka + i] != qbuf[a + i]:
+                        same = False
+                        break
+            if same:
+                return int(row)
+        p = (p + 1) & mask
+
+
+@njit(cache=True, nogil=True)
+def build_table(buf: Any, starts: Any, ends: Any) -> tuple[Any, int]:
+    """(slots, first duplicate): the table of the keys buf[starts[k]:ends[k]]; the index
+    of the first key seen twice, or -1."""
+    n = starts.size
+    bits = 4
+    while (1 << bits) < 2 * n:
+        bits += 1
+    mask = np.int64((1 << bits) - 1)
+    slots = np.empty((1 << bits, 2), dtype=np.uint64)
+    slots[:, 1] = _EMPTY
+    slots[:, 0] = 0
+    for k in range(n):
+        a, b = starts[k], ends[k]
+        if _find(slots, bits, buf, starts, buf, a, b) >= 0:
+            return slots, k
+        h, w = _key(buf, a, b)
+        p = np.int64((h * _MIX) >> np.uint64(64 - bits))
+        while slots[p, 1] != _EMPTY:
+            p = (p + 1) & mask
+        slots[p, 0] = w
+        slots[p, 1] = np.uint64(k) | (np.uint64(b - a) << np.uint64(32))
+    return slots, -1
+
+
+@njit(cache=True, nogil=True)
+def find_all(slots: Any, kbuf: Any, kstarts: Any, kends: Any,
+             qbuf: Any, qstarts: Any, qends: Any) -> tuple[Any, bool]:
+    """Rows of the query tokens; False if one is not a key."""
+    out = np.empty(qstarts.size, dtype=np.int64)
+    bits = _bits(slots.shape[0])
+    for k in range(qstarts.size):
+        r = _find(slots, bits, kbuf, kstarts, qbuf, qstarts[k], qends[k])
+        if r < 0:
+            return out, False
+        out[k] = r
+    return out, True
+
+
+_BLOCK = 4096  # triples read, then looked up, together
+
+
+@njit(cache=True, nogil=True)
+def fill_transitions(buf: Any, i: int, t_lo: int, t_hi: int, src: Any, ev: Any, dst: Any,
+                     by_name: bool,
+                     s_slots: Any, s_buf: Any, s_starts: Any, s_ends: Any, known: Any,
+                     e_slots: Any, e_buf: Any, e_starts: Any, e_ends: Any) -> bool:
+    """Triples t_lo … t_hi - 1 of a <TransRel> body, the first starting at byte ``i`` or
+    after white space there, into ``src``, ``ev``, ``dst``.
+
+    States are names looked up among the state keys (``by_name``: their rows) or decimal
+    indices that ``known`` marks; events are names looked up among the event keys.
+    False if a token is none of these or the tokens do not make whole triples.
+
+    A block of triples is read first (tokens, hashes), then its state names' first
+    slots are fetched in one loop of independent loads — the cache misses of a large
+    table overlap instead of waiting one by one — and only then compared and probed.
+    """
+    s_bits, e_bits = _bits(s_slots.shape[0]), _bits(e_slots.shape[0])
+    s_mask = np.int64(s_slots.shape[0] - 1)
+    # per state token of a block: where it is, its first slot, what that slot holds
+    ta = np.empty(2 * _BLOCK, dtype=np.int64)
+    tb = np.empty(2 * _BLOCK, dtype=np.int64)
+    tw = np.empty(2 * _BLOCK, dtype=np.uint64)
+    tp = np.empty(2 * _BLOCK, dtype=np.int64)
+    sw = np.empty(2 * _BLOCK, dtype=np.uint64)
+    st = np.empty(2 * _BLOCK, dtype=np.uint64)
+    size = buf.size
+    last_a, last_b = -1, -1  # sources come in runs: a repeat is not looked up again
+    for t0 in range(t_lo, t_hi, _BLOCK):
+        t1 = min(t_hi, t0 + _BLOCK)
+        # 1. read the block's tokens; events looked up at once (a small table)
+        for t in range(t0, t1):
+            for col in range(3):
+                while buf[i] <= 32:
+                    i += 1
+                a = i
+                while i < size and buf[i] > 32:
+                    i += 1
+                b = i
+                j = 2 * (t - t0) + (col >> 1)
+                if col == 1:
+                    r = _find(e_slots, e_bits, e_buf, e_starts, buf, a, b)
+                    if r < 0:
+                        return False
+                    ev[t] = r
+                elif not by_name:
+                    r = _int_at(buf, a, b)
+                    if r < 0 or r >= known.size or not known[r]:
+                        return False
+                    if col == 0:
+                        src[t] = r
+                    else:
+                        dst[t] = r
+                else:
+                    ta[j], tb[j] = a, b
+                    if col == 0:  # a repeated source: marked by tp = -1
+                        rep = b - a == last_b - last_a
+                        if rep:
+                            for q in range(b - a):
+                                if buf[a + q] != buf[last_a + q]:
+                                    rep = False
+                                    break
+                        last_a, last_b = a, b
+                        if rep and t > t_lo:
+                            tp[j] = -1
+                            continue
+                    h, w = _key(buf, a, b)
+                    tw[j] = w
+                    tp[j] = np.int64((h * _MIX) >> np.uint64(64 - s_bits))
+        if not by_name:
+            continue
+        k = 2 * (t1 - t0)
+        # 2. the first slots, fetched together
+        for j in range(k):
+            p = tp[j]
+            if p >= 0:
+                sw[j] = s_slots[p, 0]
+                st[j] = s_slots[p, 1]
+        # 3. compare, probe on where the first slot was not it
+        for j in range(k):
+            t = t0 + (j >> 1)
+            p = tp[j]
+            if p < 0:
+                src[t] = src[t - 1]
+                continue
+            a, b = ta[j], tb[j]
+            nb = np.uint64(b - a)
+            w, tag = sw[j], st[j]
+            while True:
+                if tag == _EMPTY:
+                    return False
+                if w == tw[j] and (tag >> np.uint64(32)) == nb:
+                    row = np.int64(tag & np.uint64(0xFFFFFFFF))
+                    same = True
+                    if b - a > 8:
+                        ka = s_starts[row]
+                        for q in range(8, b - a):
+                            if s_buf[ka + q] != buf[a + q]:
+                                same = False
+                                break
+                    if same:
+                        break
+                p = (p + 1) & s_mask
+                w, tag = s_slots[p, 0], s_slots[p, 1]
+            if j & 1:
+                dst[t] = row
+            else:
+                src[t] = row
+    return True
+
+
+@njit(cache=True, nogil=True)
+def skip_tokens(buf: Any, i: int, k: int) -> int:
+    """The byte just after the k-th token from byte ``i`` on (``i`` itself when k = 0)."""
+    size = buf.size
+    while k > 0 and i < size:
+        while i < size and buf[i] <= 32:
+            i += 1
+        while i < size and buf[i] > 32:
+            i += 1
+        k -= 1
+    return i
+
+
+def transitions(buf: np.ndarray, by_name: bool, states: KeyTable, known: np.ndarray,
+                events: KeyTable) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """The triples ``source event target`` of a <TransRel> body (see
+    :func:`fill_transitions`), read by two threads each taking half; None if a token is
+    not what it should be or the tokens do not make whole triples."""
+    mid = buf.size // 2
+    while mid < buf.size and buf[mid] > 32:  # a cut in white space, not in a token
+        mid += 1
+    before = count_tokens(buf[:mid])
+    n = before + count_tokens(buf[mid:])
+    m = n // 3
+    if n % 3:
+        return None
+    if known.size >= 1 << 31:
+        return None
+    src, ev, dst = (np.empty(m, dtype=np.int32) for _ in range(3))  # rows, indices < 2^31
+    tables = (*states.parts(), known, *events.parts())
+    if m < 2 * _BLOCK:
+        ok = fill_transitions(buf, 0, 0, m, src, ev, dst, by_name, *tables)
+        return (src, ev, dst) if ok else None
+    # the second half starts at a whole triple: the first token after the cut whose
+    # number is a multiple of three
+    half = -(-before // 3)
+    cut = skip_tokens(buf, mid, 3 * half - before)
+    with ThreadPoolExecutor(max_workers=2) as pool:  # the kernel lets go of the GIL
+        jobs = [pool.submit(fill_transitions, buf, 0, 0, half, src, ev, dst, by_name, *tables),
+                pool.submit(fill_transitions, buf, cut, half, m, src, ev, dst, by_name,
+                            *tables)]
+        ok = all(j.result() for j in jobs)
+    return (src, ev, dst) if ok else None
+
+
+class KeyTable:
+    """The keys of one token list (a byte buffer and offsets) with their hash table."""
+
+    def __init__(self, buf: np.ndarray, starts: np.ndarray, ends: np.ndarray,
+                 slots: np.ndarray | None = None, duplicate: int = -1) -> None:
+        self.buf, self.starts, self.ends = buf, starts, ends
+        if slots is None:
+            slots, duplicate = build_table(buf, starts, ends)
+        self.slots, self.duplicate = slots, int(duplicate)
+
+    @classmethod
+    def of_names(cls, names: list[str]) -> KeyTable:
+        # from the names' own lengths, not by splitting: a name may hold a blank
+        encoded = [nm.encode("utf-8") for nm in names]
+        ends = np.cumsum(np.fromiter(map(len, encoded), dtype=np.int64, count=len(encoded)))
+        starts = ends - np.fromiter(map(len, encoded), dtype=np.int64, count=len(encoded))
+        buf = np.frombuffer(b"".join(encoded), dtype=np.uint8)
+        return cls(buf, starts, ends)
+
+    def find(self, buf: np.ndarray, starts: np.ndarray, ends: np.ndarray) -> np.ndarray | None:
+        rows, ok = find_all(self.slots, self.buf, self.starts, self.ends, buf, starts, ends)
+        return rows if ok else None
+
+    def parts(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        return self.slots, self.buf, self.starts, self.ends
