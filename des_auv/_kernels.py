@@ -10,6 +10,8 @@ compare them with.
   1959), a FIFO queue in one array.
 - :func:`csr_transpose` — the reverse CSR by a counting sort (stable: sources ascending
   within each target's row, as scipy's CSR → CSC conversion gives).
+- :func:`scc_labels` — strongly connected components (Pearce 2016), and
+  :func:`nontrivial_components` those with a cycle, grouped.
 - :func:`bounded_cycles` — the elementary cycles of at most L states whose lowest-ranked
   state is the root, a depth-bounded DFS (as networkx's ``simple_cycles`` with a
   ``length_bound``), under an edge-visit budget.
@@ -240,68 +242,63 @@ def restrict_csr(indptr: Any, ev: Any, dst: Any, keep: Any) -> tuple[Any, Any, A
 @njit(cache=True, nogil=True)
 def scc_labels(indptr: Any, dst: Any, edge_ok: Any) -> Any:
     """The strongly connected component of every state over the transitions ``edge_ok``
-    allows (Pearce 2016's iterative form of Tarjan's algorithm, one array per state):
-    label = the component's number, in the order components are completed."""
+    allows, numbered in the order they are completed (Pearce 2016, "A space-efficient
+    algorithm for finding strongly connected components": one rindex per state — the
+    visit index while the state is open, its component once closed — so each transition
+    costs a single random read)."""
     n = indptr.size - 1
-    index = np.full(n, -1, dtype=np.int64)
-    low = np.empty(n, dtype=np.int64)
-    label = np.full(n, -1, dtype=np.int64)
-    stack = np.empty(n, dtype=np.int64)  # Tarjan's stack
+    rindex = np.zeros(n, dtype=np.int64)
+    root = np.zeros(n, dtype=np.bool_)
     call = np.empty(n, dtype=np.int64)  # the DFS path
-    edge = np.empty(n, dtype=np.int64)  # next transition to look at, per path entry
-    top = 0
-    counter = 0
-    comps = 0
-    for root in range(n):
-        if index[root] >= 0:
+    edge = np.empty(n, dtype=np.int64)  # next transition of each path entry
+    stack = np.empty(n, dtype=np.int64)  # open states that are not roots
+    index = 1
+    c = n - 1
+    sp = 0
+    for r in range(n):
+        if rindex[r] != 0:
             continue
         depth = 0
-        call[0] = root
-        edge[0] = indptr[root]
-        index[root] = low[root] = counter
-        counter += 1
-        stack[top] = root
-        top += 1
+        call[0], edge[0] = r, indptr[r]
+        root[r] = True
+        rindex[r] = index
+        index += 1
         while depth >= 0:
             v = call[depth]
             k = edge[depth]
-            pushed = False
-            while k < indptr[v + 1]:
-                w = dst[k]
-                ok = edge_ok[k]
-                k += 1
-                if not ok:
+            if k < indptr[v + 1]:
+                edge[depth] = k + 1
+                if not edge_ok[k]:
                     continue
-                if index[w] < 0:
-                    edge[depth] = k
+                w = dst[k]
+                if rindex[w] == 0:
                     depth += 1
-                    call[depth] = w
-                    edge[depth] = indptr[w]
-                    index[w] = low[w] = counter
-                    counter += 1
-                    stack[top] = w
-                    top += 1
-                    pushed = True
-                    break
-                if label[w] < 0 and index[w] < low[v]:  # on the stack
-                    low[v] = index[w]
-            if pushed:
+                    call[depth], edge[depth] = w, indptr[w]
+                    root[w] = True
+                    rindex[w] = index
+                    index += 1
+                elif rindex[w] < rindex[v]:
+                    rindex[v] = rindex[w]
+                    root[v] = False
                 continue
-            edge[depth] = k
-            if low[v] == index[v]:
-                while True:
-                    top -= 1
-                    w = stack[top]
-                    label[w] = comps
-                    if w == v:
-                        break
-                comps += 1
-            depth -= 1
+            depth -= 1  # v is done
+            if root[v]:
+                index -= 1
+                while sp > 0 and rindex[v] <= rindex[stack[sp - 1]]:
+                    sp -= 1
+                    rindex[stack[sp]] = c
+                    index -= 1
+                rindex[v] = c
+                c -= 1
+            else:
+                stack[sp] = v
+                sp += 1
             if depth >= 0:
                 u = call[depth]
-                if low[v] < low[u]:
-                    low[u] = low[v]
-    return label
+                if rindex[v] < rindex[u]:
+                    rindex[u] = rindex[v]
+                    root[u] = False
+    return (n - 1) - rindex
 
 
 @njit(cache=True, nogil=True)
@@ -418,3 +415,108 @@ def row_pointer(rows: Any, n: int) -> Any:
     for q in range(n):
         ptr[q + 1] += ptr[q]
     return ptr
+
+
+@njit(cache=True, nogil=True)
+def nontrivial_components(indptr: Any, dst: Any, edge_ok: Any, within: Any
+                          ) -> tuple[Any, Any]:
+    """The SCCs with a cycle (more than one state, or a self-loop) over the transitions
+    ``edge_ok`` allows, those with a state outside ``within`` dropped (an empty
+    ``within``: none dropped), grouped as :func:`group_components` does."""
+    label = scc_labels(indptr, dst, edge_ok)
+    n = label.size
+    n_comp = 0
+    for v in range(n):
+        if label[v] + 1 > n_comp:
+            n_comp = label[v] + 1
+    size = np.zeros(n_comp, dtype=np.int64)
+    for v in range(n):
+        size[label[v]] += 1
+    good = size > 1
+    for v in range(n):
+        for k in range(indptr[v], indptr[v + 1]):
+            if edge_ok[k] and dst[k] == v:
+                good[label[v]] = True
+    if within.size:
+        for v in range(n):
+            if not within[v]:
+                good[label[v]] = False
+    return group_components(label, good)
+
+
+@njit(cache=True, nogil=True)
+def roots_by_component(comp_of: Any, n_comps: int, rank: Any) -> tuple[Any, Any, bool]:
+    """The states of each component (``comp_of``, -1 for none) in ascending ``rank``,
+    component after component: (states, their components, False if two states of a
+    component share a rank ≥ 0 — the caller then sorts).  Ranks are -1 or distinct:
+    the -1s come first, by index."""
+    n = comp_of.size
+    top = 0
+    for v in range(n):
+        if rank[v] + 1 > top:
+            top = rank[v] + 1
+    inv = np.full(top, -1, dtype=np.int64)
+    size = np.zeros(n_comps + 1, dtype=np.int64)
+    for v in range(n):
+        c = comp_of[v]
+        if c >= 0:
+            size[c + 1] += 1
+            r = rank[v]
+            if r >= 0:
+                if inv[r] >= 0:
+                    return np.empty(0, np.int64), np.empty(0, np.int64), False
+                inv[r] = v
+    for c in range(n_comps):
+        size[c + 1] += size[c]
+    fill = size[:-1].copy()
+    roots = np.empty(size[n_comps], dtype=np.int64)
+    comps = np.empty(size[n_comps], dtype=np.int64)
+    for v in range(n):  # rank -1 first, in index order
+        c = comp_of[v]
+        if c >= 0 and rank[v] < 0:
+            roots[fill[c]] = v
+            comps[fill[c]] = c
+            fill[c] += 1
+    for r in range(top):
+        v = inv[r]
+        if v >= 0:
+            c = comp_of[v]
+            roots[fill[c]] = v
+            comps[fill[c]] = c
+            fill[c] += 1
+    return roots, comps, True
+
+
+@njit(cache=True, nogil=True)
+def bfs_tree(indptr: Any, indices: Any, roots: Any, n: int) -> tuple[Any, Any]:
+    """Breadth-first from ``roots`` (in that order), each state's successors in ascending
+    order: (the states in visiting order, each state's predecessor; -1 at the roots and
+    where unreached) — what scipy's breadth_first_order gives (it sorts each row) from
+    one root, or from a virtual one before several."""
+    succ = np.empty(64, dtype=np.int64)
+    pred = np.full(n, -1, dtype=np.int64)
+    seen = np.zeros(n, dtype=np.bool_)
+    order = np.empty(n, dtype=np.int64)
+    tail = 0
+    for r in roots:
+        if not seen[r]:
+            seen[r] = True
+            order[tail] = r
+            tail += 1
+    head = 0
+    while head < tail:
+        v = order[head]
+        head += 1
+        d = indptr[v + 1] - indptr[v]
+        if d > succ.size:
+            succ = np.empty(2 * d, dtype=np.int64)
+        succ[:d] = indices[indptr[v]:indptr[v + 1]]
+        _sort_unique(succ, 0, d)
+        for j in range(d):  # (a repeated target is seen the second time: skipped)
+            w = succ[j]
+            if not seen[w]:
+                seen[w] = True
+                pred[w] = v
+                order[tail] = w
+                tail += 1
+    return order[:tail].copy(), pred

@@ -9,11 +9,13 @@ when it has no blocking state, no deadlock and no livelock.
 from __future__ import annotations
 
 from collections.abc import Iterable
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from . import _native
 from .algorithms.cycles import (
     DEFAULT_BUDGET,
     DEFAULT_MAX_CYCLES,
@@ -182,10 +184,19 @@ def check(
     unreachable = [a.states[i] for i in np.flatnonzero(~reach).tolist()]
     nb, blocking = blocking_states(a, max_witnesses)
     nd, deadlocks = deadlock_states(a, max_witnesses)
-    comps = nontrivial_sccs(a, within=reach)
+    if _native.wanted(a.n_transitions):
+        # the reachable part's SCCs in a thread while livelocks finds its own (the
+        # kernels let go of the GIL): each is a depth-first search bound by memory latency
+        with ThreadPoolExecutor(max_workers=1) as pool:
+            pending = pool.submit(nontrivial_sccs, a, None, reach)
+            lv = livelocks(a, prog, max_cycles=max_cycles, budget=budget,
+                           reachable_sccs=pending.result)
+            comps = pending.result()
+    else:
+        comps = nontrivial_sccs(a, within=reach)
+        lv = livelocks(a, prog, max_cycles=max_cycles, budget=budget, reachable_sccs=comps)
     sn = list(a.states) if isinstance(a.states, LazyNames) else a.states  # all made once
     sccs = [[sn[q] for q in c.tolist()] for c in comps]
-    lv = livelocks(a, prog, max_cycles=max_cycles, budget=budget, reachable_sccs=comps)
     return CheckReport(
         automaton=a,
         reachable=int(reach.sum()),

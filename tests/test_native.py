@@ -104,6 +104,9 @@ def test_reach_trim_and_graphs_agree(monkeypatch, seed, n, k, d, nd):
     keep = np.random.default_rng(seed).random(a.n_states) < 0.6
     got, want = _both(monkeypatch, a, lambda x: reach.subautomaton(x, keep))
     assert _same(got, want)
+    got, want = _both(monkeypatch, a, lambda x: (reach.shortest_paths(x).order.tolist(),
+                                                 reach.shortest_paths(x).pred.tolist()))
+    assert got == want
     got, want = _both(monkeypatch, a, lambda x: backward_graph(x))
     assert (got != want).nnz == 0 and np.array_equal(got.indptr, want.indptr)
 

@@ -126,22 +126,19 @@ def nontrivial_sccs(
     """
     if aut.n_states == 0:
         return []
-    native = _native.wanted(aut.n_transitions)
-    if native:  # Tarjan on the CSR as it is: no restricted copy, no index sort
+    if _native.wanted(aut.n_transitions):  # Tarjan on the CSR as it is, grouped in one go
         ok = np.ones(aut.n_transitions, dtype=bool) if edge_mask is None else edge_mask
-        labels = _native.kernels().scc_labels(aut.indptr, aut.dst, ok)
-    else:
-        g = _edge_graph(aut, edge_mask)
-        _, labels = csgraph.connected_components(g, directed=True, connection="strong")
+        flat, offs = _native.kernels().nontrivial_components(
+            aut.indptr, aut.dst, ok, np.empty(0, dtype=bool) if within is None else within)
+        return [flat[a:b] for a, b in zip(offs[:-1].tolist(), offs[1:].tolist(), strict=True)]
+    g = _edge_graph(aut, edge_mask)
+    _, labels = csgraph.connected_components(g, directed=True, connection="strong")
     sizes = np.bincount(labels)
     good = sizes > 1
     loops = _self_loop_states(aut, edge_mask)
     good[labels[loops]] = True
     if within is not None:
         good[labels[~within]] = False
-    if native:
-        flat, offs = _native.kernels().group_components(labels, good)
-        return [flat[a:b] for a, b in zip(offs[:-1].tolist(), offs[1:].tolist(), strict=True)]
     sel = np.flatnonzero(good[labels])
     if sel.size == 0:
         return []
@@ -469,15 +466,20 @@ def _bounded_native(aut: Automaton, emask: BoolArray, comps: list[IntArray],
                     cap: int, hops: _Hops) -> Iterator[Cycle | None]:
     """:func:`_bounded` over every component, compiled: the same cycles in the same
     order, the same edge visits charged to ``budget``."""
+    kernels = _native.kernels()
     comp_of = np.full(aut.n_states, -1, dtype=np.int64)
-    roots, comp_ids = [], []
     for i, comp_arr in enumerate(comps):
         comp_of[comp_arr] = i
-        roots.append(comp_arr[np.argsort(order[comp_arr], kind="stable")])
-        comp_ids.append(np.full(comp_arr.size, i, dtype=np.int64))
-    flat, offs, left, ran_out = _native.kernels().bounded_cycles(
-        aut.indptr, aut.dst, emask, comp_of, _joined(comp_ids), _joined(roots),
-        np.asarray(order, dtype=np.int64), length_bound, max(budget.left, 0), cap)
+    rank = np.asarray(order, dtype=np.int64)
+    # each component's roots in rank order: a bucket pass when ranks are distinct
+    roots, comp_ids, ok = kernels.roots_by_component(comp_of, len(comps), rank) \
+        if rank.size and int(rank.min()) >= -1 else (None, None, False)
+    if not ok:
+        roots = _joined([c[np.argsort(order[c], kind="stable")] for c in comps])
+        comp_ids = _joined([np.full(c.size, i, dtype=np.int64) for i, c in enumerate(comps)])
+    flat, offs, left, ran_out = kernels.bounded_cycles(
+        aut.indptr, aut.dst, emask, comp_of, comp_ids, roots, rank, length_bound,
+        max(budget.left, 0), cap)
     budget.left = int(left)
     bounds = offs.tolist()
     states = flat.tolist()
@@ -664,7 +666,7 @@ def livelocks(
     aut: Automaton,
     progress: Progress | None = None,
     *,
-    reachable_sccs: list[IntArray] | None = None,
+    reachable_sccs: list[IntArray] | Callable[[], list[IntArray]] | None = None,
     max_cycles: int | None = DEFAULT_MAX_CYCLES,
     budget: int | None = DEFAULT_BUDGET,
     length_bound: int | None = None,
@@ -679,7 +681,8 @@ def livelocks(
     elementary cycle is listed when the livelock regions hold at most
     :data:`AUTO_JOHNSON_LIMIT` states (or ``exhaustive``), else the cycles of at most
     :data:`AUTO_LENGTH_BOUND` states, nearest to the initial state first.
-    ``reachable_sccs``: the non-trivial SCCs of the reachable part, when known.
+    ``reachable_sccs``: the non-trivial SCCs of the reachable part, when known (or a
+    function that gives them, called only if they are needed).
 
     >>> import des_auv
     >>> G = des_auv.load_packaged("G")
@@ -732,7 +735,9 @@ def livelocks(
     excluded, excl_complete, excl_bound = 0, True, None
     if pstate.any() or pevent.any():
         full = _collect(aut, reach, None, length_bound=length_bound, max_cycles=max_cycles,
-                        budget=budget, rank=rank, components=reachable_sccs)
+                        budget=budget, rank=rank,
+                        components=reachable_sccs() if callable(reachable_sccs)
+                        else reachable_sccs)
         excluded = sum(1 for c in full.cycles
                        if not (nodes[list(c.states)].all() and hops.has_cycle(c.states)))
         excl_complete, excl_bound = full.complete, full.bound

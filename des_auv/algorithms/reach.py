@@ -206,6 +206,9 @@ def shortest_paths(aut: Automaton) -> ShortestPaths:
         if roots.size == 0:
             order = np.empty(0, dtype=np.int64)
             pred = np.full(n, -1, dtype=np.int64)
+        elif _native.wanted(aut.n_transitions):  # the same tree, compiled
+            order, pred = _native.kernels().bfs_tree(aut.indptr, aut.dst,
+                                                     roots.astype(np.int64), n)
         elif roots.size == 1:
             order, pred = csgraph.breadth_first_order(forward_graph(aut), int(roots[0]),
                                                       directed=True, return_predecessors=True)
