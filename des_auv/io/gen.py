@@ -38,9 +38,12 @@ refused on reading, as libFAUDES refuses it, and such a name is refused on writi
 Writing quotes every name that is not a plain identifier — and the words libFAUDES reads
 as numbers (``true``, ``inf`` …) — and escapes ``& < >`` as entities.
 
-Large files take a vectorised path: ``<States>`` and ``<TransRel>`` sections of plain
-tokens are split with numpy and resolved through an open-addressing hash table of the
-names (and integer parsing for indices), a million states in about a second.
+Large files take a compiled path (:mod:`des_auv.io.gen_fast`, numba): ``<States>``,
+``<TransRel>``, ``<InitStates>`` and ``<MarkedStates>`` sections of plain tokens are read
+in one pass over their bytes and resolved through an open-addressing hash table of the
+names (and integer parsing for indices), a million states in about half a second; the
+state names stay the file's tokens until asked for.  Anything the fast path does not
+expect sends that section to the token reader, which names the culprit.
 """
 
 from __future__ import annotations
