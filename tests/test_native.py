@@ -163,3 +163,22 @@ def test_from_arrays_agrees_on_any_order_and_names_the_same_culprit(monkeypatch,
 
     got, want = _both(monkeypatch, Automaton(["x"], ["a"], [], "x"), build)
     assert (got == want) if isinstance(want, str) else _same(got, want)
+
+
+@pytest.mark.parametrize("n", [3, 5])
+def test_synthesis_and_modular_checks_agree(monkeypatch, n):
+    """supcon and the modular nonblocking check search their products with
+    search_from, which the kernels serve for large graphs."""
+    from benchmarks.transfer_line import plant_and_spec
+
+    plant, spec = plant_and_spec(n)
+    got, want = _both(monkeypatch, plant, lambda p: des_auv.supcon(p, spec))
+    assert _same(got, want) and got.n_states == 2 * 3 ** (n - 1)
+    events = [Event("e0"), Event("e1", controllable=True), Event("e2")]
+    parts = [Automaton.from_arrays(list(r.states), events, r.src, r.ev, r.dst, r.initial_index,
+                                   r.marked_mask)
+             for r in (_random(40 + i, 30, 3, 1.5, False) for i in range(3))]
+    got, want = _both(monkeypatch, parts[0],
+                      lambda p: (lambda v: (v.holds, v.witness, v.largest))(
+                          des_auv.modular_nonblocking([p, *parts[1:]])))
+    assert got == want
