@@ -14,7 +14,11 @@ compare them with.
   :func:`nontrivial_components` those with a cycle, grouped.
 - :func:`bounded_cycles` — the elementary cycles of at most L states whose lowest-ranked
   state is the root, a depth-bounded DFS (as networkx's ``simple_cycles`` with a
-  ``length_bound``), under an edge-visit budget.
+  ``length_bound``), under an edge-visit budget; :func:`roots_by_component` orders its
+  roots, :func:`hop_events` names a cycle's hops.
+- :func:`restrict_csr` (the sub-automaton of kept states), :func:`shortest_cycle`
+  (breadth-first from a state back to it), :func:`bfs_tree` (the witness tree),
+  :func:`row_pointer` (a CSR row pointer by counting).
 
 Kernels are compiled on first use and cached beside this file (``cache=True``).
 """
