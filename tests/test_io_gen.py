@@ -316,6 +316,13 @@ def _random_gen(seed: int, mutation: str) -> str:
         lines[1] = f"{names[s]} nope {names[d]}"
     if mutation == "index among names":
         lines[5] = "7 " + lines[5].split(" ", 1)[1]
+    if mutation in ("libFAUDES's indices", "zero-padded index", "index 0", "index past the end",
+                    "index with letters"):  # named states, the relation by index
+        lines = [f"{s + 1} {events[e]} {d + 1}" for s, e, d in rows]
+        bad = {"zero-padded index": "007", "index 0": "0", "index past the end": str(n + 1),
+               "index with letters": "12a"}.get(mutation)
+        if bad is not None:
+            lines[len(lines) // 3] = f"{bad} " + lines[len(lines) // 3].split(" ", 1)[1]
     if mutation == "reserved name":
         names[len(names) // 2] = "inf"
     if mutation == "duplicate name":
@@ -333,7 +340,8 @@ def _random_gen(seed: int, mutation: str) -> str:
 @pytest.mark.parametrize("mutation", [
     "none", "indices", "duplicate transition", "unsorted", "nondeterministic",
     "unknown state", "unknown event", "index among names", "reserved name",
-    "duplicate name", "ragged"])
+    "duplicate name", "ragged", "libFAUDES's indices", "zero-padded index", "index 0",
+    "index past the end", "index with letters"])
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_fast_path_reads_what_the_token_reader_reads(monkeypatch, mutation, seed):
     """The compiled fast path (des_auv.io.gen_fast) against the token-by-token reader on
@@ -344,7 +352,7 @@ def test_fast_path_reads_what_the_token_reader_reads(monkeypatch, mutation, seed
     took: list[bool] = []
     real = gen_fast.transitions
     monkeypatch.setattr(gen_fast, "transitions",
-                        lambda *a: took.append((got := real(*a)) is not None) or got)
+                        lambda *a, **k: took.append((got := real(*a, **k)) is not None) or got)
 
     def read() -> object:
         try:
@@ -357,5 +365,33 @@ def test_fast_path_reads_what_the_token_reader_reads(monkeypatch, mutation, seed
     monkeypatch.setattr(gen_module, "_FAST_MIN", 10**12)  # every section token by token
     slow = read()
     assert fast == slow
-    if mutation in ("none", "indices", "duplicate transition", "unsorted", "nondeterministic"):
+    if mutation in ("none", "indices", "duplicate transition", "unsorted", "nondeterministic",
+                    "index among names", "libFAUDES's indices", "zero-padded index"):
         assert took == [True]  # the fast path read the transitions itself
+
+
+def test_a_large_file_libfaudes_wrote_takes_the_fast_path(tmp_path: Path, monkeypatch):
+    """libFAUDES writes the relation of named states by index ("1 s1 2"): the fast path
+    reads that too, and both readers agree with libFAUDES's own counts."""
+    from benchmarks.transfer_line import buffers, machines
+    from des_auv.io import gen as gen_module
+    from des_auv.io.token_names import TokenNames
+
+    systems = []
+    for p in machines(6) + buffers(6):
+        des_auv.save(p, tmp_path / f"{p.name}.gen")
+        systems.append(faudes.System(str(tmp_path / f"{p.name}.gen")))
+    prod = systems[0]
+    for g in systems[1:]:
+        out = faudes.System()
+        faudes.Parallel(prod, g, out)
+        prod = out
+    path = tmp_path / "product.gen"
+    prod.Write(str(path))
+    fast = des_auv.load(path)
+    assert isinstance(fast.states, TokenNames)  # the fast path read the states
+    monkeypatch.setattr(gen_module, "_FAST_MIN", 10**12)
+    slow = des_auv.load(path)
+    assert (fast.n_states, fast.n_transitions) == (prod.Size(), prod.TransRelSize())
+    assert list(fast.states) == list(slow.states) and fast.transitions == slow.transitions
+    assert fast.marked == slow.marked and fast.initial == slow.initial

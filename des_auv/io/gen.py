@@ -841,7 +841,8 @@ def _fast_transitions(tr: TokenReader, g: _Generator, label: str) -> bool:
             return False  # sparse indices: a table as large as the largest is too big
         known = np.zeros(top + 1, dtype=bool)
         known[list(g.state_name)] = True
-    triples = fast.transitions(buf, bool(named), states, known, events)
+    # libFAUDES writes the relation of named states by index: the fast path takes both
+    triples = fast.transitions(buf, bool(named), states, known, events, rows_by_index=dense)
     if triples is None:
         return False
     src, ev, dst = triples

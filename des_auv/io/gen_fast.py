@@ -259,14 +259,16 @@ _BLOCK = 4096  # triples read, then looked up, together
 
 @njit(cache=True, nogil=True)
 def fill_transitions(buf: Any, i: int, t_lo: int, t_hi: int, src: Any, ev: Any, dst: Any,
-                     by_name: bool,
+                     by_name: bool, rows_by_index: bool,
                      s_slots: Any, s_buf: Any, s_starts: Any, s_ends: Any, known: Any,
                      e_slots: Any, e_buf: Any, e_starts: Any, e_ends: Any) -> bool:
     """Triples t_lo … t_hi - 1 of a <TransRel> body, the first starting at byte ``i`` or
     after white space there, into ``src``, ``ev``, ``dst``.
 
     States are names looked up among the state keys (``by_name``: their rows) or decimal
-    indices that ``known`` marks; events are names looked up among the event keys.
+    indices that ``known`` marks; with ``rows_by_index`` a state token that starts with a
+    digit is an index among the keys too (index k: row k - 1), as libFAUDES writes a
+    relation over named states.  Events are names looked up among the event keys.
     False if a token is none of these or the tokens do not make whole triples.
 
     A block of triples is read first (tokens, hashes), then its state names' first
@@ -322,6 +324,13 @@ def fill_transitions(buf: Any, i: int, t_lo: int, t_hi: int, src: Any, ev: Any, 
                         if rep and t > t_lo:
                             tp[j] = -1
                             continue
+                    if rows_by_index and 48 <= buf[a] <= 57:  # an index: no lookup
+                        r = _int_at(buf, a, b)
+                        if r < 1 or r > s_starts.size:
+                            return False
+                        ta[j] = r - 1
+                        tp[j] = -2
+                        continue
                     h, w = _key(buf, a, b)
                     tw[j] = w
                     tp[j] = np.int64((h * _MIX) >> np.uint64(64 - s_bits))
@@ -338,28 +347,31 @@ def fill_transitions(buf: Any, i: int, t_lo: int, t_hi: int, src: Any, ev: Any, 
         for j in range(k):
             t = t0 + (j >> 1)
             p = tp[j]
-            if p < 0:
+            if p == -1:
                 src[t] = src[t - 1]
                 continue
-            a, b = ta[j], tb[j]
-            nb = np.uint64(b - a)
-            w, tag = sw[j], st[j]
-            while True:
-                if tag == _EMPTY:
-                    return False
-                if w == tw[j] and (tag >> np.uint64(32)) == nb:
-                    row = np.int64(tag & np.uint64(0xFFFFFFFF))
-                    same = True
-                    if b - a > 8:
-                        ka = s_starts[row]
-                        for q in range(8, b - a):
-                            if s_buf[ka + q] != buf[a + q]:
-                                same = False
-                                break
-                    if same:
-                        break
-                p = (p + 1) & s_mask
-                w, tag = s_slots[p, 0], s_slots[p, 1]
+            if p == -2:
+                row = ta[j]
+            else:
+                a, b = ta[j], tb[j]
+                nb = np.uint64(b - a)
+                w, tag = sw[j], st[j]
+                while True:
+                    if tag == _EMPTY:
+                        return False
+                    if w == tw[j] and (tag >> np.uint64(32)) == nb:
+                        row = np.int64(tag & np.uint64(0xFFFFFFFF))
+                        same = True
+                        if b - a > 8:
+                            ka = s_starts[row]
+                            for q in range(8, b - a):
+                                if s_buf[ka + q] != buf[a + q]:
+                                    same = False
+                                    break
+                        if same:
+                            break
+                    p = (p + 1) & s_mask
+                    w, tag = s_slots[p, 0], s_slots[p, 1]
             if j & 1:
                 dst[t] = row
             else:
@@ -381,7 +393,8 @@ def skip_tokens(buf: Any, i: int, k: int) -> int:
 
 
 def transitions(buf: np.ndarray, by_name: bool, states: KeyTable, known: np.ndarray,
-                events: KeyTable) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+                events: KeyTable, rows_by_index: bool = False
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     """The triples ``source event target`` of a <TransRel> body (see
     :func:`fill_transitions`), read by two threads each taking half; None if a token is
     not what it should be or the tokens do not make whole triples."""
@@ -398,16 +411,17 @@ def transitions(buf: np.ndarray, by_name: bool, states: KeyTable, known: np.ndar
     src, ev, dst = (np.empty(m, dtype=np.int32) for _ in range(3))  # rows, indices < 2^31
     tables = (*states.parts(), known, *events.parts())
     if m < 2 * _BLOCK:
-        ok = fill_transitions(buf, 0, 0, m, src, ev, dst, by_name, *tables)
+        ok = fill_transitions(buf, 0, 0, m, src, ev, dst, by_name, rows_by_index, *tables)
         return (src, ev, dst) if ok else None
     # the second half starts at a whole triple: the first token after the cut whose
     # number is a multiple of three
     half = -(-before // 3)
     cut = skip_tokens(buf, mid, 3 * half - before)
     with ThreadPoolExecutor(max_workers=2) as pool:  # the kernel lets go of the GIL
-        jobs = [pool.submit(fill_transitions, buf, 0, 0, half, src, ev, dst, by_name, *tables),
+        jobs = [pool.submit(fill_transitions, buf, 0, 0, half, src, ev, dst, by_name,
+                            rows_by_index, *tables),
                 pool.submit(fill_transitions, buf, cut, half, m, src, ev, dst, by_name,
-                            *tables)]
+                            rows_by_index, *tables)]
         ok = all(j.result() for j in jobs)
     return (src, ev, dst) if ok else None
 
