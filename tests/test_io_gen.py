@@ -395,3 +395,43 @@ def test_a_large_file_libfaudes_wrote_takes_the_fast_path(tmp_path: Path, monkey
     assert (fast.n_states, fast.n_transitions) == (prod.Size(), prod.TransRelSize())
     assert list(fast.states) == list(slow.states) and fast.transitions == slow.transitions
     assert fast.marked == slow.marked and fast.initial == slow.initial
+
+
+@pytest.mark.parametrize("variant", ["plain", "then a named state", "then indices",
+                                     "from 2", "marked by name", "unknown index",
+                                     "two blocks"])
+def test_anonymous_consecutive_states_read_as_the_token_reader_does(monkeypatch, variant):
+    """``<Consecutive> 1 n </Consecutive>`` (what libFAUDES writes for anonymous states):
+    the states are kept as their indices, not a million dictionary entries — the same
+    automaton, or the same error, as the token reader gives."""
+    from des_auv.io import gen as gen_module
+    n = 3000
+    states = {"plain": f"<Consecutive> 1 {n} </Consecutive>",
+              "then a named state": f"<Consecutive> 1 {n} </Consecutive> extra",
+              "then indices": f"<Consecutive> 1 {n} </Consecutive> {n + 5} {n + 7}",
+              "from 2": f"<Consecutive> 2 {n} </Consecutive>",
+              "marked by name": f"<Consecutive> 1 {n} </Consecutive>",
+              "unknown index": f"<Consecutive> 1 {n} </Consecutive>",
+              "two blocks": f"<Consecutive> 1 {n} </Consecutive> <Consecutive> {n + 1} "
+                            f"{n + 10} </Consecutive>"}[variant]
+    trans = "\n".join(f"{i} {'a' if i % 2 else 'b'} {(i * 7) % (n - 1) + 2}"
+                       for i in range(2, n + 1))
+    marked = {"marked by name": "extra", "unknown index": f"{n + 99}"}.get(
+        variant, " ".join(str(i) for i in range(2, n + 1, 3)))
+    text = (f'<Generator name="anon">\n<Alphabet> a +C+ b </Alphabet>\n<States> {states} '
+            f"</States>\n<TransRel>\n{trans}\n</TransRel>\n<InitStates> 2 </InitStates>\n"
+            f"<MarkedStates> {marked} </MarkedStates>\n</Generator>\n")
+
+    def read() -> object:
+        try:
+            a = read_gen_bytes(text.encode(), "anon.gen")
+        except SpecError as exc:
+            return str(exc)
+        return (list(a.states), a.transitions, a.initial, a.marked)
+
+    fast = read()
+    if variant == "plain":
+        from des_auv.io.token_names import IndexNames
+        assert isinstance(read_gen_bytes(text.encode(), "anon.gen").states, IndexNames)
+    monkeypatch.setattr(gen_module, "_FAST_MIN", 10**12)
+    assert fast == read()

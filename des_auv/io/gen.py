@@ -61,7 +61,7 @@ from ..errors import DesError, SpecError, ValidationError
 from ..limits import MAX_DECLARED_STATES, MAX_NAME_LENGTH
 from .format import Carry, Format
 from .gen_tokens import BEGIN, END, INTEGER, STRING, Tok, TokenReader
-from .token_names import TokenNames
+from .token_names import IndexNames, TokenNames
 
 __all__ = ["parse_gen", "read_gen_bytes", "generate_gen", "FORMAT", "gen_name_problem"]
 
@@ -79,7 +79,7 @@ class _Generator:
     _by_name: dict[str, int] = field(default_factory=dict)
     # the fast path's states: indices 1 … n with these (distinct, plain) names — the two
     # dictionaries are made from it only if a token-by-token reader asks for them
-    dense: TokenNames | None = None
+    dense: TokenNames | IndexNames | None = None
     src: list[int] = field(default_factory=list)
     ev: list[str] = field(default_factory=list)
     dst: list[int] = field(default_factory=list)
@@ -103,7 +103,10 @@ class _Generator:
         return self._by_name
 
     def _materialise(self) -> None:
-        if self.dense is not None:
+        if isinstance(self.dense, IndexNames):  # anonymous states 1 … n
+            n, self.dense = len(self.dense), None
+            self._state_name.update(dict.fromkeys(range(1, n + 1)))
+        elif self.dense is not None:
             names, self.dense = self.dense, None
             self._state_name.update(zip(range(1, len(names) + 1), names, strict=True))
             self._by_name.update(zip(names, range(1, len(names) + 1), strict=True))
@@ -294,6 +297,14 @@ def _read_states(tr: TokenReader, g: _Generator) -> None:
             if not (a.is_integer and b.is_integer):
                 raise tr.fail(a.pos, "<Consecutive> needs two state indices")
             _check_range(tr, a, int(a.number or 0), int(b.number or 0))
+            if not g.has_states and int(a.number or 0) == 1 and \
+                    int(b.number or 0) >= _FAST_MIN // 10:
+                # states 1 … n, anonymous: their names made when asked (a state declared
+                # after them turns them into the dictionaries, see _materialise)
+                g.dense = IndexNames(int(b.number or 0))
+                symnext += len(g.dense)
+                tr.read_end("Consecutive")
+                continue
             for idx in range(int(a.number or 0), int(b.number or 0) + 1):
                 if idx in g.state_name:
                     raise tr.fail(a.pos, f"state index {idx} appears twice in <{label}>")
@@ -828,7 +839,10 @@ def _fast_transitions(tr: TokenReader, g: _Generator, label: str) -> bool:
         return False  # mixed anonymous and named states: token by token
     event_names = list(g.events)
     events = fast.KeyTable.of_names(event_names)
-    if named:
+    if isinstance(g.dense, IndexNames):  # anonymous 1 … n: indices only, no name table
+        states = fast.KeyTable.of_names([])
+        known = np.zeros(1, dtype=bool)
+    elif named:
         states = g.name_table if dense and g.name_table is not None else \
             fast.KeyTable.of_names(list(named))
         if states.duplicate >= 0:
@@ -842,7 +856,8 @@ def _fast_transitions(tr: TokenReader, g: _Generator, label: str) -> bool:
         known = np.zeros(top + 1, dtype=bool)
         known[list(g.state_name)] = True
     # libFAUDES writes the relation of named states by index: the fast path takes both
-    triples = fast.transitions(buf, bool(named), states, known, events, rows_by_index=dense)
+    triples = fast.transitions(buf, bool(named), states, known, events,
+                               rows_by_index=len(named) if dense else 0)
     if triples is None:
         return False
     src, ev, dst = triples

@@ -259,15 +259,15 @@ _BLOCK = 4096  # triples read, then looked up, together
 
 @njit(cache=True, nogil=True)
 def fill_transitions(buf: Any, i: int, t_lo: int, t_hi: int, src: Any, ev: Any, dst: Any,
-                     by_name: bool, rows_by_index: bool,
+                     by_name: bool, rows_by_index: int,
                      s_slots: Any, s_buf: Any, s_starts: Any, s_ends: Any, known: Any,
                      e_slots: Any, e_buf: Any, e_starts: Any, e_ends: Any) -> bool:
     """Triples t_lo … t_hi - 1 of a <TransRel> body, the first starting at byte ``i`` or
     after white space there, into ``src``, ``ev``, ``dst``.
 
     States are names looked up among the state keys (``by_name``: their rows) or decimal
-    indices that ``known`` marks; with ``rows_by_index`` a state token that starts with a
-    digit is an index among the keys too (index k: row k - 1), as libFAUDES writes a
+    indices that ``known`` marks; with ``rows_by_index`` = n > 0 a state token that
+    starts with a digit is an index 1 … n too (index k: row k - 1), as libFAUDES writes a
     relation over named states.  Events are names looked up among the event keys.
     False if a token is none of these or the tokens do not make whole triples.
 
@@ -326,7 +326,7 @@ def fill_transitions(buf: Any, i: int, t_lo: int, t_hi: int, src: Any, ev: Any, 
                             continue
                     if rows_by_index and 48 <= buf[a] <= 57:  # an index: no lookup
                         r = _int_at(buf, a, b)
-                        if r < 1 or r > s_starts.size:
+                        if r < 1 or r > rows_by_index:
                             return False
                         ta[j] = r - 1
                         tp[j] = -2
@@ -393,7 +393,7 @@ def skip_tokens(buf: Any, i: int, k: int) -> int:
 
 
 def transitions(buf: np.ndarray, by_name: bool, states: KeyTable, known: np.ndarray,
-                events: KeyTable, rows_by_index: bool = False
+                events: KeyTable, rows_by_index: int = 0
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     """The triples ``source event target`` of a <TransRel> body (see
     :func:`fill_transitions`), read by two threads each taking half; None if a token is

@@ -73,3 +73,44 @@ class TokenNames(LazyNames):
 
     def __repr__(self) -> str:
         return f"TokenNames({len(self)} states)"
+
+
+class IndexNames(LazyNames):
+    """The names of anonymous states 1 … n (``<Consecutive> 1 n </Consecutive>``): state
+    k is named ``str(k)``, made when asked (``rows``: a subset's positions, ascending)."""
+
+    def __init__(self, n: int, rows: npt.NDArray[np.int64] | None = None) -> None:
+        self.n, self.rows = n, rows
+        self._names: list[str] | None = None
+
+    def materialise(self) -> list[str]:
+        if self._names is None:
+            idx = range(1, self.n + 1) if self.rows is None else (self.rows + 1).tolist()
+            self._names = list(map(str, idx))
+        return self._names
+
+    def subset(self, kept: npt.NDArray[np.integer]) -> IndexNames:
+        rows = np.asarray(kept, dtype=np.int64) if self.rows is None else self.rows[kept]
+        return IndexNames(self.n, rows)
+
+    def __len__(self) -> int:
+        return self.n if self.rows is None else int(self.rows.size)
+
+    @overload
+    def __getitem__(self, i: int) -> str: ...
+    @overload
+    def __getitem__(self, i: slice) -> list[str]: ...
+
+    def __getitem__(self, i: int | slice) -> str | list[str]:
+        if self._names is not None:
+            return self._names[i]
+        if isinstance(i, slice):
+            return [self[j] for j in range(*i.indices(len(self)))]
+        if i < 0:
+            i += len(self)
+        if not 0 <= i < len(self):
+            raise IndexError(i)
+        return str((i if self.rows is None else int(self.rows[i])) + 1)
+
+    def __repr__(self) -> str:
+        return f"IndexNames({len(self)} states)"
