@@ -5,7 +5,8 @@ import sys
 from pathlib import Path
 
 import pytest
-from hypothesis import given
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 import des_auv
 from des_auv import DesError, SpecError
@@ -435,3 +436,40 @@ def test_anonymous_consecutive_states_read_as_the_token_reader_does(monkeypatch,
         assert isinstance(read_gen_bytes(text.encode(), "anon.gen").states, IndexNames)
     monkeypatch.setattr(gen_module, "_FAST_MIN", 10**12)
     assert fast == read()
+
+
+_TOKENS = ["q1", "q2", "longprefix_q4", "longprefix_q40", "007", "0", "1", "2", "3000",
+           "99999999999999999999", "inf", "true", "False", "_q7", "a.b", "a-b", "1a", "e0",
+           "e1", "ev_long_name_1", "x" * 30, "nope"]
+
+
+@settings(max_examples=40, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(seed=st.integers(0, 5), section=st.sampled_from(["States", "TransRel", "MarkedStates"]),
+       edits=st.lists(st.tuples(st.floats(0, 1, exclude_max=True), st.sampled_from(_TOKENS)),
+                      min_size=1, max_size=4),
+       indexed=st.booleans())
+def test_fast_path_and_token_reader_agree_on_any_token_edit(monkeypatch, seed, section, edits,
+                                                            indexed):
+    """Property: whatever tokens a large section holds, the compiled fast path reads the
+    file exactly as the token reader does — the same automaton or the same error."""
+    from des_auv.io import gen as gen_module
+    text = _random_gen(seed, "libFAUDES's indices" if indexed else "none")
+    start = text.index(f"<{section}>") + len(section) + 2
+    end = text.index(f"</{section}>")
+    toks = text[start:end].split()
+    for where, tok in edits:
+        toks[int(where * len(toks))] = tok
+    text = text[:start] + "\n" + " ".join(toks) + "\n" + text[end:]
+
+    def read() -> object:
+        try:
+            a = read_gen_bytes(text.encode(), "r.gen")
+        except SpecError as exc:
+            return str(exc)
+        return (list(a.states), a.event_objects, a.transitions, a.initial, a.marked)
+
+    fast = read()
+    with monkeypatch.context() as m:
+        m.setattr(gen_module, "_FAST_MIN", 10**12)
+        assert fast == read()
