@@ -20,18 +20,31 @@ compare them with.
   (breadth-first from a state back to it), :func:`bfs_tree` (the witness tree),
   :func:`row_pointer` (a CSR row pointer by counting).
 
-Kernels are compiled on first use and cached beside this file (``cache=True``).
+Kernels are compiled on first use and cached beside this file (:func:`compiled`).
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 from numba import njit
 
 
-@njit(cache=True, nogil=True)
+def compiled(**options: Any) -> Callable[[Callable[..., Any]], Any]:
+    """numba's ``njit``, letting go of the GIL, with its on-disk cache — or without it
+    where no directory can hold one (a read-only install and no writable home: numba
+    then refuses ``cache=True`` outright), compiling in each process instead."""
+    def wrap(f: Callable[..., Any]) -> Any:
+        try:
+            return njit(cache=True, nogil=True, **options)(f)
+        except RuntimeError:  # "cannot cache function …: no locator available"
+            return njit(cache=False, nogil=True, **options)(f)
+    return wrap
+
+
+@compiled()
 def triples_order(src: Any, ev: Any, dst: Any) -> tuple[bool, int]:
     """(strictly increasing by (source, event, target), first row whose (source, event)
     equals the previous row's, or -1)."""
@@ -45,7 +58,7 @@ def triples_order(src: Any, ev: Any, dst: Any) -> tuple[bool, int]:
     return True, first_pair
 
 
-@njit(cache=True, nogil=True)
+@compiled()
 def csr_reach(indptr: Any, indices: Any, roots: Any, n: int) -> Any:
     """Mask of the states reachable from ``roots`` along the CSR graph."""
     seen = np.zeros(n, dtype=np.bool_)
@@ -69,7 +82,7 @@ def csr_reach(indptr: Any, indices: Any, roots: Any, n: int) -> Any:
     return seen
 
 
-@njit(cache=True, nogil=True)
+@compiled()
 def csr_transpose(indptr: Any, indices: Any, n: int) -> tuple[Any, Any]:
     """(row pointer, column indices) of the transposed graph."""
     m = indices.size
@@ -88,7 +101,7 @@ def csr_transpose(indptr: Any, indices: Any, n: int) -> tuple[Any, Any]:
     return counts, out
 
 
-@njit(cache=True, nogil=True)
+@compiled()
 def bounded_cycles(indptr: Any, dst: Any, edge_ok: Any, comp_of: Any, comp_ids: Any,
                    roots: Any, rank: Any, max_length: int, budget: int, cap: int
                    ) -> tuple[Any, Any, int, bool]:
@@ -159,7 +172,7 @@ def bounded_cycles(indptr: Any, dst: Any, edge_ok: Any, comp_of: Any, comp_ids: 
     return out[:n_out], offs[:n_cyc + 1], left, False
 
 
-@njit(cache=True, nogil=True)
+@compiled()
 def _successors(succ: Any, lo: int, indptr: Any, dst: Any, edge_ok: Any, v: int
                 ) -> tuple[Any, int]:
     """v's distinct targets over the allowed transitions, ascending, written at
@@ -175,14 +188,14 @@ def _successors(succ: Any, lo: int, indptr: Any, dst: Any, edge_ok: Any, v: int
     return succ, lo + _unique_len(succ, lo, top)
 
 
-@njit(cache=True, nogil=True)
+@compiled()
 def _grow(a: Any) -> Any:
     b = np.empty(2 * a.size, dtype=a.dtype)
     b[:a.size] = a
     return b
 
 
-@njit(cache=True, nogil=True)
+@compiled()
 def _sort_unique(a: Any, lo: int, hi: int) -> None:
     """Sort a[lo:hi]: by insertion for the few entries of a usual row."""
     if hi - lo > 32:
@@ -197,7 +210,7 @@ def _sort_unique(a: Any, lo: int, hi: int) -> None:
         a[j + 1] = x
 
 
-@njit(cache=True, nogil=True)
+@compiled()
 def _unique_len(a: Any, lo: int, hi: int) -> int:
     """Drop repeats from the sorted a[lo:hi] in place; the number left."""
     if hi <= lo:
@@ -210,7 +223,7 @@ def _unique_len(a: Any, lo: int, hi: int) -> int:
     return k - lo + 1
 
 
-@njit(cache=True, nogil=True)
+@compiled()
 def restrict_csr(indptr: Any, ev: Any, dst: Any, keep: Any) -> tuple[Any, Any, Any]:
     """The CSR of the transitions between kept states, renumbered in order: (row
     pointer, events, targets)."""
@@ -243,7 +256,7 @@ def restrict_csr(indptr: Any, ev: Any, dst: Any, keep: Any) -> tuple[Any, Any, A
     return out_ptr, out_ev, out_dst
 
 
-@njit(cache=True, nogil=True)
+@compiled()
 def scc_labels(indptr: Any, dst: Any, edge_ok: Any) -> Any:
     """The strongly connected component of every state over the transitions ``edge_ok``
     allows, numbered in the order they are completed (Pearce 2016, "A space-efficient
@@ -305,7 +318,7 @@ def scc_labels(indptr: Any, dst: Any, edge_ok: Any) -> Any:
     return (n - 1) - rindex
 
 
-@njit(cache=True, nogil=True)
+@compiled()
 def group_components(label: Any, good: Any) -> tuple[Any, Any]:
     """The states of the components ``good`` marks, each ascending, the components in
     the order of their smallest state: (states end to end, start offsets)."""
@@ -339,7 +352,7 @@ def group_components(label: Any, good: Any) -> tuple[Any, Any]:
     return out, offs
 
 
-@njit(cache=True, nogil=True)
+@compiled()
 def shortest_cycle(indptr: Any, dst: Any, edge_ok: Any, v: int) -> Any:
     """A shortest cycle through ``v`` (its states from v on): breadth-first from v,
     successors in transition order, the first transition back into v found closing it;
@@ -380,7 +393,7 @@ def shortest_cycle(indptr: Any, dst: Any, edge_ok: Any, v: int) -> Any:
     return np.empty(0, dtype=np.int64)
 
 
-@njit(cache=True, nogil=True)
+@compiled()
 def hop_events(indptr: Any, dst: Any, ev: Any, edge_ok: Any, controllable: Any,
                flat: Any, offs: Any) -> tuple[Any, Any, bool]:
     """For the cycles ``flat[offs[i]:offs[i+1]]``: each hop's event — its smallest
@@ -410,7 +423,7 @@ def hop_events(indptr: Any, dst: Any, ev: Any, edge_ok: Any, controllable: Any,
     return events, counts, True
 
 
-@njit(cache=True, nogil=True)
+@compiled()
 def row_pointer(rows: Any, n: int) -> Any:
     """The CSR row pointer of entries grouped by ``rows`` (a count per row, summed)."""
     ptr = np.zeros(n + 1, dtype=np.int64)
@@ -421,7 +434,7 @@ def row_pointer(rows: Any, n: int) -> Any:
     return ptr
 
 
-@njit(cache=True, nogil=True)
+@compiled()
 def nontrivial_components(indptr: Any, dst: Any, edge_ok: Any, within: Any
                           ) -> tuple[Any, Any]:
     """The SCCs with a cycle (more than one state, or a self-loop) over the transitions
@@ -445,10 +458,11 @@ def nontrivial_components(indptr: Any, dst: Any, edge_ok: Any, within: Any
         for v in range(n):
             if not within[v]:
                 good[label[v]] = False
-    return group_components(label, good)
+    grouped: tuple[Any, Any] = group_components(label, good)
+    return grouped
 
 
-@njit(cache=True, nogil=True)
+@compiled()
 def roots_by_component(comp_of: Any, n_comps: int, rank: Any) -> tuple[Any, Any, bool]:
     """The states of each component (``comp_of``, -1 for none) in ascending ``rank``,
     component after component: (states, their components, False if two states of a
@@ -491,7 +505,7 @@ def roots_by_component(comp_of: Any, n_comps: int, rank: Any) -> tuple[Any, Any,
     return roots, comps, True
 
 
-@njit(cache=True, nogil=True)
+@compiled()
 def bfs_tree(indptr: Any, indices: Any, roots: Any, n: int) -> tuple[Any, Any]:
     """Breadth-first from ``roots`` (in that order), each state's successors in ascending
     order: (the states in visiting order, each state's predecessor; -1 at the roots and

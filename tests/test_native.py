@@ -182,3 +182,22 @@ def test_synthesis_and_modular_checks_agree(monkeypatch, n):
                       lambda p: (lambda v: (v.holds, v.witness, v.largest))(
                           des_auv.modular_nonblocking([p, *parts[1:]])))
     assert got == want
+
+
+def test_kernels_compile_without_a_cache_where_none_can_be_written(monkeypatch):
+    """A read-only install with no writable home: numba refuses cache=True outright;
+    the kernels are then compiled in the process instead of failing to import."""
+    import numba.core.caching as caching
+
+    from des_auv._kernels import compiled
+
+    def no_place(self: object, *args: object) -> None:
+        raise OSError("read-only")
+
+    monkeypatch.setattr(caching._CacheLocator, "ensure_cache_path", no_place)
+
+    @compiled()
+    def plus_one(x: int) -> int:
+        return x + 1
+
+    assert plus_one(41) == 42

@@ -13,7 +13,7 @@ a byte ``<= 32`` is white space.
 
 The helpers are inlined (``inline="always"``): a call that passes arrays otherwise
 costs their reference counting, several times the work of a lookup.  The kernels are
-compiled on first use and cached beside this file (``cache=True``): the
+compiled on first use and cached beside this file (``_kernels.compiled``): the
 first load of a large file in a fresh checkout pays a few seconds once.
 """
 
@@ -23,7 +23,8 @@ from concurrent.futures import ThreadPoolExecutor
 from typing import Any
 
 import numpy as np
-from numba import njit
+
+from .._kernels import compiled
 
 _FNV_OFFSET = np.uint64(0xCBF29CE484222325)
 _FNV_PRIME = np.uint64(0x100000001B3)
@@ -33,7 +34,7 @@ _MIX = np.uint64(0x9E3779B97F4A7C15)
 _EMPTY = np.uint64(0xFFFFFFFFFFFFFFFF)
 
 
-@njit(cache=True, nogil=True, inline="always")
+@compiled(inline="always")
 def _key(buf: Any, a: int, b: int) -> tuple[Any, Any]:
     """(FNV-1a hash, first eight bytes) of buf[a:b]."""
     h = _FNV_OFFSET
@@ -54,7 +55,7 @@ _PLAIN[np.frombuffer(b"\"'%<>+&=#", dtype=np.uint8)] = False
 _PLAIN[np.frombuffer(b" \t\r\n", dtype=np.uint8)] = True
 
 
-@njit(cache=True, nogil=True)
+@compiled()
 def _plain(buf: Any, table: Any) -> bool:
     for i in range(buf.size):  # noqa: SIM110 (numba compiles no generator in all())
         if not table[buf[i]]:
@@ -67,7 +68,7 @@ def plain(buf: np.ndarray) -> bool:
     return bool(_plain(buf, _PLAIN))
 
 
-@njit(cache=True, nogil=True)
+@compiled()
 def count_tokens(buf: Any) -> int:
     n = 0
     inside = False
@@ -79,7 +80,7 @@ def count_tokens(buf: Any) -> int:
     return n
 
 
-@njit(cache=True, nogil=True)
+@compiled()
 def tokens(buf: Any) -> tuple[Any, Any]:
     """Start and end offsets of the white-space separated tokens."""
     n = count_tokens(buf)
@@ -100,7 +101,7 @@ def tokens(buf: Any) -> tuple[Any, Any]:
     return starts, ends
 
 
-@njit(cache=True, nogil=True)
+@compiled()
 def classify(buf: Any, starts: Any, ends: Any) -> tuple[int, int, bool]:
     """(kind, longest token, a reserved word among them): kind 1 all decimal digits, 2 all
     names (first byte a letter or '_'), 0 a mixture or anything else; an empty list is
@@ -128,7 +129,7 @@ def classify(buf: Any, starts: Any, ends: Any) -> tuple[int, int, bool]:
     return (1 if digits else 2), longest, reserved
 
 
-@njit(cache=True, nogil=True, inline="always")
+@compiled(inline="always")
 def _reserved(buf: Any, a: int, b: int) -> bool:
     n = b - a
     c0 = buf[a]
@@ -142,7 +143,7 @@ def _reserved(buf: Any, a: int, b: int) -> bool:
                 and buf[a + 3] == 115 and buf[a + 4] == 101)
 
 
-@njit(cache=True, nogil=True)
+@compiled()
 def read_names(buf: Any) -> tuple[Any, Any, int, int, bool, Any, int]:
     """A section's tokens in one call: (starts, ends, kind, longest, reserved — see
     :func:`classify` —, the hash table of the names and the first duplicate, see
@@ -156,7 +157,7 @@ def read_names(buf: Any) -> tuple[Any, Any, int, int, bool, Any, int]:
     return starts, ends, kind, longest, reserved, slots, dup
 
 
-@njit(cache=True, nogil=True, inline="always")
+@compiled(inline="always")
 def _int_at(buf: Any, a: int, b: int) -> int:
     """The decimal value of buf[a:b]; -1 if it is not 1 to 18 digits."""
     if b - a > 18 or b <= a:
@@ -170,7 +171,7 @@ def _int_at(buf: Any, a: int, b: int) -> int:
     return v
 
 
-@njit(cache=True, nogil=True)
+@compiled()
 def parse_ints(buf: Any, starts: Any, ends: Any) -> tuple[Any, bool]:
     out = np.empty(starts.size, dtype=np.int64)
     for k in range(starts.size):
@@ -181,7 +182,7 @@ def parse_ints(buf: Any, starts: Any, ends: Any) -> tuple[Any, bool]:
     return out, True
 
 
-@njit(cache=True, nogil=True, inline="always")
+@compiled(inline="always")
 def _bits(n_slots: int) -> int:
     bits = 0
     while (1 << bits) < n_slots:
@@ -189,7 +190,7 @@ def _bits(n_slots: int) -> int:
     return bits
 
 
-@njit(cache=True, nogil=True, inline="always")
+@compiled(inline="always")
 def _find(slots: Any, bits: int, kbuf: Any, kstarts: Any, qbuf: Any, a: int, b: int) -> int:
     """Row of qbuf[a:b] among the keys, or -1.  One function with the comparison
     written out: a helper of its own, even inlined, cost 5x the whole lookup."""
@@ -215,7 +216,7 @@ def _find(slots: Any, bits: int, kbuf: Any, kstarts: Any, qbuf: Any, a: int, b: 
         p = (p + 1) & mask
 
 
-@njit(cache=True, nogil=True)
+@compiled()
 def build_table(buf: Any, starts: Any, ends: Any) -> tuple[Any, int]:
     """(slots, first duplicate): the table of the keys buf[starts[k]:ends[k]]; the index
     of the first key seen twice, or -1."""
@@ -240,7 +241,7 @@ def build_table(buf: Any, starts: Any, ends: Any) -> tuple[Any, int]:
     return slots, -1
 
 
-@njit(cache=True, nogil=True)
+@compiled()
 def find_all(slots: Any, kbuf: Any, kstarts: Any, kends: Any,
              qbuf: Any, qstarts: Any, qends: Any) -> tuple[Any, bool]:
     """Rows of the query tokens; False if one is not a key."""
@@ -257,7 +258,7 @@ def find_all(slots: Any, kbuf: Any, kstarts: Any, kends: Any,
 _BLOCK = 4096  # triples read, then looked up, together
 
 
-@njit(cache=True, nogil=True)
+@compiled()
 def fill_transitions(buf: Any, i: int, t_lo: int, t_hi: int, src: Any, ev: Any, dst: Any,
                      by_name: bool, rows_by_index: int,
                      s_slots: Any, s_buf: Any, s_starts: Any, s_ends: Any, known: Any,
@@ -379,7 +380,7 @@ def fill_transitions(buf: Any, i: int, t_lo: int, t_hi: int, src: Any, ev: Any, 
     return True
 
 
-@njit(cache=True, nogil=True)
+@compiled()
 def skip_tokens(buf: Any, i: int, k: int) -> int:
     """The byte just after the k-th token from byte ``i`` on (``i`` itself when k = 0)."""
     size = buf.size
