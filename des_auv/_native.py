@@ -1,8 +1,9 @@
 """When to use the compiled kernels (:mod:`des_auv._kernels`, numba), without importing them.
 
-numba costs about 0.35 s in a fresh process (the import and the first call), so only
-inputs of at least :data:`NATIVE_MIN` elements go to the kernels; ``DES_AUV_NATIVE=0``
-keeps everything on the numpy paths (the tests run both and compare).
+numba costs about 0.3 s in a fresh process (its import, ~0.12 s, and the first call's
+set-up, ~0.15 s), so only inputs of at least :data:`NATIVE_MIN` elements go to the
+kernels; ``DES_AUV_NATIVE=0`` keeps everything on the numpy paths (the tests run both
+and compare).
 """
 
 from __future__ import annotations

@@ -22,7 +22,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import Any
+from typing import Any, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -97,16 +97,64 @@ def _indexed_triples(triples: list[Any], sidx: Mapping[str, int], eidx: Mapping[
 class LazyNames(Sequence[str]):
     """Base of name sequences computed on demand (e.g. composite state names), which an
     Automaton keeps as they are instead of turning them into a tuple.  A subclass makes
-    them all at once in :meth:`materialise`; iteration and equality go through it."""
+    one name in :meth:`_name` and may make them all at once in :meth:`materialise`
+    (kept in ``_names``); indexing, iteration and equality go through these."""
+
+    _names: list[str] | None = None  # every name, once materialised
+    # names made one by one before all are made at once (None: never — a subclass whose
+    # full list could be too large to hold)
+    _one_by_one: int | None = None
+    _asked = 0
 
     def subset(self, kept: npt.NDArray[np.integer]) -> LazyNames | None:
         """The names of the states ``kept`` (ascending), still made on demand — or None
         when this kind cannot say (the caller then lists them)."""
         return None
 
+    def _name(self, i: int) -> str:
+        """The name of state ``i`` (0 <= i < len)."""
+        raise NotImplementedError
+
+    def for_many(self, k: int) -> Sequence[str]:
+        """The fastest sequence to read ``k`` of these names from: the full list where this
+        kind makes them all at once and ``k`` is past its one-by-one limit, else itself
+        (a composition's names stay made one by one: all of them may not fit)."""
+        if self._names is not None:
+            return self._names
+        if self._one_by_one is not None and k > self._one_by_one:
+            return self.materialise()
+        return self
+
     def materialise(self) -> list[str]:
         """Every name in a list (a subclass makes them its fastest way and keeps them)."""
-        return [self[i] for i in range(len(self))]
+        return [self._name(i) for i in range(len(self))]
+
+    @overload
+    def __getitem__(self, i: int) -> str: ...
+    @overload
+    def __getitem__(self, i: slice) -> list[str]: ...
+
+    def __getitem__(self, i: int | slice) -> str | list[str]:
+        if self._names is not None:
+            return self._names[i]
+        many = self._one_by_one
+        if isinstance(i, slice):
+            span = range(*i.indices(len(self)))
+            if many is not None and len(span) > many:
+                return self.materialise()[i]
+            return [self._name(j) for j in span]
+        if i < 0:
+            i += len(self)
+        if not 0 <= i < len(self):
+            raise IndexError(i)
+        if many is not None:
+            self._asked += 1
+            if self._asked > many:  # many names wanted: all of them, the fast way
+                return self.materialise()[i]
+        return self._name(i)
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({len(self)} states)"
 
     def __iter__(self) -> Iterator[str]:
         return iter(self.materialise())

@@ -195,7 +195,9 @@ def check(
     else:
         comps = nontrivial_sccs(a, within=reach)
         lv = livelocks(a, prog, max_cycles=max_cycles, budget=budget, reachable_sccs=comps)
-    sn = list(a.states) if isinstance(a.states, LazyNames) else a.states  # all made once
+    sn = a.states
+    if isinstance(sn, LazyNames):  # e.g. a large file's names: all made at once
+        sn = sn.for_many(sum(int(c.size) for c in comps))
     sccs = [[sn[q] for q in c.tolist()] for c in comps]
     return CheckReport(
         automaton=a,

@@ -285,6 +285,25 @@ def test_we_read_what_libfaudes_writes(tmp_path: Path, G):
     assert back.controllable == G.controllable and back.marked == G.marked
 
 
+def _read_or_error(text: str) -> object:
+    """What a reader makes of the file: the automaton's parts, or the error's words."""
+    try:
+        a = read_gen_bytes(text.encode(), "r.gen")
+    except SpecError as exc:
+        return str(exc)
+    return (list(a.states), a.event_objects, a.transitions, a.initial, a.marked)
+
+
+def _fast_and_token_reader(text: str, monkeypatch: pytest.MonkeyPatch) -> tuple[object, object]:
+    """The file read as it comes (large sections on the fast path), then with every
+    section token by token."""
+    from des_auv.io import gen as gen_module
+    fast = _read_or_error(text)
+    with monkeypatch.context() as m:
+        m.setattr(gen_module, "_FAST_MIN", 10**12)
+        return fast, _read_or_error(text)
+
+
 def _random_gen(seed: int, mutation: str) -> str:
     """A large generator of plain tokens (names of 1–24 bytes, many sharing their first
     eight, or bare indices), with one mutation that the fast path must treat exactly as
@@ -347,7 +366,6 @@ def _random_gen(seed: int, mutation: str) -> str:
 def test_fast_path_reads_what_the_token_reader_reads(monkeypatch, mutation, seed):
     """The compiled fast path (des_auv.io.gen_fast) against the token-by-token reader on
     the same bytes: the same automaton, or the same error naming the same culprit."""
-    from des_auv.io import gen as gen_module
     from des_auv.io import gen_fast
     text = _random_gen(seed, mutation)
     took: list[bool] = []
@@ -355,16 +373,7 @@ def test_fast_path_reads_what_the_token_reader_reads(monkeypatch, mutation, seed
     monkeypatch.setattr(gen_fast, "transitions",
                         lambda *a, **k: took.append((got := real(*a, **k)) is not None) or got)
 
-    def read() -> object:
-        try:
-            a = read_gen_bytes(text.encode(), "r.gen")
-        except SpecError as exc:
-            return str(exc)
-        return (list(a.states), a.event_objects, a.transitions, a.initial, a.marked)
-
-    fast = read()
-    monkeypatch.setattr(gen_module, "_FAST_MIN", 10**12)  # every section token by token
-    slow = read()
+    fast, slow = _fast_and_token_reader(text, monkeypatch)
     assert fast == slow
     if mutation in ("none", "indices", "duplicate transition", "unsorted", "nondeterministic",
                     "index among names", "libFAUDES's indices", "zero-padded index"):
@@ -405,7 +414,6 @@ def test_anonymous_consecutive_states_read_as_the_token_reader_does(monkeypatch,
     """``<Consecutive> 1 n </Consecutive>`` (what libFAUDES writes for anonymous states):
     the states are kept as their indices, not a million dictionary entries — the same
     automaton, or the same error, as the token reader gives."""
-    from des_auv.io import gen as gen_module
     n = 3000
     states = {"plain": f"<Consecutive> 1 {n} </Consecutive>",
               "then a named state": f"<Consecutive> 1 {n} </Consecutive> extra",
@@ -423,19 +431,11 @@ def test_anonymous_consecutive_states_read_as_the_token_reader_does(monkeypatch,
             f"</States>\n<TransRel>\n{trans}\n</TransRel>\n<InitStates> 2 </InitStates>\n"
             f"<MarkedStates> {marked} </MarkedStates>\n</Generator>\n")
 
-    def read() -> object:
-        try:
-            a = read_gen_bytes(text.encode(), "anon.gen")
-        except SpecError as exc:
-            return str(exc)
-        return (list(a.states), a.transitions, a.initial, a.marked)
-
-    fast = read()
     if variant == "plain":
         from des_auv.io.token_names import IndexNames
         assert isinstance(read_gen_bytes(text.encode(), "anon.gen").states, IndexNames)
-    monkeypatch.setattr(gen_module, "_FAST_MIN", 10**12)
-    assert fast == read()
+    fast, slow = _fast_and_token_reader(text, monkeypatch)
+    assert fast == slow
 
 
 _TOKENS = ["q1", "q2", "longprefix_q4", "longprefix_q40", "007", "0", "1", "2", "3000",
@@ -453,7 +453,6 @@ def test_fast_path_and_token_reader_agree_on_any_token_edit(monkeypatch, seed, s
                                                             indexed):
     """Property: whatever tokens a large section holds, the compiled fast path reads the
     file exactly as the token reader does — the same automaton or the same error."""
-    from des_auv.io import gen as gen_module
     text = _random_gen(seed, "libFAUDES's indices" if indexed else "none")
     start = text.index(f"<{section}>") + len(section) + 2
     end = text.index(f"</{section}>")
@@ -462,14 +461,5 @@ def test_fast_path_and_token_reader_agree_on_any_token_edit(monkeypatch, seed, s
         toks[int(where * len(toks))] = tok
     text = text[:start] + "\n" + " ".join(toks) + "\n" + text[end:]
 
-    def read() -> object:
-        try:
-            a = read_gen_bytes(text.encode(), "r.gen")
-        except SpecError as exc:
-            return str(exc)
-        return (list(a.states), a.event_objects, a.transitions, a.initial, a.marked)
-
-    fast = read()
-    with monkeypatch.context() as m:
-        m.setattr(gen_module, "_FAST_MIN", 10**12)
-        assert fast == read()
+    fast, slow = _fast_and_token_reader(text, monkeypatch)
+    assert fast == slow

@@ -7,7 +7,8 @@ its conversions in ``_tools``/``_validation``).
 * :func:`restricted` — the CSR of a subset of the transitions (an edge mask, a set of
   live states);
 * :func:`search_from` — the states reachable from a set of start states (breadth-first,
-  in scipy's C code; several starts through one virtual source);
+  in scipy's C code, several starts through one virtual source; compiled for large
+  graphs, :mod:`des_auv._kernels`);
 * :func:`component_tables` — per component of a composition, its dense δ table and the
   column of each global event (for the exploration engine and every product-based check).
 """
@@ -46,8 +47,9 @@ def forward_graph(aut: Automaton) -> sp.csr_matrix:
 
 def backward_graph(aut: Automaton) -> sp.csr_matrix:
     """The transitions reversed, target → source: the forward matrix transposed (scipy's
-    CSR → CSC conversion, a counting sort in C — 5 bytes a transition, no source array)."""
-    if _native.wanted(aut.n_transitions):  # the same counting sort, compiled
+    CSR → CSC conversion, a counting sort in C — 5 bytes a transition, no source array;
+    the same counting sort compiled for large automata)."""
+    if _native.wanted(aut.n_transitions):
         indptr, indices = _native.kernels().csr_transpose(aut.indptr, aut.dst, aut.n_states)
         return csr(indptr, indices, aut.n_states)
     out: sp.csr_matrix = forward_graph(aut).T.tocsr()

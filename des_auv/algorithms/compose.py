@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any, overload
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -98,20 +98,7 @@ class CompositeNames(LazyNames):
     def __len__(self) -> int:
         return len(self.composite)
 
-    @overload
-    def __getitem__(self, i: int) -> str: ...
-    @overload
-    def __getitem__(self, i: slice) -> list[str]: ...
-
-    def __getitem__(self, i: int | slice) -> str | list[str]:
-        if self._names is not None:
-            return self._names[i]
-        if isinstance(i, slice):
-            return [self[j] for j in range(*i.indices(len(self)))]
-        if i < 0:
-            i += len(self)
-        if not 0 <= i < len(self):
-            raise IndexError(i)
+    def _name(self, i: int) -> str:
         return self.sep.join(c[d] for c, d in zip(self.component_names, self.composite.row(i),
                                                   strict=True))
 
@@ -128,8 +115,6 @@ class CompositeNames(LazyNames):
                 self._names = list(joined)
         return self._names
 
-    def __repr__(self) -> str:
-        return f"CompositeNames({len(self)} states)"
 
 
 def event_kind(e: Event) -> str:

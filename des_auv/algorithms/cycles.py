@@ -620,7 +620,8 @@ def _shortest_cycle_through(aut: Automaton, v: int, emask: BoolArray,
         seq = _native.kernels().shortest_cycle(aut.indptr, aut.dst, emask, v)
         if seq.size == 0:
             raise ValueError("no cycle through the state")
-        return [int(x) for x in seq.tolist()]
+        out: list[int] = seq.tolist()
+        return out
     if graph is None:
         parent = {v: -1}
         frontier = [v]
