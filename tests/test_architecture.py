@@ -43,6 +43,7 @@ DES_AUV_LAYERS = [
     ["__main__", ""],
 ]
 SIM_LAYERS = [
+    ["_compiled"],
     ["physics.vehicle", "physics.world"],
     ["physics.sonar", "physics.scene"],
     ["physics"],

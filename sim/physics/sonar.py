@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from .. import _compiled
 from .world import World
 
 __all__ = ["SonarSpec", "SonarSuite", "PAPER_SONARS", "SONAR_NAMES", "danger"]
@@ -77,20 +78,31 @@ class SonarSuite:
         self._axes = [(math.radians(s.yaw_deg) + dy, math.radians(s.pitch_deg) + dp)
                       for s in specs for dy, dp in offsets]
         self._rmax = np.repeat(self.max_ranges, len(offsets))
+        self._yaws = np.array([a for a, _ in self._axes])
+        self._tilts = np.array([b for _, b in self._axes])
+
+    def nearest_returns(self, world: World, x: float, y: float, depth: float,
+                        heading: float, pitch: float) -> Array:
+        """Each beam's nearest return before noise (compiled: sim._compiled)."""
+        out: Array = _compiled.sonar_ranges(
+            x, y, depth, heading, pitch, self._yaws, self._tilts, self._rmax,
+            len(self.offsets), *world.packed(float(self._rmax.max())))
+        return out
+
+    def nearest_returns_reference(self, world: World, x: float, y: float, depth: float,
+                                  heading: float, pitch: float) -> Array:
+        """:meth:`nearest_returns` through :meth:`World.cast_reference` (numpy)."""
+        k = len(self.offsets)
+        dirs = np.array([_direction(heading, pitch, yaw, tilt) for yaw, tilt in self._axes])
+        origins = np.empty_like(dirs)
+        origins[:] = (x, y, depth)
+        out: Array = world.cast_reference(origins, dirs, self._rmax).reshape(
+            len(self.specs), k).min(axis=1)
+        return out
 
     def ranges(self, world: World, x: float, y: float, depth: float, heading: float,
                pitch: float) -> Array:
-        k = len(self.offsets)
-        sin, cos = math.sin, math.cos
-        rows = []
-        for yaw, tilt in self._axes:  # _direction's arithmetic, one array at the end
-            h, el = heading + yaw, pitch + tilt
-            rows.append((cos(el) * sin(h), cos(el) * cos(h), -sin(el)))
-        dirs = np.array(rows)
-        origins = np.empty_like(dirs)  # one row per ray (cheaper than a broadcast view)
-        origins[:] = (x, y, depth)
-        rmax = self._rmax  # per ray
-        r = world.cast(origins, dirs, rmax).reshape(len(self.specs), k).min(axis=1)
+        r = self.nearest_returns(world, x, y, depth, heading, pitch)
         if self.noise_std > 0:
             r = r + self.rng.normal(0.0, self.noise_std, r.shape) * (r < self.max_ranges)
         if self.dropout > 0:

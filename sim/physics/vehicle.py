@@ -27,6 +27,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from .. import _compiled
+
 __all__ = ["VehicleParams", "VehicleState", "Command", "step", "wrap_angle"]
 
 
@@ -84,7 +86,26 @@ def wrap_angle(a: float) -> float:
 
 def step(s: VehicleState, cmd: Command, p: VehicleParams, duration: float,
          current: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> VehicleState:
-    """Integrate the vehicle for ``duration`` seconds under the autopilot command."""
+    """Integrate the vehicle for ``duration`` seconds under the autopilot command
+    (compiled: :func:`sim._compiled.vehicle_steps`, the arithmetic of
+    :func:`step_reference`)."""
+    n = max(1, int(round(duration / p.dt)))
+    zlo, zhi = p.envelope()
+    cx, cy, cz = current
+    f = float  # one compiled signature whatever number types the parameters came as
+    x, y, z, psi, th, u, r, rudder, planes = _compiled.vehicle_steps(
+        n, duration / n, f(s.x), f(s.y), f(s.depth), f(s.heading), f(s.pitch), f(s.speed),
+        f(s.yaw_rate), f(cmd.heading), f(min(max(cmd.depth, zlo), zhi)),
+        f(min(max(cmd.speed, p.reverse_speed), p.max_speed)), math.radians(p.fin_limit_deg),
+        math.radians(p.max_pitch_deg), f(p.heading_gain), f(p.min_turn_radius),
+        math.radians(p.depth_gain_deg_per_m), f(p.planes_gain), f(p.tau_speed),
+        f(p.tau_yaw), f(p.tau_pitch), f(cx), f(cy), f(cz))
+    return VehicleState(x, y, z, psi, th, u, r, math.degrees(rudder), math.degrees(planes))
+
+
+def step_reference(s: VehicleState, cmd: Command, p: VehicleParams, duration: float,
+                   current: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> VehicleState:
+    """:func:`step` in plain Python: the reference the compiled loop is tested against."""
     n = max(1, int(round(duration / p.dt)))
     h = duration / n
     x, y, z, psi, th, u, r = s.x, s.y, s.depth, s.heading, s.pitch, s.speed, s.yaw_rate

@@ -12,9 +12,10 @@ the seabed and reaches up to its ``top`` depth; it is solid for z ≥ top.
   :class:`HeightmapSeabed` (bilinear; found by marching along the ray at a quarter cell
   and refining by bisection).
 
-Rays are cast in batches (``origins`` and unit ``directions`` as (m, 3) arrays): one
-numpy expression per obstacle.  A ray that hits nothing within ``max_range`` returns
-``max_range``.
+Rays are cast in batches (``origins`` and unit ``directions`` as (m, 3) arrays) by a
+compiled loop over rays and obstacles (:mod:`sim._compiled`); :meth:`World.cast_reference`
+is the same in numpy, one expression per obstacle, and the two agree bit for bit.  A ray
+that hits nothing within ``max_range`` returns ``max_range``.
 """
 
 from __future__ import annotations
@@ -23,15 +24,20 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
+
+from .. import _compiled
 
 __all__ = ["Prism", "Cylinder", "FlatSeabed", "SlopedSeabed", "HeightmapSeabed", "World",
            "box", "wall"]
 
 Array = npt.NDArray[np.float64]
 INF = np.inf
+_NO_GRID = np.zeros((2, 2))  # the kernels' grid and samples when the seabed has none
+_NO_SAMPLES = np.zeros(0)
 
 
 @dataclass(frozen=True)
@@ -263,7 +269,68 @@ class World:
     notes: dict[str, str] = field(default_factory=dict)
 
     def cast(self, origins: Array, directions: Array, max_range: float | Array) -> Array:
-        """Range to the first surface along each ray, at most ``max_range``."""
+        """Range to the first surface along each ray, at most ``max_range`` (compiled:
+        :func:`sim._compiled.cast`, the same numbers as :meth:`cast_reference`)."""
+        o = np.ascontiguousarray(np.atleast_2d(np.asarray(origins, dtype=float)))
+        d = np.ascontiguousarray(np.atleast_2d(np.asarray(directions, dtype=float)))
+        rmax = np.ascontiguousarray(np.broadcast_to(np.asarray(max_range, dtype=float),
+                                                    (o.shape[0],)))
+        out: Array = _compiled.cast(o, d, rmax, *self.packed(float(rmax.max())))
+        return out
+
+    def packed(self, reach: float) -> tuple[Any, ...]:
+        """The world as the kernels take it: seabed kind, its parameters, heightmap grid,
+        the march's samples up to ``reach``, obstacle rows, polygon vertices and edges."""
+        got = self._packed.get(reach)
+        if got is None:
+            got = self._packed.setdefault(reach, self._pack(reach))
+        return got
+
+    @cached_property
+    def _packed(self) -> dict[float, tuple[Any, ...]]:
+        return {}
+
+    def _pack(self, reach: float) -> tuple[Any, ...]:
+        sb = self.seabed
+        if isinstance(sb, HeightmapSeabed):
+            ds = sb.cell / 4
+            ts = np.arange(ds, reach + ds, ds)  # HeightmapSeabed.hit's samples
+            return (_compiled.HEIGHTMAP, np.array([sb.x0, sb.y0, sb.cell]), sb._grid, ts,
+                    *self._shapes)
+        if isinstance(sb, SlopedSeabed):
+            return (_compiled.SLOPED, np.array([sb.depth0, sb.gx, sb.gy]), _NO_GRID,
+                    _NO_SAMPLES, *self._shapes)
+        return (_compiled.FLAT, np.array([sb.depth]), _NO_GRID, _NO_SAMPLES, *self._shapes)
+
+    @cached_property
+    def _shapes(self) -> tuple[Array, Array, Array]:
+        """One row of 12 per obstacle (see sim._compiled), the prisms' vertices and
+        edges (vertex k to k + 1, as Prism computes them)."""
+        rows = np.zeros((len(self.obstacles), 12))
+        verts: list[Array] = []
+        edges: list[Array] = []
+        first = 0
+        for k, ob in enumerate(self.obstacles):
+            x0, x1, y0, y1 = ob.plan_bbox()
+            rows[k, :6] = (ob.top, INF, x0, x1, y0, y1)
+            if isinstance(ob, Prism):
+                a, e = ob._a, ob._e  # type: ignore[attr-defined]
+                rows[k, 1], rows[k, 6], rows[k, 7] = ob.bottom, first, len(a)
+                rows[k, 11] = _compiled.PRISM
+                verts.append(a)
+                edges.append(e)
+                first += len(a)
+            else:
+                rows[k, 8:11] = (ob.cx, ob.cy, ob.radius)
+                rows[k, 11] = _compiled.CYLINDER
+        v = np.ascontiguousarray(np.concatenate(verts)) if verts else np.zeros((0, 2))
+        e = np.ascontiguousarray(np.concatenate(edges)) if edges else np.zeros((0, 2))
+        return rows, v, e
+
+    def cast_reference(self, origins: Array, directions: Array,
+                       max_range: float | Array) -> Array:
+        """:meth:`cast` in numpy, one expression per obstacle: the reference the kernel
+        is tested against."""
         o = np.atleast_2d(np.asarray(origins, dtype=float))
         d = np.atleast_2d(np.asarray(directions, dtype=float))
         rmax = np.asarray(max_range, dtype=float)
@@ -292,7 +359,14 @@ class World:
         return float(self.seabed.depth_at(np.array(x), np.array(y)))
 
     def collides(self, x: float, y: float, z: float) -> bool:
-        """Inside an obstacle, or below the seabed."""
+        """Inside an obstacle, or below the seabed (compiled: the same answer as
+        :meth:`collides_reference`)."""
+        kind, sp, grid, _, rows, verts, _ = self.packed(0.0)
+        return bool(_compiled.collides(float(x), float(y), float(z), kind, sp, grid, rows,
+                                       verts))
+
+    def collides_reference(self, x: float, y: float, z: float) -> bool:
+        """:meth:`collides` in numpy."""
         if z >= self.seabed_depth(x, y):
             return True
         X, Y, Z = np.array([x]), np.array([y]), np.array([z])

@@ -57,7 +57,7 @@ from ..physics.scene import Scenario
 from ..physics.sonar import PAPER_SONARS
 from ..physics.vehicle import wrap_angle
 from .guards import GUARDS, SENSORS, Guard, GuardContext, GuardParams, SensorHistory
-from .mapping import OccupancyMap
+from .mapping import OCC, OccupancyMap
 from .planner import plan
 from .progress import GoalDistance
 from .runtime import LogEntry, RuntimeAutomaton, replay
@@ -317,7 +317,7 @@ class AutomatonDriver:
         g = self.grid
         i0, j0 = g.index(p.x - r, p.y - r)
         i1, j1 = g.index(p.x + r, p.y + r)
-        occ = g.occupied[i0:i1 + 1, j0:j1 + 1]
+        occ = g.logodds[i0:i1 + 1, j0:j1 + 1] > OCC  # the window only, not the grid
         if not occ.any():
             return True
         ii, jj = np.nonzero(occ)
@@ -368,8 +368,8 @@ class AutomatonDriver:
         self._course = course(p, mission)  # the guards' and the abeam check's
         self.history.off_course = abs(wrap_angle(p.heading - self._course))
         if self._step % self.sp.map_every == 0:  # a metre or two of travel between
-            self.grid.update(p.x, p.y, p.depth, p.heading, p.pitch, p.ranges.tolist(),
-                             self._yaws, self._tilts, p.max_ranges.tolist())
+            self.grid.update(p.x, p.y, p.depth, p.heading, p.pitch, p.ranges,
+                             self._yaws, self._tilts, p.max_ranges)
         flags, new = self._flags(t, p, mission)
         self._step += 1
         fired = self.rt.step(t, GuardContext(p.ranges, self.gp, flags, self.history,

@@ -38,6 +38,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -46,11 +47,33 @@ from scipy import ndimage
 from des_auv.errors import DesError
 from des_auv.limits import MAX_GRID_CELLS
 
+from .. import _compiled
+
 __all__ = ["OccupancyMap", "CostGrid", "grid_shape", "L_OCC", "L_FREE", "L_MAX", "OCC",
            "FREE"]
 
 L_OCC, L_FREE, L_MAX = 0.85, -0.4, 4.0
 OCC, FREE = 0.6, -0.6
+# the kernel works in the grid's float32, as numpy does with a Python float beside a
+# float32 array (NEP 50): the constant rounded to float32, the arithmetic in float32
+_F32_OCC, _F32_FREE, _F32_MAX, _F32_OCC_LEVEL = (np.float32(v) for v in (L_OCC, L_FREE,
+                                                                         L_MAX, OCC))
+
+
+def _correlated_moments(occ: npt.NDArray[np.bool_], r: int
+                        ) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64],
+                                   npt.NDArray[np.float64]]:
+    """The occupied cells with ≥ 3 occupied cells in the disk of radius r, and the
+    disk's count and offset moments there (as sim._compiled.wall_moments), by
+    correlating the map with the disk's six weight masks."""
+    yy, xx = np.mgrid[-r:r + 1, -r:r + 1].astype(float)
+    disk = (xx * xx + yy * yy <= r * r).astype(float)
+    o = occ.astype(float)
+    n, mx, my, sxx, syy, sxy = (ndimage.correlate(o, w, mode="constant") for w in (
+        disk, disk * xx, disk * yy, disk * xx * xx, disk * yy * yy, disk * xx * yy))
+    ii, jj = np.nonzero(occ & (n >= 3))
+    mom = np.stack([a[ii, jj] for a in (n, mx, my, sxx, syy, sxy)], axis=1)
+    return ii, jj, mom
 
 
 def grid_shape(bounds: tuple[float, float, float, float], cell: float) -> tuple[int, int]:
@@ -79,6 +102,9 @@ class OccupancyMap:
     logodds: npt.NDArray[np.float32] = field(init=False)
     _sample_cache: npt.NDArray[np.float64] | None = field(default=None, init=False,
                                                           repr=False, compare=False)
+    _axes: dict[tuple[tuple[float, ...], tuple[float, ...]],
+                tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]] = field(
+        default_factory=dict, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         self.logodds = np.zeros((self.ny, self.nx), dtype=np.float32)
@@ -142,11 +168,39 @@ class OccupancyMap:
 
     # ------------------------------------------------------------------ sensing
     def update(self, x: float, y: float, depth: float, heading: float, pitch: float,
-               ranges: Sequence[float], yaws_deg: Sequence[float],
-               tilts_deg: Sequence[float], max_ranges: Sequence[float]) -> None:
+               ranges: Sequence[float] | npt.NDArray[np.float64],
+               yaws_deg: Sequence[float], tilts_deg: Sequence[float],
+               max_ranges: Sequence[float] | npt.NDArray[np.float64]) -> None:
         """One step of every sonar: free water along each beam, an obstacle at its echo
         (when it reaches the vehicle's depth).  Straight-down beams see only the cell
-        below and are skipped."""
+        below and are skipped.  Compiled (:func:`sim._compiled.map_update`): the same
+        cells and values as :meth:`update_reference`."""
+        r = np.asarray(ranges, dtype=float)
+        rmax = np.asarray(max_ranges, dtype=float)
+        key = (tuple(yaws_deg), tuple(tilts_deg))
+        axes = self._axes.get(key)
+        if axes is None:  # the sonars' angles in radians, once per set of sonars
+            axes = self._axes.setdefault(key, (
+                np.array([math.radians(a) for a in key[0]]),
+                np.array([math.radians(a) for a in key[1]])))
+        if not (axes[0].size == axes[1].size == rmax.size == r.size):
+            raise ValueError("update: ranges, yaws, tilts and max ranges differ in length")
+        if self.logodds.dtype != np.float32 or not self.logodds.flags.c_contiguous:
+            self.logodds = np.ascontiguousarray(self.logodds, dtype=np.float32)
+        base = self._samples(0)
+        while True:  # the kernel asks for more samples (before changing anything)
+            need = _compiled.map_update(
+                self.logodds.reshape(-1), self.x0, self.y0, self.cell, self.nx, self.ny,
+                self.vertical_clearance, x, y, depth, heading, pitch, r, axes[0], axes[1],
+                rmax, base, _F32_OCC, _F32_FREE, _F32_MAX, _F32_OCC_LEVEL)
+            if need <= base.size:
+                return
+            base = self._samples(need)
+
+    def update_reference(self, x: float, y: float, depth: float, heading: float,
+                         pitch: float, ranges: Sequence[float], yaws_deg: Sequence[float],
+                         tilts_deg: Sequence[float], max_ranges: Sequence[float]) -> None:
+        """:meth:`update` in numpy: the reference the kernel is tested against."""
         counts: list[int] = []  # samples of each beam's free part ...
         dir_x: list[float] = []  # ... and its direction
         dir_y: list[float] = []
@@ -198,7 +252,8 @@ class OccupancyMap:
         got = self._sample_cache
         if got is None or got.size < n:
             step = self.cell / 2
-            got = np.arange(self.cell, self.cell + step * max(n, 64), step)
+            # one sample spare: arange's length rounds, and update() relies on >= n
+            got = np.arange(self.cell, self.cell + step * (max(n, 64) + 1), step)
             self._sample_cache = got
         return got
 
@@ -281,31 +336,29 @@ class OccupancyMap:
         neighbours lie all on one side is the end of a seen wall; from there the wall is
         extended outwards through unknown cells for up to ``reach`` metres, stopping at
         the first cell the sonars saw free (they saw past the end)."""
+        return self._continued(reach, radius, _compiled.wall_moments)
+
+    def continued_walls_reference(self, reach: float = 250.0, radius: float = 40.0
+                                  ) -> npt.NDArray[np.bool_]:
+        """:meth:`continued_walls` with the moments by six dense correlations of the
+        map (scipy.ndimage) instead of the compiled sums at the occupied cells."""
+        return self._continued(reach, radius, _correlated_moments)
+
+    def _continued(self, reach: float, radius: float, moments: Any
+                   ) -> npt.NDArray[np.bool_]:
         occ = self.occupied
         out = np.zeros(occ.shape, dtype=bool)
         if occ.sum() < 3:
             return out
         r = int(round(radius / self.cell))
-        yy, xx = np.mgrid[-r:r + 1, -r:r + 1].astype(float)
-        disk = (xx * xx + yy * yy <= r * r).astype(float)
-        o = occ.astype(float)
-
-        def conv(k: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-            # correlation: the window's offsets as seen from its centre cell
-            res: npt.NDArray[np.float64] = ndimage.correlate(o, k, mode="constant")
-            return res
-
-        n = conv(disk)
-        mx, my = conv(disk * xx), conv(disk * yy)
-        sxx, syy, sxy = conv(disk * xx * xx), conv(disk * yy * yy), conv(disk * xx * yy)
-        ii, jj = np.nonzero(occ & (n >= 3))
+        ii, jj, mom = moments(np.ascontiguousarray(occ), r)
         free = self.free
-        for i, j in zip(ii.tolist(), jj.tolist(), strict=True):
-            c = n[i, j]
-            ux, uy = mx[i, j] / c, my[i, j] / c  # where the neighbours lie, on average
-            cxx = sxx[i, j] / c - ux * ux
-            cyy = syy[i, j] / c - uy * uy
-            cxy = sxy[i, j] / c - ux * uy
+        for i, j, (c, smx, smy, ssxx, ssyy, ssxy) in zip(ii.tolist(), jj.tolist(),
+                                                          mom.tolist(), strict=True):
+            ux, uy = smx / c, smy / c  # where the neighbours lie, on average
+            cxx = ssxx / c - ux * ux
+            cyy = ssyy / c - uy * uy
+            cxy = ssxy / c - ux * uy
             tr, det = cxx + cyy, cxx * cyy - cxy * cxy
             disc = math.sqrt(max(tr * tr / 4 - det, 0.0))
             l1, l2 = tr / 2 + disc, tr / 2 - disc

@@ -39,9 +39,10 @@ import numpy.typing as npt
 import scipy.sparse as sp
 from scipy.sparse import csgraph
 
+from .. import _compiled
 from .mapping import OCC, OccupancyMap
 
-__all__ = ["GoalDistance", "geodesic_field"]
+__all__ = ["GoalDistance", "geodesic_field", "geodesic_field_reference"]
 
 _MOVES = ((0, 1, 1.0), (1, 0, 1.0), (1, 1, math.sqrt(2.0)), (1, -1, math.sqrt(2.0)))
 
@@ -71,7 +72,20 @@ def geodesic_field(blocked: npt.NDArray[np.bool_], goal: tuple[int, int], cell: 
     """Shortest 8-connected path length (m) from every cell to ``goal`` through cells not
     ``blocked`` (a diagonal step needs both cells beside it free: no corner cutting);
     inf where there is none.  A blocked goal cell counts as free (the goal may lie next
-    to what is seen)."""
+    to what is seen).  Compiled (:func:`sim._compiled.grid_dijkstra`): the same numbers
+    as :func:`geodesic_field_reference`."""
+    ny, nx = blocked.shape
+    ok = np.ascontiguousarray(~blocked).reshape(-1)
+    ok[goal[0] * nx + goal[1]] = True
+    d = _compiled.grid_dijkstra(ok, ny, nx, goal[0] * nx + goal[1], float(cell))
+    out: npt.NDArray[np.float64] = d.reshape(ny, nx)
+    return out
+
+
+def geodesic_field_reference(blocked: npt.NDArray[np.bool_], goal: tuple[int, int],
+                             cell: float) -> npt.NDArray[np.float64]:
+    """:func:`geodesic_field` by scipy's Dijkstra on the grid's edges as a sparse
+    matrix."""
     ny, nx = blocked.shape
     ok = (~blocked).reshape(-1)
     ok[goal[0] * nx + goal[1]] = True
