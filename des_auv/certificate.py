@@ -205,6 +205,7 @@ def verify_certificate(rep: Any, plant_path: str | Path, supervisor_path: str | 
             ev = p.evidence or {}
             verdicts[name] = {"holds": True, "pattern": list(supervisor.livelock_pattern),
                               "bound": supervisor.livelock_bound,
+                              "interleaved": list(supervisor.livelock_interleaved),
                               "invariant": [[q, int(m[1:]) if m != "matched" else -1]
                                             for q, m in ev.get("invariant", [])]}
         elif name == "interventions_bounded":

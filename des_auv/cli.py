@@ -158,8 +158,10 @@ def _cmd_verify(args: argparse.Namespace) -> int:
             from .algorithms.patterns import pattern_spec
 
             spec = pattern_spec(plant.event_objects, list(sup.livelock_pattern),
-                                sup.livelock_bound)
+                                sup.livelock_bound, interleaved=sup.livelock_interleaved)
             spec_desc = {"pattern": list(sup.livelock_pattern), "bound": sup.livelock_bound}
+            if sup.livelock_interleaved:
+                spec_desc["interleaved"] = list(sup.livelock_interleaved)
         else:
             spec = load(args.maximal)
             spec_desc = {"file": args.maximal}

@@ -220,9 +220,12 @@ def _maximal_spec(what: str | None, plant: Any, sup: Any, root: Path
     from .io import load
 
     if what == "livelock":
+        desc: dict[str, Any] = {"pattern": list(sup.livelock_pattern),
+                                "bound": sup.livelock_bound}
+        if sup.livelock_interleaved:
+            desc["interleaved"] = list(sup.livelock_interleaved)
         return (pattern_spec(plant.event_objects, list(sup.livelock_pattern),
-                             sup.livelock_bound),
-                {"pattern": list(sup.livelock_pattern), "bound": sup.livelock_bound})
+                             sup.livelock_bound, interleaved=sup.livelock_interleaved), desc)
     return load(root / what), {"file": root / what}
 
 

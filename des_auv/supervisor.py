@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .algorithms.compose import component_states, parallel
-from .algorithms.patterns import kmp_delta
+from .algorithms.patterns import interleaved_delta, kmp_delta
 from .automaton import Automaton, Event, State
 from .errors import DesError
 from .io.located import Checker, LocatedMap, line_of, load_located, read_text
@@ -55,6 +55,7 @@ class Detector:
     reason: str = ""
     count: tuple[str, ...] = ()  # a counter's counted events
     reset: tuple[str, ...] = ()  # ... and the events that clear it
+    interleaved: tuple[str, ...] = ()  # events that may come between a pattern's own
 
     @property
     def is_counter(self) -> bool:
@@ -89,6 +90,7 @@ class SupervisorSpec:
     path: Path | None = None
     reasons: dict[str, str] = field(default_factory=dict)
     lines: dict[str, int] = field(default_factory=dict)
+    livelock_interleaved: tuple[str, ...] = ()  # the livelock's pattern read through these
 
     def where(self, key: str) -> str:
         if self.path is None:
@@ -158,7 +160,7 @@ def _feedback(ck: Checker, doc: LocatedMap, F: Automaton, lines: dict[str, int]
 
 
 def _pattern_bound(ck: Checker, m: LocatedMap, what: str) -> tuple[tuple[str, ...], int]:
-    ck.keys(m, ("pattern", "bound", "reason"), ("pattern", "bound"), what)
+    ck.keys(m, ("pattern", "bound", "interleaved", "reason"), ("pattern", "bound"), what)
     pattern = tuple(ck.names(m, "pattern", f"{what}: pattern"))
     if not pattern:
         raise ck.fail(m, f"{what}: the pattern is empty", "pattern")
@@ -167,6 +169,20 @@ def _pattern_bound(ck: Checker, m: LocatedMap, what: str) -> tuple[tuple[str, ..
         raise ck.fail(m, f"{what}: a pattern of {len(pattern)} events repeated {bound} times "
                          f"is longer than the limit of {MAX_PATTERN_WORD:,} events", "bound")
     return pattern, bound
+
+
+def _interleaved(ck: Checker, m: LocatedMap, what: str, pattern: tuple[str, ...],
+                 repeats: int) -> tuple[str, ...]:
+    """``interleaved``: events that may come between the pattern's own without breaking
+    a repetition (the matcher of :func:`des_auv.algorithms.patterns.interleaved_delta`)."""
+    if "interleaved" not in m:
+        return ()
+    got = tuple(ck.names(m, "interleaved", f"{what}: interleaved"))
+    try:
+        interleaved_delta(list(pattern) * repeats, sorted({*pattern, *got}), got)
+    except DesError as exc:
+        raise ck.fail(m, f"{what}: {exc}", "interleaved") from None
+    return got
 
 
 def _detectors(ck: Checker, doc: LocatedMap, lines: dict[str, int]) -> dict[str, Detector]:
@@ -188,7 +204,9 @@ def _detectors(ck: Checker, doc: LocatedMap, lines: dict[str, int]) -> dict[str,
             out[dn] = Detector(dn, (), bound, reason, count, reset)
         else:
             pattern, bound = _pattern_bound(ck, v, f"detector {dn}")
-            out[dn] = Detector(dn, pattern, bound, reason)
+            out[dn] = Detector(dn, pattern, bound, reason,
+                               interleaved=_interleaved(ck, v, f"detector {dn}", pattern,
+                                                        bound))
         lines[f"detectors.{dn}"] = line_of(dmap, dn) or dmap.line
     return out
 
@@ -217,6 +235,7 @@ def load_supervisor(path: str | Path) -> SupervisorSpec:
                                                    f"{fb.source!r}")
     lv = ck.mapping(doc, "livelock", "livelock")
     pattern, bound = _pattern_bound(ck, lv, "livelock")
+    lv_interleaved = _interleaved(ck, lv, "livelock", pattern, bound + 1)
     interventions = (tuple(ck.names(doc, "interventions", "interventions"))
                      if "interventions" in doc else
                      tuple(e for e, fb in feedback.items() if fb.kind == "detector"))
@@ -257,6 +276,7 @@ def load_supervisor(path: str | Path) -> SupervisorSpec:
         wake_event=wake, bounded_count=b_count, bounded_progress=b_progress,
         plant_path=plant_path, path=p, reasons=reasons, lines=lines,
         transparent_reference=reference, automaton_path=f_path,
+        livelock_interleaved=lv_interleaved,
     )
 
 
@@ -283,10 +303,11 @@ def _check_against(plant: Automaton, sup: SupervisorSpec) -> None:
                                    f"{fb.source} in state {s}, but control of {s} does not "
                                    f"enable {fb.source}")
     for d in sup.detectors.values():
-        for e in d.pattern:
+        for e in (*d.pattern, *d.interleaved):
             if e not in plant.events:
+                what = "pattern" if e in d.pattern else "interleaved"
                 raise DesError(f"{sup.where('detectors.' + d.name)}detector {d.name}: "
-                               f"pattern event {e!r} is not an event of {plant.name}")
+                               f"{what} event {e!r} is not an event of {plant.name}")
         parts: tuple[tuple[str, tuple[str, ...]], ...] = (("count", d.count),
                                                           ("reset", d.reset))
         for what, named in parts:
@@ -302,9 +323,10 @@ def _check_against(plant: Automaton, sup: SupervisorSpec) -> None:
     if sup.wake_event and sup.wake_event not in plant.events:
         raise DesError(f"{sup.where('wake')}wake event {sup.wake_event!r} is not an event of "
                        f"{plant.name}")
-    for e in sup.livelock_pattern:
+    for e in (*sup.livelock_pattern, *sup.livelock_interleaved):
         if e not in plant.events:
-            raise DesError(f"{sup.where('livelock')}livelock pattern event {e!r} is not an "
+            what = "pattern" if e in sup.livelock_pattern else "interleaved"
+            raise DesError(f"{sup.where('livelock')}livelock {what} event {e!r} is not an "
                            f"event of {plant.name}")
 
 
@@ -323,7 +345,7 @@ def detector_automaton(plant: Automaton, det: Detector, output: Event,
     word = list(det.pattern) * det.bound
     L = len(word)
     pe = plant.events
-    delta = kmp_delta(word, pe)
+    delta = kmp_delta(word, pe, det.interleaved)
     st = [f"{det.name}{j}" for j in range(L)]
     alarm, asleep = f"{det.name}!", f"{det.name}~"
     trans: list[tuple[str, str, str]] = []
@@ -424,7 +446,7 @@ def closed_loop(plant: Automaton, supervisor: SupervisorSpec) -> Automaton:
     >>> from des_auv import load
     >>> loop = closed_loop(load("Gc"), load_supervisor("M"))
     >>> loop.n_states, loop.initial
-    (495, 'S1.X1.trap0.wander0.budget0')
+    (603, 'S1.X1.trap0.wander0.budget0')
     """
     _check_against(plant, supervisor)
     F = supervisor.automaton

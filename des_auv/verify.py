@@ -123,17 +123,21 @@ def _admissible(plant: Automaton, loop: Automaton) -> PropertyResult:
 
 
 def _livelock(subject: Automaton, pattern: Sequence[str], bound: int,
-              interventions: Sequence[str], plant_events: Sequence[str]) -> PropertyResult:
+              interventions: Sequence[str], plant_events: Sequence[str],
+              interleaved: Sequence[str] = ()) -> PropertyResult:
     # The supervisor's own bookkeeping events (not the plant's, not interventions) do not
     # break a repetition: the pattern is read in the plant's events.
     plant_set, iv = set(plant_events), set(interventions)
     internal = [e for e in subject.events if e not in plant_set and e not in iv]
     mon = pattern_monitor(subject.event_objects, pattern, bound + 1, interventions,
-                          internal, name="monitor")
+                          internal, name="monitor", interleaved=interleaved)
     prod = parallel(subject, mon)
     _, digits = component_states(prod)
     bad = np.flatnonzero(digits[:, 1] == mon.state_index("matched"))
     label = " ".join(subject.event(p).label or p for p in pattern)
+    if interleaved:
+        label += ", " + " ".join(subject.event(p).label or p for p in interleaved) + \
+            " between"
     if bad.size == 0:
         mnames = mon.states
         inv = [[int(q), mnames[int(m)]] for q, m in digits.tolist()]
@@ -382,8 +386,10 @@ def verify(plant: Automaton, supervisor: SupervisorSpec | None = None, *,
             raise UsageError("without a supervisor, give the pattern and the bound to check")
         subject = plant
         interventions: Sequence[str] = ()
+        interleaved: Sequence[str] = ()
     else:
         subject = closed_loop(plant, supervisor)
+        interleaved = supervisor.livelock_interleaved if pattern is None else ()
         pattern = tuple(pattern) if pattern is not None else supervisor.livelock_pattern
         bound = bound if bound is not None else supervisor.livelock_bound
         interventions = supervisor.interventions
@@ -402,7 +408,7 @@ def verify(plant: Automaton, supervisor: SupervisorSpec | None = None, *,
         PropertyResult(True) if nd == 0 else
         PropertyResult(False, dl[0].path, f"{nd} deadlock state(s)", dl[0].state))
     rep.properties["livelock_bounded"] = _livelock(subject, pattern, bound, interventions,
-                                                   plant.events)
+                                                   plant.events, interleaved)
     if supervisor is None:
         rep.properties["reset"] = PropertyResult(True, (), "no supervisor: nothing to reset")
         rep.properties["interventions_bounded"] = PropertyResult(

@@ -130,6 +130,37 @@ def kmp(word: list[str], alphabet: list[str]) -> list[dict[str, int]]:
     return delta
 
 
+def matcher(word: list[str], alphabet: list[str], interleaved: list[str]
+            ) -> list[dict[str, int]]:
+    """delta[j][a] for the word read with ``interleaved`` events allowed between its
+    letters: the sets of positions the obvious NFA can be in (each position past 0 waits
+    on an interleaved event), named by their largest, which must name one set."""
+    if not interleaved:
+        return kmp(word, alphabet)
+    inter = set(interleaved)
+    start = frozenset([0])
+    seen: dict[int, frozenset[int]] = {0: start}
+    rows: dict[int, dict[str, int]] = {}
+    queue = deque([start])
+    while queue:
+        cur = queue.popleft()
+        row: dict[str, int] = {}
+        for a in alphabet:
+            nxt = frozenset([0] + [j + 1 for j in cur if j < len(word) and word[j] == a]
+                            + [j for j in cur if 0 < j < len(word) and a in inter])
+            top = max(nxt)
+            if top in seen and seen[top] != nxt and top < len(word):
+                raise Reject(f"the pattern with interleaved {sorted(inter)} has two ways "
+                             f"to have matched {top} events")
+            if top not in seen:
+                seen[top] = nxt
+                if top < len(word):
+                    queue.append(nxt)
+            row[a] = top
+        rows[max(cur)] = row
+    return [rows.get(j, {a: 0 for a in alphabet}) for j in range(len(word))]
+
+
 # --------------------------------------------------------------------------- the loop
 class Loop:
     """Gc ‖ F_φ ‖ detectors, built here from the supervisor spec."""
@@ -201,7 +232,7 @@ class Loop:
         word = [str(x) for x in d["pattern"]] * int(d["bound"])
         L = len(word)
         pe = list(P.events)
-        delta = kmp(word, pe)
+        delta = matcher(word, pe, [str(x) for x in d.get("interleaved") or []])
         st = [f"{name}{j}" for j in range(L)]
         alarm, asleep = f"{name}!", f"{name}~"
         trans = []
@@ -643,10 +674,11 @@ def _reset_violation(L: Loop) -> tuple[int, str] | None:
 def _livelock(v: dict[str, Any], L: Loop, order: list[int]) -> str:
     lv = L.spec["livelock"]
     pattern, bound = [str(x) for x in lv["pattern"]], int(lv["bound"])
+    interleaved = [str(x) for x in lv.get("interleaved") or []]
     word = pattern * (bound + 1)
     full = len(word)
     ev = list(L.events)
-    delta = kmp(word, ev)
+    delta = matcher(word, ev, interleaved)
     plant_ev, iv = set(L.plant.events), set(L.interventions)
 
     def step(j: int, a: str) -> int:
@@ -657,9 +689,10 @@ def _livelock(v: dict[str, Any], L: Loop, order: list[int]) -> str:
         return delta[j][a]
 
     if v["holds"]:
-        if v.get("pattern") != pattern or v.get("bound") != bound:
-            raise Reject("livelock_bounded: the certificate's pattern or bound is not the "
-                         "spec's")
+        if v.get("pattern") != pattern or v.get("bound") != bound or \
+                (v.get("interleaved") or []) != interleaved:
+            raise Reject("livelock_bounded: the certificate's pattern, bound or interleaved "
+                         "events are not the spec's")
         inv = {(order[q], j) for q, j in v["invariant"]}
         if len(inv) != len(v["invariant"]):
             raise Reject("livelock_bounded: the invariant lists a pair twice")
@@ -773,7 +806,8 @@ def _transparent(v: dict[str, Any], L: Loop) -> str:
 
 
 # --------------------------------------------------------------------------- supcon
-def pattern_spec(plant: Aut, pattern: list[str], bound: int) -> Aut:
+def pattern_spec(plant: Aut, pattern: list[str], bound: int,
+                 interleaved: list[str] | None = None) -> Aut:
     """Every string without pattern^(bound+1): states c0 … c(L-1), the length matched."""
     if not pattern or bound < 1 or any(e not in plant.events for e in pattern):
         raise Reject(f"the spec's pattern {pattern} or bound {bound} is not one of "
@@ -781,7 +815,7 @@ def pattern_spec(plant: Aut, pattern: list[str], bound: int) -> Aut:
     word = pattern * (bound + 1)
     L = len(word)
     names = list(plant.events)
-    delta = kmp(word, names)
+    delta = matcher(word, names, interleaved or [])
     st = [f"c{j}" for j in range(L)]
     trans = [(st[j], a, st[delta[j][a]]) for j in range(L) for a in names
              if delta[j][a] < L]
@@ -791,7 +825,8 @@ def pattern_spec(plant: Aut, pattern: list[str], bound: int) -> Aut:
 def _spec_of(desc: dict[str, Any], plant: Aut, files: dict[str, Any], root: Path,
              key: str) -> Aut:
     if "pattern" in desc:
-        return pattern_spec(plant, [str(e) for e in desc["pattern"]], int(desc["bound"]))
+        return pattern_spec(plant, [str(e) for e in desc["pattern"]], int(desc["bound"]),
+                            [str(e) for e in desc.get("interleaved") or []])
     if key not in files:
         raise Reject("the spec is neither a pattern nor a file the certificate names")
     path = root / files[key]["path"]

@@ -55,7 +55,12 @@ detectors:
   trap:
     pattern: [s12, s24, s41]
     bound: 2
-    reason: the paper's endless cycle S1 → S2 → S4 → S1 (Fig. 6), twice in a row
+    interleaved: [s24, s42]
+    reason: >-
+      the paper's endless cycle S1 → S2 → S4 → S1 (Fig. 6), twice in a row — read through
+      the hand-overs between emergency-yaw and holding-distance (Σ42, Σ24) that may come
+      within a cycle: S1 → S2 → S4 → S2 → S4 → S1 is the same trap (seen in a U-trap
+      where M otherwise watched 25 such cycles go by)
   wander:
     pattern: [s24, s42]
     bound: 3
@@ -76,10 +81,11 @@ interventions: [sm12, sm13]
 wake: s01
 reset: sm41
 # The properties to verify.  livelock: no run holds (Σ12 Σ24 Σ41)^(k+1) without an
-# intervention.  interventions_bounded: no run intervenes for ever without progress.
+# intervention — with any Σ24/Σ42 hand-overs between the cycle's events.  interventions_bounded: no run intervenes for ever without progress.
 livelock:
   pattern: [s12, s24, s41]
   bound: 2
+  interleaved: [s24, s42]
 interventions_bounded:
   count: [sm12, sm13, sm32]
   progress: [sg]

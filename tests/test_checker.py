@@ -77,7 +77,27 @@ def test_every_holds_of_M_on_Gc_is_accepted(m_cert):
     assert all(v["holds"] for v in m_cert["verdicts"].values())
     lines = _accepts(m_cert)
     assert len(lines) == 7 and all("fails" not in x for x in lines)
-    assert m_cert["inputs"]["supervisor"]["sha256"] and m_cert["subject"]["states"] == 495
+    assert m_cert["inputs"]["supervisor"]["sha256"] and m_cert["subject"]["states"] == 603
+    assert m_cert["verdicts"]["livelock_bounded"]["interleaved"] == ["s24", "s42"]
+
+
+def test_a_livelock_read_without_the_specs_interleaving_is_refused(m_cert):
+    """The invariant was computed for the cycle read through the hand-overs; a
+    certificate that claims it for another reading is not the spec's claim."""
+    cert = copy.deepcopy(m_cert)
+    cert["verdicts"]["livelock_bounded"]["interleaved"] = []
+    assert "interleaved events are not the spec's" in _rejects(cert)
+
+
+def test_the_checkers_matcher_is_its_own_and_agrees():
+    """proofs/checker.py builds the interleaved matcher itself (breadth-first over the
+    NFA's position sets); on the paper's cycle it agrees with des-auv's."""
+    from des_auv.algorithms.patterns import kmp_delta
+
+    word = ["s12", "s24", "s41"] * 3
+    events = ["s12", "s24", "s41", "s42", "sg", "s13", "s21"]
+    for inter in ([], ["s24", "s42"], ["s42"], ["sg"]):
+        assert checker.matcher(word, events, inter) == kmp_delta(word, events, inter)
 
 
 def test_the_paper_M_fails_and_the_checker_confirms():
@@ -216,8 +236,8 @@ def test_random_supervisors_certificates_are_accepted(tmp_path_factory, idle, k,
     text = (SPECS / "M.yaml").read_text()
     text = text.replace("    enable: [s41, s51, s63, s81, s84, s85]\n",
                         f"    enable: [{', '.join(idle)}]\n")
-    text = text.replace("    pattern: [s12, s24, s41]\n    bound: 2\n    reason: the paper's",
-                        f"    pattern: [s12, s24, s41]\n    bound: {k}\n    reason: the paper's")
+    text = text.replace("    pattern: [s12, s24, s41]\n    bound: 2\n    interleaved",
+                        f"    pattern: [s12, s24, s41]\n    bound: {k}\n    interleaved")
     text = text.replace("    pattern: [s24, s42]\n    bound: 3\n",
                         f"    pattern: [s24, s42]\n    bound: {wander}\n")
     (d / "M.yaml").write_text(text)

@@ -75,8 +75,8 @@ def test_a_detector_that_never_wakes_lets_the_cycle_return(tmp_path, Gc):
 
 
 def test_a_bound_above_the_detector_is_not_enough(tmp_path, Gc):
-    sup = load_supervisor(_variant(tmp_path, "    bound: 2\n    reason: the paper's",
-                                   "    bound: 3\n    reason: the paper's"))
+    sup = load_supervisor(_variant(tmp_path, "    bound: 2\n    interleaved",
+                                   "    bound: 3\n    interleaved"))
     p = verify(Gc, sup).properties["livelock_bounded"]
     assert not p.holds and list(p.witness) == PATTERN * 3
 
@@ -145,7 +145,7 @@ def test_every_loop_string_keeps_the_properties(loop, Gc, M):
     co = coreachable_mask(loop)
     mon = pattern_monitor(loop.event_objects, PATTERN, M.livelock_bound + 1, M.interventions,
                           [e for e in loop.events if e not in Gc.events
-                           and e not in M.interventions])
+                           and e not in M.interventions], interleaved=HANDOVERS)
 
     @given(loop_runs(loop))
     @settings(max_examples=300, deadline=None)
@@ -161,12 +161,65 @@ def test_every_loop_string_keeps_the_properties(loop, Gc, M):
 
 
 def test_strings_repeating_the_pattern_k_plus_1_times_are_rejected(loop, M):
-    @given(loop_runs(loop))
+    @given(loop_runs(loop), st.lists(st.booleans(), min_size=3, max_size=3))
     @settings(max_examples=300, deadline=None)
-    def prop(s):
-        assert loop.run(s + PATTERN * (M.livelock_bound + 1)) is None
+    def prop(s, handover):
+        # each cycle as the paper writes it, or with emergency-yaw and holding-distance
+        # handing over once (S2 → S4 → S2 → S4) as a U-trap showed
+        cycles = [WITH_HANDOVER if h else PATTERN for h in handover]
+        assert loop.run(s + [e for c in cycles[:M.livelock_bound + 1] for e in c]) is None
 
     prop()
+
+
+HANDOVERS = ["s24", "s42"]
+WITH_HANDOVER = ["s12", "s24", "s42", "s24", "s41"]
+SEEN_IN_A_U_TRAP = PATTERN + WITH_HANDOVER + PATTERN  # u_trap_2026_86: M watched 25 of these
+
+
+def test_M_reads_the_cycle_through_the_handovers(M):
+    assert M.livelock_interleaved == tuple(HANDOVERS)
+    assert M.detectors["trap"].interleaved == tuple(HANDOVERS)
+
+
+def test_a_trap_detector_read_only_in_a_row_misses_the_handover_cycle(tmp_path, Gc):
+    """The paper's pattern read strictly in a row (M before this change) lets the cycle
+    with a hand-over go by: verify finds the string the U-trap showed."""
+    path = _variant(tmp_path, "    bound: 2\n    interleaved: [s24, s42]\n    reason: >-\n"
+                    "      the paper's", "    bound: 2\n    reason: >-\n      the paper's")
+    rep = verify(Gc, load_supervisor(path))
+    p = rep.properties["livelock_bounded"]
+    assert not p.holds and "s42" in p.witness
+    assert [n for n, r in rep.properties.items() if not r.holds] == ["livelock_bounded"]
+    assert closed_loop(Gc, load_supervisor(path)).run(SEEN_IN_A_U_TRAP) is not None
+    # … which M itself does not let through without intervening
+    assert closed_loop(Gc, load_supervisor(SPECS / "M.yaml")).run(SEEN_IN_A_U_TRAP) is None
+
+
+@pytest.mark.parametrize(("old", "new", "message"), [
+    ("    interleaved: [s24, s42]\n    reason: >-\n      the paper's",
+     "    interleaved: [s24, s99]\n    reason: >-\n      the paper's",
+     "detector trap: interleaved event 's99' is not an event of Gc"),
+    ("  bound: 2\n  interleaved: [s24, s42]\ninterventions_bounded",
+     "  bound: 2\n  interleaved: [s98]\ninterventions_bounded",
+     "livelock interleaved event 's98' is not an event of Gc"),
+    ("    interleaved: [s24, s42]\n    reason: >-\n      the paper's",
+     "    interleaved: s24\n    reason: >-\n      the paper's",
+     "interleaved"),
+])
+def test_bad_interleaved_events(tmp_path, Gc, old, new, message):
+    path = _variant(tmp_path, old, new)
+    with pytest.raises((SpecError, DesError), match=message):
+        closed_loop(Gc, load_supervisor(path))
+        verify(Gc, load_supervisor(path))
+
+
+def test_an_ambiguous_interleaving_names_the_line(tmp_path, Gc):
+    path = _variant(tmp_path, "    pattern: [s12, s24, s41]\n    bound: 2\n    interleaved: "
+                    "[s24, s42]", "    pattern: [s41, s24, s41, s41, s24, s41]\n    bound: 1"
+                    "\n    interleaved: [s24]")
+    with pytest.raises(SpecError, match=r"M\.yaml:\d+: detector trap: .*two ways"):
+        load_supervisor(path)
 
 
 # ------------------------------------------------------------------------ synthesis

@@ -3,14 +3,21 @@
 # (tests/test_mutants.py).
 - name: trap_bound_3
   why: 'wrong bound: the trap detector waits for k = 3 repetitions, the property allows 2'
-  replace: "    pattern: [s12, s24, s41]\n    bound: 2\n    reason: the paper's"
-  with: "    pattern: [s12, s24, s41]\n    bound: 3\n    reason: the paper's"
+  replace: "    pattern: [s12, s24, s41]\n    bound: 2\n    interleaved: [s24, s42]"
+  with: "    pattern: [s12, s24, s41]\n    bound: 3\n    interleaved: [s24, s42]"
   breaks:
   - livelock_bounded
 - name: trap_wrong_event
   why: 'detector wired to the wrong event: it watches Σ12 Σ24 Σ42, not the trap''s Σ41'
-  replace: "    pattern: [s12, s24, s41]\n    bound: 2\n    reason: the paper's"
-  with: "    pattern: [s12, s24, s42]\n    bound: 2\n    reason: the paper's"
+  replace: "    pattern: [s12, s24, s41]\n    bound: 2\n    interleaved: [s24, s42]"
+  with: "    pattern: [s12, s24, s42]\n    bound: 2\n    interleaved: [s24, s42]"
+  breaks:
+  - livelock_bounded
+- name: trap_in_a_row
+  why: 'the trap read strictly in a row (the paper''s words, literally): a hand-over Σ42 Σ24
+    inside a round breaks the count, and the cycle goes on unchecked'
+  replace: "    pattern: [s12, s24, s41]\n    bound: 2\n    interleaved: [s24, s42]"
+  with: "    pattern: [s12, s24, s41]\n    bound: 2"
   breaks:
   - livelock_bounded
 - name: reset_orders
