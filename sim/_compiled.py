@@ -1,23 +1,28 @@
-"""Compiled kernels of the simulator's control step (numba): the parts of a step that are
+"""Compiled kernels of the simulator's control step (numba): the parts of a step that were
 many small numpy expressions — the vehicle's integration, the sonars' ray casts, the
-occupancy grid's beam update — as one loop each.
+occupancy grid's beam update, the wall continuations, Σg's field — as one loop each.
 
 Each kernel does the arithmetic of the numpy (or plain Python) reference it stands in
 for, operation by operation and in the same order, so its results are the same bit for
 bit (no fast-math: LLVM contracts nothing); the references stay in
-:mod:`sim.physics.vehicle`, :mod:`sim.physics.world` and :mod:`sim.supervision.mapping`,
-and the tests compare the two on random inputs.
+:mod:`sim.physics.vehicle`, :mod:`sim.physics.world`, :mod:`sim.supervision.mapping` and
+:mod:`sim.supervision.progress`, and tests/sim/test_compiled.py compares the two on random
+inputs.
 
 - :func:`vehicle_steps` — the autopilot and the 6-state kinematics of
-  :func:`sim.physics.vehicle.step` over ``n`` sub-steps.
+  :func:`sim.physics.vehicle.step_reference` over ``n`` sub-steps.
 - :func:`cast` — the range to the first surface along each ray: the seabed (flat, a
   plane, or a bilinear heightmap marched at a quarter cell and refined by 30 bisections),
   extruded polygons (ray–segment in plan, top and underside by crossing number) and
-  vertical cylinders (the quadratic, and the top disc), as :meth:`World.cast_reference`.
-- :func:`sonar_ranges` — the sonars' axes turned into the world and cast, the nearest
-  return of each beam.
-- :func:`free_cells` — the plan cells a step's beams cross before their echoes, as
-  :meth:`OccupancyMap.update` samples them.
+  vertical cylinders (the quadratic, and the top disc), as :meth:`World.cast_reference`;
+  :func:`sonar_ranges` turns the sonars' axes into the world and keeps each beam's
+  nearest return; :func:`collides` is :meth:`World.collides_reference`.
+- :func:`map_update` — :meth:`OccupancyMap.update_reference`: free evidence along each
+  beam, an echo's cell occupied, every test on the values from before the step.
+- :func:`wall_moments` — the six neighbourhood sums :meth:`OccupancyMap.continued_walls`
+  reads, only at the occupied cells.
+- :func:`grid_dijkstra` — Σg's geodesic field (:func:`geodesic_field_reference` is
+  scipy's Dijkstra on the same edges).
 """
 
 from __future__ import annotations
