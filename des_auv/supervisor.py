@@ -12,7 +12,9 @@ how F knows "the cycle has repeated"; a supervisor spec (``specs/M.yaml``) decla
   itself (``internal``);
 * ``detectors``: history the state of Gc does not hold.  A *pattern* detector is
   generated from an event pattern and a bound k — a Knuth–Morris–Pratt matcher of
-  pattern^k (:mod:`des_auv.algorithms.patterns`); it counts while M is idle; at the k-th
+  pattern^k (:mod:`des_auv.algorithms.patterns`; with ``interleaved: [events]`` the
+  pattern is read with those events allowed between its own, the matcher of
+  Σ* w1 I* w2 … I* wL); it counts while M is idle; at the k-th
   repetition it raises its alarm and, until F takes it, M enables no controllable event
   (the alarm is urgent).  Any intervention puts every pattern detector to sleep; the
   plant's ``wake`` event (the new path, Σ01) wakes them with their history cleared.  A
@@ -20,7 +22,7 @@ how F knows "the cycle has repeated"; a supervisor spec (``specs/M.yaml``) decla
   until a reset event clears it; the n-th raises its alarm (urgent too), which F takes
   with whichever of its events names the counter in that state — M's intervention budget;
 * ``livelock``: the property to verify — no run holds pattern^(k+1) without an
-  intervention;
+  intervention (read through its ``interleaved`` events, when it names some);
 * ``interventions_bounded`` (``count``, ``progress``): no cycle of the loop takes one of
   the counted events without a progress event — the supervisor cannot intervene for
   ever.
