@@ -1,7 +1,8 @@
 """Compiled kernels for large inputs (numba): one pass where numpy needs several.
 
 Imported through :mod:`des_auv._native` only for large inputs, so a small model never
-pays numba's start-up; the numpy paths these stand in for stay the reference the tests
+pays numba's start-up (the simulator's kernels, :mod:`sim._compiled`, share
+:func:`compiled`); the numpy paths these stand in for stay the reference the tests
 compare them with.
 
 - :func:`triples_order` — whether (source, event, target) rows are strictly increasing
