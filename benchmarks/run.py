@@ -114,11 +114,16 @@ print(json.dumps({{"load_s": t1 - t0, "trim_s": t2 - t1, "trimmed_states": b.n_s
     res["ours_trim_warm_s"] = _best(ours_trim)
     res["trim_over_bare"] = res["ours_trim_warm_s"] / res["bare_bfs_s"]
 
-    # des-auv check on it, end to end (CLI), with peak memory.
+    # des-auv check on it, end to end (CLI), with peak memory.  A first run compiles
+    # check's own kernels when their cache is cold (after an install, or after any edit of
+    # des_auv/_kernels.py): reported apart, as for load + trim.
+    cmd = [sys.executable, "-m", "des_auv", "check", str(gen), "--json"]
+    t = time.perf_counter()
+    subprocess.run(cmd, capture_output=True, text=True)
+    res["check_cli_first_s"] = time.perf_counter() - t
     t = time.perf_counter()
     before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-    proc = subprocess.run([sys.executable, "-m", "des_auv", "check", str(gen), "--json"],
-                          capture_output=True, text=True)
+    proc = subprocess.run(cmd, capture_output=True, text=True)
     res["check_cli_s"] = time.perf_counter() - t
     res["check_exit"] = proc.returncode
     after = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
