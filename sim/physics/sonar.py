@@ -80,13 +80,14 @@ class SonarSuite:
         self._rmax = np.repeat(self.max_ranges, len(offsets))
         self._yaws = np.array([a for a, _ in self._axes])
         self._tilts = np.array([b for _, b in self._axes])
+        self._reach = float(self._rmax.max())  # the world's packing for this reach
 
     def nearest_returns(self, world: World, x: float, y: float, depth: float,
                         heading: float, pitch: float) -> Array:
         """Each beam's nearest return before noise (compiled: sim._compiled)."""
         out: Array = _compiled.sonar_ranges(
             x, y, depth, heading, pitch, self._yaws, self._tilts, self._rmax,
-            len(self.offsets), *world.packed(float(self._rmax.max())))
+            len(self.offsets), *world.packed(self._reach))
         return out
 
     def nearest_returns_reference(self, world: World, x: float, y: float, depth: float,

@@ -36,9 +36,8 @@ path against the current map.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -58,6 +57,11 @@ OCC, FREE = 0.6, -0.6
 # float32 array (NEP 50): the constant rounded to float32, the arithmetic in float32
 _F32_OCC, _F32_FREE, _F32_MAX, _F32_OCC_LEVEL = (np.float32(v) for v in (L_OCC, L_FREE,
                                                                          L_MAX, OCC))
+
+
+# (occupied map, disk radius) -> rows, columns and moments of the cells continued_walls reads
+_Moments = Callable[[npt.NDArray[np.bool_], int],
+                    tuple[npt.NDArray[np.int64], npt.NDArray[np.int64], npt.NDArray[np.float64]]]
 
 
 def _correlated_moments(occ: npt.NDArray[np.bool_], r: int
@@ -344,7 +348,7 @@ class OccupancyMap:
         map (scipy.ndimage) instead of the compiled sums at the occupied cells."""
         return self._continued(reach, radius, _correlated_moments)
 
-    def _continued(self, reach: float, radius: float, moments: Any
+    def _continued(self, reach: float, radius: float, moments: _Moments
                    ) -> npt.NDArray[np.bool_]:
         occ = self.occupied
         out = np.zeros(occ.shape, dtype=bool)
