@@ -66,10 +66,11 @@ def bench_trim(n: int) -> dict[str, Any]:
     res: dict[str, Any] = {"states": n, "events": 8, "transitions": a.n_transitions,
                            "file_mb": round(gen.stat().st_size / 2**20, 1)}
     child = f"""
-import json, time, des_auv
+import json, sys, time, des_auv
 t0 = time.perf_counter(); a = des_auv.load({str(gen)!r}); t1 = time.perf_counter()
 b = des_auv.trim(a); t2 = time.perf_counter()
-print(json.dumps({{"load_s": t1 - t0, "trim_s": t2 - t1, "trimmed_states": b.n_states}}))
+print(json.dumps({{"load_s": t1 - t0, "trim_s": t2 - t1, "trimmed_states": b.n_states,
+                  "numba": "numba" in sys.modules}}))
 """
     # A first process compiles the numba kernels if their cache is cold (once per
     # install); it is reported apart.  Then three fresh processes; the median is reported.
@@ -82,6 +83,7 @@ print(json.dumps({{"load_s": t1 - t0, "trim_s": t2 - t1, "trimmed_states": b.n_s
     res["ours_load_trim_s"] = ours["load_s"] + ours["trim_s"]
     res["ours_load_trim_all_s"] = [round(r["load_s"] + r["trim_s"], 3) for r in runs]
     res["trimmed_states"] = ours["trimmed_states"]
+    res["ours_imported_numba"] = ours["numba"]  # the kernels ran from their machine code?
 
     # Trim alone against a bare scipy.sparse.csgraph BFS forward plus backward.
     import numpy as np
@@ -113,6 +115,11 @@ print(json.dumps({{"load_s": t1 - t0, "trim_s": t2 - t1, "trimmed_states": b.n_s
     res["bare_bfs_s"] = _best(bare)
     res["ours_trim_warm_s"] = _best(ours_trim)
     res["trim_over_bare"] = res["ours_trim_warm_s"] / res["bare_bfs_s"]
+    # The issue's floor for load + trim: the file's bytes read (in the page cache, as
+    # for the fresh processes above) and the two BFS passes.
+    res["bytes_read_s"] = _best(gen.read_bytes)
+    res["load_trim_over_bytes_bfs"] = res["ours_load_trim_s"] / (res["bytes_read_s"]
+                                                                 + res["bare_bfs_s"])
 
     # des-auv check on it, end to end (CLI), with peak memory.  A first run compiles
     # check's own kernels when their cache is cold (after an install, or after any edit of

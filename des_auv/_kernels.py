@@ -5,21 +5,18 @@ pays numba's start-up (the simulator's kernels, :mod:`sim._compiled`, share
 :func:`compiled`); the numpy paths these stand in for stay the reference the tests
 compare them with.
 
-- :func:`triples_order` — whether (source, event, target) rows are strictly increasing
-  and whether two share (source, event): the validity checks of a transition list.
-- :func:`csr_reach` — breadth-first search over a CSR graph from several roots (Moore
-  1959), a FIFO queue in one array.
-- :func:`csr_transpose` — the reverse CSR by a counting sort (stable: sources ascending
-  within each target's row, as scipy's CSR → CSC conversion gives).
 - :func:`scc_labels` — strongly connected components (Pearce 2016), and
   :func:`nontrivial_components` those with a cycle, grouped.
 - :func:`bounded_cycles` — the elementary cycles of at most L states whose lowest-ranked
   state is the root, a depth-bounded DFS (as networkx's ``simple_cycles`` with a
   ``length_bound``), under an edge-visit budget; :func:`roots_by_component` orders its
   roots, :func:`hop_events` names a cycle's hops.
-- :func:`restrict_csr` (the sub-automaton of kept states), :func:`shortest_cycle`
-  (breadth-first from a state back to it), :func:`bfs_tree` (the witness tree),
-  :func:`row_pointer` (a CSR row pointer by counting).
+- :func:`shortest_cycle` (breadth-first from a state back to it), :func:`bfs_tree` (the
+  witness tree).
+
+The load and trim path's kernels (reach, transpose, sub-automaton, row pointer, the
+order of a transition list) are in :mod:`des_auv._reach_kernels`, run without numba's
+start-up.
 
 Kernels are compiled on first use and cached beside this file (:func:`compiled`).
 """
@@ -43,63 +40,6 @@ def compiled(**options: Any) -> Callable[[Callable[..., Any]], Any]:
         except RuntimeError:  # "cannot cache function …: no locator available"
             return njit(cache=False, nogil=True, **options)(f)
     return wrap
-
-
-@compiled()
-def triples_order(src: Any, ev: Any, dst: Any) -> tuple[bool, int]:
-    """(strictly increasing by (source, event, target), first row whose (source, event)
-    equals the previous row's, or -1)."""
-    first_pair = -1
-    for i in range(1, src.size):
-        s0, e0, d0, s1, e1, d1 = src[i - 1], ev[i - 1], dst[i - 1], src[i], ev[i], dst[i]
-        if s1 < s0 or (s1 == s0 and (e1 < e0 or (e1 == e0 and d1 <= d0))):
-            return False, first_pair
-        if first_pair < 0 and s1 == s0 and e1 == e0:
-            first_pair = i
-    return True, first_pair
-
-
-@compiled()
-def csr_reach(indptr: Any, indices: Any, roots: Any, n: int) -> Any:
-    """Mask of the states reachable from ``roots`` along the CSR graph."""
-    seen = np.zeros(n, dtype=np.bool_)
-    queue = np.empty(n, dtype=np.int32)
-    tail = 0
-    for r in roots:
-        if not seen[r]:
-            seen[r] = True
-            queue[tail] = r
-            tail += 1
-    head = 0
-    while head < tail:
-        v = queue[head]
-        head += 1
-        for k in range(indptr[v], indptr[v + 1]):
-            w = indices[k]
-            if not seen[w]:
-                seen[w] = True
-                queue[tail] = w
-                tail += 1
-    return seen
-
-
-@compiled()
-def csr_transpose(indptr: Any, indices: Any, n: int) -> tuple[Any, Any]:
-    """(row pointer, column indices) of the transposed graph."""
-    m = indices.size
-    counts = np.zeros(n + 1, dtype=np.int64)
-    for k in range(m):
-        counts[indices[k] + 1] += 1
-    for v in range(n):
-        counts[v + 1] += counts[v]
-    out = np.empty(m, dtype=np.int32)
-    fill = counts[:-1].copy()
-    for v in range(n):
-        for k in range(indptr[v], indptr[v + 1]):
-            w = indices[k]
-            out[fill[w]] = v
-            fill[w] += 1
-    return counts, out
 
 
 @compiled()
@@ -222,39 +162,6 @@ def _unique_len(a: Any, lo: int, hi: int) -> int:
             k += 1
             a[k] = a[i]
     return k - lo + 1
-
-
-@compiled()
-def restrict_csr(indptr: Any, ev: Any, dst: Any, keep: Any) -> tuple[Any, Any, Any]:
-    """The CSR of the transitions between kept states, renumbered in order: (row
-    pointer, events, targets)."""
-    n = keep.size
-    newidx = np.empty(n, dtype=np.int32)
-    k = 0
-    for v in range(n):
-        newidx[v] = k
-        if keep[v]:
-            k += 1
-    m = 0
-    for v in range(n):
-        if keep[v]:
-            for j in range(indptr[v], indptr[v + 1]):
-                if keep[dst[j]]:
-                    m += 1
-    out_ptr = np.zeros(k + 1, dtype=np.int64)
-    out_ev = np.empty(m, dtype=ev.dtype)
-    out_dst = np.empty(m, dtype=np.int32)
-    m = 0
-    for v in range(n):
-        if keep[v]:
-            for j in range(indptr[v], indptr[v + 1]):
-                w = dst[j]
-                if keep[w]:
-                    out_ev[m] = ev[j]
-                    out_dst[m] = newidx[w]
-                    m += 1
-            out_ptr[newidx[v] + 1] = m
-    return out_ptr, out_ev, out_dst
 
 
 @compiled()
@@ -425,17 +332,6 @@ def hop_events(indptr: Any, dst: Any, ev: Any, edge_ok: Any, controllable: Any,
 
 
 @compiled()
-def row_pointer(rows: Any, n: int) -> Any:
-    """The CSR row pointer of entries grouped by ``rows`` (a count per row, summed)."""
-    ptr = np.zeros(n + 1, dtype=np.int64)
-    for r in rows:
-        ptr[r + 1] += 1
-    for q in range(n):
-        ptr[q + 1] += ptr[q]
-    return ptr
-
-
-@compiled()
 def nontrivial_components(indptr: Any, dst: Any, edge_ok: Any, within: Any
                           ) -> tuple[Any, Any]:
     """The SCCs with a cycle (more than one state, or a self-loop) over the transitions
@@ -539,3 +435,9 @@ def bfs_tree(indptr: Any, indices: Any, roots: Any, n: int) -> tuple[Any, Any]:
                 order[tail] = w
                 tail += 1
     return order[:tail].copy(), pred
+
+
+def warm() -> None:
+    """One call of a small kernel: numba sets up its typing and lowering registries on a
+    process's first call (~0.15 s), whichever kernel it is."""
+    _unique_len(np.zeros(1, dtype=np.int64), 0, 0)

@@ -358,13 +358,15 @@ class Automaton:
         meta: Mapping[str, Any] | None = None,
         deterministic: bool = True,
         names_checked: bool = False,
+        handed_over: bool = False,
     ) -> Automaton:
         """Build from integer arrays, validated; ``marked`` is a boolean mask or an index
         array; ``initial`` an index (or several, when not deterministic), or None (or -1)
         for no initial state.  ``names_checked``: the caller has made sure the state names
         are distinct, non-empty strings within MAX_NAME_LENGTH (a fast reader that has
         already seen them), so no name → index table is built now (it is made on first
-        use)."""
+        use).  ``handed_over``: the transition arrays are the caller's own, made for this
+        automaton and not used after (a reader's), so they are kept rather than copied."""
         n = len(state_names)
         init = _initial_array(initial, n)
         if deterministic and init.size > 1:
@@ -387,7 +389,7 @@ class Automaton:
         s32, e32, d32, det = _sort_and_check(s.astype(np.int32, copy=False),
                                              e.astype(np.int32, copy=False),
                                              d.astype(np.int32, copy=False), names, evs,
-                                             deterministic)
+                                             deterministic, handed_over)
         if progress is not None and sidx is None:
             sidx = _index_names(names, "state")
         _check_progress(progress, evs, sidx)
@@ -778,7 +780,7 @@ def csr_indptr(rows: npt.NDArray[Any], n: int) -> npt.NDArray[np.int64]:
     """The CSR row pointer of entries grouped by ``rows`` (values in 0..n-1): entries of
     row q are ``indptr[q]:indptr[q+1]`` once the entries are sorted by row."""
     if _native.wanted(rows.size):
-        out: npt.NDArray[np.int64] = _native.kernels().row_pointer(rows, n)
+        out: npt.NDArray[np.int64] = _native.reach_kernels().row_pointer(rows, n)
         return out
     indptr = np.zeros(n + 1, dtype=np.int64)
     if n:
@@ -848,15 +850,19 @@ def _int_array(a: npt.ArrayLike) -> npt.NDArray[np.integer[Any]]:
 
 def _sort_and_check(
     src: IntArray, ev: IntArray, dst: IntArray, state_names: Sequence[str],
-    events: Sequence[Event], deterministic: bool = True,
+    events: Sequence[Event], deterministic: bool = True, handed_over: bool = False,
 ) -> tuple[IntArray, IntArray, IntArray, bool]:
-    """Transitions sorted by (source, event, target), as fresh arrays, and whether they
-    are deterministic.  A transition listed twice is rejected; so is nondeterminism (two
-    targets on one event) unless ``deterministic`` is False."""
+    """Transitions sorted by (source, event, target), as fresh arrays (or the given ones,
+    ``handed_over``, when already in order), and whether they are deterministic.  A
+    transition listed twice is rejected; so is nondeterminism (two targets on one event)
+    unless ``deterministic`` is False."""
+    def fresh(a: IntArray) -> IntArray:
+        return a if handed_over else a.copy()
+
     if _native.wanted(src.size):  # one compiled pass when the rows are in order already
-        increasing, pair = _native.kernels().triples_order(src, ev, dst)
+        increasing, pair = _native.reach_kernels().triples_order(src, ev, dst)
         if increasing and (pair < 0 or not deterministic):
-            return src.copy(), ev.copy(), dst.copy(), pair < 0
+            return fresh(src), fresh(ev), fresh(dst), pair < 0
     n = max(len(state_names), 1)
     key = (src.astype(np.int64) * max(len(events), 1) + ev) * n + dst
     if key.size > 1 and not bool((key[1:] >= key[:-1]).all()):
@@ -865,7 +871,7 @@ def _sort_and_check(
         src, ev, dst = src[order], ev[order], dst[order]
     else:  # already in order (files we and libFAUDES write are); never freeze the caller's
         order = np.arange(key.size)
-        src, ev, dst = src.copy(), ev.copy(), dst.copy()
+        src, ev, dst = fresh(src), fresh(ev), fresh(dst)
     if key.size < 2:
         return src, ev, dst, True
     twice = np.flatnonzero(key[1:] == key[:-1])

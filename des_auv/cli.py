@@ -15,12 +15,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import traceback
 import warnings
 from collections.abc import Callable, Sequence
 from typing import Any, NoReturn
 
+from . import _native
 from .algorithms.cycles import DEFAULT_MAX_CYCLES
 from .check import DEFAULT_WITNESSES, check
 from .errors import DesError, UsageError
@@ -85,6 +87,8 @@ def _cmd_check(args: argparse.Namespace) -> int:
     from .report import format_check
 
     _output(args.certificate)
+    if args.file != "-" and os.path.isfile(args.file):
+        _native.prepare(os.path.getsize(args.file))  # numba's start-up beside the read
     aut = load(args.file)
     progress = None if args.progress is None else args.progress.split(",")
     if args.max_witnesses < 0 or args.max_cycles < 0:

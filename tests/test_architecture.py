@@ -14,7 +14,8 @@ from tests.conftest import ROOT
 
 # Lowest first.  A module may import modules of earlier layers only.
 DES_AUV_LAYERS = [
-    ["errors", "limits", "version", "_kernels"],
+    ["errors", "limits", "version", "_kernels", "_objcode"],
+    ["_reach_kernels"],
     ["_native"],
     ["automaton", "outputs"],
     ["resources"],

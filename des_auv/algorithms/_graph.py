@@ -50,7 +50,7 @@ def backward_graph(aut: Automaton) -> sp.csr_matrix:
     CSR → CSC conversion, a counting sort in C — 5 bytes a transition, no source array;
     the same counting sort compiled for large automata)."""
     if _native.wanted(aut.n_transitions):
-        indptr, indices = _native.kernels().csr_transpose(aut.indptr, aut.dst, aut.n_states)
+        indptr, indices = _native.reach_kernels().csr_transpose(aut.indptr, aut.dst, aut.n_states)
         return csr(indptr, indices, aut.n_states)
     out: sp.csr_matrix = forward_graph(aut).T.tocsr()
     return out
@@ -110,7 +110,7 @@ def search_from(graph: sp.csr_matrix, starts: npt.NDArray[np.integer], n: int) -
     if starts.size == 0 or n == 0:
         return mask
     if _native.wanted(graph.nnz):
-        return np.asarray(_native.kernels().csr_reach(graph.indptr, graph.indices,
+        return np.asarray(_native.reach_kernels().csr_reach(graph.indptr, graph.indices,
                                                       np.asarray(starts), n))
     if graph.nnz >= LEVEL_SEARCH_EDGES:
         return level_search(graph.indptr, graph.indices, starts, n)

@@ -104,7 +104,7 @@ def subautomaton(aut: Automaton, keep: BoolArray, name: str | None = None) -> Au
     if "composite" in meta:  # the components of the states kept (component_states)
         meta["composite"] = meta["composite"].subset(kept)
     if _native.wanted(aut.n_transitions):
-        indptr, ev, dst = _native.kernels().restrict_csr(aut.indptr, aut.ev, aut.dst, keep)
+        indptr, ev, dst = _native.reach_kernels().restrict_csr(aut.indptr, aut.ev, aut.dst, keep)
     else:
         # a transition stays when both ends do; its source from the row pointer
         tkeep = np.repeat(keep, np.diff(aut.indptr))

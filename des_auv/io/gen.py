@@ -616,7 +616,8 @@ def _automaton(g: _Generator, path: str) -> Automaton:
         # the fast path's names are checked distinct and plain: no dictionary of them now
         return Automaton.from_arrays(names, events, src, ev, dst, init, marked, name=g.name,
                                      deterministic=deterministic,
-                                     names_checked=g.dense is not None)
+                                     names_checked=g.dense is not None,
+                                     handed_over=True)  # made here, for this automaton
     except ValidationError as exc:
         raise SpecError(path, None, exc.message) from None
 
@@ -631,7 +632,7 @@ def _as_set(src: np.ndarray, ev: np.ndarray, dst: np.ndarray, n_states: int,
     """The transitions sorted, a transition listed twice kept once (libFAUDES's TransSet
     is a set), and whether no (source, event) pair has two targets."""
     if _native.wanted(src.size):
-        increasing, pair_at = _native.kernels().triples_order(src, ev, dst)
+        increasing, pair_at = _native.reach_kernels().triples_order(src, ev, dst)
         if increasing:
             return src, ev, dst, pair_at < 0
     n, k = max(n_states, 1), max(n_events, 1)
@@ -820,6 +821,8 @@ def _fast_state_set(tr: TokenReader, g: _Generator, label: str) -> np.ndarray | 
     else:
         return None
     _leave(tr, label, got.end)
+    if found.size < 2 or bool((found[1:] > found[:-1]).all()):
+        return found  # a sorted set already (as files are written): no sort
     return np.unique(found)
 
 

@@ -13,8 +13,10 @@ a byte ``<= 32`` is white space.
 
 The helpers are inlined (``inline="always"``): a call that passes arrays otherwise
 costs their reference counting, several times the work of a lookup.  The kernels are
-compiled on first use and cached beside this file (``_kernels.compiled``): the
-first load of a large file in a fresh checkout pays a few seconds once.
+compiled on first use and kept as machine code (:mod:`des_auv._objcode`): the first
+load of a large file in a fresh checkout pays a few seconds once, and later processes
+run them without importing numba.  Outputs are arrays the Python function beside each
+kernel allocates.
 """
 
 from __future__ import annotations
@@ -24,7 +26,9 @@ from typing import Any
 
 import numpy as np
 
-from .._kernels import compiled
+from .._objcode import KernelModule
+
+_K = KernelModule(__name__)
 
 _FNV_OFFSET = np.uint64(0xCBF29CE484222325)
 _FNV_PRIME = np.uint64(0x100000001B3)
@@ -32,9 +36,10 @@ _MIX = np.uint64(0x9E3779B97F4A7C15)
 
 # slot columns: first eight bytes (little endian, zero padded), row | length << 32
 _EMPTY = np.uint64(0xFFFFFFFFFFFFFFFF)
+_BLOCK = 4096  # keys (triples) read, then looked up, together
 
 
-@compiled(inline="always")
+@_K.helper
 def _key(buf: Any, a: int, b: int) -> tuple[Any, Any]:
     """(FNV-1a hash, first eight bytes) of buf[a:b]."""
     h = _FNV_OFFSET
@@ -55,12 +60,12 @@ _PLAIN[np.frombuffer(b"\"'%<>+&=#", dtype=np.uint8)] = False
 _PLAIN[np.frombuffer(b" \t\r\n", dtype=np.uint8)] = True
 
 
-@compiled()
-def _plain(buf: Any, table: Any) -> bool:
-    for i in range(buf.size):  # noqa: SIM110 (numba compiles no generator in all())
+@_K.kernel(("u1[:]", "?[:]"))
+def _plain(buf: Any, table: Any) -> int:
+    for i in range(buf.size):
         if not table[buf[i]]:
-            return False
-    return True
+            return 0
+    return 1
 
 
 def plain(buf: np.ndarray) -> bool:
@@ -68,8 +73,9 @@ def plain(buf: np.ndarray) -> bool:
     return bool(_plain(buf, _PLAIN))
 
 
-@compiled()
+@_K.kernel(("u1[:]",))
 def count_tokens(buf: Any) -> int:
+    """The number of white-space separated tokens."""
     n = 0
     inside = False
     for i in range(buf.size):
@@ -80,12 +86,17 @@ def count_tokens(buf: Any) -> int:
     return n
 
 
-@compiled()
-def tokens(buf: Any) -> tuple[Any, Any]:
+def tokens(buf: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Start and end offsets of the white-space separated tokens."""
     n = count_tokens(buf)
     starts = np.empty(n, dtype=np.int64)
     ends = np.empty(n, dtype=np.int64)
+    _tokens(buf, starts, ends)
+    return starts, ends
+
+
+@_K.kernel(("u1[:]", "i8[:]", "i8[:]"))
+def _tokens(buf: Any, starts: Any, ends: Any) -> int:
     k = 0
     inside = False
     for i in range(buf.size):
@@ -98,14 +109,21 @@ def tokens(buf: Any) -> tuple[Any, Any]:
         inside = t
     if inside:
         ends[k] = buf.size
-    return starts, ends
+    return 0
 
 
-@compiled()
-def classify(buf: Any, starts: Any, ends: Any) -> tuple[int, int, bool]:
+def classify(buf: np.ndarray, starts: np.ndarray, ends: np.ndarray) -> tuple[int, int, bool]:
     """(kind, longest token, a reserved word among them): kind 1 all decimal digits, 2 all
     names (first byte a letter or '_'), 0 a mixture or anything else; an empty list is
     kind 1.  The reserved words are libFAUDES's true, True, false, False and inf."""
+    out = np.zeros(2, dtype=np.int64)
+    kind = _classify(buf, starts, ends, out)
+    return kind, int(out[0]), bool(out[1])
+
+
+@_K.kernel(("u1[:]", "i8[:]", "i8[:]", "i8[:]"))
+def _classify(buf: Any, starts: Any, ends: Any, out: Any) -> int:
+    """The kind; into ``out`` the longest token and whether a reserved word is there."""
     digits = True
     names = True
     longest = 0
@@ -123,13 +141,17 @@ def classify(buf: Any, starts: Any, ends: Any) -> tuple[int, int, bool]:
                     digits = False
                     break
         if not digits and not names:
-            return 0, longest, reserved
+            break
         if names and 3 <= b - a <= 5 and not reserved:
             reserved = _reserved(buf, a, b)
-    return (1 if digits else 2), longest, reserved
+    out[0] = longest
+    out[1] = 1 if reserved else 0
+    if not digits and not names:
+        return 0
+    return 1 if digits else 2
 
 
-@compiled(inline="always")
+@_K.helper
 def _reserved(buf: Any, a: int, b: int) -> bool:
     n = b - a
     c0 = buf[a]
@@ -143,11 +165,11 @@ def _reserved(buf: Any, a: int, b: int) -> bool:
                 and buf[a + 3] == 115 and buf[a + 4] == 101)
 
 
-@compiled()
-def read_names(buf: Any) -> tuple[Any, Any, int, int, bool, Any, int]:
-    """A section's tokens in one call: (starts, ends, kind, longest, reserved — see
-    :func:`classify` —, the hash table of the names and the first duplicate, see
-    :func:`build_table`; an empty table unless kind is 2)."""
+def read_names(buf: np.ndarray
+               ) -> tuple[np.ndarray, np.ndarray, int, int, bool, np.ndarray, int]:
+    """A section's tokens: (starts, ends, kind, longest, reserved — see :func:`classify`
+    —, the hash table of the names and the first duplicate, see :func:`build_table`; an
+    empty table unless kind is 2)."""
     starts, ends = tokens(buf)
     kind, longest, reserved = classify(buf, starts, ends)
     if kind == 2:
@@ -157,7 +179,7 @@ def read_names(buf: Any) -> tuple[Any, Any, int, int, bool, Any, int]:
     return starts, ends, kind, longest, reserved, slots, dup
 
 
-@compiled(inline="always")
+@_K.helper
 def _int_at(buf: Any, a: int, b: int) -> int:
     """The decimal value of buf[a:b]; -1 if it is not 1 to 18 digits."""
     if b - a > 18 or b <= a:
@@ -171,18 +193,24 @@ def _int_at(buf: Any, a: int, b: int) -> int:
     return v
 
 
-@compiled()
-def parse_ints(buf: Any, starts: Any, ends: Any) -> tuple[Any, bool]:
+def parse_ints(buf: np.ndarray, starts: np.ndarray, ends: np.ndarray
+               ) -> tuple[np.ndarray, bool]:
+    """The tokens' decimal values; False if one is not 1 to 18 digits."""
     out = np.empty(starts.size, dtype=np.int64)
+    return out, bool(_parse_ints(buf, starts, ends, out))
+
+
+@_K.kernel(("u1[:]", "i8[:]", "i8[:]", "i8[:]"))
+def _parse_ints(buf: Any, starts: Any, ends: Any, out: Any) -> int:
     for k in range(starts.size):
         v = _int_at(buf, starts[k], ends[k])
         if v < 0:
-            return out, False
+            return 0
         out[k] = v
-    return out, True
+    return 1
 
 
-@compiled(inline="always")
+@_K.helper
 def _bits(n_slots: int) -> int:
     bits = 0
     while (1 << bits) < n_slots:
@@ -190,7 +218,7 @@ def _bits(n_slots: int) -> int:
     return bits
 
 
-@compiled(inline="always")
+@_K.helper
 def _find(slots: Any, bits: int, kbuf: Any, kstarts: Any, qbuf: Any, a: int, b: int) -> int:
     """Row of qbuf[a:b] among the keys, or -1.  One function with the comparison
     written out: a helper of its own, even inlined, cost 5x the whole lookup."""
@@ -216,53 +244,93 @@ def _find(slots: Any, bits: int, kbuf: Any, kstarts: Any, qbuf: Any, a: int, b: 
         p = (p + 1) & mask
 
 
-@compiled()
-def build_table(buf: Any, starts: Any, ends: Any) -> tuple[Any, int]:
+def build_table(buf: np.ndarray, starts: np.ndarray, ends: np.ndarray
+                ) -> tuple[np.ndarray, int]:
     """(slots, first duplicate): the table of the keys buf[starts[k]:ends[k]]; the index
     of the first key seen twice, or -1."""
-    n = starts.size
     bits = 4
-    while (1 << bits) < 2 * n:
+    while (1 << bits) < 2 * starts.size:
         bits += 1
-    mask = np.int64((1 << bits) - 1)
     slots = np.empty((1 << bits, 2), dtype=np.uint64)
     slots[:, 1] = _EMPTY
     slots[:, 0] = 0
-    for k in range(n):
-        a, b = starts[k], ends[k]
-        if _find(slots, bits, buf, starts, buf, a, b) >= 0:
-            return slots, k
-        h, w = _key(buf, a, b)
-        p = np.int64((h * _MIX) >> np.uint64(64 - bits))
-        while slots[p, 1] != _EMPTY:
-            p = (p + 1) & mask
-        slots[p, 0] = w
-        slots[p, 1] = np.uint64(k) | (np.uint64(b - a) << np.uint64(32))
-    return slots, -1
+    scratch = np.empty((2, _BLOCK + 1), dtype=np.uint64)
+    return slots, int(_build_table(buf, starts, ends, slots, scratch))
 
 
-@compiled()
-def find_all(slots: Any, kbuf: Any, kstarts: Any, kends: Any,
-             qbuf: Any, qstarts: Any, qends: Any) -> tuple[Any, bool]:
+@_K.kernel(("u1[:]", "i8[:]", "i8[:]", "u8[:,:]", "u8[:,:]"))
+def _build_table(buf: Any, starts: Any, ends: Any, slots: Any, scratch: Any) -> int:
+    """Insert the keys in order; the first seen twice, or -1.  A block's first slots
+    are read in one loop of independent loads before its keys are probed (as in
+    :func:`_fill_transitions`): the cache misses of a large table overlap."""
+    n = starts.size
+    bits = _bits(slots.shape[0])
+    mask = np.int64(slots.shape[0] - 1)
+    first, word = scratch[0], scratch[1]
+    for k0 in range(0, n, _BLOCK):
+        k1 = min(n, k0 + _BLOCK)
+        touched = np.uint64(0)
+        for k in range(k0, k1):
+            h, w = _key(buf, starts[k], ends[k])
+            p = (h * _MIX) >> np.uint64(64 - bits)
+            first[k - k0], word[k - k0] = p, w
+            touched ^= slots[np.int64(p), 1]  # the load that brings the line in
+        # Stored, so the loads are kept; not used: an insert of this block may change
+        # a slot, so the probes below read the table itself.
+        first[_BLOCK] = touched
+        for k in range(k0, k1):
+            a, b = starts[k], ends[k]
+            p = np.int64(first[k - k0])
+            w = word[k - k0]
+            nb = np.uint64(b - a)
+            while True:  # one probe sequence: a match is a duplicate, an empty slot is ours
+                tag = slots[p, 1]
+                if tag == _EMPTY:
+                    slots[p, 0] = w
+                    slots[p, 1] = np.uint64(k) | (nb << np.uint64(32))
+                    break
+                if slots[p, 0] == w and (tag >> np.uint64(32)) == nb:
+                    row = np.int64(tag & np.uint64(0xFFFFFFFF))
+                    same = True
+                    if b - a > 8:
+                        ka = starts[row]
+                        for i in range(8, b - a):
+                            if buf[ka + i] != buf[a + i]:
+                                same = False
+                                break
+                    if same:
+                        return k
+                p = (p + 1) & mask
+    return -1
+
+def find_all(slots: np.ndarray, kbuf: np.ndarray, kstarts: np.ndarray, kends: np.ndarray,
+             qbuf: np.ndarray, qstarts: np.ndarray, qends: np.ndarray
+             ) -> tuple[np.ndarray, bool]:
     """Rows of the query tokens; False if one is not a key."""
     out = np.empty(qstarts.size, dtype=np.int64)
+    return out, bool(_find_all(slots, kbuf, kstarts, qbuf, qstarts, qends, out))
+
+
+@_K.kernel(("u8[:,:]", "u1[:]", "i8[:]", "u1[:]", "i8[:]", "i8[:]", "i8[:]"))
+def _find_all(slots: Any, kbuf: Any, kstarts: Any, qbuf: Any, qstarts: Any, qends: Any,
+              out: Any) -> int:
     bits = _bits(slots.shape[0])
     for k in range(qstarts.size):
         r = _find(slots, bits, kbuf, kstarts, qbuf, qstarts[k], qends[k])
         if r < 0:
-            return out, False
+            return 0
         out[k] = r
-    return out, True
+    return 1
 
 
-_BLOCK = 4096  # triples read, then looked up, together
-
-
-@compiled()
-def fill_transitions(buf: Any, i: int, t_lo: int, t_hi: int, src: Any, ev: Any, dst: Any,
-                     by_name: bool, rows_by_index: int,
-                     s_slots: Any, s_buf: Any, s_starts: Any, s_ends: Any, known: Any,
-                     e_slots: Any, e_buf: Any, e_starts: Any, e_ends: Any) -> bool:
+@_K.kernel(("u1[:]", "i8", "i8", "i8", "i4[:]", "i4[:]", "i4[:]", "i8", "i8",
+            "u8[:,:]", "u1[:]", "i8[:]", "?[:]", "u8[:,:]", "u1[:]", "i8[:]",
+            "i8[:,:]", "u8[:,:]"))
+def _fill_transitions(buf: Any, i: int, t_lo: int, t_hi: int, src: Any, ev: Any, dst: Any,
+                      by_name: int, rows_by_index: int,
+                      s_slots: Any, s_buf: Any, s_starts: Any, known: Any,
+                      e_slots: Any, e_buf: Any, e_starts: Any,
+                      scratch_i: Any, scratch_u: Any) -> int:
     """Triples t_lo … t_hi - 1 of a <TransRel> body, the first starting at byte ``i`` or
     after white space there, into ``src``, ``ev``, ``dst``.
 
@@ -279,12 +347,8 @@ def fill_transitions(buf: Any, i: int, t_lo: int, t_hi: int, src: Any, ev: Any, 
     s_bits, e_bits = _bits(s_slots.shape[0]), _bits(e_slots.shape[0])
     s_mask = np.int64(s_slots.shape[0] - 1)
     # per state token of a block: where it is, its first slot, what that slot holds
-    ta = np.empty(2 * _BLOCK, dtype=np.int64)
-    tb = np.empty(2 * _BLOCK, dtype=np.int64)
-    tw = np.empty(2 * _BLOCK, dtype=np.uint64)
-    tp = np.empty(2 * _BLOCK, dtype=np.int64)
-    sw = np.empty(2 * _BLOCK, dtype=np.uint64)
-    st = np.empty(2 * _BLOCK, dtype=np.uint64)
+    ta, tb, tp = scratch_i[0], scratch_i[1], scratch_i[2]
+    tw, sw, st = scratch_u[0], scratch_u[1], scratch_u[2]
     size = buf.size
     last_a, last_b = -1, -1  # sources come in runs: a repeat is not looked up again
     for t0 in range(t_lo, t_hi, _BLOCK):
@@ -302,12 +366,12 @@ def fill_transitions(buf: Any, i: int, t_lo: int, t_hi: int, src: Any, ev: Any, 
                 if col == 1:
                     r = _find(e_slots, e_bits, e_buf, e_starts, buf, a, b)
                     if r < 0:
-                        return False
+                        return 0
                     ev[t] = r
                 elif not by_name:
                     r = _int_at(buf, a, b)
                     if r < 0 or r >= known.size or not known[r]:
-                        return False
+                        return 0
                     if col == 0:
                         src[t] = r
                     else:
@@ -328,7 +392,7 @@ def fill_transitions(buf: Any, i: int, t_lo: int, t_hi: int, src: Any, ev: Any, 
                     if rows_by_index and 48 <= buf[a] <= 57:  # an index: no lookup
                         r = _int_at(buf, a, b)
                         if r < 1 or r > rows_by_index:
-                            return False
+                            return 0
                         ta[j] = r - 1
                         tp[j] = -2
                         continue
@@ -359,7 +423,7 @@ def fill_transitions(buf: Any, i: int, t_lo: int, t_hi: int, src: Any, ev: Any, 
                 w, tag = sw[j], st[j]
                 while True:
                     if tag == _EMPTY:
-                        return False
+                        return 0
                     if w == tw[j] and (tag >> np.uint64(32)) == nb:
                         row = np.int64(tag & np.uint64(0xFFFFFFFF))
                         same = True
@@ -377,10 +441,10 @@ def fill_transitions(buf: Any, i: int, t_lo: int, t_hi: int, src: Any, ev: Any, 
                 dst[t] = row
             else:
                 src[t] = row
-    return True
+    return 1
 
 
-@compiled()
+@_K.kernel(("u1[:]", "i8", "i8"))
 def skip_tokens(buf: Any, i: int, k: int) -> int:
     """The byte just after the k-th token from byte ``i`` on (``i`` itself when k = 0)."""
     size = buf.size
@@ -397,7 +461,7 @@ def transitions(buf: np.ndarray, by_name: bool, states: KeyTable, known: np.ndar
                 events: KeyTable, rows_by_index: int = 0
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     """The triples ``source event target`` of a <TransRel> body (see
-    :func:`fill_transitions`), read by two threads each taking half; None if a token is
+    :func:`_fill_transitions`), read by two threads each taking half; None if a token is
     not what it should be or the tokens do not make whole triples."""
     mid = buf.size // 2
     while mid < buf.size and buf[mid] > 32:  # a cut in white space, not in a token
@@ -410,19 +474,23 @@ def transitions(buf: np.ndarray, by_name: bool, states: KeyTable, known: np.ndar
     if known.size >= 1 << 31:
         return None
     src, ev, dst = (np.empty(m, dtype=np.int32) for _ in range(3))  # rows, indices < 2^31
-    tables = (*states.parts(), known, *events.parts())
+    tables = (states.slots, states.buf, states.starts, known,
+              events.slots, events.buf, events.starts)
+
+    def fill(i: int, t_lo: int, t_hi: int) -> bool:
+        scratch_i = np.empty((3, 2 * _BLOCK), dtype=np.int64)  # each thread its own
+        scratch_u = np.empty((3, 2 * _BLOCK), dtype=np.uint64)
+        return bool(_fill_transitions(buf, i, t_lo, t_hi, src, ev, dst, int(by_name),
+                                      rows_by_index, *tables, scratch_i, scratch_u))
+
     if m < 2 * _BLOCK:
-        ok = fill_transitions(buf, 0, 0, m, src, ev, dst, by_name, rows_by_index, *tables)
-        return (src, ev, dst) if ok else None
+        return (src, ev, dst) if fill(0, 0, m) else None
     # the second half starts at a whole triple: the first token after the cut whose
     # number is a multiple of three
     half = -(-before // 3)
     cut = skip_tokens(buf, mid, 3 * half - before)
     with ThreadPoolExecutor(max_workers=2) as pool:  # the kernel lets go of the GIL
-        jobs = [pool.submit(fill_transitions, buf, 0, 0, half, src, ev, dst, by_name,
-                            rows_by_index, *tables),
-                pool.submit(fill_transitions, buf, cut, half, m, src, ev, dst, by_name,
-                            rows_by_index, *tables)]
+        jobs = [pool.submit(fill, 0, 0, half), pool.submit(fill, cut, half, m)]
         ok = all(j.result() for j in jobs)
     return (src, ev, dst) if ok else None
 
