@@ -66,6 +66,18 @@ the depth checked against the top, the ray–plane intersection for the top face
 quadratic for cylinders, the plane for flat and sloped seabeds, and marching plus
 bisection for heightmaps.
 
+The per-step arithmetic runs compiled (`sim/_compiled.py`, numba): the sonars' ray casts,
+the collision test, the vehicle's integration, the occupancy grid's beam update, the
+wall-continuation moments and Σg's geodesic field (a grid Dijkstra).  Each kernel does
+the operations of the numpy (or plain-Python) code it replaced, in the same order, so the
+numbers are the same bit for bit; that code stays beside it as the reference
+(`World.cast_reference`, `collides_reference`, `step_reference`,
+`OccupancyMap.update_reference`, `continued_walls_reference`, `geodesic_field_reference`)
+and `tests/sim/test_compiled.py` compares the two on random worlds, rays, poses and maps.
+The standard campaign gives the same 1,108 rows field for field with and without the
+kernels (docs/performance.md).  The first run after an install compiles them (~4 s) and
+caches them beside the source.
+
 The five sonars — So1 forward-left (30° to port), So2 forward, So3 forward-right (30° to
 starboard), So4 forward-down (30° below the bow), So5 downward — have R_max = 100 m
 (Fig. 12 plots 0–100 m; So5's R_max5 is a parameter, 100 m by default).  A beam width is
@@ -374,10 +386,36 @@ def results_section() -> str:
             "meets its expectation again).\n\n")
     out += "".join(f"* `{r.scenario}` ({'Gc+M' if r.supervised else 'G'}): "
                    f"{'; '.join(r.missed or [r.error])}\n" for r in known) or "None.\n"
+    out += WHY_THEY_FAIL
     if fixed:
         out += "\nMarked but now met (remove the mark): " + ", ".join(
             f"`{r.scenario}`" for r in fixed) + "\n"
     return out
+
+
+WHY_THEY_FAIL = """
+Why, for the two that bear on the supervisor and on the paper's livelock:
+
+* `thin_pillar` is a perception limit, not the supervisor's: the 3 m pillar stands 5 m
+  off the path, between the F and FL beams (30° apart).  With ideal rays — beam width 0,
+  our reading where the paper is silent — FL first touches it 11.7–13 m away, when the
+  vehicle is already 10 m from its surface, so 10 m cannot be kept from there (M's
+  emergency reverse coasts 5 m on before the vehicle backs away).  A beam of 10° (a
+  scene's `sonar: {beam_width: 10}`, the cone of a common forward ranging sonar) sees it
+  from about 40 m.  Measured with every scene of the library at 10° (`tools/library.py
+  mark`, then reverted): `thin_pillar` met under M and G alone, and `fam_u_trap_1`,
+  `double_u`, `fam_cubes_0`, `staggered_cubes` met for G alone; but `box_canyon`'s G
+  alone then livelocks through hand-overs (Σ12 Σ24 Σ42 Σ24 Σ41 …, the cycle M's trap
+  detector reads, not the cycle in a row its expectation asks for) and five G-alone
+  wall/cube expectations miss (`goal_behind_obstacle`, `tall_wall_beyond_envelope`,
+  `two_cubes_narrow_gap`, `wall_across_0`, `wall_across_60`).  Other widths are worse:
+  at 6° M gives up in `box_canyon` (surfaces), at 8° G alone escapes `fam_u_trap_0`, at
+  4° G alone loses the paper's own livelock in `paper_semi_closed`.  So the default stays at ideal
+  rays until the library's G-alone expectations are derived again for a beam.
+* `fam_u_trap_1` (G alone) runs the paper's cycle 17 times (4,240 s), each round ending
+  a little lower along the base of the U (rotated −11.7°), then follows the lower arm
+  out and reaches the goal; of 40 fresh U-traps of the family none escape.
+"""
 
 
 PAPER_RUNS = [("paper_two_cubes", True, "two_cubes"),
