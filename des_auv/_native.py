@@ -34,19 +34,21 @@ def reach_kernels() -> ModuleType:
     return _reach_kernels
 
 
-def prepare(n_bytes: int) -> None:
+def prepare(n_bytes: int) -> threading.Thread | None:
     """Before reading an input of ``n_bytes`` that will go to numba's kernels (``check``
     of a large file), import numba and set up its registries in a thread (~0.3 s): the
     read itself runs on kernels kept as machine code that let go of the GIL, so the two
-    overlap.  Small inputs, or ``DES_AUV_NATIVE=0``: nothing."""
+    overlap.  The caller joins the thread after the read, so nothing exits while numba
+    is half imported.  Small inputs, or ``DES_AUV_NATIVE=0``: nothing (None)."""
     if not wanted(n_bytes // PREPARE_BYTES_PER_ELEMENT):
-        return
+        return None
 
     def warm() -> None:
-        k = kernels()
-        k.warm()
+        kernels().warm()
 
-    threading.Thread(target=warm, name="des-auv-numba", daemon=True).start()
+    thread = threading.Thread(target=warm, name="des-auv-numba", daemon=True)
+    thread.start()
+    return thread
 
 
 PREPARE_BYTES_PER_ELEMENT = 20  # a transition of a .gen file is some 20 bytes

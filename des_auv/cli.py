@@ -87,9 +87,14 @@ def _cmd_check(args: argparse.Namespace) -> int:
     from .report import format_check
 
     _output(args.certificate)
+    warming = None
     if args.file != "-" and os.path.isfile(args.file):
-        _native.prepare(os.path.getsize(args.file))  # numba's start-up beside the read
-    aut = load(args.file)
+        warming = _native.prepare(os.path.getsize(args.file))  # numba beside the read
+    try:
+        aut = load(args.file)
+    finally:
+        if warming is not None:
+            warming.join()
     progress = None if args.progress is None else args.progress.split(",")
     if args.max_witnesses < 0 or args.max_cycles < 0:
         raise UsageError("--max-witnesses and --max-cycles must not be negative")

@@ -243,3 +243,21 @@ def test_prune_keeps_only_the_current_key(tmp_path: Path) -> None:
         (tmp_path / name).write_bytes(b"x")
     _objcode._prune(tmp_path, "m-bbb.objcode")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["m-bbb.objcode", "other-aaa.objcode"]
+
+
+def test_check_of_a_large_bad_file_exits_cleanly_while_numba_warms(tmp_path: Path) -> None:
+    """`check` of a large file imports numba in a thread beside the read; a read that
+    fails at once still ends with the culprit and exit 2, nothing half imported."""
+    n = 300_000
+    body = "\n".join(f"s{i} a s{i + 1}" for i in range(n - 1))
+    path = tmp_path / "big.gen"
+    path.write_text('<Generator>\n"big"\n<Alphabet> a </Alphabet>\n<States>\n'
+                    + " ".join(f"s{i}" for i in range(n)) + "\n</States>\n<TransRel>\n"
+                    f"s0 zz s1\n{body}\n</TransRel>\n<InitStates> s0 </InitStates>\n"
+                    "<MarkedStates> s1 </MarkedStates>\n</Generator>\n")
+    from des_auv import _native
+    assert _native.wanted(path.stat().st_size // _native.PREPARE_BYTES_PER_ELEMENT)
+    out = subprocess.run([sys.executable, "-m", "des_auv", "check", str(path)],
+                         capture_output=True, text=True, cwd=ROOT, timeout=600)
+    assert out.returncode == 2
+    assert out.stderr.strip() == f"error: {path}:8: transition uses unknown event 'zz'"
