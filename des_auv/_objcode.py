@@ -196,8 +196,10 @@ class KernelModule:
         import llvmlite.binding as llvm
         key = self._key(llvm)
         stem = f"{self.module_name.replace('.', '_')}-{key}.objcode"
+        module_file = sys.modules[self.module_name].__file__
+        dirs = cache_dirs(module_file)
         entries = None
-        for d in cache_dirs(sys.modules[self.module_name].__file__):
+        for d in dirs:
             entries = _read_cache(d / stem)
             if entries is not None:
                 self.source = "cache"
@@ -205,8 +207,7 @@ class KernelModule:
         if entries is None:
             entries = self._compile()
             self.source = "compiled"
-            module_file = sys.modules[self.module_name].__file__
-            for d in cache_dirs(module_file):
+            for d in dirs:
                 if _write_cache(d / stem, entries):
                     if module_file and d == Path(module_file).parent / "__pycache__":
                         _prune(d, stem)  # this checkout's older versions of it

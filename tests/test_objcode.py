@@ -115,7 +115,7 @@ def test_hash_table_is_a_dictionary(keys: list[bytes], queries: list[bytes]) -> 
     if dup >= 0:
         return
     qbuf, qs, qe = _tokens(queries)
-    rows, ok = gen_fast.find_all(slots, buf, starts, ends, qbuf, qs, qe)
+    rows, ok = gen_fast.find_all(slots, buf, starts, qbuf, qs, qe)
     assert ok == all(q in seen for q in queries)
     if ok:
         assert rows.tolist() == [seen[q] for q in queries]

@@ -303,7 +303,7 @@ def _build_table(buf: Any, starts: Any, ends: Any, slots: Any, scratch: Any) -> 
                 p = (p + 1) & mask
     return -1
 
-def find_all(slots: np.ndarray, kbuf: np.ndarray, kstarts: np.ndarray, kends: np.ndarray,
+def find_all(slots: np.ndarray, kbuf: np.ndarray, kstarts: np.ndarray,
              qbuf: np.ndarray, qstarts: np.ndarray, qends: np.ndarray
              ) -> tuple[np.ndarray, bool]:
     """Rows of the query tokens; False if one is not a key."""
@@ -515,7 +515,7 @@ class KeyTable:
         return cls(buf, starts, ends)
 
     def find(self, buf: np.ndarray, starts: np.ndarray, ends: np.ndarray) -> np.ndarray | None:
-        rows, ok = find_all(self.slots, self.buf, self.starts, self.ends, buf, starts, ends)
+        rows, ok = find_all(self.slots, self.buf, self.starts, buf, starts, ends)
         return rows if ok else None
 
     def parts(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
