@@ -448,7 +448,7 @@ def closed_loop(plant: Automaton, supervisor: SupervisorSpec) -> Automaton:
     >>> from des_auv import load
     >>> loop = closed_loop(load("Gc"), load_supervisor("M"))
     >>> loop.n_states, loop.initial
-    (603, 'S1.X1.trap0.wander0.budget0')
+    (987, 'S1.X1.trap0.wander0.budget0')
     """
     _check_against(plant, supervisor)
     F = supervisor.automaton

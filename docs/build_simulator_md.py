@@ -111,8 +111,8 @@ errors, the side being followed) lives in a `Memory` the run loop owns.
 | S7 holding-altitude + emergency-ascend | go-to-destination | the larger rise of the two |
 | S8 holding-distance + holding-altitude | holding-distance | holding-altitude |
 | S9 emergency reverse (Gc) | anything the forward sonar sees within 45 m, or the map's nearest obstacle within 60° of the bow: astern at −0.5 m/s holding the heading — unless the map holds something within 30 m astern; beside: a slow turn away from it at 1 m/s (astern would run along it) | unchanged; the climb reflex on |
-| S0 hand-over | the path is handed over (Σ01) once the heading is within 30° of it **and** the forward sonar is clear (or after 60 s of turning) | |
-| S0 real-time path planning (Gc) | a slow loiter circle (1 m/s, away from the nearer side) while the planner works; once the path is there, a slow turn onto it before it is handed over; the reflexes on | unchanged |
+| S0 hand-over | the path is handed over (Σ01) once the heading is within 30° of it **and** the forward sonar is clear (or after 180 s of turning: at 60 s a vehicle that had to back off first was handed its path still facing the wall, and G's own turn onto it met the wall again — Σ12, a reverse, a plan, six times over in a U-trap's corner) | |
+| S0 real-time path planning (Gc) | a slow loiter circle (1 m/s, away from the nearer side) while the planner works; once the path is there, a slow turn onto it before it is handed over — the long way round when the short one sweeps the bow across the nearest obstacle the map holds (within 60 m, not only within the loiter's 50 m: a wall just beyond is met on the way); with something mapped close ahead, astern first, but never more than 45 m per episode (nothing sees astern: backing on until the wall ahead was far enough, a vehicle in a noisy U backed 60 m into the arm behind it); the reflexes on | unchanged |
 | SR surface and report (Gc) | the loiter, reflexes on | the envelope's surface limit; the episode ends there ("surfaced") |
 
 **The emergency behaviours slow down.**  The paper's emergency-yaw turns at the mission
@@ -126,9 +126,7 @@ when something is close dead ahead (a spurious forward-down return must not carr
 vehicle into a wall the climb cannot clear).  The events are unchanged.  With it G alone
 no longer collides anywhere in the library (five known failures fixed: `u_trap`,
 `box_canyon`, `two_cubes_narrow_gap` and the noisy `fam_u_trap_0`, `fam_maze_0`), and
-the cycle Σ12 Σ24 Σ41 repeats in every U-trap but one: in `fam_u_trap_1` (a rotated,
-shallow U) G follows the lower arm out through the mouth and round its outside to the
-goal — still a known failure, since G is expected to livelock there.
+the cycle Σ12 Σ24 Σ41 repeats in every U-trap of the library.
 
 **Reflexes never switch off.**  In S0, S9 and SR the sonar reflexes stay on: emergency-
 yaw's H1/H2 turn away from anything within 45 m ahead or 40 m along a side beam, a slow
@@ -322,7 +320,7 @@ def guards_section() -> str:
         "the supervisor: the planner may find no path (Σ0f, uncontrollable: back to the "
         "reverse and plan again), a path handed over may get blocked by new returns "
         "(σm13 again), and Σg reports progress (nearer the goal, along the map, than at the last Σg by 50 m).  After "
-        "six interventions without Σg the budget is spent and M ends the episode: back "
+        "ten interventions without Σg the budget is spent and M ends the episode: back "
         "off, surface and report (SR, Σ9r / Σ0r) — docs/supervisor.md says why.\n")
     lines.append(
         "\n### The online map and the real-time planner (`sim/supervision/mapping.py`, "
@@ -373,7 +371,11 @@ def results_section() -> str:
            "`tools/library.py families`; each with a noisy variant: σ 5 m, 10 % dropouts, "
            "6° beam): Gc under M is expected to reach the goal in all of them, G alone to "
            "livelock on Σ12 Σ24 Σ41 in U-traps, only to stay safe in a maze, and to reach "
-           "the goal elsewhere.  *path ratio* is the length flown over the length of the "
+           "the goal elsewhere (in U-traps, three rounds at least, read through the "
+           "hand-overs Σ24/Σ42 as M's trap detector reads them).  The `reg_*` scenes are "
+           "family scenes a campaign once failed under M, kept as they were sampled "
+           "(`REGRESSIONS` in `tools/library.py`).  *path ratio* is the length flown over "
+           "the length of the "
            "planner's path on the true map; *min clear* the clearance to any obstacle; "
            "*min alt* the distance to whatever lies below; *changes* the state changes of "
            "Gc (or G); *interv.* the supervisor's interventions; *trapped* the time inside "
@@ -394,7 +396,7 @@ def results_section() -> str:
 
 
 WHY_THEY_FAIL = """
-Why, for the two that bear on the supervisor and on the paper's livelock:
+Why, for the one that bears on the supervisor, and the one that bore on the paper's livelock:
 
 * `thin_pillar` is a perception limit, not the supervisor's: the 3 m pillar stands 5 m
   off the path, between the F and FL beams (30° apart).  With ideal rays — beam width 0,
@@ -412,9 +414,20 @@ Why, for the two that bear on the supervisor and on the paper's livelock:
   at 6° M gives up in `box_canyon` (surfaces), at 8° G alone escapes `fam_u_trap_0`, at
   4° G alone loses the paper's own livelock in `paper_semi_closed`.  So the default stays at ideal
   rays until the library's G-alone expectations are derived again for a beam.
-* `fam_u_trap_1` (G alone) runs the paper's cycle 17 times (4,240 s), each round ending
-  a little lower along the base of the U (rotated −11.7°), then follows the lower arm
-  out and reaches the goal; of 40 fresh U-traps of the family none escape.
+* `fam_u_trap_1` (G alone) was the other until the family's rotation was corrected: the
+  U was turned about its bottom, so a deep U (607 m) turned −11.7° swung its mouth's lower
+  edge to 50 m from the path, and after 17 rounds of the cycle G followed that arm out.
+  The family promises "the path enters the mouth": a U is now turned about the mouth's
+  centre, which stays on the path (tests/sim/test_families.py checks it over depths,
+  widths and rotations of ±30°), and G alone livelocks in it to the end.  Measured on
+  fresh U-traps (`des-auv campaign sim/families/u_trap.yaml --runs 60 --seed 31 --modes
+  supervised,G`, 94 s): G alone trapped in 60 of 60, the cycle at least 8 times read
+  through the hand-overs Σ24/Σ42 (as M's trap detector and `verify` read it; 57 of 60 at
+  least 3 times strictly in a row — a U met off its axis brings S1 → S2 → S4 → S2 → S4 →
+  S1, so the family's expectation reads the cycle that way, `interleaved: [s24, s42]`),
+  never out of the envelope (7 of 60 come within 7.7–9.9 m of a wall: G's own reverse,
+  blind astern, in a corner); Gc under M at the goal in 60 of 60, min clearance 14.9 m,
+  at most 7 interventions.
 """
 
 

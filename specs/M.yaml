@@ -70,11 +70,13 @@ detectors:
   budget:
     count: [sm12, sm13, sm32]
     reset: [sg]
-    bound: 6
+    bound: 10
     reason: >-
-      six interventions (a reverse, a plan, a replan of a blocked path, a plan that found
+      ten interventions (a reverse, a plan, a replan of a blocked path, a plan that found
       no path) without getting nearer the goal: the trap is not one the supervisor can get
-      the vehicle out of — end the episode safely rather than intervene for ever
+      the vehicle out of — end the episode safely rather than intervene for ever (a U-trap
+      of the family turned off its axis took nine: each corner's unseen water is planned
+      through, seen blocked and replanned)
 # An intervention (σm12, σm13) puts the pattern detectors to sleep; the new path (Σ01)
 # wakes them with their history cleared; σm41 ends F's reset.
 interventions: [sm12, sm13]

@@ -77,7 +77,7 @@ def test_every_holds_of_M_on_Gc_is_accepted(m_cert):
     assert all(v["holds"] for v in m_cert["verdicts"].values())
     lines = _accepts(m_cert)
     assert len(lines) == 7 and all("fails" not in x for x in lines)
-    assert m_cert["inputs"]["supervisor"]["sha256"] and m_cert["subject"]["states"] == 603
+    assert m_cert["inputs"]["supervisor"]["sha256"] and m_cert["subject"]["states"] == 987
     assert m_cert["verdicts"]["livelock_bounded"]["interleaved"] == ["s24", "s42"]
 
 

@@ -68,7 +68,7 @@ def test_closed_loop_shows_components_and_disabled_events(Gc):
     off = disabled_events(Gc, loop)
     q = loop.state_index("S1.X1.trap0.wander0.budget0")
     assert {Gc.events[e] for e in off[q]} == {"s10", "s19"}  # orders withheld when idle
-    dot = to_dot(loop, disabled=off, plant=Gc, max_states=700)
+    dot = to_dot(loop, disabled=off, plant=Gc, max_states=1000)
     assert "S1.X1.trap0.wander0.budget0\\ngo-to-destination / idle / trap0 / wander0 / " \
         "budget0" in dot
     assert 'label="Σ10", color="#a0a0a0"' in dot and "disabled by the supervisor" in dot

@@ -280,7 +280,7 @@ def test_the_first_M_intervenes_for_ever():
 def test_M_bounds_its_interventions(M, Gc, loop):
     p = verify(Gc, M).properties["interventions_bounded"]
     assert p.holds and "σm12, σm13, σm32 (Σ0f)" in p.detail and "(Σg)" in p.detail
-    # the budget: four interventions without Σg end in X5, surface and report
+    # the budget: ten interventions without Σg end in X5, surface and report
     names, digits = component_states(loop)
     assert any(s.startswith("SR.X5") for s in loop.states)
     assert loop.marked_mask[[i for i, s in enumerate(loop.states)
@@ -304,10 +304,11 @@ def test_counter_automaton_counts_resets_and_alarms(M, Gc):
 
     F = M.automaton
     c = counter_automaton(Gc, M, M.detectors["budget"], [F.event("sm25"), F.event("sm35")])
-    assert c.states == ("budget0", "budget1", "budget2", "budget3", "budget4", "budget5",
-                        "budget!", "budget*")  # bound 6
+    assert c.states == (*(f"budget{i}" for i in range(10)), "budget!", "budget*")  # bound 10
     assert c.states[c.run(["sm12", "s0f", "sg"])] == "budget0"  # Σg clears it
-    q = c.run(["sm12", "sm13", "s0f", "sm13", "sm12", "sm13"])
+    nine = ["sm12", "sm13", "s0f", "sm13", "sm12", "sm13", "sm12", "s0f", "sm13"]
+    assert c.states[c.run(nine)] == "budget9"
+    q = c.run([*nine, "sm12"])
     assert c.states[q] == "budget!"
     # urgent: only uncontrollable plant events until F takes the alarm
     allowed = {c.events[e] for e, _ in c.successors(q)}

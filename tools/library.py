@@ -3,7 +3,9 @@
     python tools/library.py families [--seed 100] [--per-family 1] [--more u_trap=2,…]
         write sim/scenarios/fam_<family>_<i>.yaml (clean) and fam_<family>_<i>_noisy.yaml
         for every family in sim/families/ — each with its expectation for Gc under M
-        and for G alone (below) and the vehicle's safety radius declared;
+        and for G alone (below) and the vehicle's safety radius declared — and the
+        regression scenes reg_<family>_<seed>_<index>.yaml (REGRESSIONS: family scenes
+        a campaign once failed under M);
     python tools/library.py mark [-j 2]
         run the whole library and, for every run that misses its expectation, write
         ``known_failure: {run: reason}`` into the scene (the reason: what it missed);
@@ -14,7 +16,9 @@ Expectations by family (what each run is *meant* to do):
 
 * Gc under M reaches the goal in every family;
 * G alone livelocks on (Σ12 Σ24 Σ41) in a U-trap (the paper's Fig. 6 in many sizes) and
-  never arrives; in a maze it is only expected to stay safe (a reactive G has no way to
+  never arrives — three rounds at least, read through the hand-overs Σ24/Σ42 between
+  emergency-yaw and holding-distance that a rotated U brings (specs/M.yaml reads the
+  cycle the same way); in a maze it is only expected to stay safe (a reactive G has no way to
   solve a maze); everywhere else it is expected to reach the goal;
 * every run keeps the vehicle's declared safety radius and depth envelope
   (sim.experiment.metrics.check_expectation enforces both on every run).
@@ -36,7 +40,8 @@ sys.path.insert(0, str(ROOT))
 SCENES = ROOT / "sim" / "scenarios"
 NOISE = {"noise": 5.0, "dropout": 0.1, "beam_width": 6.0}
 SAFETY_RADIUS = 10.0
-LIVELOCK = {"pattern": ["s12", "s24", "s41"], "at_least": 3}
+# read through the hand-overs Σ24/Σ42, as M's trap detector and verify's livelock do
+LIVELOCK = {"pattern": ["s12", "s24", "s41"], "at_least": 3, "interleaved": ["s24", "s42"]}
 DURATION = {"u_trap": 5000, "maze": 7000}
 
 
@@ -76,35 +81,57 @@ def _write(path: Path, doc: dict[str, Any], comment: str) -> None:
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
 
 
+# Scenes of the families that a campaign once failed under M, kept as regression scenes
+# (clean, as sampled): (family, seed, index, what went wrong)
+REGRESSIONS = [
+    ("u_trap", 2026, 70, "M handed its path over by the clock still facing the wall, "
+     "six times, and surfaced"),
+    ("u_trap", 2026, 109, "M's turn onto its path round an arm's end was cut short by "
+     "backing, until the budget of six was spent"),
+]
+
+
+def _family_scene(fam_name: str, seed: int, i: int, name: str, noisy: bool,
+                  comment: str) -> None:
+    from sim.experiment.families import FAMILY_DIR, load_family, sample_scene
+
+    fam = load_family(FAMILY_DIR / f"{fam_name}.yaml")
+    d, params = sample_scene(fam, seed, i)
+    d.pop("expect", None)
+    d["vehicle"] = {"safety_radius": SAFETY_RADIUS}
+    if fam_name in DURATION:
+        d["duration"] = DURATION[fam_name]
+    d["expect"] = {"supervised": {"outcome": "goal"},
+                   "unsupervised": unsupervised_expectation(fam_name)}
+    shown = ", ".join(f"{k} {v}" for k, v in params.items())
+    d["name"] = name
+    d["family"] = {"name": fam_name, "seed": seed, "index": i}
+    d["description"] = (f"{fam.description} ({shown})"
+                        + ("; sonar σ 5 m, 10 % dropouts, 6° beam" if noisy else ""))
+    if noisy:
+        d["sonar"] = dict(NOISE)
+    _write(SCENES / f"{name}.yaml", d, comment)
+
+
 def families(seed: int, per_family: int, more: dict[str, int]) -> int:
-    from sim.experiment.families import FAMILY_DIR, family_names, load_family, sample_scene
+    from sim.experiment.families import family_names
 
     n = 0
     for fam_name in family_names():
-        fam = load_family(FAMILY_DIR / f"{fam_name}.yaml")
         for i in range(more.get(fam_name, per_family)):
-            doc, params = sample_scene(fam, seed, i)
-            doc.pop("expect", None)
-            doc["vehicle"] = {"safety_radius": SAFETY_RADIUS}
-            if fam_name in DURATION:
-                doc["duration"] = DURATION[fam_name]
-            doc["expect"] = {"supervised": {"outcome": "goal"},
-                             "unsupervised": unsupervised_expectation(fam_name)}
-            shown = ", ".join(f"{k} {v}" for k, v in params.items())
             for noisy in (False, True):
-                d = dict(doc)
-                name = f"fam_{fam_name}_{i}" + ("_noisy" if noisy else "")
-                d["name"] = name
-                d["family"] = {"name": fam_name, "seed": seed, "index": i}
-                d["description"] = (f"{fam.description} ({shown})"
-                                    + ("; sonar σ 5 m, 10 % dropouts, 6° beam" if noisy
-                                       else ""))
-                if noisy:
-                    d["sonar"] = dict(NOISE)
-                _write(SCENES / f"{name}.yaml", d,
-                       f"Generated by tools/library.py from sim/families/{fam_name}.yaml "
-                       f"(seed {seed}, index {i}); the expectations are the family's.")
+                _family_scene(fam_name, seed, i,
+                              f"fam_{fam_name}_{i}" + ("_noisy" if noisy else ""), noisy,
+                              f"Generated by tools/library.py from sim/families/"
+                              f"{fam_name}.yaml (seed {seed}, index {i}); the expectations "
+                              f"are the family's.")
                 n += 1
+    for fam_name, rseed, i, why in REGRESSIONS:
+        _family_scene(fam_name, rseed, i, f"reg_{fam_name}_{rseed}_{i}", False,
+                      f"Generated by tools/library.py from sim/families/{fam_name}.yaml "
+                      f"(seed {rseed}, index {i}): a regression scene, once failed under M "
+                      f"({why}); the expectations are the family's.")
+        n += 1
     print(f"wrote {n} scenes")
     return 0
 

@@ -66,6 +66,7 @@ class Tuning:
     planning_speed: float = 1.0  # m/s while a new path is computed (S0): a loiter …
     loiter_turn_deg: float = 25.0  # … turning this far off the heading each step, …
     loiter_clear: float = 50.0  # … once the map's nearest obstacle is this far or behind
+    backing_max: float = 45.0  # m astern at most per S0/SR episode: nothing sees astern
     reflex_forward: float = 45.0  # m: the yaw reflex acts on an obstacle this close ahead …
     reflex_side: float = 40.0  # … or along a side beam (20 m abeam)
     reflex_reverse: float = 12.0  # m: closer than this ahead, back off …
@@ -441,11 +442,16 @@ def _close_ahead(p: Perception, mem: Memory, t: Tuning) -> bool:
     """The map's nearest obstacle is nearer than ``loiter_clear`` and forward of the
     beam: a slow turn begun there (after a reverse into a corner) drives back into it.
     Once backing, on until it is ``loiter_clear`` + 15 m away or abaft 100° (hysteresis:
-    no rocking at the edge)."""
+    no rocking at the edge), and never more than ``backing_max`` astern in an episode."""
     backing = bool(mem.notes.get("backing"))
     clear, cone = (t.loiter_clear + 15.0, 100.0) if backing else (t.loiter_clear, 90.0)
-    out = mem.threat is not None and mem.threat[0] < clear and abs(
-        wrap_angle(mem.threat[1] - p.heading)) < math.radians(cone)
+    backed = mem.notes.get("backed", 0.0) + (abs(p.speed) * p.dt if backing else 0.0)
+    mem.notes["backed"] = backed
+    # at most backing_max astern per episode: the sonars look forward, and a vehicle
+    # backing until the wall ahead is far enough backs into the one behind it (a noisy
+    # U-trap: 100 s astern, then the arm behind)
+    out = backed < t.backing_max and mem.threat is not None and mem.threat[0] < clear and \
+        abs(wrap_angle(mem.threat[1] - p.heading)) < math.radians(cone)
     if out:
         mem.notes["backing"] = 1.0
     else:
@@ -488,12 +494,15 @@ def path_planning(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Command:
 
 def _align_heading(p: Perception, align: float, mem: Memory, t: Tuning) -> float:
     """The heading to command while turning onto a new path: the short way round — unless
-    the bow would sweep across the map's nearest obstacle (within ``loiter_clear``) on
-    the way, as when the path leads back past the wall the vehicle faces in a corner;
-    then the long way round, 60° at a time (the autopilot takes a commanded heading the
-    short way)."""
+    the bow would sweep across the map's nearest obstacle (any the map reports, within
+    the threat range) on the way, as when the path leads back past the wall the vehicle
+    faces in a corner; then the long way round, 60° at a time (the autopilot takes a
+    commanded heading the short way).  Not only within ``loiter_clear``: a wall just
+    beyond it is met on the short arc, the turn stops there to back off
+    (:func:`_close_ahead`), turns again, and the path is handed over by the clock still
+    facing the wall (a U-trap of the family: six interventions, then surfaced)."""
     want = wrap_angle(align - p.heading)
-    if mem.threat is None or mem.threat[0] >= t.loiter_clear or abs(want) < math.radians(60):
+    if mem.threat is None or abs(want) < math.radians(60):
         return align
     toward = wrap_angle(mem.threat[1] - p.heading)
     if toward * want > 0 and abs(toward) < abs(want):  # the obstacle is on the short arc

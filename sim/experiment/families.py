@@ -79,7 +79,9 @@ def _rot(p: tuple[float, float], c: tuple[float, float], deg: float) -> list[flo
 
 
 def _wall(a: list[float], b: list[float], thickness: float, top: float = 0) -> Doc:
-    return {"wall": [a, b], "thickness": round(thickness, 1), "top": top}
+    # copies: walls sharing a corner must not share its list (a YAML dump would write
+    # the second as an alias, &id001 / *id001, in every failing run's scene.yaml)
+    return {"wall": [list(a), list(b)], "thickness": round(thickness, 1), "top": top}
 
 
 def _bounds(points: list[tuple[float, float]], margin: float) -> list[float]:
@@ -94,7 +96,10 @@ def u_trap(p: Mapping[str, Any], rng: np.random.Generator) -> Doc:
     mouth = float(p.get("mouth", 500))  # the mouth's distance from the start
     rot = float(p.get("rotation", 0))
     bottom_x = mouth + depth
-    c = (bottom_x, 0.0)
+    # turned about the mouth's centre, which stays on the path: the path enters the mouth
+    # at every rotation (turned about the bottom, a deep U swung its mouth's edge onto the
+    # path, or past it — no longer a trap across the path)
+    c = (mouth, 0.0)
     pts = [(mouth, -width / 2), (bottom_x, -width / 2), (bottom_x, width / 2),
            (mouth, width / 2)]
     r = [_rot(q, c, rot) for q in pts]

@@ -41,17 +41,28 @@ LIVELOCK = ("s12", "s24", "s41")
 SAMPLE = 2  # metrics look at every second control step (1 s)
 
 
-def max_repeats(events: Sequence[str], pattern: Sequence[str]) -> int:
-    """The largest m such that pattern^m occurs as a contiguous run of events."""
-    L, best = len(pattern), 0
+def max_repeats(events: Sequence[str], pattern: Sequence[str],
+                interleaved: Sequence[str] = ()) -> int:
+    """The largest m such that pattern^m occurs as a contiguous run of events — with
+    ``interleaved``, read through those events between the pattern's own (after its first
+    letter): the reading of M's trap detector and of ``verify``'s livelock property
+    (specs/M.yaml ``interleaved``; :func:`des_auv.algorithms.patterns.interleaved_delta`),
+    e.g. S1 → S2 → S4 → S2 → S4 → S1 is one round of Σ12 Σ24 Σ41 read through Σ42 Σ24."""
+    L, best, ev, skip = len(pattern), 0, list(events), set(interleaved)
     if L == 0:
         return 0
-    ev = list(events)
     for i in range(len(ev)):
-        m = 0
-        while ev[i + m * L:i + (m + 1) * L] == list(pattern):
-            m += 1
-        best = max(best, m)
+        if ev[i] != pattern[0]:
+            continue
+        j = done = 0
+        for a in ev[i:]:
+            if a == pattern[j]:
+                j += 1
+                if j == L:
+                    done, j = done + 1, 0
+            elif a not in skip:
+                break
+        best = max(best, done)
     return best
 
 
@@ -206,7 +217,10 @@ def check_expectation(m: dict[str, Any], exp: dict[str, Any], states: Sequence[s
         out.append(f"goal not reached within {exp['max_time']} s")
     if "repeats" in exp:
         pat, n = exp["repeats"]["pattern"], exp["repeats"]["at_least"]
-        r = max_repeats(events, pat)
+        skip = exp["repeats"].get("interleaved", [])
+        r = max_repeats(events, pat, skip)
         if r < n:
-            out.append(f"{' '.join(pat)} repeats {r}× in a row, expected at least {n}")
+            through = f" (through {' '.join(skip)})" if skip else ""
+            out.append(f"{' '.join(pat)} repeats {r}× in a row{through}, expected at least "
+                       f"{n}")
     return out

@@ -288,10 +288,12 @@ def _expectation(ck: Checker, expect: LocatedMap, run: str) -> dict[str, Any]:
         if k == "in_envelope" and not isinstance(v, bool):
             raise ck.fail(exp, f"expect.{run}.in_envelope must be true or false", k)
         if k == "repeats":
-            r = ck.mapping(exp, k, f"expect.{run}.repeats", ("pattern", "at_least"),
-                           ("pattern", "at_least"))
+            r = ck.mapping(exp, k, f"expect.{run}.repeats",
+                           ("pattern", "at_least", "interleaved"), ("pattern", "at_least"))
             if not ck.names(r, "pattern", "pattern"):
                 raise ck.fail(r, f"expect.{run}.repeats: the pattern is empty", "pattern")
+            if "interleaved" in r:
+                ck.names(r, "interleaved", f"expect.{run}.repeats.interleaved")
             ck.integer(r, "at_least", "at_least", lo=0, hi=1_000_000)
     out: dict[str, Any] = plain(exp)
     return out

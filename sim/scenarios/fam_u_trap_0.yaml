@@ -2,16 +2,16 @@
 name: "fam_u_trap_0"
 description: "a U-trap across the path (depth 483.67, width 436.67, thickness 25.99, rotation 19.67, goal_behind 387.55)"
 family: {name: u_trap, seed: 100, index: 0}
-bounds: [-600, 1971, -968, 806]
+bounds: [-600, 1971, -806, 968]
 seabed: {flat: 250}
 obstacles:
-  - {wall: [[1057.2, -205.6], [910.2, 205.6]], thickness: 26.0, top: 0}
-  - {wall: [[601.7, -368.4], [1057.2, -205.6]], thickness: 26.0, top: 0}
-  - {wall: [[454.7, 42.8], [910.2, 205.6]], thickness: 26.0, top: 0}
+  - {wall: [[1028.9, -42.8], [882.0, 368.4]], thickness: 26.0, top: 0}
+  - {wall: [[573.5, -205.6], [1028.9, -42.8]], thickness: 26.0, top: 0}
+  - {wall: [[426.5, 205.6], [882.0, 368.4]], thickness: 26.0, top: 0}
 start: {x: 0, y: 0, depth: 100, heading: 90}
 goal: {x: 1371.2, y: 0.0, depth: 100}
 vehicle: {safety_radius: 10.0}
 duration: 5000
 expect:
   supervised: {outcome: goal}
-  unsupervised: {outcome: time, repeats: {pattern: [s12, s24, s41], at_least: 3}}
+  unsupervised: {outcome: time, repeats: {pattern: [s12, s24, s41], at_least: 3, interleaved: [s24, s42]}}

@@ -2,12 +2,12 @@
 name: "fam_u_trap_1_noisy"
 description: "a U-trap across the path (depth 607.49, width 353.7, thickness 12.97, rotation -11.72, goal_behind 558.23); sonar σ 5 m, 10 % dropouts, 6° beam"
 family: {name: u_trap, seed: 100, index: 1}
-bounds: [-600, 2266, -773, 897]
+bounds: [-600, 2266, -897, 773]
 seabed: {flat: 250}
 obstacles:
-  - {wall: [[1071.6, -173.2], [1143.4, 173.2]], thickness: 13.0, top: 0}
-  - {wall: [[476.7, -49.8], [1071.6, -173.2]], thickness: 13.0, top: 0}
-  - {wall: [[548.6, 296.6], [1143.4, 173.2]], thickness: 13.0, top: 0}
+  - {wall: [[1058.9, -296.6], [1130.7, 49.8]], thickness: 13.0, top: 0}
+  - {wall: [[464.1, -173.2], [1058.9, -296.6]], thickness: 13.0, top: 0}
+  - {wall: [[535.9, 173.2], [1130.7, 49.8]], thickness: 13.0, top: 0}
 start: {x: 0, y: 0, depth: 100, heading: 90}
 goal: {x: 1665.7, y: 0.0, depth: 100}
 sonar: {noise: 5.0, dropout: 0.1, beam_width: 6.0}
@@ -15,4 +15,4 @@ vehicle: {safety_radius: 10.0}
 duration: 5000
 expect:
   supervised: {outcome: goal}
-  unsupervised: {outcome: time, repeats: {pattern: [s12, s24, s41], at_least: 3}}
+  unsupervised: {outcome: time, repeats: {pattern: [s12, s24, s41], at_least: 3, interleaved: [s24, s42]}}

@@ -170,8 +170,8 @@ Guard = Callable[[GuardContext], bool]
 # Event id -> (guard, the condition in words).  One entry per event of G and Gc.
 GUARDS: dict[str, tuple[Guard, str]] = {
     "s12": (lambda c: c.fwd_sees(), "forward sonar sees an obstacle (R2 < forward_detect)"),
-    "s13": (lambda c: c.fd_sees() and not c.fwd_sees(),
-            "forward-down sonar sees an obstacle, forward clear"),
+    "s13": (lambda c: c.fd_sees() and c.fwd_clear(),
+            "forward-down sonar sees an obstacle, forward clear (R2 > forward_clear)"),
     "s24": (lambda c: c.fwd_clear() and c.side_sees(),
             "forward clear (R2 > forward_clear) and a side sonar sees the obstacle"),
     "s35": (lambda c: (c.fd_clear() and (c.bottom_sees() or c.bottom_out()))

@@ -162,3 +162,46 @@ def test_emergency_behaviours_back_off_from_a_face_they_cannot_turn_or_climb_fro
     astern = np.flatnonzero(tr.cmd_speed < 0)
     assert (tr.ranges[astern, 1] < 30 + 1e-9).all()  # and only within the release range
     assert (tr.ranges[:, 1] > 5).all()
+
+
+# --------------------------------------------------------------------------- S0's turn onto a path
+def _s0_perception(heading_deg: float, speed: float = 1.0):
+    from sim.control.behaviours import Perception
+
+    r = np.array([100.0, 100.0, 100.0, 100.0, 100.0])
+    return Perception(r, np.zeros(5), r.copy(), 0.0, 0.0, 100.0, math.radians(heading_deg),
+                      0.0, speed, 0.5)
+
+
+@pytest.mark.parametrize("distance", [20.0, 45.0, 58.0])  # within the loiter's 50 m or not
+def test_the_turn_onto_a_path_goes_the_long_way_round_a_mapped_wall(distance):
+    """From heading 55° to a path at −128° the short way (clockwise) sweeps the bow across
+    a wall mapped at 90°: turn the long way, whatever the wall's distance the map reports
+    (a U-trap of the family: the wall at 58 m, the short turn stopped at it six times)."""
+    from sim.control.behaviours import Memory, Tuning, _align_heading
+
+    p = _s0_perception(55.0)
+    align = math.radians(-128.0)
+    mem = Memory(threat=(distance, math.radians(90.0)))
+    cmd = _align_heading(p, align, mem, Tuning())
+    assert math.isclose(math.degrees(cmd), -5.0, abs_tol=1e-9)  # 60° to port of the bow
+    # nothing on the short arc (a wall to port), or no map: the short way
+    assert _align_heading(p, align, Memory(threat=(distance, math.radians(-60.0))),
+                          Tuning()) == align
+    assert _align_heading(p, align, Memory(), Tuning()) == align
+
+
+def test_backing_in_s0_is_bounded_because_nothing_sees_astern():
+    """With a wall mapped close ahead S0 backs off — at most backing_max metres in an
+    episode (a noisy U-trap: 60 m astern into the arm behind)."""
+    from sim.control.behaviours import Memory, Mission, Tuning, path_planning
+
+    t, mem = Tuning(), Memory(threat=(30.0, math.radians(90.0)))
+    m = Mission((0.0, 0.0), (1000.0, 0.0, 100.0), align=math.radians(-90.0))
+    p = _s0_perception(90.0, speed=-0.5)
+    steps = 0
+    while path_planning(p, m, mem, t).speed < 0:
+        steps += 1
+        assert steps < 1000
+    assert steps == pytest.approx(t.backing_max / (0.5 * p.dt), abs=1)
+    assert path_planning(p, m, mem, t).speed > 0  # and stays turning, ahead, after it

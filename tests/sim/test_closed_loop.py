@@ -232,6 +232,21 @@ def test_a_full_height_face_is_not_a_low_obstacle():
     assert low.fd_low()
 
 
+def test_a_wall_through_noise_is_not_an_obstacle_ahead_below():
+    """Σ13 (ascend) wants the forward sonar clear, not merely not seeing: a wall whose
+    forward return noise lifts past forward_detect (a 6° beam, σ 5 m: F 67 m, FD 59 m, as
+    in the noisy U-trap where G then rocked in S3 ↔ S5 at the wall for 4,000 s) must wait
+    for Σ12; a low obstacle with the forward beam clear passes."""
+    s13 = GUARDS["s13"][0]
+    wall = GuardContext(np.array([60.0, 67.0, 75.0, 59.0, 100.0]), GuardParams())
+    assert not wall.fwd_sees() and wall.fd_sees() and not s13(wall)
+    low = GuardContext(np.array([100.0, 100.0, 100.0, 45.0, 100.0]), GuardParams())
+    assert s13(low)
+    for f in np.linspace(60.0, 80.0, 21):  # the hysteresis band: neither Σ12 nor Σ13
+        band = GuardContext(np.array([100.0, f, 100.0, 50.0, 100.0]), GuardParams())
+        assert not GUARDS["s12"][0](band) and not s13(band)
+
+
 @settings(max_examples=60, deadline=None)
 @given(st.lists(st.lists(st.floats(5.0, 100.0), min_size=5, max_size=5), min_size=1,
                 max_size=80),
@@ -278,6 +293,47 @@ def test_max_repeats_and_time_trapped():
     assert time_trapped(times, ev, 200.0) == 60.0
     assert time_trapped(times[:7], ev[:7], 200.0) == 190.0  # still cycling at the end
     assert max_repeats([], LIVELOCK) == 0
+
+
+HANDOVERS = ("s24", "s42")
+
+
+def test_max_repeats_read_through_the_hand_overs():
+    # S1 → S2 → S4 → S2 → S4 → S1, three times: one round in a row strictly, three read
+    # through the hand-overs (the rows of a rotated U-trap)
+    ev = ["s12", "s24", "s42", "s24", "s41"] + ["s12", "s24", "s41"] + [
+        "s12", "s24", "s42", "s24", "s41", "s13"]
+    assert max_repeats(ev, LIVELOCK) == 1
+    assert max_repeats(ev, LIVELOCK, HANDOVERS) == 3
+    # a hand-over before the cycle's first event is not part of it; another event breaks it
+    assert max_repeats(["s42", "s24", "s12", "s24", "s41"], LIVELOCK, HANDOVERS) == 1
+    assert max_repeats(["s12", "s24", "s13", "s41"], LIVELOCK, HANDOVERS) == 0
+
+
+def _repeats_by_matcher(ev: list[str], k_max: int) -> int:
+    """The oracle: the largest k whose matcher of (Σ12 Σ24 Σ41)^k read through the
+    hand-overs (des_auv.algorithms.patterns.interleaved_delta, the matcher verify and M
+    use) reaches its last state somewhere in ``ev``."""
+    from des_auv.algorithms.patterns import interleaved_delta
+
+    alphabet = sorted({*ev, *LIVELOCK, *HANDOVERS})
+    best = 0
+    for k in range(1, k_max + 1):
+        delta, q, m = interleaved_delta(list(LIVELOCK) * k, alphabet, HANDOVERS), 0, 3 * k
+        for a in ev:
+            q = delta[q][a]
+            if q == m:
+                break
+        if q != m:
+            break
+        best = k
+    return best
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.sampled_from(["s12", "s24", "s41", "s42", "s13", "s21"]), max_size=40))
+def test_max_repeats_through_hand_overs_equals_the_models_matcher(ev):
+    assert max_repeats(ev, LIVELOCK, HANDOVERS) == _repeats_by_matcher(ev, 14)
 
 
 def test_check_expectation_names_what_was_missed():

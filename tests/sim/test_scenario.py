@@ -31,6 +31,12 @@ def test_paper_scenes_load():
     assert not semi.world.collides(*semi.start[:3])
 
 
+def test_a_livelock_expectation_may_read_through_hand_overs():
+    sc = parse_scenario(GOOD + "expect:\n  unsupervised:\n    repeats: {pattern: [s12, s24, "
+                        "s41], at_least: 3, interleaved: [s24, s42]}\n", "s.yaml")
+    assert sc.expect["unsupervised"]["repeats"]["interleaved"] == ["s24", "s42"]
+
+
 def test_good_scene():
     sc = parse_scenario(GOOD, "s.yaml")
     assert sc.path == ((0.0, 0.0), (900.0, 0.0)) and sc.world.seabed_depth(5, 5) == 200.0
@@ -60,6 +66,9 @@ def test_good_scene():
      "unknown key 'visit'"),
     (GOOD + "expect:\n  unsupervised: {min_clearance: -1}\n", "s.yaml:9: expect."
      "unsupervised.min_clearance must be a non-negative number"),
+    (GOOD + "expect:\n  unsupervised:\n    repeats: {pattern: [s12], at_least: 2, "
+     "interleaved: s24}\n", "s.yaml:10: expect.unsupervised.repeats.interleaved must be a "
+     "list"),
     (GOOD + "sonar: {range: 0}\n", "s.yaml:8: sonar.range must be a non-negative number"),
     (GOOD + "sonar: {dropout: 2}\n", "s.yaml:8: sonar.dropout must be a non-negative number "
      "at most 1"),
