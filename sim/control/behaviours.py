@@ -66,7 +66,7 @@ class Tuning:
     planning_speed: float = 1.0  # m/s while a new path is computed (S0): a loiter …
     loiter_turn_deg: float = 25.0  # … turning this far off the heading each step, …
     loiter_clear: float = 50.0  # … once the map's nearest obstacle is this far or behind
-    backing_max: float = 45.0  # m astern at most per S0/SR episode: nothing sees astern
+    backing_max: float = 45.0  # m astern at most (net) per S0 episode: nothing sees astern
     reflex_forward: float = 45.0  # m: the yaw reflex acts on an obstacle this close ahead …
     reflex_side: float = 40.0  # … or along a side beam (20 m abeam)
     reflex_reverse: float = 12.0  # m: closer than this ahead, back off …
@@ -442,15 +442,24 @@ def _close_ahead(p: Perception, mem: Memory, t: Tuning) -> bool:
     """The map's nearest obstacle is nearer than ``loiter_clear`` and forward of the
     beam: a slow turn begun there (after a reverse into a corner) drives back into it.
     Once backing, on until it is ``loiter_clear`` + 15 m away or abaft 100° (hysteresis:
-    no rocking at the edge), and never more than ``backing_max`` astern in an episode."""
+    no rocking at the edge), and never more than ``backing_max`` astern, net of the way
+    made ahead, in an episode."""
     backing = bool(mem.notes.get("backing"))
     clear, cone = (t.loiter_clear + 15.0, 100.0) if backing else (t.loiter_clear, 90.0)
-    backed = mem.notes.get("backed", 0.0) + (abs(p.speed) * p.dt if backing else 0.0)
+    # a ledger of the episode's way astern, net of the way made ahead since: the sonars
+    # look forward, and a vehicle backing until the wall ahead is far enough backs into
+    # the one behind it (a noisy U-trap: 100 s astern, then the arm behind); within
+    # backing_max net it backs only through water it came through
+    backed = max(0.0, mem.notes.get("backed", 0.0) - p.speed * p.dt)
     mem.notes["backed"] = backed
-    # at most backing_max astern per episode: the sonars look forward, and a vehicle
-    # backing until the wall ahead is far enough backs into the one behind it (a noisy
-    # U-trap: 100 s astern, then the arm behind)
-    out = backed < t.backing_max and mem.threat is not None and mem.threat[0] < clear and \
+    # spent: astern again only once 15 m are made ahead (else the vehicle rocks at the
+    # limit, a step astern, a step ahead, and a current sets it onto the obstacle)
+    if backed >= t.backing_max:
+        mem.notes["backing_spent"] = 1.0
+    elif backed < t.backing_max - 15.0:
+        mem.notes.pop("backing_spent", None)
+    out = not mem.notes.get("backing_spent") and mem.threat is not None and \
+        mem.threat[0] < clear and \
         abs(wrap_angle(mem.threat[1] - p.heading)) < math.radians(cone)
     if out:
         mem.notes["backing"] = 1.0

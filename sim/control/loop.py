@@ -203,7 +203,8 @@ def simulate(scenario: Scenario,
             current = select(t, r)
         if names and current != names[-1]:
             # each loiter picks its side afresh; backing and reversing start afresh
-            for note in ("loiter_side", "backing", "backed", "reverse_astern", "astern"):
+            for note in ("loiter_side", "backing", "backed", "backing_spent",
+                         "reverse_astern", "astern"):
                 mem.notes.pop(note, None)
         cmd = behaviour(current)(perc, mission, mem, t_)
         bottom = scenario.world.seabed_depth(state.x, state.y)

@@ -193,7 +193,8 @@ def test_the_turn_onto_a_path_goes_the_long_way_round_a_mapped_wall(distance):
 
 def test_backing_in_s0_is_bounded_because_nothing_sees_astern():
     """With a wall mapped close ahead S0 backs off — at most backing_max metres in an
-    episode (a noisy U-trap: 60 m astern into the arm behind)."""
+    episode net of the way made ahead since (a noisy U-trap: 60 m astern into the arm
+    behind), so it backs only through water it came through."""
     from sim.control.behaviours import Memory, Mission, Tuning, path_planning
 
     t, mem = Tuning(), Memory(threat=(30.0, math.radians(90.0)))
@@ -205,3 +206,16 @@ def test_backing_in_s0_is_bounded_because_nothing_sees_astern():
         assert steps < 1000
     assert steps == pytest.approx(t.backing_max / (0.5 * p.dt), abs=1)
     assert path_planning(p, m, mem, t).speed > 0  # and stays turning, ahead, after it
+    # spent until 15 m are made ahead (no rocking at the limit); then the way made ahead
+    # is earned back astern: 20 m ahead, 20 m astern
+    ahead = _s0_perception(90.0, speed=1.0)
+    for _ in range(20):  # 10 m
+        path_planning(ahead, m, mem, t)
+    assert path_planning(p, m, mem, t).speed > 0
+    for _ in range(20):  # 20 m in all
+        path_planning(ahead, m, mem, t)
+    again = 0
+    while path_planning(p, m, mem, t).speed < 0:
+        again += 1
+        assert again < 1000
+    assert again == pytest.approx(20.0 / (0.5 * p.dt), abs=3)
