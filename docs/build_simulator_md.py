@@ -419,7 +419,9 @@ Why, for the one that bears on the supervisor, and the one that bore on the pape
   edge to 50 m from the path, and after 17 rounds of the cycle G followed that arm out.
   The family promises "the path enters the mouth": a U is now turned about the mouth's
   centre, which stays on the path (tests/sim/test_families.py checks it over depths,
-  widths and rotations of ±30°), and G alone livelocks in it to the end.  Measured on
+  widths and rotations of ±30°), and G alone livelocks in it to the end.  The old scene
+  stays in the library as `u_trap_mouth_edge_on_path`, still a known failure for G alone
+  (Gc under M reaches the goal there).  Measured on
   fresh U-traps (`des-auv campaign sim/families/u_trap.yaml --runs 60 --seed 31 --modes
   supervised,G`, 94 s): G alone trapped in 60 of 60, the cycle at least 8 times read
   through the hand-overs Σ24/Σ42 (as M's trap detector and `verify` read it; 57 of 60 at
