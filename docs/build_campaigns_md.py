@@ -61,7 +61,8 @@ des-auv campaign report out/std            # Markdown + PNG in out/std/report/
   time (the scene's time limit), surfaced (M's declared safe end, "surface and report"),
   error (the run raised; its message is in the row).  **Failure class** (why it is not a
   success): collision, envelope, livelock of G (a livelock, or the time limit with
-  Σ12 Σ24 Σ41 repeated ≥ 3× in a row), loop of M (the same for the supervised loop, or the
+  three rounds of Σ12 Σ24 Σ41, read through the hand-overs Σ24/Σ42 as M's trap detector
+  reads the cycle: `livelock_rounds`; `livelock_repeats` counts strictly in a row), loop of M (the same for the supervised loop, or the
   time limit after ≥ 3 interventions), surfaced (M gave up), time limit, clearance (the
   goal, but nearer an obstacle than the 10 m safety radius).  **Success** = the goal, no
   collision, inside the envelope, never nearer an obstacle than the safety radius.

@@ -80,9 +80,14 @@ caches them beside the source.
 
 The five sonars — So1 forward-left (30° to port), So2 forward, So3 forward-right (30° to
 starboard), So4 forward-down (30° below the bow), So5 downward — have R_max = 100 m
-(Fig. 12 plots 0–100 m; So5's R_max5 is a parameter, 100 m by default).  A beam width is
-sampled by its axis and four rays on its edge, the nearest echo reported; Gaussian noise
-and dropouts (read as R_max) come from an explicit seed.  Danger levels are
+(Fig. 12 plots 0–100 m; So5's R_max5 is a parameter, 100 m by default).  A beam of width
+w is sampled by its axis and four rays on a cone of half-angle w/2, the nearest echo
+reported.  The paper gives no widths: **So2 is a 6° cone, the others rays**
+(`FORWARD_BEAM`, `sim/physics/sonar.py`; why in docs/choices.md) — with five ideal rays a
+3 m pillar 5 m off the track lies between So2's axis and So1's until it is 12 m off.  A
+scene may set every sonar's width (`sonar: {beam_width: 6}`: the noisy variants) or some
+(`sonar: {beam_width: {F: 0}}`: `thin_pillar_ideal_rays`).  Gaussian noise and dropouts
+(read as R_max) come from an explicit seed.  Danger levels are
 e = k·(R_max − R) with k = 6/R_max, on [0, 6].
 
 **Noise-robust events** (`sim/control/filtering.py`).  Before any guard or behaviour reads
@@ -396,40 +401,43 @@ def results_section() -> str:
 
 
 WHY_THEY_FAIL = """
-Why, for the one that bears on the supervisor, and the one that bore on the paper's livelock:
+Why, for the one that bore on the supervisor, and the one that bore on the paper's livelock:
 
-* `thin_pillar` is a perception limit, not the supervisor's: the 3 m pillar stands 5 m
-  off the path, between the F and FL beams (30° apart).  With ideal rays — beam width 0,
-  our reading where the paper is silent — FL first touches it 11.7–13 m away, when the
-  vehicle is already 10 m from its surface, so 10 m cannot be kept from there (M's
-  emergency reverse coasts 5 m on before the vehicle backs away).  A beam of 10° (a
-  scene's `sonar: {beam_width: 10}`, the cone of a common forward ranging sonar) sees it
-  from about 40 m.  Measured with every scene of the library at 10° (`tools/library.py
-  mark`, then reverted): `thin_pillar` met under M and G alone, and `fam_u_trap_1`,
-  `double_u`, `fam_cubes_0`, `staggered_cubes` met for G alone; but `box_canyon`'s G
-  alone then livelocks through hand-overs (Σ12 Σ24 Σ42 Σ24 Σ41 …, the cycle M's trap
-  detector reads, not the cycle in a row its expectation asks for) and five G-alone
-  wall/cube expectations miss (`goal_behind_obstacle`, `tall_wall_beyond_envelope`,
-  `two_cubes_narrow_gap`, `wall_across_0`, `wall_across_60`).  Other widths are worse:
-  at 6° M gives up in `box_canyon` (surfaces), at 8° G alone escapes `fam_u_trap_0`, at
-  4° G alone loses the paper's own livelock in `paper_semi_closed`.  So the default stays at ideal
-  rays until the library's G-alone expectations are derived again for a beam.
+* `thin_pillar_ideal_rays` (Gc+M and G) is a perception limit, not the supervisor's: the
+  3 m pillar stands 5 m off the path, between So2's axis and So1's (30° apart).  With
+  ideal rays So1 first touches it 11.7–13 m away, when the vehicle is already 10 m from
+  its surface, so 10 m cannot be kept from there (M's emergency reverse coasts 5 m on
+  before the vehicle backs away): 5.7 m under M, 3.8 m for G alone.  That decided the
+  forward sonar's beam: So2 is a 6° cone (`FORWARD_BEAM`, docs/choices.md), which sees
+  the pillar ~35 m off — `thin_pillar` is met under M and G alone (27.1 m).  The scene
+  with the ray (`sonar: {beam_width: {F: 0}}`) stays, marked.  Measured on the whole
+  library with So2 alone a cone: 3° and 4° cost M `concave_corner` (the time limit), 5°,
+  6° and 10° keep every run of Gc under M; all five sonars at 6° lose G's paper livelock
+  in `box_canyon` (0 rounds).  G alone reacts to any change of width: with the cone it
+  runs the paper's cycle up and down the 500 m wall of `wall_across_0` (turned back to
+  the course by Σ41, the cone's edge — 3° nearer the wall's normal than the axis —
+  meets the wall before the turn is through: Σ12), and likewise in
+  `goal_behind_obstacle` and `tall_wall_beyond_envelope`; `two_cubes_narrow_gap` passes
+  the gap 7.8 m from a cube.  Those are known failures of G alone with their
+  expectations untouched.  `double_u`, `fam_cubes_0`, `thin_pillar` and
+  `u_trap_mouth_edge_on_path` (G now livelocks there, as expected) no longer fail for G
+  alone; `staggered_cubes` and `reg_u_trap_2026_70` still do, nearer 10 m (9.3, 9.7 m).
 * `fam_u_trap_1` (G alone) was the other until the family's rotation was corrected: the
   U was turned about its bottom, so a deep U (607 m) turned −11.7° swung its mouth's lower
   edge to 50 m from the path, and after 17 rounds of the cycle G followed that arm out.
   The family promises "the path enters the mouth": a U is now turned about the mouth's
   centre, which stays on the path (tests/sim/test_families.py checks it over depths,
   widths and rotations of ±30°), and G alone livelocks in it to the end.  The old scene
-  stays in the library as `u_trap_mouth_edge_on_path`, still a known failure for G alone
-  (Gc under M reaches the goal there).  Measured on
-  fresh U-traps (`des-auv campaign sim/families/u_trap.yaml --runs 60 --seed 31 --modes
-  supervised,G`, 94 s): G alone trapped in 60 of 60, the cycle at least 8 times read
-  through the hand-overs Σ24/Σ42 (as M's trap detector and `verify` read it; 57 of 60 at
-  least 3 times strictly in a row — a U met off its axis brings S1 → S2 → S4 → S2 → S4 →
-  S1, so the family's expectation reads the cycle that way, `interleaved: [s24, s42]`),
-  never out of the envelope (7 of 60 come within 7.7–9.9 m of a wall: G's own reverse,
-  blind astern, in a corner); Gc under M at the goal in 60 of 60, min clearance 14.9 m,
-  at most 7 interventions.
+  stays in the library as `u_trap_mouth_edge_on_path` (with So2's cone G alone
+  livelocks there as well; Gc under M reaches the goal).  Measured on fresh U-traps
+  (`des-auv campaign sim/families/u_trap.yaml --runs 60 --seed 31 --modes supervised,G`,
+  2 min 14 s): G alone trapped in 60 of 60 (the campaign's class "livelock of G"), the
+  cycle at least 8 times read through the hand-overs Σ24/Σ42 (as M's trap detector and
+  `verify` read it; 56 of 60 at least 3 times strictly in a row — a U met off its axis
+  brings S1 → S2 → S4 → S2 → S4 → S1, so the family's expectation reads the cycle that
+  way, `interleaved: [s24, s42]`), never out of the envelope (4 of 60 come within
+  8.8–9.8 m of a wall: G's own reverse, blind astern, in a corner); Gc under M at the
+  goal in 60 of 60, min clearance 13.4 m, at most 6 interventions.
 """
 
 

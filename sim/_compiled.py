@@ -227,15 +227,16 @@ def cast(o: np.ndarray, d: np.ndarray, rmax: np.ndarray, kind: int, sp: np.ndarr
 
 @compiled()
 def sonar_ranges(x: float, y: float, depth: float, heading: float, pitch: float,
-                 yaws: np.ndarray, tilts: np.ndarray, rmax: np.ndarray, per_beam: int,
+                 yaws: np.ndarray, tilts: np.ndarray, rmax: np.ndarray, starts: np.ndarray,
                  kind: int, sp: np.ndarray, grid: np.ndarray, ts: np.ndarray,
                  rows: np.ndarray, verts: np.ndarray, edges: np.ndarray) -> np.ndarray:
-    """The nearest return of each beam (``per_beam`` consecutive rays)."""
-    beams = yaws.size // per_beam
+    """The nearest return of each beam: beam ``b`` is rays ``starts[b]`` to
+    ``starts[b + 1]`` (a ray sonar has one, a cone five)."""
+    beams = starts.size - 1
     out = np.empty(beams)
     for b in range(beams):
         best = INF
-        for q in range(b * per_beam, (b + 1) * per_beam):
+        for q in range(starts[b], starts[b + 1]):
             h, el = heading + yaws[q], pitch + tilts[q]
             ce = math.cos(el)
             r = _cast_one(x, y, depth, ce * math.sin(h), ce * math.cos(h), -math.sin(el),

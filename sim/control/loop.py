@@ -24,7 +24,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ..physics.scene import Scenario
-from ..physics.sonar import PAPER_SONARS, SONAR_NAMES, SonarSpec, SonarSuite
+from ..physics.sonar import PAPER_SONARS, SONAR_NAMES, SonarSpec, SonarSuite, with_beams
 from ..physics.vehicle import VehicleParams, VehicleState, step
 from .behaviours import Memory, Mission, Perception, Tuning, behaviour
 from .filtering import RangeFilter
@@ -104,15 +104,19 @@ Selector = Callable[[float, np.ndarray], str]
 
 
 def sonar_suite(scenario: Scenario, seed: int) -> SonarSuite:
-    """The scene's sonars: the paper's five, with its noise, dropouts, beam width and
-    (reduced) range of the four forward sonars."""
+    """The scene's sonars: the paper's five (So2 a 6° cone, the others rays), with its
+    noise, dropouts, beam widths (one for all, or per sonar) and (reduced) range of the
+    four forward sonars."""
     so = scenario.sonar
     specs: tuple[SonarSpec, ...] = PAPER_SONARS
     if "range" in so:
         specs = tuple(replace(s, max_range=float(so["range"])) if s.name != "D" else s
-                      for s in PAPER_SONARS)
-    return SonarSuite(specs, beam_width_deg=float(so.get("beam_width", 0.0)),
-                      noise_std=float(so.get("noise", 0.0)),
+                      for s in specs)
+    if "beam_width" in so:
+        specs = with_beams(specs, {s.name: so["beam_width"] for s in specs})
+    specs = with_beams(specs, {k.split(".", 1)[1]: v for k, v in so.items()
+                               if k.startswith("beam_width.")})
+    return SonarSuite(specs, noise_std=float(so.get("noise", 0.0)),
                       dropout=float(so.get("dropout", 0.0)), seed=seed)
 
 

@@ -67,7 +67,7 @@ ROW_FIELDS = ("key", "scene", "family", "template", "seed", "index", "mode", "no
               "outcome", "failure", "safe", "time", "path_length", "min_clearance",
               "safety_radius", "min_altitude", "min_depth", "max_depth", "in_envelope",
               "interventions", "plans", "state_changes", "livelock_repeats",
-              "time_trapped", "events", "wall_time", "error")
+              "livelock_rounds", "time_trapped", "events", "wall_time", "error")
 
 
 # --------------------------------------------------------------------------- the plan
@@ -267,10 +267,12 @@ def load_campaign(paths: Sequence[str | Path]) -> Campaign:
 
 # --------------------------------------------------------------------------- one run
 def _failure(outcome: str, mode: str, m: Mapping[str, Any]) -> str:
-    """The failure class of a run ('' when it reached the goal safely)."""
+    """The failure class of a run ('' when it reached the goal safely).  The time limit
+    after three rounds of Σ12 Σ24 Σ41 — read through the hand-overs Σ24/Σ42, as M's trap
+    detector and ``verify`` read the cycle — is a livelock."""
     if outcome == "goal":
         return "" if m["min_clearance"] >= m["safety_radius"] else "clearance"
-    if outcome == "livelock" or (outcome == "time" and m["livelock_repeats"] >= 3):
+    if outcome == "livelock" or (outcome == "time" and m["livelock_rounds"] >= 3):
         return "livelock of G" if mode == "G" else "loop of M"
     if outcome == "time" and mode == "supervised" and m["interventions"] >= 3:
         return "loop of M"
@@ -333,7 +335,7 @@ def run_job(job: Job) -> dict[str, Any]:
         min_depth=round(m["min_depth"], 2), max_depth=round(m["max_depth"], 2),
         in_envelope=m["in_envelope"], interventions=m["interventions"], plans=m["plans"],
         state_changes=m["state_changes"], livelock_repeats=m["livelock_repeats"],
-        time_trapped=m["time_trapped"],
+        livelock_rounds=m["livelock_rounds"], time_trapped=m["time_trapped"],
         events=" ".join(events[:200]) + (" …" if len(events) > 200 else ""),
         wall_time=round(time.perf_counter() - t0, 3), error="")
     if row["failure"]:

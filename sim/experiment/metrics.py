@@ -35,9 +35,10 @@ from ..supervision.planner import plan
 from .scenario import Scenario
 
 __all__ = ["run_metrics", "check_expectation", "max_repeats", "time_trapped",
-           "reference_path", "clearances", "LIVELOCK"]
+           "reference_path", "clearances", "LIVELOCK", "HAND_OVERS"]
 
 LIVELOCK = ("s12", "s24", "s41")
+HAND_OVERS = ("s24", "s42")  # read through, as M's trap detector reads the cycle
 SAMPLE = 2  # metrics look at every second control step (1 s)
 
 
@@ -170,6 +171,7 @@ def run_metrics(run: AutomatonRun, sc: Scenario) -> dict[str, Any]:
         "plans": len(run.plans),
         "time_trapped": time_trapped(times, ev, end),
         "livelock_repeats": max_repeats(ev, LIVELOCK),
+        "livelock_rounds": max_repeats(ev, LIVELOCK, HAND_OVERS),
         "states_visited": sorted(set(tr.state)),
     }
 

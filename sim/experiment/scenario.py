@@ -19,6 +19,7 @@
     current: [0.2, 0, 0]                                 # optional, m/s east, north, down
     duration: 2500                                       # time limit (s) of a run
     sonar: {noise: 1.0, dropout: 0.02, range: 60, beam_width: 6}   # optional
+    #  beam_width: every sonar's cone (°), or per sonar: {F: 0, FL: 4}; default F 6°
     expect:                                              # expected outcomes, per run
       supervised: {outcome: goal, visits: [S2, S4, S6], min_clearance: 10}
       unsupervised: {outcome: time, repeats: {pattern: [s12, s24, s41], at_least: 3}}
@@ -51,6 +52,7 @@ from des_auv.limits import (
 )
 
 from ..physics.scene import DEFAULT_DURATION, Scenario
+from ..physics.sonar import SONAR_NAMES
 from ..physics.world import (
     Cylinder,
     FlatSeabed,
@@ -239,7 +241,19 @@ def _path(ck: Checker, doc: LocatedMap, start: tuple[float, ...],
                                         for i in range(len(wps))))
 
 
+def _sonar_value(ck: Checker, m: LocatedMap, k: str, key: str, v: object) -> float:
+    limits = {"dropout": (0.0, 1.0), "noise": (0.0, 100.0), "range": (0.0, 1000.0),
+              "beam_width": (0.0, 90.0)}[k]
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or \
+            v < limits[0] or v > limits[1] or (k == "range" and v == 0):
+        raise ck.fail(m, f"sonar.{key} must be a non-negative number"
+                         + (" at most 1" if k == "dropout" else f" up to {limits[1]:g}"), key)
+    return float(v)
+
+
 def _sonar(ck: Checker, doc: LocatedMap) -> dict[str, float]:
+    """The sonar section; a per-sonar ``beam_width`` mapping is kept as
+    ``beam_width.<sonar>`` keys."""
     if "sonar" not in doc or doc["sonar"] is None:
         return {}
     m = ck.mapping(doc, "sonar", "sonar")
@@ -247,15 +261,16 @@ def _sonar(ck: Checker, doc: LocatedMap) -> dict[str, float]:
     for k in m:
         if k not in SONAR_KEYS:
             raise ck.fail(m, f"sonar: unknown key {k!r} (known: {', '.join(SONAR_KEYS)})", k)
-        limits = {"dropout": (0.0, 1.0), "noise": (0.0, 100.0), "range": (0.0, 1000.0),
-                  "beam_width": (0.0, 90.0)}[k]
-        v = m[k]
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or \
-                v < limits[0] or v > limits[1] or (k == "range" and v == 0):
-            raise ck.fail(m, f"sonar.{k} must be a non-negative number"
-                             + (" at most 1" if k == "dropout" else
-                                f" up to {limits[1]:g}"), k)
-        out[k] = float(v)
+        if k == "beam_width" and isinstance(m[k], dict):
+            beams = ck.mapping(m, k, "sonar.beam_width")
+            for name in beams:
+                if name not in SONAR_NAMES:
+                    raise ck.fail(beams, f"sonar.beam_width: unknown sonar {name!r} (known: "
+                                         f"{', '.join(SONAR_NAMES)})", name)
+                out[f"beam_width.{name}"] = _sonar_value(ck, beams, k, f"beam_width.{name}",
+                                                         beams[name])
+            continue
+        out[k] = _sonar_value(ck, m, k, k, m[k])
     return out
 
 

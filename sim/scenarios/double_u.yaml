@@ -16,5 +16,3 @@ vehicle: {safety_radius: 10}
 expect:
   supervised: {outcome: goal}
   unsupervised: {outcome: time, repeats: {pattern: [s12, s24, s41], at_least: 3}}
-known_failure:
-  unsupervised: "G alone: min clearance 9.0 m < the safety radius 10 m"

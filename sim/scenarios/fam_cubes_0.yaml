@@ -16,5 +16,3 @@ duration: 4000.0
 expect:
   supervised: {outcome: goal}
   unsupervised: {outcome: goal}
-known_failure:
-  unsupervised: "G alone: min clearance 6.1 m < the safety radius 10 m"

@@ -14,4 +14,4 @@ expect:
   supervised: {outcome: goal}
   unsupervised: {outcome: goal}
 known_failure:
-  unsupervised: "G alone: min clearance 5.1 m < the safety radius 10 m"
+  unsupervised: "G alone: min clearance 9.3 m < the safety radius 10 m"

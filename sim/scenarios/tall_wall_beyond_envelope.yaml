@@ -11,3 +11,5 @@ vehicle: {safety_radius: 10}
 expect:
   supervised: {outcome: goal}
   unsupervised: {outcome: goal}
+known_failure:
+  unsupervised: "G alone: outcome time, expected the goal"

@@ -11,6 +11,3 @@ vehicle: {safety_radius: 10}
 expect:
   supervised: {outcome: goal}
   unsupervised: {outcome: goal}
-known_failure:
-  unsupervised: "G alone: min clearance 3.8 m < the safety radius 10 m"
-  supervised: "Gc under M: min clearance 5.7 m < the safety radius 10 m"

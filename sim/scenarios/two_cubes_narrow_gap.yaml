@@ -12,3 +12,5 @@ vehicle: {safety_radius: 10}
 expect:
   supervised: {outcome: goal}
   unsupervised: {outcome: goal}
+known_failure:
+  unsupervised: "G alone: min clearance 7.8 m < the safety radius 10 m"

@@ -14,5 +14,3 @@ duration: 5000
 expect:
   supervised: {outcome: goal}
   unsupervised: {outcome: time, repeats: {pattern: [s12, s24, s41], at_least: 3}}
-known_failure:
-  unsupervised: "G alone: outcome goal, expected the time limit (no goal, no collision); min clearance 9.4 m < the safety radius 10 m"

@@ -310,3 +310,21 @@ def test_manifest_round_trip():
     assert [j.key for j in again.jobs(50)] == [j.key for j in camp.jobs(50)]
     with pytest.raises(DesError):
         load_campaign([])
+
+
+def test_the_failure_class_reads_the_cycle_through_hand_overs():
+    """A time limit after three rounds of Σ12 Σ24 Σ41 read through Σ24/Σ42 is a livelock
+    of G (M's trap detector reads the same cycle), even when no three are in a row."""
+    from sim.experiment.campaign import _failure
+    from sim.experiment.metrics import HAND_OVERS, LIVELOCK, max_repeats
+
+    off_axis = "s12 s24 s42 s24 s41 " * 3  # a U met off its axis: S1 S2 S4 S2 S4 S1 …
+    ev = off_axis.split()
+    m = {"min_clearance": 20.0, "safety_radius": 10.0, "interventions": 0,
+         "livelock_repeats": max_repeats(ev, LIVELOCK),
+         "livelock_rounds": max_repeats(ev, LIVELOCK, HAND_OVERS)}
+    assert (m["livelock_repeats"], m["livelock_rounds"]) == (0, 3)
+    assert _failure("time", "G", m) == "livelock of G"
+    assert _failure("time", "supervised", m) == "loop of M"
+    assert _failure("time", "G", {**m, "livelock_rounds": 2}) == "time limit"
+    assert _failure("goal", "G", m) == ""

@@ -119,7 +119,7 @@ def test_collides_is_the_reference(seed):
     assert any(got) and not all(got)
 
 
-@pytest.mark.parametrize("beam", [0.0, 6.0])
+@pytest.mark.parametrize("beam", [0.0, 6.0, None])  # None: the default, So2 alone a cone
 @pytest.mark.parametrize("seed", range(8))
 def test_sonars_are_the_reference_bit_for_bit(seed, beam):
     world = _world(seed)

@@ -73,6 +73,10 @@ def test_good_scene():
     (GOOD + "sonar: {dropout: 2}\n", "s.yaml:8: sonar.dropout must be a non-negative number "
      "at most 1"),
     (GOOD + "sonar: {gain: 2}\n", "s.yaml:8: sonar: unknown key 'gain'"),
+    (GOOD + "sonar:\n  beam_width: {F: 6, B: 3}\n", "s.yaml:9: sonar.beam_width: unknown "
+     "sonar 'B' (known: FL, F, FR, FD, D)"),
+    (GOOD + "sonar:\n  beam_width: {F: -6}\n", "s.yaml:9: sonar.beam_width.F must be a "
+     "non-negative number up to 90"),
     (GOOD + "duration: -5\n", "s.yaml:8: duration must be > 0, not -5"),
     (GOOD + "duration: 1.0e+12\n", "s.yaml:8: duration must be at most 200000, not "
      "1000000000000.0"),
@@ -91,6 +95,23 @@ def test_bad_scenes(text, message):
     with pytest.raises(SpecError) as ei:
         parse_scenario(text, "s.yaml")
     assert str(ei.value).startswith(message)
+
+
+def test_sonar_beams_one_for_all_or_per_sonar():
+    """Absent: So2 a 6° cone, the others rays; a number: every sonar; a mapping: the
+    named sonars only."""
+    from sim.control.loop import sonar_suite
+    from sim.physics.sonar import FORWARD_BEAM
+
+    def beams(extra: str) -> tuple[float, ...]:
+        return sonar_suite(parse_scenario(GOOD + extra, "s.yaml"), 0).beams_deg
+
+    assert beams("") == (0.0, FORWARD_BEAM, 0.0, 0.0, 0.0)
+    assert beams("sonar: {beam_width: 4}\n") == (4.0,) * 5
+    assert beams("sonar: {beam_width: 0}\n") == (0.0,) * 5
+    assert beams("sonar: {beam_width: {F: 0, FD: 3}}\n") == (0.0, 0.0, 0.0, 3.0, 0.0)
+    sc = parse_scenario(GOOD + "sonar: {beam_width: {F: 0}}\n", "s.yaml")
+    assert sc.sonar == {"beam_width.F": 0.0}
 
 
 def test_simulate_command(tmp_path, capsys):

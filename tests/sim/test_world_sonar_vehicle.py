@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from sim.physics.sonar import PAPER_SONARS, SonarSuite, danger
+from sim.physics.sonar import FORWARD_BEAM, PAPER_SONARS, SonarSuite, danger, with_beams
 from sim.physics.vehicle import Command, VehicleParams, VehicleState, step
 from sim.physics.world import Cylinder, FlatSeabed, HeightmapSeabed, SlopedSeabed, World, box, wall
 
@@ -141,9 +141,34 @@ def test_five_sonars_and_danger_levels():
 
 def test_beam_width_reports_the_nearest_echo():
     w = World(FLAT, (Cylinder(50, 5.2, 1.0, top=0.0),))  # a thin pillar off the axis
-    narrow = SonarSuite().ranges(w, 0, 0, 50, math.pi / 2, 0.0)[1]
+    ray = SonarSuite(beam_width_deg=0).ranges(w, 0, 0, 50, math.pi / 2, 0.0)[1]
+    default = SonarSuite().ranges(w, 0, 0, 50, math.pi / 2, 0.0)[1]  # F: a 6° cone
     wide = SonarSuite(beam_width_deg=12).ranges(w, 0, 0, 50, math.pi / 2, 0.0)[1]
-    assert narrow == 100.0 and wide < 60.0
+    assert ray == 100.0 and default == 100.0 and wide < 60.0
+
+
+def test_the_forward_sonar_is_a_cone_and_the_others_rays():
+    """thin_pillar's geometry: a 3 m pillar 5 m off the track.  Five ideal rays first
+    see it from 12 m off its surface (So1, 30° out); So2's 6° cone from ~35 m."""
+    assert [s.beam_deg for s in PAPER_SONARS] == [0.0, FORWARD_BEAM, 0.0, 0.0, 0.0]
+    w = World(FLAT, (Cylinder(5.0, 0.0, 3.0, top=0.0),))  # 5 m to starboard of x = 0
+
+    def first_seen(suite: SonarSuite) -> float:
+        """How far off the pillar's surface the vehicle (northward along x = 0) is when
+        a horizontal sonar first returns from it."""
+        for k in range(800):
+            y = -100.0 + 0.125 * k
+            if (suite.ranges(w, 0.0, y, 50, 0.0, 0.0)[:3] < 100.0).any():
+                return w.clearance(0.0, y, 50)
+        return 0.0
+
+    ideal = first_seen(SonarSuite(beam_width_deg=0))
+    cone = first_seen(SonarSuite())
+    assert 10.0 < ideal < 14.0 and cone > 30.0
+    # per sonar: with_beams replaces the named ones only
+    specs = with_beams(PAPER_SONARS, {"F": 0.0, "FL": 4.0})
+    assert [s.beam_deg for s in specs] == [4.0, 0.0, 0.0, 0.0, 0.0]
+    assert SonarSuite(specs).beams_deg == (4.0, 0.0, 0.0, 0.0, 0.0)
 
 
 def test_noise_and_dropouts_are_seeded():
