@@ -336,7 +336,9 @@ def guards_section() -> str:
         "obstacle, the cells the beam crossed before it — or all of them when there is no "
         "echo — evidence of free water (from one cell out: the vehicle's own cell may "
         "hold the face it is near; a cell of a seen outline keeps its evidence against the "
-        "grazing beams that cross it just before their echo).  For planning, holes up to "
+        "grazing beams that cross it just before their echo, and a cell confirmed by "
+        "echoes in three steps — a thin pillar's — takes an eighth of the free evidence "
+        "from the beams that pass beside it inside the cell).  For planning, holes up to "
         "20 m in a seen outline are closed, a seen wall's end is continued into the "
         "unknown, obstacles are grown by the safety radius plus a cell (impassable), and "
         "the cost of a cell is 1 for seen-free water, 3 for unseen water (twice that next "
@@ -410,7 +412,13 @@ Why, for the one that bore on the supervisor, and the one that bore on the paper
   before the vehicle backs away): 5.7 m under M, 3.8 m for G alone.  That decided the
   forward sonar's beam: So2 is a 6° cone (`FORWARD_BEAM`, docs/choices.md), which sees
   the pillar ~35 m off — `thin_pillar` is met under M and G alone (27.1 m).  The scene
-  with the ray (`sonar: {beam_width: {F: 0}}`) stays, marked.  Measured on the whole
+  with the ray (`sonar: {beam_width: {F: 0}}`) stays, marked.  The cone leaves a gap
+  of its own, between its edge (3°) and So1/So3 (30°): `thin_pillar_abeam`, a 3 m pillar
+  8 m off the track, is first seen ~18 m off — under M passed at 11.5 m since the map
+  keeps a cell confirmed by three echoes (it was carved free by the beams passing beside
+  the pillar inside its cell, and passed at 8.6 m), G alone (no map) at 8.5 m, marked.
+  Thinner still is beyond the sonars: 1.5 m pillars 7–8 m off the track are seen 13 m
+  off and passed at 7.6–9.1 m under M — `slender_pillar_abeam` keeps that case, marked.  Measured on the whole
   library with So2 alone a cone: 3° and 4° cost M `concave_corner` (the time limit), 5°,
   6° and 10° keep every run of Gc under M; all five sonars at 6° lose G's paper livelock
   in `box_canyon` (0 rounds).  G alone reacts to any change of width: with the cone it

@@ -274,7 +274,8 @@ def map_update(lo: np.ndarray, x0: float, y0: float, cell: float, nx: int, ny: i
                vertical_clearance: float, x: float, y: float, depth: float, heading: float,
                pitch: float, ranges: np.ndarray, yaws: np.ndarray, tilts: np.ndarray,
                max_ranges: np.ndarray, base: np.ndarray, l_occ: np.float32,
-               l_free: np.float32, l_max: np.float32, occ: np.float32) -> int:
+               l_free: np.float32, l_max: np.float32, occ: np.float32,
+               confirmed: np.float32, l_free_confirmed: np.float32) -> int:
     """OccupancyMap.update on the flat float32 log-odds ``lo`` (angles in radians;
     ``base`` the samples cell, cell + cell/2, …).  Every test reads the values from
     before this step, as the numpy reference does.  Returns the samples a beam needed:
@@ -328,7 +329,7 @@ def map_update(lo: np.ndarray, x0: float, y0: float, cell: float, nx: int, ny: i
                 keep = False  # a cell of a seen outline takes no free evidence
             if keep:
                 cells[m] = c
-                v = lo[c] + l_free
+                v = lo[c] + (l_free_confirmed if lo[c] > confirmed else l_free)
                 new[m] = v if v > -l_max else -l_max
                 m += 1
     for k in range(m):

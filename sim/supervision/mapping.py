@@ -17,7 +17,14 @@ Each control step, every sonar beam updates the cells it crossed in plan:
 
 Log-odds are clamped to ±``L_MAX`` so the map can change its mind — except that a cell
 of a seen outline (occupied, with an occupied neighbour) takes no free evidence: a beam
-meeting a face at a grazing angle crosses the face's cells just before its echo.  A cell is
+meeting a face at a grazing angle crosses the face's cells just before its echo.  A
+cell *confirmed* by echoes in three steps (above ``CONFIRMED``) takes an eighth of the
+free evidence (``L_FREE_CONFIRMED``): a thin pillar fills a corner of one 10 m cell, and
+the beams that pass it inside that cell — every one, once the vehicle turns away —
+carved it free within seconds, while the vehicle still had it abeam (a 3 m pillar 8 m
+off the track: forgotten 4 s after it was seen, passed at 8.6 m).  Such a cell still
+changes its mind, over ~90 beams instead of ~12; an echo seen once or twice (noise) is
+carved away as before.  A cell is
 *occupied* above ``OCC``, *free* below ``FREE``, *unknown* in between.
 
 For planning, :meth:`OccupancyMap.costs` turns the map into a cost grid: occupied
@@ -49,14 +56,16 @@ from des_auv.limits import MAX_GRID_CELLS
 from .. import _compiled
 
 __all__ = ["OccupancyMap", "CostGrid", "grid_shape", "L_OCC", "L_FREE", "L_MAX", "OCC",
-           "FREE"]
+           "FREE", "CONFIRMED", "L_FREE_CONFIRMED"]
 
 L_OCC, L_FREE, L_MAX = 0.85, -0.4, 4.0
 OCC, FREE = 0.6, -0.6
+CONFIRMED = 2.5  # log-odds: echoes in three steps (3 × L_OCC = 2.55) …
+L_FREE_CONFIRMED = L_FREE / 8  # … and the free evidence such a cell takes
 # the kernel works in the grid's float32, as numpy does with a Python float beside a
 # float32 array (NEP 50): the constant rounded to float32, the arithmetic in float32
-_F32_OCC, _F32_FREE, _F32_MAX, _F32_OCC_LEVEL = (np.float32(v) for v in (L_OCC, L_FREE,
-                                                                         L_MAX, OCC))
+_F32_OCC, _F32_FREE, _F32_MAX, _F32_OCC_LEVEL, _F32_CONFIRMED, _F32_FREE_CONFIRMED = (
+    np.float32(v) for v in (L_OCC, L_FREE, L_MAX, OCC, CONFIRMED, L_FREE_CONFIRMED))
 
 
 # (occupied map, disk radius) -> rows, columns and moments of the cells continued_walls reads
@@ -196,7 +205,8 @@ class OccupancyMap:
             need = _compiled.map_update(
                 self.logodds.reshape(-1), self.x0, self.y0, self.cell, self.nx, self.ny,
                 self.vertical_clearance, x, y, depth, heading, pitch, r, axes[0], axes[1],
-                rmax, base, _F32_OCC, _F32_FREE, _F32_MAX, _F32_OCC_LEVEL)
+                rmax, base, _F32_OCC, _F32_FREE, _F32_MAX, _F32_OCC_LEVEL, _F32_CONFIRMED,
+                _F32_FREE_CONFIRMED)
             if need <= base.size:
                 return
             base = self._samples(need)
@@ -246,7 +256,9 @@ class OccupancyMap:
                 flat = flat[keep]
             flat = flat[~self._in_outline(flat)]
             v = self.logodds.reshape(-1)
-            v[flat] = np.maximum(v[flat] + L_FREE, -L_MAX)
+            old = v[flat]
+            free = np.where(old > CONFIRMED, _F32_FREE_CONFIRMED, _F32_FREE)  # float32
+            v[flat] = np.maximum(old + free, -L_MAX)
         for i, j in set(hit_cells):
             self.logodds[i, j] = min(self.logodds[i, j] + L_OCC, L_MAX)
 

@@ -5,9 +5,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 
 from sim.physics.sonar import PAPER_SONARS
-from sim.supervision.mapping import FREE, L_MAX, OCC, OccupancyMap
+from sim.supervision.mapping import CONFIRMED, FREE, L_FREE_CONFIRMED, L_MAX, OCC, OccupancyMap
 
 YAWS = [s.yaw_deg for s in PAPER_SONARS]
 TILTS = [s.pitch_deg for s in PAPER_SONARS]
@@ -43,7 +44,22 @@ def test_the_map_changes_its_mind():
     _update(m, [100.0, 60.0, 100.0, 100.0, 150.0], times=20)
     cell = m.index(500, 560)
     assert m.logodds[cell] == L_MAX
-    _update(m, [100.0, 100.0, 100.0, 100.0, 150.0], times=30)  # it moved away: all clear
+    # it moved away: all clear.  A cell confirmed by 20 echoes takes an eighth of the
+    # free evidence until it is down to CONFIRMED (a thin pillar's cell, crossed by the
+    # beams that pass beside it, is not forgotten at once) — then the full rate
+    _update(m, [100.0, 100.0, 100.0, 100.0, 150.0], times=20)
+    assert m.logodds[cell] == pytest.approx(L_MAX + 20 * L_FREE_CONFIRMED, abs=1e-5)
+    assert m.logodds[cell] > CONFIRMED
+    _update(m, [100.0, 100.0, 100.0, 100.0, 150.0], times=30)
+    assert m.logodds[cell] < FREE
+
+
+def test_an_echo_seen_once_or_twice_is_carved_at_the_full_rate():
+    m = OccupancyMap.over((0, 1000, 0, 1000), 10.0)
+    _update(m, [100.0, 60.0, 100.0, 100.0, 150.0], times=2)  # 1.7: not confirmed
+    cell = m.index(500, 560)
+    assert OCC < m.logodds[cell] < CONFIRMED
+    _update(m, [100.0, 100.0, 100.0, 100.0, 150.0], times=6)
     assert m.logodds[cell] < FREE
 
 
