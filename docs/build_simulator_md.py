@@ -416,7 +416,8 @@ Why, for the one that bore on the supervisor, and the one that bore on the paper
   of its own, between its edge (3°) and So1/So3 (30°): `thin_pillar_abeam`, a 3 m pillar
   8 m off the track, is first seen ~18 m off — under M passed at 11.5 m since the map
   keeps a cell confirmed by three echoes (it was carved free by the beams passing beside
-  the pillar inside its cell, and passed at 8.6 m), G alone (no map) at 8.5 m, marked.
+  the pillar inside its cell, and passed at 8.6 m), G alone (no S0, its reflexes only)
+  at 8.5 m, marked.
   Thinner still is beyond the sonars: 1.5 m pillars 7–8 m off the track are seen 13 m
   off and passed at 7.6–9.1 m under M — `slender_pillar_abeam` keeps that case, marked.  Measured on the whole
   library with So2 alone a cone: 3° and 4° cost M `concave_corner` (the time limit), 5°,
