@@ -21,18 +21,21 @@ graphviz:
 	    { echo "hint: diagrams need Graphviz: install it (Debian: apt-get install graphviz)"; \
 	      exit 2; }; }
 
-# SPIN (and gcc for its verifiers) cross-check the livelock and deadlock verdicts in the
-# tests: Debian's packages when they are missing and apt-get can be used; without them
-# those tests are skipped, saying so.
+# SPIN (and a C compiler for its verifiers: tcc builds pan.c some 40× faster than gcc, so the
+# cross-check costs seconds, not minutes) cross-checks the livelock and deadlock verdicts in
+# the tests: Debian's packages when they are missing and apt-get can be used; without SPIN
+# and a compiler those tests are skipped, saying so.
 spin:
-	@{ command -v spin >/dev/null 2>&1 && command -v gcc >/dev/null 2>&1; } || { \
+	@{ command -v spin >/dev/null 2>&1 && command -v tcc >/dev/null 2>&1; } || { \
 	  if command -v apt-get >/dev/null 2>&1 && [ "$$(id -u)" = 0 ]; then \
-	    echo "installing Debian's spin and gcc (the SPIN cross-check)"; \
+	    echo "installing Debian's spin, tcc and gcc (the SPIN cross-check)"; \
 	    apt-get update -qq >/dev/null && DEBIAN_FRONTEND=noninteractive \
-	      apt-get install -y -qq spin gcc >/dev/null || true; \
+	      apt-get install -y -qq spin tcc gcc >/dev/null || true; \
 	  fi; \
 	  command -v spin >/dev/null 2>&1 || \
-	    echo "hint: the SPIN cross-check needs spin and gcc (Debian: apt-get install spin gcc); its tests will be skipped"; }
+	    echo "hint: the SPIN cross-check needs spin and a C compiler (Debian: apt-get install spin tcc gcc); its tests will be skipped"; \
+	  command -v tcc >/dev/null 2>&1 || ! command -v spin >/dev/null 2>&1 || \
+	    echo "hint: without tcc the SPIN cross-check compiles with gcc, minutes slower (Debian: apt-get install tcc)"; }
 
 $(STAMP): pyproject.toml
 	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info < (3, 10))' || \

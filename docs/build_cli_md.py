@@ -2,15 +2,26 @@
 
 tests/test_docs.py checks that docs/cli.md matches what the commands print now, so the
 reference cannot drift from the program.
+
+A `des-auv` command runs in this process, through the entry point's own `main` with its
+standard output and error captured, the environment the page is written for (100 columns)
+and fresh warning filters: what a shell would show, without ~70 interpreter starts (a
+minute of the test suite).  The campaign commands (a Dask cluster of worker processes
+whose output goes to the process's own descriptors) and the independent checker run as
+processes of their own.
 """
 
 from __future__ import annotations
 
+import contextlib
+import io
+import os
 import re
 import shlex
 import shutil
 import subprocess
 import sys
+import warnings
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -176,12 +187,53 @@ def run(cmd: str) -> tuple[int, str]:
                               text=True)
         return proc.returncode, proc.stdout + proc.stderr
     assert argv[0] == "des-auv"
-    if argv[1] == "campaign" and "-o" in argv:  # a fresh campaign folder each time
-        shutil.rmtree(argv[argv.index("-o") + 1], ignore_errors=True)
-    proc = subprocess.run([sys.executable, "-m", "des_auv", *argv[1:]], cwd=ROOT,
-                          capture_output=True, text=True, env={"COLUMNS": "100",
-                                                               "PATH": "/usr/bin:/bin"})
-    return proc.returncode, stable(proc.stdout + proc.stderr)
+    if argv[1] == "campaign":
+        if "-o" in argv:  # a fresh campaign folder each time
+            shutil.rmtree(argv[argv.index("-o") + 1], ignore_errors=True)
+        proc = subprocess.run([sys.executable, "-m", "des_auv", *argv[1:]], cwd=ROOT,
+                              capture_output=True, text=True, env=ENV)
+        return proc.returncode, stable(proc.stdout + proc.stderr)
+    rc, out, err = _in_process(argv[1:])
+    return rc, stable(out + err)
+
+
+ENV = {"COLUMNS": "100", "PATH": "/usr/bin:/bin"}
+
+
+def _in_process(args: list[str]) -> tuple[int, str, str]:
+    """``des-auv ARGS`` through the entry point's ``main``, in ROOT, under ENV."""
+    from des_auv.cli import main
+
+    out, err = _capture(), _capture()
+    saved_env, saved_cwd = dict(os.environ), Path.cwd()
+    os.environ.clear()
+    os.environ.update(ENV)
+    os.chdir(ROOT)
+    try:
+        with warnings.catch_warnings(), contextlib.redirect_stdout(out), \
+                contextlib.redirect_stderr(err):
+            warnings.resetwarnings()  # a fresh process's filters: each command warns anew
+            for quiet in (DeprecationWarning, PendingDeprecationWarning, ImportWarning,
+                          ResourceWarning):
+                warnings.simplefilter("ignore", quiet)
+            rc = main(args)
+    finally:
+        os.chdir(saved_cwd)
+        os.environ.clear()
+        os.environ.update(saved_env)
+    return rc, _text(out), _text(err)
+
+
+def _capture() -> io.TextIOWrapper:
+    # a text stream with a binary buffer beneath, as sys.stdout has
+    return io.TextIOWrapper(io.BytesIO(), encoding="utf-8", newline="\n")
+
+
+def _text(stream: io.TextIOWrapper) -> str:
+    stream.flush()
+    buf = stream.buffer
+    assert isinstance(buf, io.BytesIO)
+    return buf.getvalue().decode("utf-8")
 
 
 def render() -> str:

@@ -110,13 +110,18 @@ spin -t model.pml                                          # the trail, event by
 gcc -DSAFETY -o pan pan.c && ./pan                         # invalid end states
 ```
 
-`tests/test_promela.py` runs both searches on G, Gc, F, M/Gc, the closed loops of the 13
-mutants, 200 seeded random automata (40 % with a declared progress of events and
+`tests/test_promela.py` runs both searches on G, Gc, F, M/Gc, the closed loops of the
+{n_mutants} mutants, 200 seeded random automata (40 % with a declared progress of events and
 states) and Hypothesis-generated ones: SPIN finds a non-progress cycle exactly when
 `des-auv check` finds a livelock and an invalid end state exactly when it finds a
 deadlock, and every trail, replayed on des-auv's automaton, is a run whose cycle returns
-where it starts and makes no progress.  SPIN is Debian's `spin` (6.5.2) with gcc; the
-Makefile installs both when it can, and without them those tests are skipped, saying so.
+where it starts and makes no progress.  The random automata go fifty to a model, each a
+`proctype` of its own (`generate_promela(aut, proc=…, tag=…)`) and an `init` that runs
+one: their state spaces lie side by side, `pan -c0 -e` writes a trail for every error,
+and each trail names the automaton it ran.  SPIN is Debian's `spin` (6.5.2); pan.c is
+compiled by tcc when there is one (a closed loop's in 0.1 s, where `gcc -O0` takes 5 s)
+and by gcc otherwise.  The Makefile installs them when it can, and without SPIN and a
+compiler those tests are skipped, saying so.
 """
 
 
@@ -179,7 +184,7 @@ def render() -> str:
     mrows += [f"| {m['name']} | {m['why']} | {', '.join(m['breaks'])} |" for m in mut]
     return (HEAD.format(lines=lines, accepted=acc.rstrip(), synth=sacc.rstrip()) + "\n".join(rows)
             + "\n\n```console\n$ des-auv prove proofs/theorems.yaml\n" + proved.rstrip()
-            + "\n```\n" + TAIL.format(mutants="\n".join(mrows)))
+            + "\n```\n" + TAIL.format(mutants="\n".join(mrows), n_mutants=len(mut)))
 
 
 if __name__ == "__main__":
