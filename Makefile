@@ -30,7 +30,7 @@ spin:
 	  if command -v apt-get >/dev/null 2>&1 && [ "$$(id -u)" = 0 ]; then \
 	    echo "installing Debian's spin, tcc and gcc (the SPIN cross-check)"; \
 	    apt-get update -qq >/dev/null && DEBIAN_FRONTEND=noninteractive \
-	      apt-get install -y -qq spin tcc gcc >/dev/null || true; \
+	      apt-get install -y -qq spin tcc gcc >/dev/null 2>&1 || true; \
 	  fi; \
 	  command -v spin >/dev/null 2>&1 || \
 	    echo "hint: the SPIN cross-check needs spin and a C compiler (Debian: apt-get install spin tcc gcc); its tests will be skipped"; \
