@@ -27,7 +27,8 @@ a flat 250 m seabed unless said otherwise):
 * ``cubes`` — ``count`` boxes of ``size`` near the path with lateral ``spread``, each
   tall (above the vehicle) or low (below it: the vertical behaviours) by ``low_share``;
 * ``wall`` — one wall across the path at ``angle``, of ``length``, possibly with a
-  ``gap``;
+  ``gap``; the goal ``goal_behind`` its centre, moved on along the path until it is
+  ``GOAL_CLEARANCE`` (50 m) clear of the wall;
 * ``corridor`` — two walls along the path ``width`` apart, its axis ``offset`` off it;
 * ``clutter`` — pillars of radius ``radius`` at ``density`` per km², at least
   ``spacing`` apart, kept off the start and the goal;
@@ -45,17 +46,23 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import yaml
 
 from des_auv.errors import SpecError
 from des_auv.io.located import Checker, LocatedMap, load_located, plain, read_text
 from des_auv.limits import MAX_YAML_BYTES
 
 __all__ = ["Family", "load_family", "parse_family", "sample_scene", "BUILDERS", "FAMILY_DIR",
-           "DISTRIBUTIONS", "family_names"]
+           "DISTRIBUTIONS", "GOAL_CLEARANCE", "family_names"]
 
 FAMILY_DIR = Path(__file__).resolve().parent.parent / "families"
 DISTRIBUTIONS = ("uniform", "integer", "choice")
 SONAR_PARAMS = ("noise", "dropout", "beam_width", "range")
+# A goal behind a wall is at least this far from it (m): the safety radius and a full turn
+# of the vehicle's diameter.  A steep wall off the path can otherwise run past the goal or
+# through it (6 of 20,000 samples of the wall family within 15 m, one inside): a goal that
+# cannot be reached without breaking the safety radius, whatever the supervisor does.
+GOAL_CLEARANCE = 50.0
 Doc = dict[str, Any]
 Builder = Callable[[Mapping[str, Any], np.random.Generator], Doc]
 
@@ -82,6 +89,24 @@ def _wall(a: list[float], b: list[float], thickness: float, top: float = 0) -> D
     # copies: walls sharing a corner must not share its list (a YAML dump would write
     # the second as an alias, &id001 / *id001, in every failing run's scene.yaml)
     return {"wall": [list(a), list(b)], "thickness": round(thickness, 1), "top": top}
+
+
+def _wall_distance(q: tuple[float, float], wall: Doc) -> float:
+    """From ``q`` to the wall's surface (its centre segment less half its thickness)."""
+    (ax, ay), (bx, by) = wall["wall"]
+    dx, dy = bx - ax, by - ay
+    n2 = dx * dx + dy * dy
+    t = 0.0 if n2 == 0 else max(0.0, min(1.0, ((q[0] - ax) * dx + (q[1] - ay) * dy) / n2))
+    return math.hypot(q[0] - ax - t * dx, q[1] - ay - t * dy) - float(wall["thickness"]) / 2
+
+
+def _clear_goal(goal: tuple[float, float], walls: list[Doc]) -> tuple[float, float]:
+    """The goal, moved on along the path (further behind) until it is GOAL_CLEARANCE
+    from every wall; the walls are finite, so it gets there."""
+    x, y = goal
+    while min(_wall_distance((x, y), w) for w in walls) < GOAL_CLEARANCE:
+        x += 10.0
+    return x, y
 
 
 def _bounds(points: list[tuple[float, float]], margin: float) -> list[float]:
@@ -147,7 +172,7 @@ def wall(p: Mapping[str, Any], rng: np.random.Generator) -> Doc:
                       _wall(_rot((x, off + g + gap / 2), c, angle), _rot(b, c, angle), t)]
     else:
         obstacles.append(_wall(_rot(a, c, angle), _rot(b, c, angle), t))
-    goal = (x + float(p.get("goal_behind", 700)), 0.0)
+    goal = _clear_goal((x + float(p.get("goal_behind", 700)), 0.0), obstacles)
     ra, rb = _rot(a, c, angle), _rot(b, c, angle)
     return _base("wall", _bounds([(ra[0], ra[1]), (rb[0], rb[1]), goal], 600), goal,
                  float(p.get("duration", 5000)), obstacles)
@@ -351,7 +376,10 @@ def parse_family(text: str, p: str = "<family>") -> Family:
 
 
 def family_names() -> list[str]:
-    return sorted(f.stem for f in FAMILY_DIR.glob("*.yaml") if f.stem != "standard")
+    """The packaged families (the campaign files beside them — standard, stretched — are
+    not families)."""
+    return sorted(f.stem for f in FAMILY_DIR.glob("*.yaml")
+                  if "campaign" not in (yaml.safe_load(f.read_text(encoding="utf-8")) or {}))
 
 
 def sample_scene(family: Family, seed: int, index: int) -> tuple[Doc, dict[str, Any]]:
@@ -371,7 +399,5 @@ def sample_scene(family: Family, seed: int, index: int) -> tuple[Doc, dict[str, 
     doc["family"] = {"name": family.name, "seed": seed, "index": index, **params}
     if family.expect:
         doc["expect"] = family.expect
-    import yaml
-
     parse_scenario(yaml.safe_dump(doc, sort_keys=False), doc["name"])  # valid, or said now
     return doc, params

@@ -72,6 +72,31 @@ def test_standard_campaign_is_at_least_a_thousand_scenes_over_every_family():
     assert any(e.overrides.get("noise") for e in camp.entries)  # noisy variants
 
 
+def _span(spec: Any) -> tuple[float, float]:
+    if isinstance(spec, dict):
+        (_, arg), = spec.items()
+        return float(min(arg)), float(max(arg))
+    if isinstance(spec, list):  # a size range, as [lo, hi]
+        return float(spec[0]), float(spec[1])
+    return float(spec), float(spec)
+
+
+def test_stretched_campaign_goes_past_every_family_range_it_names():
+    from sim.experiment.families import family_names, parse_family
+
+    camp = load_campaign([str(FAMILY_DIR / "stretched.yaml")])
+    assert {e.family().template for e in camp.entries} == {"u_trap", "wall", "cubes",
+                                                          "clutter", "maze"}
+    for e in camp.entries:
+        declared = parse_family(e.family_text, e.family_path).parameters
+        wider = [k for k, v in e.overrides.items()
+                 if _span(v)[0] < _span(declared[k])[0] or _span(v)[1] > _span(declared[k])[1]]
+        assert wider, e.name
+    # campaign files beside the families are not families
+    assert "stretched" not in family_names() and "standard" not in family_names()
+    assert "u_trap" in family_names()
+
+
 def test_mode_shares_pick_every_kth_sample():
     camp = load_campaign(FAMS)
     camp.modes = {"supervised": 1.0, "G": 0.5}

@@ -2,8 +2,9 @@
 
 A U-trap must be a trap *across the path* at every depth, width and rotation the family
 draws: the straight path from the start enters the mouth and meets a wall of the U before
-the goal, and the goal lies behind the U.  Sampled scenes are reproducible and dump as
-plain YAML (no aliases)."""
+the goal, and the goal lies behind the U.  A wall scene's goal is clear of the wall, at any
+angle (a steep wall off the path used to run through it).  Sampled scenes are
+reproducible and dump as plain YAML (no aliases)."""
 
 from __future__ import annotations
 
@@ -65,3 +66,37 @@ def test_sampled_scenes_are_reproducible_and_plain_yaml() -> None:
     assert sample_scene(fam, 7, 4)[0] != a
     text = yaml.safe_dump(a, sort_keys=False)
     assert "&id" not in text and "*id" not in text  # walls sharing a corner, written out
+
+
+def _to_wall(q: Point, wall: dict) -> float:
+    """From q to the wall's surface, by a 1 m walk along its centre segment."""
+    (ax, ay), (bx, by) = wall["wall"]
+    n = max(1, int(math.dist((ax, ay), (bx, by))))
+    return min(math.dist(q, (ax + (bx - ax) * i / n, ay + (by - ay) * i / n))
+               for i in range(n + 1)) - wall["thickness"] / 2
+
+
+def test_a_wall_through_the_goal_moves_the_goal_on_until_it_is_clear() -> None:
+    from sim.experiment.families import GOAL_CLEARANCE, wall
+
+    # a wall at 60° whose centre line passes through the goal 300 m behind it
+    p = {"length": 1200, "angle": 60, "offset": 173.2, "goal_behind": 300, "thickness": 10}
+    doc = wall(p, None)  # type: ignore[arg-type]  # no gap: draws nothing
+    (w,) = doc["obstacles"]
+    assert _to_wall((1200.0, 0.0), w) < 0  # where goal_behind alone would put it: inside
+    goal = (doc["goal"]["x"], doc["goal"]["y"])
+    assert goal[1] == 0.0 and goal[0] > 1200.0  # on along the path, behind
+    assert GOAL_CLEARANCE - 1.0 <= _to_wall(goal, w) < GOAL_CLEARANCE + 10.0
+
+
+@settings(max_examples=300, deadline=None)
+@given(length=st.floats(300, 1600), angle=st.floats(-80, 80), offset=st.floats(-200, 200),
+       behind=st.floats(250, 800), thickness=st.floats(5, 25))
+def test_every_wall_scenes_goal_is_clear_of_the_wall(
+        length: float, angle: float, offset: float, behind: float, thickness: float) -> None:
+    from sim.experiment.families import GOAL_CLEARANCE, wall
+
+    doc = wall({"length": length, "angle": angle, "offset": offset, "goal_behind": behind,
+                "thickness": thickness}, None)  # type: ignore[arg-type]
+    goal = (doc["goal"]["x"], doc["goal"]["y"])
+    assert _to_wall(goal, doc["obstacles"][0]) >= GOAL_CLEARANCE - 1.0  # 1 m: the 1 m walk
