@@ -81,22 +81,22 @@ U-traps turned up to 45° (declared 20°) and 150–900 m deep, 3–40 m thick; 
 80° off square (60°) and 200–1,600 m long; four to seven cubes (one to four) spread over
 250 m; pillar fields of 14–30 pillars per km² (4–14) only 50–80 m apart (80–140), radii
 from 10 m; mazes of up to 4 × 5 rooms (3 × 4).  Measured 2026-12-21 (`des-auv campaign
-sim/families/stretched.yaml --runs 250`, 300 runs, 5 min 21 s):
+sim/families/stretched.yaml --runs 250`, 300 runs, 4 min 26 s):
 
 | family | Gc+M at the goal | … and within the 10 m radius | G alone |
 |---|---|---|---|
 | u_trap_stretched | 75 / 75 | 75 / 75 | livelock of G in 14 / 15 |
 | wall_stretched | 50 / 50 | 50 / 50 | goal 6, livelock 4 |
 | cubes_stretched | 50 / 50 | 50 / 50 | goal 9, livelock 1 |
-| clutter_stretched | 50 / 50 | 49 / 50 | goal 10 |
+| clutter_stretched | 50 / 50 | 50 / 50 | goal 10 |
 | maze_stretched | 25 / 25 | 25 / 25 | goal 1, livelock 4 |
 
-No collision and no envelope breach in any run.  The one run inside the radius,
-`clutter_stretched/4242/26` (8.6 m), is S9 turning away ahead from a pillar 17 m off and
-60° off the bow, with a second pillar 53 m away on the other side — a gap narrower than
-the family's 80 m minimum; the G-alone U-trap that reaches the goal is turned 39°, its
-arm nearly along the path.  Before `GOAL_CLEARANCE` (docs/choices.md) one 80° wall ran
-13 m from its goal and M, after 12 plans, ended in "surface and report".
+No collision and no envelope breach in any run; Gc+M's nearest approach 12.4 m, at most
+9 interventions.  The G-alone U-trap that reaches the goal is turned 39°, its arm nearly
+along the path.  This campaign found two faults, both mended (docs/choices.md): an 80°
+wall ran 13 m from its goal (M, after 12 plans, ended in "surface and report"; now
+`GOAL_CLEARANCE`), and S9 turned away ahead from a pillar 17 m off and 60° off the bow,
+passing it at 8.6 m (now astern from whatever is nearer than 20 m forward of the beam).
 
 """
 

@@ -62,7 +62,8 @@ class Tuning:
     lost_contour_units: float = 1.5  # holding-distance's error when the contour is lost
     waypoint_radius: float = 25.0  # m: a leg's end counts as reached within this
     reverse_speed: float = -0.5  # m/s, emergency reverse (S9) …
-    reverse_cone_deg: float = 60.0  # … or, on the map, within this of the bow
+    reverse_cone_deg: float = 60.0  # … or, on the map, within this of the bow …
+    reverse_close: float = 20.0  # … or nearer than this and forward of the beam
     planning_speed: float = 1.0  # m/s while a new path is computed (S0): a loiter …
     loiter_turn_deg: float = 25.0  # … turning this far off the heading each step, …
     loiter_clear: float = 50.0  # … once the map's nearest obstacle is this far or behind
@@ -423,7 +424,11 @@ def emergency_reverse(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Comm
         # obstacle abeam runs along it, and a current sets the vehicle onto it.
         was_astern = mem.notes.get("reverse_astern", 1.0) > 0
         cone = math.radians(t.reverse_cone_deg if was_astern else t.reverse_cone_deg / 2)
-        if rel < cone:
+        # close and forward of the beam: a turn away ahead closes on it by its own
+        # forward way before the bow comes round (17 m at 60° off the bow: 8.6 m); astern
+        # opens the distance at once
+        close = mem.threat[0] < t.reverse_close and rel < math.radians(90.0)
+        if rel < cone or close:
             mem.notes["reverse_astern"] = 1.0
             return reflexes(p, m, mem, t, astern, yaw=False)
         mem.notes["reverse_astern"] = 0.0

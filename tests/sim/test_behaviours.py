@@ -146,6 +146,28 @@ def test_emergency_reverse_backs_off_from_a_wall():
     assert tr.outcome != "collision"
 
 
+@pytest.mark.parametrize("distance, off_bow, turning, astern", [
+    (17.0, 65.0, False, True),    # close, forward of the beam: astern (it used to turn)
+    (17.0, 50.0, True, True),     # … even once turning (the cone is then 30°)
+    (17.0, 110.0, False, False),  # close, abaft the beam: ahead, turning away
+    (40.0, 65.0, False, False),   # outside the cone, not close: turn away ahead
+    (40.0, 40.0, False, True),    # inside the cone: astern
+])
+def test_emergency_reverse_goes_astern_from_what_is_close_forward_of_the_beam(
+        distance, off_bow, turning, astern):
+    """A turn away ahead closes on an obstacle forward of the beam by its own forward way
+    before the bow comes round (a pillar 17 m off, 60° off the bow: passed at 8.6 m); astern
+    opens the distance at once.  Abaft the beam, ahead is away."""
+    from sim.control.behaviours import Memory, Mission, Tuning, emergency_reverse
+
+    p = _s0_perception(90.0)
+    mem = Memory(threat=(distance, p.heading + math.radians(off_bow)))
+    if turning:
+        mem.notes["reverse_astern"] = 0.0
+    cmd = emergency_reverse(p, Mission((0.0, 0.0), (1000.0, 0.0, 100.0)), mem, Tuning())
+    assert (cmd.speed < 0) == astern, cmd
+
+
 @pytest.mark.parametrize("behaviour", ["emergency-yaw", "emergency-ascend"])
 def test_emergency_behaviours_back_off_from_a_face_they_cannot_turn_or_climb_from(behaviour):
     """A pocket: walls ahead and on both sides, up to the surface.  Slow within 45 m,
