@@ -180,6 +180,10 @@ def stable(text: str) -> str:
     return re.sub(r'"(wall_time|speed_up)": [\d.]+', r'"\1": ‹t›', text)
 
 
+# the environment the page is written for: its width, and no virtualenv on PATH
+ENV = {"COLUMNS": "100", "PATH": "/usr/bin:/bin"}
+
+
 def run(cmd: str) -> tuple[int, str]:
     argv = shlex.split(cmd)
     if argv[:2] == ["python", "proofs/checker.py"]:  # the independent checker, beside
@@ -195,9 +199,6 @@ def run(cmd: str) -> tuple[int, str]:
         return proc.returncode, stable(proc.stdout + proc.stderr)
     rc, out, err = _in_process(argv[1:])
     return rc, stable(out + err)
-
-
-ENV = {"COLUMNS": "100", "PATH": "/usr/bin:/bin"}
 
 
 def _in_process(args: list[str]) -> tuple[int, str, str]:

@@ -52,6 +52,8 @@ from des_auv.errors import SpecError
 from des_auv.io.located import Checker, LocatedMap, load_located, plain, read_text
 from des_auv.limits import MAX_YAML_BYTES
 
+from ..physics import world
+
 __all__ = ["Family", "load_family", "parse_family", "sample_scene", "BUILDERS", "FAMILY_DIR",
            "DISTRIBUTIONS", "GOAL_CLEARANCE", "family_names"]
 
@@ -91,20 +93,15 @@ def _wall(a: list[float], b: list[float], thickness: float, top: float = 0) -> D
     return {"wall": [list(a), list(b)], "thickness": round(thickness, 1), "top": top}
 
 
-def _wall_distance(q: tuple[float, float], wall: Doc) -> float:
-    """From ``q`` to the wall's surface (its centre segment less half its thickness)."""
-    (ax, ay), (bx, by) = wall["wall"]
-    dx, dy = bx - ax, by - ay
-    n2 = dx * dx + dy * dy
-    t = 0.0 if n2 == 0 else max(0.0, min(1.0, ((q[0] - ax) * dx + (q[1] - ay) * dy) / n2))
-    return math.hypot(q[0] - ax - t * dx, q[1] - ay - t * dy) - float(wall["thickness"]) / 2
-
-
 def _clear_goal(goal: tuple[float, float], walls: list[Doc]) -> tuple[float, float]:
     """The goal, moved on along the path (further behind) until it is GOAL_CLEARANCE
-    from every wall; the walls are finite, so it gets there."""
+    from every wall — in plan, by the world's own distance to the wall's solid (the one
+    the clearance metric uses); the walls are finite, so it gets there."""
+    solids = [world.wall(a[0], a[1], b[0], b[1], float(w["thickness"]), float(w["top"]))
+              for w in walls for a, b in [w["wall"]]]
     x, y = goal
-    while min(_wall_distance((x, y), w) for w in walls) < GOAL_CLEARANCE:
+    while min(float(s.distance(np.array([x]), np.array([y]), np.array([s.top]))[0])
+              for s in solids) < GOAL_CLEARANCE:
         x += 10.0
     return x, y
 

@@ -24,9 +24,8 @@ the beams that pass it inside that cell — every one, once the vehicle turns aw
 carved it free within seconds, while the vehicle still had it abeam (a 3 m pillar 8 m
 off the track: forgotten 4 s after it was seen, passed at 8.6 m).  Such a cell still
 changes its mind, over ~40 clear beams instead of ~12 (an eighth down to CONFIRMED,
-then the full rate); an echo seen once or twice (noise) is
-carved away as before.  A cell is
-*occupied* above ``OCC``, *free* below ``FREE``, *unknown* in between.
+then the full rate); an echo seen once or twice (noise) is carved away as before.  A
+cell is *occupied* above ``OCC``, *free* below ``FREE``, *unknown* in between.
 
 For planning, :meth:`OccupancyMap.costs` turns the map into a cost grid: occupied
 cells (with the small holes of a seen outline closed, :meth:`OccupancyMap.solid`)

@@ -69,11 +69,16 @@ def test_sampled_scenes_are_reproducible_and_plain_yaml() -> None:
 
 
 def _to_wall(q: Point, wall: dict) -> float:
-    """From q to the wall's surface, by a 1 m walk along its centre segment."""
+    """From q to the wall's solid — a rectangle about its centre segment, ``thickness``
+    wide — in the wall's own frame; negative inside."""
     (ax, ay), (bx, by) = wall["wall"]
-    n = max(1, int(math.dist((ax, ay), (bx, by))))
-    return min(math.dist(q, (ax + (bx - ax) * i / n, ay + (by - ay) * i / n))
-               for i in range(n + 1)) - wall["thickness"] / 2
+    length = math.dist((ax, ay), (bx, by))
+    ux, uy = (bx - ax) / length, (by - ay) / length
+    wx, wy = q[0] - ax, q[1] - ay
+    along, across = wx * ux + wy * uy, abs(wx * -uy + wy * ux)
+    beyond = max(-along, along - length, 0.0)
+    off = across - wall["thickness"] / 2
+    return off if beyond == 0 and off < 0 else math.hypot(beyond, max(off, 0.0))
 
 
 def test_a_wall_through_the_goal_moves_the_goal_on_until_it_is_clear() -> None:
@@ -86,7 +91,7 @@ def test_a_wall_through_the_goal_moves_the_goal_on_until_it_is_clear() -> None:
     assert _to_wall((1200.0, 0.0), w) < 0  # where goal_behind alone would put it: inside
     goal = (doc["goal"]["x"], doc["goal"]["y"])
     assert goal[1] == 0.0 and goal[0] > 1200.0  # on along the path, behind
-    assert GOAL_CLEARANCE - 1.0 <= _to_wall(goal, w) < GOAL_CLEARANCE + 10.0
+    assert GOAL_CLEARANCE - 0.1 <= _to_wall(goal, w) < GOAL_CLEARANCE + 10.0
 
 
 @settings(max_examples=300, deadline=None)
@@ -99,4 +104,4 @@ def test_every_wall_scenes_goal_is_clear_of_the_wall(
     doc = wall({"length": length, "angle": angle, "offset": offset, "goal_behind": behind,
                 "thickness": thickness}, None)  # type: ignore[arg-type]
     goal = (doc["goal"]["x"], doc["goal"]["y"])
-    assert _to_wall(goal, doc["obstacles"][0]) >= GOAL_CLEARANCE - 1.0  # 1 m: the 1 m walk
+    assert _to_wall(goal, doc["obstacles"][0]) >= GOAL_CLEARANCE - 0.1  # the goal's 0.1 m
