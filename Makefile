@@ -2,9 +2,15 @@
 PYTHON ?= python3
 VENV   ?= .venv
 PY     := $(VENV)/bin/python
+comma  := ,
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test bench lint clean setup graphviz spin
+.PHONY: demo test test-nonumba test-latest bench lint lock clean setup graphviz spin
+
+# The measured environment: every package pinned with its hashes (requirements/lock.txt,
+# made by `make lock`); pyproject.toml keeps compatible ranges for `pip install des-auv`.
+LOCK   := requirements/lock.txt
+EXTRAS := fast,test,oracles,dev,plots,campaign
 
 setup: $(STAMP) graphviz spin
 
@@ -37,14 +43,25 @@ spin:
 	  command -v tcc >/dev/null 2>&1 || ! command -v spin >/dev/null 2>&1 || \
 	    echo "hint: without tcc the SPIN cross-check compiles with gcc, minutes slower (Debian: apt-get install tcc)"; }
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml $(LOCK)
 	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info < (3, 10))' || \
 	  { echo "hint: des-auv needs Python >= 3.10 (found $$($(PYTHON) --version 2>&1))"; exit 2; }
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV) || \
 	  { echo "hint: cannot create a virtualenv; on Debian: apt-get install python3-venv"; exit 2; }
-	$(PY) -m pip install -q --disable-pip-version-check -e '.[test,oracles,dev,plots,campaign]' || \
-	  { echo "hint: pip could not install the dependencies (is PyPI reachable?)"; exit 2; }
+	$(PY) -m pip install -q --disable-pip-version-check --require-hashes -r $(LOCK) || \
+	  { echo "hint: pip could not install the locked dependencies (is PyPI reachable?)"; exit 2; }
+	$(PY) -m pip install -q --disable-pip-version-check --no-deps --no-build-isolation -e . || \
+	  { echo "hint: pip could not install des-auv itself"; exit 2; }
 	@touch $(STAMP)
+
+# Refresh the lock: the newest releases pyproject.toml's ranges admit, for every Python
+# from 3.10 on and every platform (uv's universal resolution), with their hashes.
+lock: $(STAMP)
+	$(PY) -m pip install -q --disable-pip-version-check uv
+	$(VENV)/bin/uv pip compile pyproject.toml --universal --python-version 3.10 \
+	  --generate-hashes $(foreach e,$(subst $(comma), ,$(EXTRAS)),--extra $(e)) \
+	  --custom-compile-command "make lock" -q -o $(LOCK)
+	@echo "$(LOCK) refreshed: run make test and make bench before committing it"
 
 demo: $(STAMP) graphviz
 	@mkdir -p out
@@ -69,6 +86,21 @@ demo: $(STAMP) graphviz
 test: $(STAMP) graphviz spin lint
 	$(PY) -m pytest -n 2
 
+# The whole suite as on an install without numba (the `fast` extra): numba and llvmlite
+# hidden from every process (tests/support/hide_numba); every function on numpy/scipy.
+test-nonumba: $(STAMP) graphviz spin
+	PYTHONPATH=$(CURDIR)/tests/support/hide_numba $(PY) -m pytest -n 2
+
+# Not in CI: the suite and the benchmarks on the newest releases (a venv of its own),
+# then what moved against the lock and against benchmarks/results.
+test-latest: graphviz spin
+	@test -x .venv-latest/bin/python || $(PYTHON) -m venv .venv-latest
+	.venv-latest/bin/python -m pip install -q --disable-pip-version-check -U -e '.[$(EXTRAS)]'
+	@mkdir -p out
+	.venv-latest/bin/python tools/env_diff.py $(LOCK) | tee out/latest-versions.txt
+	.venv-latest/bin/python -m pytest -n 2 || echo "test-latest: the suite FAILED on the newest releases"
+	.venv-latest/bin/python benchmarks/run.py --compare trim info
+
 bench: $(STAMP)
 	$(PY) benchmarks/run.py
 
@@ -77,4 +109,4 @@ lint: $(STAMP)
 	$(VENV)/bin/mypy
 
 clean:
-	rm -rf out .pytest_cache .hypothesis build *.egg-info
+	rm -rf out .pytest_cache .hypothesis build *.egg-info .venv-latest

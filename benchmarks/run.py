@@ -22,6 +22,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(HERE.parent))
 
+from environment import environment, line  # noqa: E402
 from random_automata import random_automaton  # noqa: E402
 
 import des_auv  # noqa: E402
@@ -123,7 +124,7 @@ print(json.dumps({{"load_s": t1 - t0, "trim_s": t2 - t1, "trimmed_states": b.n_s
 
     # des-auv check on it, end to end (CLI), with peak memory.  A first run compiles
     # check's own kernels when their cache is cold (after an install, or after any edit of
-    # des_auv/_kernels.py): reported apart, as for load + trim.
+    # des_auv/_accel/_graph_kernels.py): reported apart, as for load + trim.
     cmd = [sys.executable, "-m", "des_auv", "check", str(gen), "--json"]
     t = time.perf_counter()
     subprocess.run(cmd, capture_output=True, text=True)
@@ -147,8 +148,52 @@ print(json.dumps({{"load_s": t1 - t0, "trim_s": t2 - t1, "trimmed_states": g.Siz
         res["faudes_load_trim_s"] = fa["load_s"] + fa["trim_s"]
         res["faudes_trimmed_states"] = fa["trimmed_states"]
         res["speedup_vs_faudes"] = res["faudes_load_trim_s"] / res["ours_load_trim_s"]
+        res["forms"] = _trim_forms(gen, tmp)
     gen.unlink()
     return res
+
+
+def _load_trim_child(path: Path) -> str:
+    return f"""
+import json, sys, time, des_auv
+t0 = time.perf_counter(); a = des_auv.load({str(path)!r}); t1 = time.perf_counter()
+b = des_auv.trim(a); t2 = time.perf_counter()
+print(json.dumps({{"load_s": t1 - t0, "trim_s": t2 - t1, "trimmed_states": b.n_states}}))
+"""
+
+
+def _trim_forms(gen: Path, tmp: Path) -> list[dict[str, Any]]:
+    """The same automaton as libFAUDES writes it — named states with the relation by
+    index (``Write()``), anonymous states (``<Consecutive>``) — each loaded and trimmed
+    by des-auv (median of three fresh processes) and by libFAUDES, in this run."""
+    named, anon = tmp / "faudes_named.gen", tmp / "faudes_anonymous.gen"
+    subprocess.run([sys.executable, "-c", f"""
+import faudes
+g = faudes.System({str(gen)!r}); g.Write({str(named)!r})
+g.StateNamesEnabled(False); g.ClearStateNames(); g.Write({str(anon)!r})
+"""], check=True, capture_output=True, timeout=900)
+    rows = []
+    for form, path in (("libFAUDES Write(), named states, relation by index", named),
+                       ("libFAUDES Write(), anonymous states (Consecutive)", anon)):
+        runs = sorted((_run_child(_load_trim_child(path)) for _ in range(3)),
+                      key=lambda r: r["load_s"] + r["trim_s"])
+        ours = runs[1]
+        fa = _run_child(f"""
+import json, time, faudes
+t0 = time.perf_counter(); g = faudes.System({str(path)!r}); t1 = time.perf_counter()
+g.Trim(); t2 = time.perf_counter()
+print(json.dumps({{"load_s": t1 - t0, "trim_s": t2 - t1, "trimmed_states": g.Size()}}))
+""")
+        row = {"form": form, "file_mb": round(path.stat().st_size / 2**20, 1),
+               "ours_load_s": ours["load_s"], "ours_trim_s": ours["trim_s"],
+               "ours_load_trim_s": ours["load_s"] + ours["trim_s"],
+               "ours_load_trim_all_s": [round(r["load_s"] + r["trim_s"], 3) for r in runs],
+               "faudes_load_trim_s": fa["load_s"] + fa["trim_s"],
+               "same_trim": ours["trimmed_states"] == fa["trimmed_states"]}
+        row["speedup_vs_faudes"] = row["faudes_load_trim_s"] / row["ours_load_trim_s"]
+        rows.append(row)
+        path.unlink()
+    return rows
 
 
 def bench_supcon(sizes: list[int], faudes_sizes: list[int]) -> dict[str, Any]:
@@ -456,22 +501,46 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("names", nargs="*", help=f"benchmarks to run ({', '.join(BENCHMARKS)})")
     ap.add_argument("--quick", action="store_true", help="small sizes (a smoke run)")
+    ap.add_argument("--compare", action="store_true",
+                    help="write to results/latest/ and print what moved against results/")
     args = ap.parse_args()
-    RESULTS.mkdir(exist_ok=True)
+    out_dir = RESULTS / "latest" if args.compare else RESULTS
+    out_dir.mkdir(parents=True, exist_ok=True)
+    env = environment()
+    print(f"environment: {line(env)}", flush=True)
     for name in args.names or list(BENCHMARKS):
         print(f"== {name}", flush=True)
         res = BENCHMARKS[name](args.quick)
         res["machine"] = f"{platform.machine()}, {platform.python_version()}"
+        res["environment"] = env
         for k, v in res.items():
-            if k == "rows":
+            if k in ("rows", "forms"):
                 for row in v:
                     print("  " + ", ".join(f"{a}={b:.3f}" if isinstance(b, float) else
                                            f"{a}={b}" for a, b in row.items()))
                 continue
             print(f"  {k:<24} {v:.3f}" if isinstance(v, float) else f"  {k:<24} {v}")
         suffix = "-quick" if args.quick else ""
-        (RESULTS / f"{name}{suffix}.json").write_text(json.dumps(res, indent=2) + "\n")
+        (out_dir / f"{name}{suffix}.json").write_text(json.dumps(res, indent=2) + "\n")
+        if args.compare:
+            moved(RESULTS / f"{name}{suffix}.json", res)
     return 0
+
+
+def moved(old_path: Path, new: dict[str, Any], threshold: float = 0.10) -> None:
+    """Print the figures that moved by more than ``threshold`` against a stored result,
+    and the environment each was measured on."""
+    if not old_path.exists():
+        print(f"  (no stored {old_path.name} to compare with)")
+        return
+    old = json.loads(old_path.read_text())
+    stored = line(old["environment"]) if "environment" in old else "environment not recorded"
+    print(f"  stored: {stored}")
+    for k, v in new.items():
+        w = old.get(k)
+        if isinstance(v, (int, float)) and isinstance(w, (int, float)) and \
+                not isinstance(v, bool) and w and abs(v - w) > threshold * abs(w):
+            print(f"  moved: {k:<24} {w:.4g} -> {v:.4g} ({v / w:.2f}x)")
 
 
 if __name__ == "__main__":

@@ -25,6 +25,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from environment import environment
+
 HERE = Path(__file__).resolve().parent
 RESULTS = HERE / "results" / "scaling.json"
 
@@ -192,12 +194,18 @@ def faudes_available() -> bool:
 
 def _save(res: dict[str, Any], quick: bool) -> dict[str, Any]:
     """Write the results (after each operation: a long run stopped keeps what it did);
-    a partial run updates its operations only."""
+    a partial run updates its operations only, each keeping the environment it was
+    measured on."""
+    env = environment()
+    for rows in res["ops"].values():
+        for row in rows:
+            row["environment"] = env
     path = RESULTS.with_name("scaling-quick.json") if quick else RESULTS
     if not quick and RESULTS.exists():
         old = json.loads(RESULTS.read_text())
         old["ops"].update(res["ops"])
         res = {**old, **{k: v for k, v in res.items() if k != "ops"}, "ops": old["ops"]}
+    res["environment"] = env
     path.parent.mkdir(exist_ok=True)  # (a quick run writes what it measured, nothing else)
     path.write_text(json.dumps(res, indent=2) + "\n")
     return res

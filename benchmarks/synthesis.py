@@ -16,6 +16,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from environment import environment
+
 HERE = Path(__file__).resolve().parent
 RESULTS = HERE / "results"
 FAUDES_LIMIT = 60.0
@@ -290,6 +292,7 @@ def main() -> int:
         kept = [r for r in json.loads(out.read_text())["rows"] if r["op"] not in args.ops]
         order = [op for op, *_ in PLAN]
         res["rows"] = sorted(kept + res["rows"], key=lambda r: order.index(r["op"]))
+    res["environment"] = environment()
     out.write_text(json.dumps(res, indent=2) + "\n")
     return 0
 

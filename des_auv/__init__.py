@@ -53,7 +53,7 @@ from .algorithms.reach import (
 from .algorithms.reduction import reduce_supervisor
 from .automaton import Automaton, Event, NondeterminismError, Progress, State
 from .check import CheckReport, check
-from .errors import DesError, SpecError, UsageError, ValidationError
+from .errors import DesError, InformationLostWarning, SpecError, UsageError, ValidationError
 from .io import load, load_components, load_packaged, save
 from .supervisor import SupervisorSpec, closed_loop, load_supervisor
 from .verify import VerifyReport, verify
@@ -91,6 +91,7 @@ __all__ = [
     "VerifyReport",
     "UsageError",
     "ValidationError",
+    "InformationLostWarning",
     "__version__",
     "accessible",
     "blocking_states",

@@ -27,7 +27,7 @@ from typing import Any, overload
 import numpy as np
 import numpy.typing as npt
 
-from . import _native
+from . import _accel
 from .errors import DesError, ValidationError
 from .limits import MAX_NAME_LENGTH
 
@@ -763,7 +763,7 @@ def _initial_array(initial: int | Sequence[int] | npt.NDArray[np.integer] | None
         arr = np.asarray(initial, dtype=np.int64).ravel()
     if arr.size and (int(arr.min()) < 0 or int(arr.max()) >= n):
         raise ValidationError("initial state index out of range", "initial")
-    return np.unique(arr).astype(np.int32)
+    return _accel.unique_ints(arr).astype(np.int32)
 
 
 def event_dtype(n_events: int) -> np.dtype[np.signedinteger[Any]]:
@@ -779,13 +779,7 @@ def event_dtype(n_events: int) -> np.dtype[np.signedinteger[Any]]:
 def csr_indptr(rows: npt.NDArray[Any], n: int) -> npt.NDArray[np.int64]:
     """The CSR row pointer of entries grouped by ``rows`` (values in 0..n-1): entries of
     row q are ``indptr[q]:indptr[q+1]`` once the entries are sorted by row."""
-    if _native.wanted(rows.size):
-        out: npt.NDArray[np.int64] = _native.reach_kernels().row_pointer(rows, n)
-        return out
-    indptr = np.zeros(n + 1, dtype=np.int64)
-    if n:
-        np.cumsum(np.bincount(rows, minlength=n), out=indptr[1:])
-    return indptr
+    return _accel.row_pointer(rows, n)
 
 
 def counting_sort(keys: npt.NDArray[Any], n: int) -> IntArray:
@@ -859,10 +853,9 @@ def _sort_and_check(
     def fresh(a: IntArray) -> IntArray:
         return a if handed_over else a.copy()
 
-    if _native.wanted(src.size):  # one compiled pass when the rows are in order already
-        increasing, pair = _native.reach_kernels().triples_order(src, ev, dst)
-        if increasing and (pair < 0 or not deterministic):
-            return fresh(src), fresh(ev), fresh(dst), pair < 0
+    increasing, first_pair = _accel.triples_order(src, ev, dst)  # in order? one pass
+    if increasing and (first_pair < 0 or not deterministic):
+        return fresh(src), fresh(ev), fresh(dst), first_pair < 0
     n = max(len(state_names), 1)
     key = (src.astype(np.int64) * max(len(events), 1) + ev) * n + dst
     if key.size > 1 and not bool((key[1:] >= key[:-1]).all()):

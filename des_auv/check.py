@@ -9,13 +9,12 @@ when it has no blocking state, no deadlock and no livelock.
 from __future__ import annotations
 
 from collections.abc import Iterable
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from . import _native
+from . import _accel
 from .algorithms.cycles import (
     DEFAULT_BUDGET,
     DEFAULT_MAX_CYCLES,
@@ -30,7 +29,7 @@ from .algorithms.reach import (
     deadlock_states,
     reachable_mask,
 )
-from .automaton import Automaton, LazyNames, Progress
+from .automaton import Automaton, LazyNames, Progress, nondeterminism
 from .errors import UsageError
 
 __all__ = ["CheckReport", "check", "parse_progress", "DEFAULT_WITNESSES"]
@@ -127,7 +126,8 @@ class CheckReport:
             "initial": a.initial,
             "marked": [s for s in a.states if s in a.marked] if a.n_states <= 10000
             else int(a.marked_mask.sum()),
-            "deterministic": True,
+            "deterministic": a.deterministic,
+            "nondeterminism": None if a.deterministic else nondeterminism(a),
             "reachable": self.reachable,
             "unreachable": self.unreachable,
             "coaccessible": self.coaccessible,
@@ -184,17 +184,12 @@ def check(
     unreachable = [a.states[i] for i in np.flatnonzero(~reach).tolist()]
     nb, blocking = blocking_states(a, max_witnesses)
     nd, deadlocks = deadlock_states(a, max_witnesses)
-    if _native.wanted(a.n_transitions):
-        # the reachable part's SCCs in a thread while livelocks finds its own (the
-        # kernels let go of the GIL): each is a depth-first search bound by memory latency
-        with ThreadPoolExecutor(max_workers=1) as pool:
-            pending = pool.submit(nontrivial_sccs, a, None, reach)
-            lv = livelocks(a, prog, max_cycles=max_cycles, budget=budget,
-                           reachable_sccs=pending.result)
-            comps = pending.result()
-    else:
-        comps = nontrivial_sccs(a, within=reach)
-        lv = livelocks(a, prog, max_cycles=max_cycles, budget=budget, reachable_sccs=comps)
+    # the reachable part's SCCs (a thread where they run compiled) while livelocks finds
+    # its own: each is a depth-first search bound by memory latency
+    reachable_sccs = _accel.background(a.n_transitions, lambda: nontrivial_sccs(a, None, reach))
+    lv = livelocks(a, prog, max_cycles=max_cycles, budget=budget,
+                   reachable_sccs=reachable_sccs)
+    comps = reachable_sccs()
     sn = a.states
     if isinstance(sn, LazyNames):  # e.g. a large file's names: all made at once
         sn = sn.for_many(sum(int(c.size) for c in comps))

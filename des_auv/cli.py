@@ -20,18 +20,25 @@ import sys
 import traceback
 import warnings
 from collections.abc import Callable, Sequence
+from pathlib import Path
 from typing import Any, NoReturn
 
-from . import _native
+from . import _accel, arguments
 from .algorithms.cycles import DEFAULT_MAX_CYCLES
+from .automaton import Automaton, NondeterminismError
 from .check import DEFAULT_WITNESSES, check
-from .errors import DesError, UsageError
-from .io import load, save
+from .errors import DesError, InformationLostWarning, UsageError
+from .io import load as _load
+from .io import save
 from .outputs import check_output_file
 from .version import __version__
 
 EXIT_OK, EXIT_FAIL, EXIT_USAGE, EXIT_INTERNAL = 0, 1, 2, 3
 RAW = argparse.RawDescriptionHelpFormatter
+# a pattern repeated K times is a detector of K·L states, composed with the loop: past this
+# the verification would not end in any useful time (or memory)
+MAX_BOUND = 10_000
+MAX_LISTED = 10**9  # witnesses, cycles, states: any count that fits in memory
 
 
 class _Parser(argparse.ArgumentParser):
@@ -72,9 +79,11 @@ def _register_check(sub: Any) -> None:
                    help="comma-separated events and/or states that count as progress "
                         "(overrides the spec; an empty string means nothing does)")
     c.add_argument("--json", action="store_true", help="print one JSON object")
-    c.add_argument("--max-witnesses", type=int, default=DEFAULT_WITNESSES, metavar="N",
+    c.add_argument("--max-witnesses", type=arguments.integer(0, MAX_LISTED),
+                   default=DEFAULT_WITNESSES, metavar="N",
                    help=f"list at most N blocking/deadlock states (default {DEFAULT_WITNESSES})")
-    c.add_argument("--max-cycles", type=int, default=DEFAULT_MAX_CYCLES, metavar="N",
+    c.add_argument("--max-cycles", type=arguments.integer(0, MAX_LISTED),
+                   default=DEFAULT_MAX_CYCLES, metavar="N",
                    help=f"stop enumerating elementary cycles after N (default "
                         f"{DEFAULT_MAX_CYCLES})")
     c.add_argument("--certificate", metavar="FILE",
@@ -89,7 +98,7 @@ def _cmd_check(args: argparse.Namespace) -> int:
     _output(args.certificate)
     warming = None
     if args.file != "-" and os.path.isfile(args.file):
-        warming = _native.prepare(os.path.getsize(args.file))  # numba beside the read
+        warming = _accel.prepare(os.path.getsize(args.file))  # numba beside the read
     try:
         aut = load(args.file)
     finally:
@@ -128,7 +137,8 @@ def _register_verify(sub: Any) -> None:
     v.add_argument("plant", help="the plant automaton (e.g. specs/Gc.yaml)")
     v.add_argument("--supervisor", metavar="SUP", help="supervisor spec (e.g. specs/M.yaml)")
     v.add_argument("--pattern", metavar="EVENTS", help="comma-separated event pattern")
-    v.add_argument("--bound", type=int, metavar="K", help="the pattern may repeat K times")
+    v.add_argument("--bound", type=arguments.count(MAX_BOUND), metavar="K",
+                   help=f"the pattern may repeat K times (1 to {MAX_BOUND})")
     v.add_argument("--json", action="store_true", help="print one JSON object")
     v.add_argument("--loop", metavar="OUT", help="also write the closed loop (any format)")
     v.add_argument("--certificate", metavar="FILE",
@@ -207,7 +217,8 @@ def _register_synth(sub: Any) -> None:
     y.add_argument("plant", help="the plant automaton")
     y.add_argument("spec", nargs="?", help="the specification automaton")
     y.add_argument("--pattern", metavar="EVENTS", help="comma-separated event pattern")
-    y.add_argument("--bound", type=int, metavar="K", help="the pattern may repeat K times")
+    y.add_argument("--bound", type=arguments.count(MAX_BOUND), metavar="K",
+                   help=f"the pattern may repeat K times (1 to {MAX_BOUND})")
     y.add_argument("-o", "--output", metavar="OUT", help="write the supervisor here (any "
                    "format by extension; '-' for YAML on stdout)")
     y.add_argument("--uncontrollable", metavar="EVENTS",
@@ -484,7 +495,7 @@ def _register_render(sub: Any) -> None:
                    "supervisor spec")
     r.add_argument("--no-disabled", action="store_true",
                    help="with --supervisor: do not draw the disabled events")
-    r.add_argument("--max-states", type=int, default=300, metavar="N",
+    r.add_argument("--max-states", type=arguments.count(MAX_LISTED), default=300, metavar="N",
                    help="refuse diagrams with more states (default 300)")
     r.add_argument("--condense", action="store_true",
                    help="draw the SCC condensation instead of every state")
@@ -558,7 +569,9 @@ def _cmd_convert(args: argparse.Namespace) -> int:
         from .algorithms.language import determinize
 
         aut = determinize(aut)
-    save(aut, args.output, to)
+    with warnings.catch_warnings():  # said below, as a note
+        warnings.simplefilter("ignore", InformationLostWarning)
+        save(aut, args.output, to)
     fmt = REGISTRY[to]
     lost = fmt.lost(aut)
     if lost:
@@ -673,6 +686,26 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
+# The files this run loaded, by automaton name: an error about an automaton (one that
+# must be deterministic) names its file.
+_loaded: dict[str, str] = {}
+
+
+def load(path: str | Path, fmt: str | None = None) -> Automaton:
+    aut = _load(path, fmt)
+    _loaded.setdefault(aut.name, str(path))
+    return aut
+
+
+def _error_text(exc: DesError) -> str:
+    text = str(exc)
+    if isinstance(exc, NondeterminismError):
+        for name, path in _loaded.items():
+            if text.startswith(f"{name or 'the automaton'} is nondeterministic"):
+                return f"{path}: {text}"
+    return text
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     with warnings.catch_warnings():
         warnings.simplefilter("always")
@@ -685,10 +718,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.command is None:
         parser.print_help(sys.stderr)
         return EXIT_USAGE
+    _loaded.clear()  # (main may run several times in one process)
     try:
-        return int(args.handler(args))
+        with warnings.catch_warnings():  # a warning is one line: "warning: …"
+            warnings.showwarning = _warn
+            return int(args.handler(args))
     except DesError as exc:
-        sys.stderr.write(f"error: {exc}\n")
+        sys.stderr.write(f"error: {_error_text(exc)}\n")
         return EXIT_USAGE
     except BrokenPipeError:
         return EXIT_OK

@@ -8,7 +8,7 @@ one-line diagnostic (``error: specs/G.yaml:14: transition uses unknown event 's9
 
 from __future__ import annotations
 
-__all__ = ["DesError", "ValidationError", "SpecError", "UsageError"]
+__all__ = ["DesError", "ValidationError", "SpecError", "UsageError", "InformationLostWarning"]
 
 
 class DesError(Exception):
@@ -29,6 +29,10 @@ class ValidationError(DesError):
         self.kind = kind
         self.index = index
 
+    def __reduce__(self) -> tuple[type, tuple[str, str, int | None]]:
+        # picklable (a worker process's error crosses back to its pool whole)
+        return (type(self), (self.message, self.kind, self.index))
+
 
 class SpecError(DesError):
     """A file could not be read as an automaton; carries the file and line."""
@@ -40,6 +44,16 @@ class SpecError(DesError):
         where = f"{path}:{line}" if line is not None else path
         super().__init__(f"{where}: {message}")
 
+    def __reduce__(self) -> tuple[type, tuple[str, int | None, str]]:
+        # picklable: Exception's own pickling would call __init__ with the text alone
+        return (type(self), (self.path, self.line, self.message))
+
 
 class UsageError(DesError):
     """The command line or an API call was used wrongly (unknown name, bad option)."""
+
+
+class InformationLostWarning(UserWarning):
+    """A writer dropped something the automaton holds (its format cannot carry it): the
+    file reads back as a different value.  ``des_auv.save`` warns with it; the CLI says
+    it as a note."""

@@ -1,4 +1,6 @@
-"""Compiled kernels of the simulator's control step (numba): the parts of a step that were
+"""Compiled kernels of the simulator's control step (numba, through des-auv's accelerator
+layer :mod:`des_auv._accel`; without numba they run as the Python they are): the parts of
+a step that were
 many small numpy expressions — the vehicle's integration, the sonars' ray casts, the
 occupancy grid's beam update, the wall continuations, Σg's field — as one loop each.
 
@@ -31,7 +33,7 @@ import math
 
 import numpy as np
 
-from des_auv._kernels import compiled
+from des_auv._accel import compiled, entry
 
 INF = math.inf
 
@@ -43,6 +45,7 @@ FLAT, SLOPED, HEIGHTMAP = 0, 1, 2
 PRISM, CYLINDER = 0, 1
 
 
+@entry
 @compiled()
 def vehicle_steps(n: int, h: float, x: float, y: float, z: float, psi: float, th: float,
                   u: float, r: float, cmd_psi: float, zd: float, uc: float, dmax: float,
@@ -214,6 +217,7 @@ def _cast_one(ox: float, oy: float, oz: float, dx: float, dy: float, dz: float,
     return t if t < rmax else rmax
 
 
+@entry
 @compiled()
 def cast(o: np.ndarray, d: np.ndarray, rmax: np.ndarray, kind: int, sp: np.ndarray,
          grid: np.ndarray, ts: np.ndarray, rows: np.ndarray, verts: np.ndarray,
@@ -225,6 +229,7 @@ def cast(o: np.ndarray, d: np.ndarray, rmax: np.ndarray, kind: int, sp: np.ndarr
     return out
 
 
+@entry
 @compiled()
 def sonar_ranges(x: float, y: float, depth: float, heading: float, pitch: float,
                  yaws: np.ndarray, tilts: np.ndarray, rmax: np.ndarray, starts: np.ndarray,
@@ -269,6 +274,7 @@ def _occupied_neighbour(lo: np.ndarray, nx: int, ny: int, c: int, occ: np.float3
     return False
 
 
+@entry
 @compiled()
 def map_update(lo: np.ndarray, x0: float, y0: float, cell: float, nx: int, ny: int,
                vertical_clearance: float, x: float, y: float, depth: float, heading: float,
@@ -340,6 +346,7 @@ def map_update(lo: np.ndarray, x0: float, y0: float, cell: float, nx: int, ny: i
     return longest
 
 
+@entry
 @compiled()
 def collides(x: float, y: float, z: float, kind: int, sp: np.ndarray, grid: np.ndarray,
              rows: np.ndarray, verts: np.ndarray) -> bool:
@@ -369,6 +376,7 @@ def collides(x: float, y: float, z: float, kind: int, sp: np.ndarray, grid: np.n
 
 
 # ------------------------------------------------------------------------ geodesic field
+@entry
 @compiled()
 def grid_dijkstra(ok: np.ndarray, ny: int, nx: int, goal: int, cell: float) -> np.ndarray:
     """Shortest 8-connected path length from ``goal`` to every cell through ``ok`` cells,
@@ -438,6 +446,7 @@ def grid_dijkstra(ok: np.ndarray, ny: int, nx: int, goal: int, cell: float) -> n
     return d
 
 
+@entry
 @compiled()
 def wall_moments(occ: np.ndarray, r: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """For every occupied cell with at least 3 occupied cells in the disk of radius r

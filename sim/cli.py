@@ -11,14 +11,19 @@ from __future__ import annotations
 import argparse
 import contextlib
 import json
+import math
 import sys
 import time
 from pathlib import Path
 from typing import Any
 
+from des_auv import arguments
 from des_auv.outputs import check_output_dir
 
 RAW = argparse.RawDescriptionHelpFormatter
+MAX_DURATION = 86_400.0  # simulated seconds: a day (a trace of 10 Hz rows stays in memory)
+MAX_JOBS = 256  # worker processes
+MAX_RUNS = 1_000_000  # scenes a campaign samples
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -43,11 +48,13 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--behaviour", metavar="NAME",
                    help="run one behaviour, or a schedule '0:go-to-destination,60:…', "
                         "instead of the automata")
-    p.add_argument("--duration", type=float, metavar="S",
+    p.add_argument("--duration", type=arguments.finite(0, MAX_DURATION, low_open=True),
+                   metavar="S",
                    help="simulated seconds (default: the scene's duration)")
     p.add_argument("--mode", choices=("TCLC", "PCLC"), default="TCLC",
                    help="go-to-destination's heading mode (default TCLC)")
-    p.add_argument("--seed", type=int, default=0, help="seed for sonar noise and dropouts")
+    p.add_argument("--seed", type=arguments.seed(), default=0,
+                   help="seed for sonar noise and dropouts")
     p.add_argument("-o", "--output", metavar="DIR", help="folder for the results and figures")
     p.add_argument("--no-figures", action="store_true", help="write no figures")
     p.add_argument("--json", action="store_true", help="print the metrics as JSON")
@@ -78,9 +85,9 @@ def register_scenarios(sub: argparse._SubParsersAction) -> None:  # type: ignore
                       formatter_class=RAW)
     r.add_argument("names", nargs="*", metavar="NAME", help="scene names or files")
     r.add_argument("--all", action="store_true", help="every scene of the library")
-    r.add_argument("-j", "--jobs", type=int, default=2, metavar="N",
+    r.add_argument("-j", "--jobs", type=arguments.count(MAX_JOBS), default=2, metavar="N",
                    help="worker processes (default 2)")
-    r.add_argument("--seed", type=int, default=0)
+    r.add_argument("--seed", type=arguments.seed(), default=0)
     r.add_argument("-o", "--output", metavar="DIR",
                    help="also write the results table (results.md) and JSON there")
     r.add_argument("--json", action="store_true", help="print the results as JSON")
@@ -167,9 +174,13 @@ def _behaviour_run(args: argparse.Namespace, sc: Any, duration: float) -> int:
         for part in spec.split(","):
             t, _, name = part.partition(":")
             try:
-                schedule.append((float(t), name.strip()))
+                at = float(t)
             except ValueError:
                 raise UsageError(f"--behaviour: {part!r} is not 'seconds:behaviour'") from None
+            if not math.isfinite(at) or at < 0:
+                raise UsageError(f"--behaviour: {part!r}: the time must be a finite number "
+                                 f"of seconds, 0 or more")
+            schedule.append((at, name.strip()))
     else:
         schedule = spec
     for name in ([spec] if isinstance(schedule, str) else [n for _, n in schedule]):
@@ -301,8 +312,10 @@ def register_campaign(sub: argparse._SubParsersAction) -> None:  # type: ignore[
     )
     p.add_argument("inputs", nargs="*", metavar="FILE",
                    help="family or campaign files ('report DIR' for the report)")
-    p.add_argument("--runs", type=int, metavar="N", help="scenes to sample (default 20)")
-    p.add_argument("--seed", type=int, help="sampling seed (default: the campaign's, or 0)")
+    p.add_argument("--runs", type=arguments.count(MAX_RUNS), metavar="N",
+                   help="scenes to sample (default 20)")
+    p.add_argument("--seed", type=arguments.seed(),
+                   help="sampling seed (default: the campaign's, or 0)")
     p.add_argument("--modes", metavar="M[:SHARE],…",
                    help="supervised and/or G, each on a share of the scenes "
                         "(e.g. supervised,G:0.2; default: the campaign's, or supervised)")
@@ -313,7 +326,7 @@ def register_campaign(sub: argparse._SubParsersAction) -> None:  # type: ignore[
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="a running Dask scheduler (tcp://HOST:PORT) instead of a "
                         "LocalCluster")
-    p.add_argument("--workers", type=int, metavar="N",
+    p.add_argument("--workers", type=arguments.count(MAX_JOBS), metavar="N",
                    help="LocalCluster worker processes (default: one per core)")
     p.add_argument("--no-report", action="store_true", help="write no report at the end")
     p.add_argument("--quiet", action="store_true", help="no progress bar")

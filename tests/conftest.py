@@ -10,6 +10,10 @@ ROOT = Path(__file__).resolve().parent.parent
 SPECS = ROOT / "specs"
 DATA = Path(__file__).resolve().parent / "data"
 
+# Not test modules: the numba hider would hide numba from the process that imported it
+# for its doctests (it is for PYTHONPATH, `make test-nonumba`).
+collect_ignore = ["support"]
+
 # A small valid spec that the error tests mutate one line at a time.
 GOOD_SPEC = """\
 name: m

@@ -14,9 +14,10 @@ from tests.conftest import ROOT
 
 # Lowest first.  A module may import modules of earlier layers only.
 DES_AUV_LAYERS = [
-    ["errors", "limits", "version", "_kernels", "_objcode"],
-    ["_reach_kernels"],
-    ["_native"],
+    ["errors", "limits", "version", "arguments", "_accel.backend"],
+    ["_accel._graph_kernels", "_accel.gen_scan"],
+    ["_accel.graph"],
+    ["_accel"],
     ["automaton", "outputs"],
     ["resources"],
     ["algorithms._graph"],
@@ -28,8 +29,7 @@ DES_AUV_LAYERS = [
     ["algorithms.diagnosis"],
     ["algorithms"],
     ["io.bulk"],
-    ["io.located", "io.format", "io.xmlsafe", "io.gen_tokens", "io.gen_fast",
-     "io.token_names"],
+    ["io.located", "io.format", "io.xmlsafe", "io.gen_tokens", "io.token_names"],
     ["io.efa", "io.spec", "io.gen", "io.fsm", "io.ads", "io.dot", "io.promela"],
     ["io.wmod", "io.cif"],
     ["io.xml_formats"],

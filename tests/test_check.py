@@ -89,3 +89,16 @@ def test_progress_argument_overrides_the_spec(G):
     cycles = [lv["cycle"] for lv in rep.to_json()["livelocks"]]
     assert ["s12", "s24", "s41"] not in cycles and ["s24", "s42"] in cycles
     assert rep.to_json()["progress"]["source"] == "given as argument"
+
+
+def test_json_and_text_say_the_same_of_determinism():
+    """One source: the automaton's own flag (the JSON once said true for any input)."""
+    from des_auv import Automaton, check
+    nd = Automaton(["p", "q", "r"], ["a"], [("p", "a", "q"), ("p", "a", "r")], "p", ["q"],
+                   deterministic=False)
+    rep = check(nd)
+    assert rep.to_json()["deterministic"] is False
+    assert "two transitions on event 'a'" in rep.to_json()["nondeterminism"]
+    assert "deterministic no: state 'p' has two transitions" in format_check(rep)
+    det = check(Automaton(["p"], ["a"], [("p", "a", "p")], "p", ["p"]))
+    assert det.to_json()["deterministic"] is True and det.to_json()["nondeterminism"] is None

@@ -364,9 +364,9 @@ def _random_gen(seed: int, mutation: str) -> str:
     "index past the end", "index with letters"])
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_fast_path_reads_what_the_token_reader_reads(monkeypatch, mutation, seed):
-    """The compiled fast path (des_auv.io.gen_fast) against the token-by-token reader on
+    """The compiled fast path (des_auv._accel.gen_scan) against the token-by-token reader on
     the same bytes: the same automaton, or the same error naming the same culprit."""
-    from des_auv.io import gen_fast
+    from des_auv._accel import gen_scan as gen_fast
     text = _random_gen(seed, mutation)
     took: list[bool] = []
     real = gen_fast.transitions
@@ -377,7 +377,8 @@ def test_fast_path_reads_what_the_token_reader_reads(monkeypatch, mutation, seed
     assert fast == slow
     if mutation in ("none", "indices", "duplicate transition", "unsorted", "nondeterministic",
                     "index among names", "libFAUDES's indices", "zero-padded index"):
-        assert took == [True]  # the fast path read the transitions itself
+        # the fast path read the transitions itself (without numba it declines, always)
+        assert took == ([True] if gen_fast.applies() else [])
 
 
 def test_a_large_file_libfaudes_wrote_takes_the_fast_path(tmp_path: Path, monkeypatch):
@@ -399,7 +400,9 @@ def test_a_large_file_libfaudes_wrote_takes_the_fast_path(tmp_path: Path, monkey
     path = tmp_path / "product.gen"
     prod.Write(str(path))
     fast = des_auv.load(path)
-    assert isinstance(fast.states, TokenNames)  # the fast path read the states
+    from des_auv._accel import gen_scan
+    # the fast path read the states (without numba, the token reader did)
+    assert isinstance(fast.states, TokenNames) == gen_scan.applies()
     monkeypatch.setattr(gen_module, "_FAST_MIN", 10**12)
     slow = des_auv.load(path)
     assert (fast.n_states, fast.n_transitions) == (prod.Size(), prod.TransRelSize())
@@ -431,9 +434,11 @@ def test_anonymous_consecutive_states_read_as_the_token_reader_does(monkeypatch,
             f"</States>\n<TransRel>\n{trans}\n</TransRel>\n<InitStates> 2 </InitStates>\n"
             f"<MarkedStates> {marked} </MarkedStates>\n</Generator>\n")
 
-    if variant == "plain":
+    if variant == "plain":  # kept as indices by the fast path (which needs numba)
+        from des_auv._accel import gen_scan
         from des_auv.io.token_names import IndexNames
-        assert isinstance(read_gen_bytes(text.encode(), "anon.gen").states, IndexNames)
+        assert isinstance(read_gen_bytes(text.encode(), "anon.gen").states,
+                          IndexNames) == gen_scan.applies()
     fast, slow = _fast_and_token_reader(text, monkeypatch)
     assert fast == slow
 

@@ -1,4 +1,4 @@
-"""The compiled kernels (des_auv._kernels) against the numpy paths they stand in for.
+"""The compiled kernels (des_auv._accel) against the numpy paths they stand in for.
 
 Each case builds the same automaton twice — once with every input sent to the kernels
 (NATIVE_MIN = 0), once with the kernels off (DES_AUV_NATIVE=0) — and asks for the same
@@ -17,7 +17,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import des_auv
-from des_auv import _native
+from des_auv._accel import backend as _native
 from des_auv.algorithms import cycles, reach
 from des_auv.algorithms._graph import backward_graph
 from des_auv.automaton import Automaton, Event
@@ -187,9 +187,10 @@ def test_synthesis_and_modular_checks_agree(monkeypatch, n):
 def test_kernels_compile_without_a_cache_where_none_can_be_written(monkeypatch):
     """A read-only install with no writable home: numba refuses cache=True outright;
     the kernels are then compiled in the process instead of failing to import."""
+    pytest.importorskip("numba", reason="numba is hidden: nothing compiles")
     import numba.core.caching as caching
 
-    from des_auv._kernels import compiled
+    from des_auv._accel import compiled
 
     def no_place(self: object, *args: object) -> None:
         raise OSError("read-only")

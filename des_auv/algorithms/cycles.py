@@ -34,7 +34,7 @@ import numpy.typing as npt
 import scipy.sparse as sp
 from scipy.sparse import csgraph
 
-from .. import _native
+from .. import _accel
 from ..automaton import Automaton, BoolArray, Event, IntArray, Progress, State
 from ._graph import restricted
 from .reach import reachable_mask, shortest_paths
@@ -107,15 +107,6 @@ def strongly_connected_components(
     return comps
 
 
-def _self_loop_states(aut: Automaton, edge_mask: BoolArray | None) -> BoolArray:
-    loops = aut.src == aut.dst
-    if edge_mask is not None:
-        loops &= edge_mask
-    mask = np.zeros(aut.n_states, dtype=bool)
-    mask[aut.src[loops]] = True
-    return mask
-
-
 def nontrivial_sccs(
     aut: Automaton, edge_mask: BoolArray | None = None, within: BoolArray | None = None
 ) -> list[IntArray]:
@@ -126,29 +117,7 @@ def nontrivial_sccs(
     """
     if aut.n_states == 0:
         return []
-    if _native.wanted(aut.n_transitions):  # Tarjan on the CSR as it is, grouped in one go
-        ok = np.ones(aut.n_transitions, dtype=bool) if edge_mask is None else edge_mask
-        flat, offs = _native.kernels().nontrivial_components(
-            aut.indptr, aut.dst, ok, np.empty(0, dtype=bool) if within is None else within)
-        return [flat[a:b] for a, b in zip(offs[:-1].tolist(), offs[1:].tolist(), strict=True)]
-    g = _edge_graph(aut, edge_mask)
-    _, labels = csgraph.connected_components(g, directed=True, connection="strong")
-    sizes = np.bincount(labels)
-    good = sizes > 1
-    loops = _self_loop_states(aut, edge_mask)
-    good[labels[loops]] = True
-    if within is not None:
-        good[labels[~within]] = False
-    sel = np.flatnonzero(good[labels])
-    if sel.size == 0:
-        return []
-    lab = labels[sel]
-    order = np.argsort(lab, kind="stable")
-    sel, lab = sel[order], lab[order]
-    bounds = np.flatnonzero(np.diff(lab)) + 1
-    comps = [c.astype(np.int32) for c in np.split(sel, bounds)]
-    comps.sort(key=lambda c: int(c[0]))
-    return comps
+    return _accel.nontrivial_components(aut.indptr, aut.src, aut.dst, edge_mask, within)
 
 
 class _Neighbours:
@@ -187,10 +156,10 @@ class _Hops:
     """
 
     def __init__(self, aut: Automaton, edge_mask: BoolArray | None) -> None:
-        self.rows: tuple[Any, ...] | None = None
-        if _native.wanted(aut.n_transitions):  # no sort: each hop read off its row, compiled
-            ok = np.ones(aut.n_transitions, dtype=bool) if edge_mask is None else edge_mask
-            self.rows = (aut.indptr, aut.dst, aut.ev, ok, aut.controllable_mask)
+        # no sort where each hop can be read off its row, compiled
+        self.rows = _accel.hop_rows(aut.indptr, aut.dst, aut.ev, edge_mask,
+                                    aut.controllable_mask)
+        if self.rows is not None:
             return
         ids = np.flatnonzero(edge_mask) if edge_mask is not None else np.arange(aut.n_transitions)
         n, k = np.int64(aut.n_states), np.int64(max(aut.n_events, 1))
@@ -204,10 +173,7 @@ class _Hops:
 
     def _row_hops(self, states: Sequence[int]) -> tuple[list[int], list[int]] | None:
         assert self.rows is not None
-        flat = np.asarray(states, dtype=np.int64)
-        events, counts, ok = _native.kernels().hop_events(
-            *self.rows, flat, np.array([0, flat.size], dtype=np.int64))
-        return (events.tolist(), counts.tolist()) if ok else None
+        return self.rows.hops(states)
 
     def cycle(self, states: list[int]) -> Cycle:
         if self.rows is not None:
@@ -416,7 +382,7 @@ def _enumerate(
     ``rank`` orders the roots of the bounded search (default: index order);
     ``components`` are the restricted graph's non-trivial SCCs and ``hops`` its
     :class:`_Hops` index, when the caller has them.  ``cap``: the caller takes at most
-    this many cycles (a large bounded search then runs compiled, :mod:`des_auv._kernels`,
+    this many cycles (a large bounded search then runs compiled, :mod:`des_auv._accel`,
     the same search in the same order).
     """
     n = aut.n_states
@@ -430,9 +396,14 @@ def _enumerate(
     comps = nontrivial_sccs(aut, emask) if components is None else components
     if length_bound is not None:
         order = np.arange(n) if rank is None else rank
-        if cap is not None and _native.wanted(aut.n_transitions):
-            yield from _bounded_native(aut, emask, comps, order, length_bound, budget, cap,
-                                       hops)
+        got = None if cap is None else _accel.bounded_cycles(
+            aut.indptr, aut.dst, emask, comps, order, length_bound, budget.left, cap)
+        if got is not None:  # compiled: the same cycles in the same order, the same visits
+            found, budget.left, ran_out = got
+            for states in found:
+                yield hops.cycle(states)
+            if ran_out:
+                yield None
             return
         for comp_arr in comps:
             comp = set(comp_arr.tolist())
@@ -459,38 +430,6 @@ def _enumerate(
             yield None
             return
         pending.extend(subs)
-
-
-def _bounded_native(aut: Automaton, emask: BoolArray, comps: list[IntArray],
-                    order: npt.NDArray[np.integer[Any]], length_bound: int, budget: _Budget,
-                    cap: int, hops: _Hops) -> Iterator[Cycle | None]:
-    """:func:`_bounded` over every component, compiled: the same cycles in the same
-    order, the same edge visits charged to ``budget``."""
-    kernels = _native.kernels()
-    comp_of = np.full(aut.n_states, -1, dtype=np.int64)
-    for i, comp_arr in enumerate(comps):
-        comp_of[comp_arr] = i
-    rank = np.asarray(order, dtype=np.int64)
-    # each component's roots in rank order: a bucket pass when ranks are distinct
-    roots, comp_ids, ok = kernels.roots_by_component(comp_of, len(comps), rank) \
-        if rank.size and int(rank.min()) >= -1 else (None, None, False)
-    if not ok:
-        roots = _joined([c[np.argsort(order[c], kind="stable")] for c in comps])
-        comp_ids = _joined([np.full(c.size, i, dtype=np.int64) for i, c in enumerate(comps)])
-    flat, offs, left, ran_out = kernels.bounded_cycles(
-        aut.indptr, aut.dst, emask, comp_of, comp_ids, roots, rank, length_bound,
-        max(budget.left, 0), cap)
-    budget.left = int(left)
-    bounds = offs.tolist()
-    states = flat.tolist()
-    for a, b in zip(bounds[:-1], bounds[1:], strict=True):
-        yield hops.cycle(states[a:b])
-    if ran_out:
-        yield None
-
-
-def _joined(parts: Sequence[npt.NDArray[Any]]) -> npt.NDArray[np.int64]:
-    return np.concatenate(parts).astype(np.int64) if parts else np.empty(0, dtype=np.int64)
 
 
 def _sub_sccs(nodes: set[int], nbrs: Callable[[int], list[int]],
@@ -609,19 +548,17 @@ def progress_masks(aut: Automaton, progress: Progress | None) -> tuple[BoolArray
 
 
 def _shortest_cycle_through(aut: Automaton, v: int, emask: BoolArray,
-                            graph: sp.csr_matrix | None) -> list[int]:
+                            graph: Callable[[], sp.csr_matrix] | None) -> list[int]:
     """States of a shortest cycle through ``v`` using only transitions in ``emask``.
 
     A path from v that leaves v's SCC cannot come back, so a search over the whole
-    restricted graph stays correct.  Small searches run in Python over the CSR rows;
-    ``graph`` (the restricted CSR) switches to scipy's breadth-first search in C.
+    restricted graph stays correct.  Compiled where it applies; else small searches run
+    in Python over the CSR rows, and ``graph`` (making the restricted CSR) switches to
+    scipy's breadth-first search in C.
     """
-    if _native.wanted(aut.n_transitions):
-        seq = _native.kernels().shortest_cycle(aut.indptr, aut.dst, emask, v)
-        if seq.size == 0:
-            raise ValueError("no cycle through the state")
-        out: list[int] = seq.tolist()
-        return out
+    compiled = _accel.shortest_cycle(aut.indptr, aut.dst, emask, v)
+    if compiled is not None:
+        return compiled
     if graph is None:
         parent = {v: -1}
         frontier = [v]
@@ -641,7 +578,7 @@ def _shortest_cycle_through(aut: Automaton, v: int, emask: BoolArray,
                         nxt.append(w)
             frontier = nxt
         raise ValueError("no cycle through the state")
-    dist, pred = csgraph.shortest_path(graph, method="D", unweighted=True, indices=v,
+    dist, pred = csgraph.shortest_path(graph(), method="D", unweighted=True, indices=v,
                                        return_predecessors=True)
     # the transitions into v: one comparison over the targets (no reverse index, no
     # source array: a transition's source is the row the pointer puts it in)
@@ -715,13 +652,17 @@ def livelocks(
 
     hops = _Hops(aut, emask)
     found: dict[tuple[int, ...], Livelock] = {}
-    graph = None
+    graphs: list[sp.csr_matrix] = []
+
+    def graph() -> sp.csr_matrix:  # the restricted CSR, made once, when a search needs it
+        if not graphs:
+            graphs.append(_edge_graph(aut, emask))
+        return graphs[0]
+
     witness_regions = regions if max_cycles is None else regions[:max_cycles]
     for comp in witness_regions:
         entry = int(comp[np.argmin(rank[comp])])
-        big = comp.size > C_SEARCH_ABOVE and not _native.wanted(aut.n_transitions)
-        if big and graph is None:
-            graph = _edge_graph(aut, emask)
+        big = comp.size > C_SEARCH_ABOVE
         cyc = hops.cycle(_shortest_cycle_through(aut, entry, emask, graph if big else None))
         found.setdefault(cyc.key(), lasso(cyc))
     enum = _collect(aut, nodes, emask, length_bound=length_bound, max_cycles=max_cycles,

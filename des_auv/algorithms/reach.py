@@ -15,16 +15,13 @@ they follow the BFS tree from q0.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import numpy.typing as npt
-import scipy.sparse as sp
-from scipy.sparse import csgraph
 
-from .. import _native
+from .. import _accel
 from ..automaton import Automaton, BoolArray, IntArray, LazyNames, Progress
 from ._graph import backward_graph, forward_graph, search_from
 
@@ -103,15 +100,7 @@ def subautomaton(aut: Automaton, keep: BoolArray, name: str | None = None) -> Au
     meta = dict(aut.meta)
     if "composite" in meta:  # the components of the states kept (component_states)
         meta["composite"] = meta["composite"].subset(kept)
-    if _native.wanted(aut.n_transitions):
-        indptr, ev, dst = _native.reach_kernels().restrict_csr(aut.indptr, aut.ev, aut.dst, keep)
-    else:
-        # a transition stays when both ends do; its source from the row pointer
-        tkeep = np.repeat(keep, np.diff(aut.indptr))
-        tkeep &= keep[aut.dst]
-        indptr = np.zeros(kept.size + 1, dtype=np.int64)
-        np.cumsum(_row_counts(tkeep, aut.indptr)[kept], out=indptr[1:])
-        ev, dst = aut.ev[tkeep], newidx[aut.dst[tkeep]]
+    indptr, ev, dst = _accel.restrict_csr(aut.indptr, aut.ev, aut.dst, keep)
     # A renumbering that keeps order: still sorted and deterministic.
     return Automaton.trusted(
         new_names,
@@ -133,17 +122,6 @@ def subautomaton(aut: Automaton, keep: BoolArray, name: str | None = None) -> Au
 def _subset(names: Sequence[Any], kept: npt.NDArray[np.integer]) -> Sequence[Any]:
     lazy = names.subset(kept) if isinstance(names, LazyNames) else None
     return lazy if lazy is not None else [names[i] for i in kept.tolist()]
-
-
-def _row_counts(mask: BoolArray, indptr: npt.NDArray[np.integer]) -> npt.NDArray[np.int64]:
-    """Per row of the CSR, how many of its entries ``mask`` holds."""
-    n = indptr.size - 1
-    out = np.zeros(n, dtype=np.int64)
-    starts = indptr[:-1]
-    nonempty = indptr[1:] > starts
-    if nonempty.any():  # consecutive non-empty rows: each segment is exactly one row
-        out[nonempty] = np.add.reduceat(mask, starts[nonempty], dtype=np.int64)
-    return out
 
 
 def _restrict_progress(aut: Automaton, keep: BoolArray) -> Progress | None:
@@ -182,12 +160,9 @@ def trim(aut: Automaton) -> Automaton:
     >>> trim(Automaton(["p"], ["x"], [], "p")).n_states   # nothing marked: empty
     0
     """
-    if _native.wanted(aut.n_transitions):  # the two searches at once, one a thread
-        with ThreadPoolExecutor(max_workers=1) as pool:
-            forward = pool.submit(reachable_mask, aut)
-            keep = coreachable_mask(aut) & forward.result()
-    else:
-        keep = reachable_mask(aut) & coreachable_mask(aut)
+    # the two searches at once where they run compiled (one in a thread)
+    forward = _accel.background(aut.n_transitions, lambda: reachable_mask(aut))
+    keep = coreachable_mask(aut) & forward()
     if not keep[aut.initial_states].any():
         keep = np.zeros(aut.n_states, dtype=bool)
     return subautomaton(aut, keep)
@@ -202,28 +177,8 @@ def shortest_paths(aut: Automaton) -> ShortestPaths:
     """A breadth-first tree from q0 (cached on the automaton)."""
     cached = aut.derived.bfs_tree
     if cached is None:
-        n, roots = aut.n_states, aut.initial_states
-        if roots.size == 0:
-            order = np.empty(0, dtype=np.int64)
-            pred = np.full(n, -1, dtype=np.int64)
-        elif _native.wanted(aut.n_transitions):  # the same tree, compiled
-            order, pred = _native.kernels().bfs_tree(aut.indptr, aut.dst,
-                                                     roots.astype(np.int64), n)
-        elif roots.size == 1:
-            order, pred = csgraph.breadth_first_order(forward_graph(aut), int(roots[0]),
-                                                      directed=True, return_predecessors=True)
-            pred = np.where(pred < 0, -1, pred)
-        else:  # several initial states: one virtual root n before them all
-            g = forward_graph(aut)
-            indptr = np.concatenate([g.indptr, [g.indptr[-1] + roots.size]])
-            indices = np.concatenate([g.indices, roots.astype(g.indices.dtype)])
-            g2 = sp.csr_matrix((np.ones(indices.size, dtype=np.int8), indices, indptr),
-                               shape=(n + 1, n + 1))
-            order, pred = csgraph.breadth_first_order(g2, n, directed=True,
-                                                      return_predecessors=True)
-            order, pred = order[1:], pred[:n]
-            pred = np.where((pred < 0) | (pred == n), -1, pred)
-        cached = ShortestPaths(aut, order.astype(np.int64), pred.astype(np.int64))
+        order, pred = _accel.bfs_tree(aut.indptr, aut.dst, aut.initial_states, aut.n_states)
+        cached = ShortestPaths(aut, order, pred)
         aut.derived.bfs_tree = cached
     return cached  # type: ignore[no-any-return]
 

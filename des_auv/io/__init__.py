@@ -16,11 +16,12 @@ from __future__ import annotations
 import contextlib
 import gc
 import sys
+import warnings
 from collections.abc import Iterator
 from pathlib import Path
 
 from ..automaton import Automaton
-from ..errors import DesError, UsageError
+from ..errors import DesError, InformationLostWarning, UsageError
 from ..limits import MAX_FILE_BYTES
 from ..resources import packaged_spec, resolve_input
 from . import ads, cif, dot, fsm, gen, promela, spec, wmod, xml_formats
@@ -179,6 +180,10 @@ def save(automaton: Automaton, path: str | Path, fmt: str | None = None) -> None
     p = str(path)
     f = format_of(p, fmt, writing=True) if p != "-" or fmt else "yaml"
     text = dumps(automaton, f)
+    lost = REGISTRY[f].lost(automaton)
+    if lost:
+        warnings.warn(f"{p}: {f} cannot carry " + "; ".join(lost), InformationLostWarning,
+                      stacklevel=2)
     if p == "-":
         sys.stdout.write(text)
         return

@@ -25,6 +25,7 @@ from ..automaton import Automaton, Event
 from ..errors import DesError, SpecError, ValidationError
 from ..limits import MAX_DECLARED_STATES
 from .format import Carry, Format
+from .located import is_digits
 
 __all__ = ["parse_ads", "generate_ads", "FORMAT"]
 
@@ -88,7 +89,7 @@ def parse_ads(text: str, path: str = "<ads>") -> Automaton:
                 section = "after"
             continue
         if section == "size":
-            if not s.isdigit():
+            if not is_digits(s):
                 raise fail(i, f"the state size must be a whole number, not {s!r}")
             if len(s) > 12 or int(s) > MAX_DECLARED_STATES:
                 raise fail(i, f"a state size of {s} is more than the limit of "
@@ -98,7 +99,7 @@ def parse_ads(text: str, path: str = "<ads>") -> Automaton:
         elif section == "marker":
             if s == "*":
                 all_marked = True
-            elif s.isdigit() and len(s) <= 10:
+            elif is_digits(s) and len(s) <= 10:
                 marked.append(int(s))
             else:
                 raise fail(i, f"a marker state must be a state number or *, not {s!r}")
@@ -106,7 +107,7 @@ def parse_ads(text: str, path: str = "<ads>") -> Automaton:
             continue
         elif section == "trans":
             parts = s.split()
-            if len(parts) != 3 or not all(p.isdigit() and len(p) <= 10 for p in parts):
+            if len(parts) != 3 or not all(is_digits(p) and len(p) <= 10 for p in parts):
                 raise fail(i, f"a transition is 'source event target' (three numbers), "
                               f"got {s!r}")
             a, e, b = (int(p) for p in parts)
@@ -149,7 +150,7 @@ def _event_numbers(aut: Automaton) -> list[int]:
     nums: list[int | None] = []
     used: set[int] = set()
     for e in aut.event_objects:
-        n = int(e.name) if e.name.isdigit() and len(e.name) <= 3 and str(int(e.name)) == \
+        n = int(e.name) if is_digits(e.name) and len(e.name) <= 3 and str(int(e.name)) == \
             e.name else None
         if n is not None and n <= 999 and n % 2 == int(e.controllable) and n not in used:
             nums.append(n)

@@ -97,7 +97,7 @@ def _value(tok: str) -> Any:
     c = tok[0]
     if c == '"' or c == "'":
         return tok[1:-1]
-    if c == "-" or c.isdigit():
+    if c == "-" or "0" <= c <= "9":
         return int(tok)
     if tok in _SPECIAL:
         return True if tok in _TRUE else False if tok in _FALSE else None

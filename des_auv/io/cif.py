@@ -59,6 +59,7 @@ from .efa import (
     flatten,
 )
 from .format import Carry, Components, Format
+from .located import is_digits
 
 __all__ = ["parse_cif", "cif_model", "generate_cif", "FORMAT", "KEYWORDS"]
 
@@ -719,7 +720,7 @@ class _Parser:
             return e
         if t.kind == "num":
             self.take()
-            if not t.text.isdigit():
+            if not is_digits(t.text):
                 raise self.fail(t, f"real number {t.text} is not supported")
             return Const(int(t.text), t.line)
         if t.text in ("true", "false"):

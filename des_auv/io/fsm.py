@@ -18,6 +18,7 @@ from __future__ import annotations
 from ..automaton import Automaton, Event
 from ..errors import DesError, SpecError, ValidationError
 from .format import Carry, Format
+from .located import is_digits
 
 __all__ = ["parse_fsm", "generate_fsm", "FORMAT"]
 
@@ -32,7 +33,7 @@ def parse_fsm(text: str, path: str = "<fsm>") -> Automaton:
     if not body:
         raise fail(1, "empty file: the first line must give the number of states")
     first_line, first = body[0]
-    if not first.isdigit():
+    if not is_digits(first):
         raise fail(first_line, f"the first line must be the number of states, not {first!r}")
     if len(first) > 10:
         raise fail(first_line, f"{first} states is too many")
@@ -69,7 +70,7 @@ def parse_fsm(text: str, path: str = "<fsm>") -> Automaton:
         name, mk, count = parts
         if mk not in ("0", "1"):
             raise fail(line, f"marked must be 0 or 1, not {mk!r}")
-        if not count.isdigit() or len(count) > 10:
+        if not is_digits(count) or len(count) > 10:
             raise fail(line, f"the number of transitions must be a whole number, "
                              f"not {count!r}")
         if int(count) > len(body) - pos:
@@ -152,7 +153,7 @@ def _sniff(text: str) -> bool:
     for ln in text[:2000].splitlines():
         s = ln.strip()
         if s and not s.startswith("#"):
-            return s.isdigit()
+            return is_digits(s)
     return False
 
 

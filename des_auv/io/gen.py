@@ -38,7 +38,7 @@ refused on reading, as libFAUDES refuses it, and such a name is refused on writi
 Writing quotes every name that is not a plain identifier — and the words libFAUDES reads
 as numbers (``true``, ``inf`` …) — and escapes ``& < >`` as entities.
 
-Large files take a compiled path (:mod:`des_auv.io.gen_fast`, numba): ``<States>``,
+Large files take a compiled path (:mod:`des_auv._accel.gen_scan`, numba): ``<States>``,
 ``<TransRel>``, ``<InitStates>`` and ``<MarkedStates>`` sections of plain tokens are read
 in one pass over their bytes and resolved through an open-addressing hash table of the
 names (and integer parsing for indices), a million states in about half a second; the
@@ -55,12 +55,13 @@ from typing import Any
 
 import numpy as np
 
-from .. import _native
+from .. import _accel
 from ..automaton import Automaton, Event
 from ..errors import DesError, SpecError, ValidationError
 from ..limits import MAX_DECLARED_STATES, MAX_NAME_LENGTH
 from .format import Carry, Format
 from .gen_tokens import BEGIN, END, INTEGER, STRING, Tok, TokenReader
+from .located import is_digits
 from .token_names import IndexNames, TokenNames
 
 __all__ = ["parse_gen", "read_gen_bytes", "generate_gen", "FORMAT", "gen_name_problem"]
@@ -84,7 +85,7 @@ class _Generator:
     ev: list[str] = field(default_factory=list)
     dst: list[int] = field(default_factory=list)
     arrays: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None  # fast path: idx, ev, idx
-    name_table: Any = None  # the fast path's hash table of ``dense`` (gen_fast.KeyTable)
+    name_table: Any = None  # the fast path's hash table of ``dense`` (gen_scan.KeyTable)
     event_index_order: list[str] | None = None
     arrays_are_positions: bool = False  # arrays' states as positions 0 … n-1, not indices
     # indices; the fast path's as a sorted array (a set of a million costs more than it is
@@ -276,7 +277,7 @@ def _read_states(tr: TokenReader, g: _Generator) -> None:
                 explicit = True
                 if pos < len(name) - 1:
                     suffix = name[pos + 1:]
-                    if not suffix.isdigit():
+                    if not is_digits(suffix):
                         raise tr.fail(t.pos, f"state {name!r}: the part after '#' must be "
                                              f"an index")
                     idx, name = int(suffix), name[:pos]
@@ -631,14 +632,13 @@ def _as_set(src: np.ndarray, ev: np.ndarray, dst: np.ndarray, n_states: int,
             n_events: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
     """The transitions sorted, a transition listed twice kept once (libFAUDES's TransSet
     is a set), and whether no (source, event) pair has two targets."""
-    if _native.wanted(src.size):
-        increasing, pair_at = _native.reach_kernels().triples_order(src, ev, dst)
-        if increasing:
-            return src, ev, dst, pair_at < 0
+    increasing, pair_at = _accel.triples_order(src, ev, dst)
+    if increasing:
+        return src, ev, dst, pair_at < 0
     n, k = max(n_states, 1), max(n_events, 1)
     key = (src.astype(np.int64) * k + ev) * n + dst
-    if key.size > 1 and not bool((key[1:] > key[:-1]).all()):
-        key = np.unique(key)
+    if key.size > 1:
+        key = _accel.unique_ints(key)
         dst, rest = key % n, key // n
         src, ev = rest // k, rest % k
     pair = src.astype(np.int64) * k + ev
@@ -697,8 +697,9 @@ class _Section:
 
 def _plain_section(tr: TokenReader, label: str, least: int = 0) -> _Section | None:
     """The body of the section just entered, if it is at least ``least`` characters of
-    plain tokens (printable ASCII and blanks, none of ``"'%<>+&=#``: gen_fast._PLAIN), else
-    None.  The check runs compiled over the bytes."""
+    plain tokens (printable ASCII and blanks, none of ``"'%<>+&=#``: gen_scan._PLAIN), else
+    None.  The check runs compiled over the bytes (never without numba)."""
+    from .._accel import gen_scan as fast  # numba: imported when a large file asks
     if tr._peek is not None or tr._pending_end is not None:
         return None
     text = tr.lex.text
@@ -709,7 +710,6 @@ def _plain_section(tr: TokenReader, label: str, least: int = 0) -> _Section | No
     raw: bytes | None = getattr(tr, "raw", None)
     section = _Section(start, end, raw, start) if raw is not None else \
         _Section(start, end, text[start:end].encode("utf-8"), 0)
-    from . import gen_fast as fast
     return section if fast.plain(section.array) else None
 
 
@@ -765,13 +765,13 @@ def _fast_states(tr: TokenReader, g: _Generator, label: str) -> bool:
     got = _plain_section(tr, label, _FAST_MIN)
     if got is None:
         return False
-    from . import gen_fast as fast  # numba: compiled only when a large file asks
+    from .._accel import gen_scan as fast
     section = got.bytes()
     buf = np.frombuffer(section, dtype=np.uint8)
     starts, ends, kind, longest, reserved, slots, dup = fast.read_names(buf)
     if kind == 1:  # anonymous states by index
         idx, ok = fast.parse_ints(buf, starts, ends)
-        if not ok or np.unique(idx).size != idx.size:
+        if not ok or _accel.unique_ints(idx).size != idx.size:
             return False
         for i in idx.tolist():
             g.state_name[i] = None
@@ -795,12 +795,12 @@ def _fast_state_set(tr: TokenReader, g: _Generator, label: str) -> np.ndarray | 
     """<InitStates>/<MarkedStates> of plain tokens over the fast path's states: all
     indices or all names, looked up at once; None (read token by token, which names any
     culprit) otherwise."""
+    from .._accel import gen_scan as fast  # numba: imported when a large file asks
     if g.dense is None:
         return None
     got = _plain_section(tr, label)
     if got is None:
         return None
-    from . import gen_fast as fast
     buf = got.array
     starts, ends = fast.tokens(buf)
     kind, _, _ = fast.classify(buf, starts, ends)
@@ -823,17 +823,17 @@ def _fast_state_set(tr: TokenReader, g: _Generator, label: str) -> np.ndarray | 
     _leave(tr, label, got.end)
     if found.size < 2 or bool((found[1:] > found[:-1]).all()):
         return found  # a sorted set already (as files are written): no sort
-    return np.unique(found)
+    return _accel.unique_ints(found)
 
 
 def _fast_transitions(tr: TokenReader, g: _Generator, label: str) -> bool:
     """<TransRel> of plain tokens: states as indices or names, events by name."""
+    from .._accel import gen_scan as fast  # numba: imported when a large file asks
     if not g.has_states or not g.events:
         return False
     got = _plain_section(tr, label, _FAST_MIN)
     if got is None:
         return False
-    from . import gen_fast as fast
     buf = got.array
     dense = g.dense is not None
     named = g.dense if g.dense is not None else \

@@ -26,10 +26,12 @@ from __future__ import annotations
 import codecs
 import contextlib
 import math
+import os
 import re
+import stat
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, BinaryIO
 
 import yaml
 
@@ -64,18 +66,31 @@ class LocatedList(list):  # type: ignore[type-arg]
     lines: Sequence[int]
 
 
+def is_digits(text: str) -> bool:
+    """Whether ``text`` is one or more ASCII digits 0-9 — not ``str.isdigit``, which also
+    says yes to '²' and '①' (and ``int`` then refuses them with a ValueError).
+
+    >>> is_digits("42"), is_digits("4²"), is_digits("")
+    (True, False, False)
+    """
+    return text.isascii() and text.isdigit()
+
+
 # --------------------------------------------------------------------------- files
 def read_bytes(path: str | Path, limit: int = MAX_FILE_BYTES) -> bytes:
     """A file's bytes, or a SpecError naming the file (missing, a folder, too large)."""
     p = Path(path)
     try:
-        size = p.stat().st_size
-        if p.is_dir():
+        st = p.stat()
+        size = st.st_size
+        if stat.S_ISDIR(st.st_mode):
             raise SpecError(str(path), None, "is a folder, not a file")
+        if stat.S_ISSOCK(st.st_mode):
+            raise SpecError(str(path), None, "is a socket, not a file")
         if size > limit:
             raise SpecError(str(path), None, f"is {size:,} bytes, more than the limit of "
                                              f"{limit:,}")
-        with p.open("rb") as f:
+        with _open(p, st.st_mode) as f:
             # read(n) would allocate n bytes at once: read what the file holds, in pieces
             # for a pipe or a file that grows.
             parts, total = [], 0
@@ -91,6 +106,17 @@ def read_bytes(path: str | Path, limit: int = MAX_FILE_BYTES) -> bytes:
     if len(data) > limit:  # a pipe or a file that grew
         raise SpecError(str(path), None, f"is more than the limit of {limit:,} bytes")
     return data
+
+
+def _open(p: Path, mode: int) -> BinaryIO:
+    """The file for reading.  A named pipe is opened without waiting for a writer (a
+    plain open blocks until one comes, for ever if none does): with a writer — a shell's
+    ``<(…)`` — it reads what the writer writes; with none, it reads nothing."""
+    if not stat.S_ISFIFO(mode):
+        return p.open("rb")
+    fd = os.open(p, os.O_RDONLY | os.O_NONBLOCK)
+    os.set_blocking(fd, True)  # now wait for the data of a writer that is there
+    return os.fdopen(fd, "rb")
 
 
 _BOMS = ((codecs.BOM_UTF32_LE, "utf-32"), (codecs.BOM_UTF32_BE, "utf-32"),

@@ -1,9 +1,19 @@
-"""Compiled kernels for large inputs (numba): one pass where numpy needs several.
+"""The graph kernels, compiled by numba where it is installed (:mod:`.backend`); the
+public functions of :mod:`des_auv._accel.graph` decide when they apply and hold the
+numpy/scipy paths they stand in for (the tests compare the two).
 
-Imported through :mod:`des_auv._native` only for large inputs, so a small model never
-pays numba's start-up (the simulator's kernels, :mod:`sim._compiled`, share
-:func:`compiled`); the numpy paths these stand in for stay the reference the tests
-compare them with.
+Load and trim:
+
+- :func:`triples_order` — whether (source, event, target) rows are strictly increasing
+  and the first row whose (source, event) repeats the previous row's.
+- :func:`csr_reach` — breadth-first search over a CSR graph from several roots (Moore
+  1959), a FIFO queue in one array.
+- :func:`csr_transpose` — the reverse CSR by a counting sort (stable: sources ascending
+  within each target's row, as scipy's CSR → CSC conversion gives).
+- :func:`restrict_csr` — the sub-automaton's CSR over the kept states, renumbered.
+- :func:`row_pointer` — a CSR row pointer by counting.
+
+Cycles and witnesses:
 
 - :func:`scc_labels` — strongly connected components (Pearce 2016), and
   :func:`nontrivial_components` those with a cycle, grouped.
@@ -14,34 +24,170 @@ compare them with.
 - :func:`shortest_cycle` (breadth-first from a state back to it), :func:`bfs_tree` (the
   witness tree).
 
-The load and trim path's kernels (reach, transpose, sub-automaton, row pointer, the
-order of a transition list) are in :mod:`des_auv._reach_kernels`, run without numba's
-start-up.
-
-Kernels are compiled on first use and cached beside this file (:func:`compiled`).
+Outputs are arrays the caller allocates where a kernel fills them; the functions without
+a leading underscore allocate them and call their kernel.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-from numba import njit
+import numpy.typing as npt
+
+from .backend import compiled, entry
 
 
-def compiled(**options: Any) -> Callable[[Callable[..., Any]], Any]:
-    """numba's ``njit``, letting go of the GIL, with its on-disk cache — or without it
-    where no directory can hold one (a read-only install and no writable home: numba
-    then refuses ``cache=True`` outright), compiling in each process instead."""
-    def wrap(f: Callable[..., Any]) -> Any:
-        try:
-            return njit(cache=True, nogil=True, **options)(f)
-        except RuntimeError:  # "cannot cache function …: no locator available"
-            return njit(cache=False, nogil=True, **options)(f)
-    return wrap
+@entry
+@compiled()
+def _triples_order(src: Any, ev: Any, dst: Any) -> int:
+    """-2 when not strictly increasing by (source, event, target); else the first row
+    whose (source, event) equals the previous row's, or -1."""
+    first_pair = -1
+    for i in range(1, src.size):
+        s0, e0, d0, s1, e1, d1 = src[i - 1], ev[i - 1], dst[i - 1], src[i], ev[i], dst[i]
+        if s1 < s0 or (s1 == s0 and (e1 < e0 or (e1 == e0 and d1 <= d0))):
+            return -2
+        if first_pair < 0 and s1 == s0 and e1 == e0:
+            first_pair = i
+    return first_pair
 
 
+def triples_order(src: npt.NDArray[Any], ev: npt.NDArray[Any], dst: npt.NDArray[Any]
+                  ) -> tuple[bool, int]:
+    """(strictly increasing by (source, event, target), first row whose (source, event)
+    equals the previous row's, or -1)."""
+    r = _triples_order(src, ev, dst)
+    return (False, -1) if r == -2 else (True, r)
+
+
+@entry
+@compiled()
+def _csr_reach(indptr: Any, indices: Any, roots: Any, seen: Any, queue: Any) -> int:
+    tail = 0
+    for r in roots:
+        if not seen[r]:
+            seen[r] = True
+            queue[tail] = r
+            tail += 1
+    head = 0
+    while head < tail:
+        v = queue[head]
+        head += 1
+        for k in range(indptr[v], indptr[v + 1]):
+            w = indices[k]
+            if not seen[w]:
+                seen[w] = True
+                queue[tail] = w
+                tail += 1
+    return tail
+
+
+def csr_reach(indptr: npt.NDArray[Any], indices: npt.NDArray[Any], roots: npt.NDArray[Any],
+              n: int) -> npt.NDArray[np.bool_]:
+    """Mask of the states reachable from ``roots`` along the CSR graph."""
+    seen = np.zeros(n, dtype=np.bool_)
+    _csr_reach(indptr, indices, roots, seen, np.empty(n, dtype=np.int32))
+    return seen
+
+
+@entry
+@compiled()
+def _csr_transpose(indptr: Any, indices: Any, counts: Any, out: Any, fill: Any) -> int:
+    n = counts.size - 1
+    for k in range(indices.size):
+        counts[indices[k] + 1] += 1
+    for v in range(n):
+        counts[v + 1] += counts[v]
+    for v in range(n):
+        fill[v] = counts[v]
+    for v in range(n):
+        for k in range(indptr[v], indptr[v + 1]):
+            w = indices[k]
+            out[fill[w]] = v
+            fill[w] += 1
+    return 0
+
+
+def csr_transpose(indptr: npt.NDArray[Any], indices: npt.NDArray[Any], n: int
+                  ) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int32]]:
+    """(row pointer, column indices) of the transposed graph."""
+    counts = np.zeros(n + 1, dtype=np.int64)
+    out = np.empty(indices.size, dtype=np.int32)
+    _csr_transpose(indptr, indices, counts, out, np.empty(n, dtype=np.int64))
+    return counts, out
+
+
+@entry
+@compiled()
+def _restrict_count(indptr: Any, dst: Any, keep: Any, newidx: Any) -> int:
+    """The new numbers of the kept states (into ``newidx``); the transitions kept."""
+    k = 0
+    for v in range(keep.size):
+        newidx[v] = k
+        if keep[v]:
+            k += 1
+    m = 0
+    for v in range(keep.size):
+        if keep[v]:
+            for j in range(indptr[v], indptr[v + 1]):
+                if keep[dst[j]]:
+                    m += 1
+    return m
+
+
+@entry
+@compiled()
+def _restrict_fill(indptr: Any, ev: Any, dst: Any, keep: Any, newidx: Any,
+                   out_ptr: Any, out_ev: Any, out_dst: Any) -> int:
+    m = 0
+    for v in range(keep.size):
+        if keep[v]:
+            for j in range(indptr[v], indptr[v + 1]):
+                w = dst[j]
+                if keep[w]:
+                    out_ev[m] = ev[j]
+                    out_dst[m] = newidx[w]
+                    m += 1
+            out_ptr[newidx[v] + 1] = m
+    return m
+
+
+def restrict_csr(indptr: npt.NDArray[Any], ev: npt.NDArray[Any], dst: npt.NDArray[Any],
+                 keep: npt.NDArray[np.bool_]
+                 ) -> tuple[npt.NDArray[np.int64], npt.NDArray[Any], npt.NDArray[np.int32]]:
+    """The CSR of the transitions between kept states, renumbered in order: (row
+    pointer, events, targets)."""
+    newidx = np.empty(keep.size, dtype=np.int32)
+    m = _restrict_count(indptr, dst, keep, newidx)
+    k = int(np.count_nonzero(keep))
+    out_ptr = np.zeros(k + 1, dtype=np.int64)
+    out_ev = np.empty(m, dtype=ev.dtype)
+    out_dst = np.empty(m, dtype=np.int32)
+    _restrict_fill(indptr, ev, dst, keep, newidx, out_ptr, out_ev, out_dst)
+    return out_ptr, out_ev, out_dst
+
+
+@entry
+@compiled()
+def _row_pointer(rows: Any, ptr: Any) -> int:
+    n = ptr.size - 1
+    for r in rows:
+        ptr[r + 1] += 1
+    for q in range(n):
+        ptr[q + 1] += ptr[q]
+    return 0
+
+
+def row_pointer(rows: npt.NDArray[Any], n: int) -> npt.NDArray[np.int64]:
+    """The CSR row pointer of entries grouped by ``rows`` (a count per row, summed)."""
+    ptr = np.zeros(n + 1, dtype=np.int64)
+    _row_pointer(rows, ptr)
+    return ptr
+
+
+
+@entry
 @compiled()
 def bounded_cycles(indptr: Any, dst: Any, edge_ok: Any, comp_of: Any, comp_ids: Any,
                    roots: Any, rank: Any, max_length: int, budget: int, cap: int
@@ -260,6 +406,7 @@ def group_components(label: Any, good: Any) -> tuple[Any, Any]:
     return out, offs
 
 
+@entry
 @compiled()
 def shortest_cycle(indptr: Any, dst: Any, edge_ok: Any, v: int) -> Any:
     """A shortest cycle through ``v`` (its states from v on): breadth-first from v,
@@ -301,6 +448,7 @@ def shortest_cycle(indptr: Any, dst: Any, edge_ok: Any, v: int) -> Any:
     return np.empty(0, dtype=np.int64)
 
 
+@entry
 @compiled()
 def hop_events(indptr: Any, dst: Any, ev: Any, edge_ok: Any, controllable: Any,
                flat: Any, offs: Any) -> tuple[Any, Any, bool]:
@@ -331,6 +479,7 @@ def hop_events(indptr: Any, dst: Any, ev: Any, edge_ok: Any, controllable: Any,
     return events, counts, True
 
 
+@entry
 @compiled()
 def nontrivial_components(indptr: Any, dst: Any, edge_ok: Any, within: Any
                           ) -> tuple[Any, Any]:
@@ -359,6 +508,7 @@ def nontrivial_components(indptr: Any, dst: Any, edge_ok: Any, within: Any
     return grouped
 
 
+@entry
 @compiled()
 def roots_by_component(comp_of: Any, n_comps: int, rank: Any) -> tuple[Any, Any, bool]:
     """The states of each component (``comp_of``, -1 for none) in ascending ``rank``,
@@ -402,6 +552,7 @@ def roots_by_component(comp_of: Any, n_comps: int, rank: Any) -> tuple[Any, Any,
     return roots, comps, True
 
 
+@entry
 @compiled()
 def bfs_tree(indptr: Any, indices: Any, roots: Any, n: int) -> tuple[Any, Any]:
     """Breadth-first from ``roots`` (in that order), each state's successors in ascending
@@ -440,4 +591,7 @@ def bfs_tree(indptr: Any, indices: Any, roots: Any, n: int) -> tuple[Any, Any]:
 def warm() -> None:
     """One call of a small kernel: numba sets up its typing and lowering registries on a
     process's first call (~0.15 s), whichever kernel it is."""
-    _unique_len(np.zeros(1, dtype=np.int64), 0, 0)
+    _warm_entry(np.zeros(1, dtype=np.int64), 0, 0)
+
+
+_warm_entry = entry(_unique_len)

@@ -1,4 +1,5 @@
-"""Compiled kernels of the ``.gen`` reader's fast path (numba).
+"""The ``.gen`` reader's fast path (:mod:`des_auv.io.gen`): compiled kernels over a
+section's bytes, which decline without numba (:func:`applies`).
 
 A large section of plain tokens (``<States>``, ``<TransRel>``, ``<InitStates>``,
 ``<MarkedStates>``) is read here in one pass over its bytes: token boundaries, decimal
@@ -12,11 +13,8 @@ bytes have been checked to be printable ASCII and blanks before any kernel sees 
 a byte ``<= 32`` is white space.
 
 The helpers are inlined (``inline="always"``): a call that passes arrays otherwise
-costs their reference counting, several times the work of a lookup.  The kernels are
-compiled on first use and kept as machine code (:mod:`des_auv._objcode`): the first
-load of a large file in a fresh checkout pays a few seconds once, and later processes
-run them without importing numba.  Outputs are arrays the Python function beside each
-kernel allocates.
+costs their reference counting, several times the work of a lookup.  Outputs are arrays
+the Python function beside each kernel allocates.
 """
 
 from __future__ import annotations
@@ -26,9 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from .._objcode import KernelModule
-
-_K = KernelModule(__name__)
+from .backend import available, compiled, entry
 
 _FNV_OFFSET = np.uint64(0xCBF29CE484222325)
 _FNV_PRIME = np.uint64(0x100000001B3)
@@ -39,7 +35,7 @@ _EMPTY = np.uint64(0xFFFFFFFFFFFFFFFF)
 _BLOCK = 4096  # keys (triples) read, then looked up, together
 
 
-@_K.helper
+@compiled(inline="always")
 def _key(buf: Any, a: int, b: int) -> tuple[Any, Any]:
     """(FNV-1a hash, first eight bytes) of buf[a:b]."""
     h = _FNV_OFFSET
@@ -60,7 +56,8 @@ _PLAIN[np.frombuffer(b"\"'%<>+&=#", dtype=np.uint8)] = False
 _PLAIN[np.frombuffer(b" \t\r\n", dtype=np.uint8)] = True
 
 
-@_K.kernel(("u1[:]", "?[:]"))
+@entry
+@compiled()
 def _plain(buf: Any, table: Any) -> int:
     for i in range(buf.size):
         if not table[buf[i]]:
@@ -69,11 +66,19 @@ def _plain(buf: Any, table: Any) -> int:
 
 
 def plain(buf: np.ndarray) -> bool:
-    """Whether the bytes are plain tokens and white space only (see _PLAIN)."""
-    return bool(_plain(buf, _PLAIN))
+    """Whether the bytes are plain tokens and white space only (see _PLAIN) — and the
+    fast path applies at all: without numba its kernels would run as Python, byte by
+    byte, far slower than the token reader, so every section is "not plain" then."""
+    return applies() and bool(_plain(buf, _PLAIN))
 
 
-@_K.kernel(("u1[:]",))
+def applies() -> bool:
+    """Whether the fast path runs (its kernels compiled: numba there)."""
+    return available()
+
+
+@entry
+@compiled()
 def count_tokens(buf: Any) -> int:
     """The number of white-space separated tokens."""
     n = 0
@@ -95,7 +100,8 @@ def tokens(buf: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return starts, ends
 
 
-@_K.kernel(("u1[:]", "i8[:]", "i8[:]"))
+@entry
+@compiled()
 def _tokens(buf: Any, starts: Any, ends: Any) -> int:
     k = 0
     inside = False
@@ -121,7 +127,8 @@ def classify(buf: np.ndarray, starts: np.ndarray, ends: np.ndarray) -> tuple[int
     return kind, int(out[0]), bool(out[1])
 
 
-@_K.kernel(("u1[:]", "i8[:]", "i8[:]", "i8[:]"))
+@entry
+@compiled()
 def _classify(buf: Any, starts: Any, ends: Any, out: Any) -> int:
     """The kind; into ``out`` the longest token and whether a reserved word is there."""
     digits = True
@@ -151,7 +158,7 @@ def _classify(buf: Any, starts: Any, ends: Any, out: Any) -> int:
     return 1 if digits else 2
 
 
-@_K.helper
+@compiled(inline="always")
 def _reserved(buf: Any, a: int, b: int) -> bool:
     n = b - a
     c0 = buf[a]
@@ -179,7 +186,7 @@ def read_names(buf: np.ndarray
     return starts, ends, kind, longest, reserved, slots, dup
 
 
-@_K.helper
+@compiled(inline="always")
 def _int_at(buf: Any, a: int, b: int) -> int:
     """The decimal value of buf[a:b]; -1 if it is not 1 to 18 digits."""
     if b - a > 18 or b <= a:
@@ -200,7 +207,8 @@ def parse_ints(buf: np.ndarray, starts: np.ndarray, ends: np.ndarray
     return out, bool(_parse_ints(buf, starts, ends, out))
 
 
-@_K.kernel(("u1[:]", "i8[:]", "i8[:]", "i8[:]"))
+@entry
+@compiled()
 def _parse_ints(buf: Any, starts: Any, ends: Any, out: Any) -> int:
     for k in range(starts.size):
         v = _int_at(buf, starts[k], ends[k])
@@ -210,7 +218,7 @@ def _parse_ints(buf: Any, starts: Any, ends: Any, out: Any) -> int:
     return 1
 
 
-@_K.helper
+@compiled(inline="always")
 def _bits(n_slots: int) -> int:
     bits = 0
     while (1 << bits) < n_slots:
@@ -218,7 +226,7 @@ def _bits(n_slots: int) -> int:
     return bits
 
 
-@_K.helper
+@compiled(inline="always")
 def _find(slots: Any, bits: int, kbuf: Any, kstarts: Any, qbuf: Any, a: int, b: int) -> int:
     """Row of qbuf[a:b] among the keys, or -1.  One function with the comparison
     written out: a helper of its own, even inlined, cost 5x the whole lookup."""
@@ -258,7 +266,8 @@ def build_table(buf: np.ndarray, starts: np.ndarray, ends: np.ndarray
     return slots, int(_build_table(buf, starts, ends, slots, scratch))
 
 
-@_K.kernel(("u1[:]", "i8[:]", "i8[:]", "u8[:,:]", "u8[:,:]"))
+@entry
+@compiled()
 def _build_table(buf: Any, starts: Any, ends: Any, slots: Any, scratch: Any) -> int:
     """Insert the keys in order; the first seen twice, or -1.  A block's first slots
     are read in one loop of independent loads before its keys are probed (as in
@@ -311,7 +320,8 @@ def find_all(slots: np.ndarray, kbuf: np.ndarray, kstarts: np.ndarray,
     return out, bool(_find_all(slots, kbuf, kstarts, qbuf, qstarts, qends, out))
 
 
-@_K.kernel(("u8[:,:]", "u1[:]", "i8[:]", "u1[:]", "i8[:]", "i8[:]", "i8[:]"))
+@entry
+@compiled()
 def _find_all(slots: Any, kbuf: Any, kstarts: Any, qbuf: Any, qstarts: Any, qends: Any,
               out: Any) -> int:
     bits = _bits(slots.shape[0])
@@ -323,9 +333,8 @@ def _find_all(slots: Any, kbuf: Any, kstarts: Any, qbuf: Any, qstarts: Any, qend
     return 1
 
 
-@_K.kernel(("u1[:]", "i8", "i8", "i8", "i4[:]", "i4[:]", "i4[:]", "i8", "i8",
-            "u8[:,:]", "u1[:]", "i8[:]", "?[:]", "u8[:,:]", "u1[:]", "i8[:]",
-            "i8[:,:]", "u8[:,:]"))
+@entry
+@compiled()
 def _fill_transitions(buf: Any, i: int, t_lo: int, t_hi: int, src: Any, ev: Any, dst: Any,
                       by_name: int, rows_by_index: int,
                       s_slots: Any, s_buf: Any, s_starts: Any, known: Any,
@@ -444,7 +453,8 @@ def _fill_transitions(buf: Any, i: int, t_lo: int, t_hi: int, src: Any, ev: Any,
     return 1
 
 
-@_K.kernel(("u1[:]", "i8", "i8"))
+@entry
+@compiled()
 def skip_tokens(buf: Any, i: int, k: int) -> int:
     """The byte just after the k-th token from byte ``i`` on (``i`` itself when k = 0)."""
     size = buf.size
