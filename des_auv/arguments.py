@@ -18,7 +18,9 @@ from __future__ import annotations
 
 import argparse
 import math
+import warnings
 from collections.abc import Callable
+from typing import Any
 
 SEED_MAX = 2**32 - 1  # numpy's SeedSequence takes more, but a seed is a 32-bit word here
 
@@ -53,6 +55,23 @@ def finite(low: float, high: float, *, low_open: bool = False) -> Callable[[str]
         return value
     parse.__name__ = "number"
     return parse
+
+
+class DeprecatedAlias(argparse._StoreAction):
+    """A store action whose old spelling still works for one release, with a warning
+    (``DeprecationWarning``) that names the new one."""
+
+    def __init__(self, *args: Any, old: str, **kwargs: Any) -> None:
+        self.old = old
+        super().__init__(*args, **kwargs)
+
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace,
+                 values: Any, option_string: str | None = None) -> None:
+        if option_string == self.old:
+            new = next(s for s in self.option_strings if s != self.old)
+            warnings.warn(f"{self.old} is deprecated: use {new}", DeprecationWarning,
+                          stacklevel=2)
+        super().__call__(parser, namespace, values, option_string)
 
 
 def seed() -> Callable[[str], int]:

@@ -315,20 +315,10 @@ def _write_result(aut: Any, output: str | None) -> None:
 
 
 def _progress_arg(plant: Any, names: str | None) -> Any:
-    from .automaton import Progress
+    """--progress of synth, read as check reads it (event:/state: prefixes included)."""
+    from .check import parse_progress
 
-    if names is None:
-        return None
-    evs, sts = [], []
-    for x in _names(names) or []:
-        if x in plant.events:
-            evs.append(x)
-        elif plant.has_state(x):
-            sts.append(x)
-        else:
-            raise UsageError(f"--progress: {x!r} is neither an event nor a state of "
-                             f"{plant.name}")
-    return Progress(events=frozenset(evs), states=frozenset(sts))
+    return None if names is None else parse_progress(plant, names.split(","))
 
 
 def _synth_variant(args: argparse.Namespace, plant: Any, spec: Any) -> int:
@@ -712,7 +702,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         warnings.showwarning = _warn
         parser = _parser()
     try:
-        args = parser.parse_args(argv)
+        with warnings.catch_warnings():  # a deprecated flag says so, in one line
+            warnings.simplefilter("always", DeprecationWarning)
+            warnings.showwarning = _warn
+            args = parser.parse_args(argv)
     except SystemExit as exc:
         return int(exc.code or 0)
     if args.command is None:

@@ -51,7 +51,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--duration", type=arguments.finite(0, MAX_DURATION, low_open=True),
                    metavar="S",
                    help="simulated seconds (default: the scene's duration)")
-    p.add_argument("--mode", choices=("TCLC", "PCLC"), default="TCLC",
+    p.add_argument("--heading-mode", "--mode", dest="mode", choices=("TCLC", "PCLC"),
+                   default="TCLC", action=arguments.DeprecatedAlias, old="--mode",
                    help="go-to-destination's heading mode (default TCLC)")
     p.add_argument("--seed", type=arguments.seed(), default=0,
                    help="seed for sonar noise and dropouts")

@@ -101,3 +101,13 @@ def test_a_writer_that_drops_information_warns(tmp_path) -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         des_auv.save(a, tmp_path / "x.yaml")  # YAML carries everything: no warning
+
+
+def test_mode_is_now_heading_mode_and_the_old_flag_warns(capsys) -> None:
+    # (exit 1 both times: a second is too short to meet the scene's expected outcome)
+    code = main(["simulate", "paper_two_cubes", "--mode", "PCLC", "--duration", "1", "--json"])
+    err = capsys.readouterr().err
+    assert code == 1 and "warning: --mode is deprecated: use --heading-mode" in err
+    code = main(["simulate", "paper_two_cubes", "--heading-mode", "PCLC", "--duration", "1",
+                 "--json"])
+    assert code == 1 and "deprecated" not in capsys.readouterr().err

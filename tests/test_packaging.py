@@ -86,3 +86,21 @@ def test_the_installed_wheel_runs_from_an_empty_folder(venv: Path, tmp_path: Pat
     lst = _run(venv, empty, "scenarios", "list")
     assert lst.returncode == 0 and "paper_semi_closed" in lst.stdout, lst.stderr
     assert sorted(p.name for p in empty.iterdir()) == ["run"]  # nothing else written
+
+
+def test_every_benchmark_result_says_what_it_ran_on() -> None:
+    """Each benchmarks/results/*.json records its environment (Python, numpy, scipy,
+    numba, libFAUDES, CPU, cores), or says plainly that it was measured before they were
+    recorded."""
+    import json
+
+    from tests.conftest import ROOT
+
+    for path in sorted((ROOT / "benchmarks" / "results").glob("*.json")):
+        env = json.loads(path.read_text()).get("environment")
+        assert isinstance(env, dict), f"{path.name} records no environment"
+        if env.get("recorded") is False:
+            assert "before issue 32" in env["note"], path.name
+            continue
+        for key in ("python", "numpy", "scipy", "numba", "faudes", "cpu", "cores"):
+            assert key in env, f"{path.name}: environment without {key}"

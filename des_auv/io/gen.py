@@ -700,16 +700,21 @@ def _plain_section(tr: TokenReader, label: str, least: int = 0) -> _Section | No
     plain tokens (printable ASCII and blanks, none of ``"'%<>+&=#``: gen_scan._PLAIN), else
     None.  The check runs compiled over the bytes (never without numba)."""
     from .._accel import gen_scan as fast  # numba: imported when a large file asks
-    if tr._peek is not None or tr._pending_end is not None:
+    if tr._peek is not None or tr._pending_end is not None or not fast.applies():
         return None
     text = tr.lex.text
     start = tr.lex.pos
+    raw: bytes | None = getattr(tr, "raw", None)
+    if raw is not None:  # a plain body holds no '<': the first one (memchr) must close it
+        end = raw.find(b"<", start)
+        if end < 0 or not raw.startswith(f"</{label}>".encode(), end) or end - start < least:
+            return None
+        section = _Section(start, end, raw, start)
+        return section if fast.plain(section.array) else None
     end = text.find(f"</{label}>", start)
     if end < 0 or end - start < least:
         return None
-    raw: bytes | None = getattr(tr, "raw", None)
-    section = _Section(start, end, raw, start) if raw is not None else \
-        _Section(start, end, text[start:end].encode("utf-8"), 0)
+    section = _Section(start, end, text[start:end].encode("utf-8"), 0)
     return section if fast.plain(section.array) else None
 
 
