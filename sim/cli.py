@@ -261,8 +261,6 @@ def suite_command(args: argparse.Namespace) -> int:
     names = scenario_names() if args.all else list(args.names)
     if not names:
         raise UsageError("scenarios run: name the scenes to run, or --all")
-    if args.jobs < 1:
-        raise UsageError("-j must be at least 1")
     for n in names:
         find_scenario(n)  # unknown names fail before any work starts
     if args.output is not None:
@@ -377,19 +375,13 @@ def campaign_command(args: argparse.Namespace) -> int:
         folder = Path(args.resume)
     else:
         camp = load_campaign(args.inputs)
-        runs = 20 if args.runs is None else args.runs
-        if runs < 1:
-            raise UsageError("--runs must be at least 1")
+        runs = 20 if args.runs is None else args.runs  # (argparse: 1 or more)
         if args.seed is not None:
-            if args.seed < 0:
-                raise UsageError("--seed must be >= 0")
             camp.seed = args.seed
         if args.modes:
             camp.modes = _modes_arg(args.modes)
         folder = Path(args.output or f"out/campaign/{camp.name}")
         check_output_dir(str(folder))
-    if args.workers is not None and args.workers < 1:
-        raise UsageError("--workers must be at least 1")
     t0 = time.perf_counter()
     try:
         rows = run_campaign(camp, runs, folder, scheduler=args.scheduler,

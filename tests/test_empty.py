@@ -37,7 +37,7 @@ ALGORITHMS = {
     "blocking_states": lambda a: des_auv.blocking_states(a) == (0, []),
     "deadlock_states": lambda a: des_auv.deadlock_states(a) == (0, []),
     "sccs": lambda a: list(des_auv.strongly_connected_components(a)) == [],
-    "condensation": lambda a: des_auv.condensation(a) is not None,
+    "condensation": lambda a: des_auv.condensation(a).n_states == 0,
     "simple_cycles": lambda a: list(des_auv.simple_cycles(a)) == [],
     "elementary_cycles": lambda a: des_auv.elementary_cycles(a).cycles == []
     and des_auv.elementary_cycles(a).complete,
@@ -53,11 +53,13 @@ ALGORITHMS = {
     "language_included in any": lambda a: des_auv.language_included(a, NONEMPTY),
     "any not included in it": lambda a: not des_auv.language_included(NONEMPTY, a),
     "is_controllable (as spec: the empty language is controllable)":
-        lambda a: des_auv.is_controllable(NONEMPTY, a) in (True, False),
-    "controllability": lambda a: des_auv.controllability(NONEMPTY, a) is not None,
-    "check": lambda a: des_auv.check(a) is not None,
-    "component_states": lambda a: des_auv.component_states(des_auv.parallel(a, NONEMPTY))
-    is not None,
+        lambda a: des_auv.is_controllable(NONEMPTY, a) is True,
+    "controllability": lambda a: (lambda c: c.holds and c.string == () and c.event is None)(
+        des_auv.controllability(NONEMPTY, a)),
+    "check": lambda a: des_auv.check(a).ok and des_auv.check(a).failures == [],
+    "component_states": lambda a: (lambda names, rows: names == ("E", "N") and rows.shape
+                                   == (0, 2))(*des_auv.component_states(
+                                       des_auv.parallel(a, NONEMPTY))),
 }
 
 
@@ -69,9 +71,9 @@ def test_every_algorithm_takes_the_empty_automaton(name):
 def test_check_report_of_the_empty_automaton():
     rep = des_auv.check(EMPTY)
     assert rep.ok
-    d = rep.as_dict() if hasattr(rep, "as_dict") else None
-    if d is not None:
-        json.dumps(d)
+    d = json.loads(json.dumps(rep.to_json()))
+    assert (d["ok"], d["states"], d["failures"], d["livelocks"]) == (True, 0, [], [])
+    assert d["deterministic"] is True and d["reachable"] == 0
 
 
 @pytest.mark.parametrize("fmt", sorted(n for n, f in REGISTRY.items() if f.writable))
@@ -103,7 +105,8 @@ def test_every_command_reports_the_empty_automaton(argv, tmp_path, capsys):
     args = [a.replace("{f}", str(f)).replace("{o}", str(tmp_path / "out")) for a in argv]
     rc = main(args)
     out, err = capsys.readouterr()
-    assert rc in (0, 1), err
+    # every command holds on it, but synth: the supremal supervisor is empty (exit 1)
+    assert rc == (1 if argv[0] == "synth" else 0), err
     assert "Traceback" not in err and "internal error" not in err
     if "--json" in argv:
         json.loads(out)

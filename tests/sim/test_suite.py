@@ -129,7 +129,8 @@ def test_scenarios_run_in_parallel_prints_a_table_and_json(tmp_path, capsys):
                                               "not both"),
     (["scenarios", "run", "no_such_scene"], "error: no scenario 'no_such_scene'"),
     (["simulate", "no_such_scene"], "error: no scenario 'no_such_scene'"),
-    (["scenarios", "run", "u_trap", "-j", "0"], "error: -j must be at least 1"),
+    (["scenarios", "run", "u_trap", "-j", "0"],
+     "error: des-auv scenarios run: argument -j/--jobs: 0 is out of range: 1 to 256"),
 ])
 def test_bad_usage_exits_2(argv, message, capsys):
     assert main(argv) == 2
