@@ -1,7 +1,9 @@
 from __future__ import annotations
 
+import importlib
 import os
 from pathlib import Path
+from typing import Any
 
 import pytest
 from hypothesis import HealthCheck, settings
@@ -27,6 +29,28 @@ transitions:
 initial: idle
 marked: [idle]
 """
+
+class MissingOracle:
+    """Stands for an oracle library that is not installed: a test that touches it is
+    skipped with the reason, at run time — the module's other tests still run (a
+    module-level ``pytest.importorskip`` would skip them all)."""
+
+    def __init__(self, name: str, reason: str) -> None:
+        self._name, self._reason = name, reason
+
+    def __getattr__(self, attr: str) -> Any:
+        if attr.startswith("_") or attr in ("pytestmark", "patchings"):
+            raise AttributeError(attr)  # what collection and inspection ask of any object
+        pytest.skip(self._reason)
+
+
+def oracle(name: str, reason: str) -> Any:
+    """The oracle module (libFAUDES, scikit-fuzzy), or a :class:`MissingOracle`."""
+    try:
+        return importlib.import_module(name)
+    except ImportError:
+        return MissingOracle(name, reason)
+
 
 settings.register_profile("default", max_examples=150, deadline=None,
                           suppress_health_check=[HealthCheck.too_slow])

@@ -8,11 +8,18 @@ from __future__ import annotations
 
 from typing import Any
 
+import pytest
+
 import des_auv
 
 
+def _faudes() -> Any:
+    """libFAUDES, or the calling test skipped (only it) with the reason."""
+    return pytest.importorskip("faudes", reason="libFAUDES oracle: pip install faudes")
+
+
 def to_faudes(a: des_auv.Automaton) -> Any:
-    import faudes
+    faudes = _faudes()
 
     g = faudes.System()
     g.Name(a.name or "g")
@@ -41,7 +48,7 @@ def blocking_names(g: Any) -> set[str]:
 
 
 def closure(g: Any) -> Any:
-    import faudes
+    faudes = _faudes()
 
     h = faudes.System(g)
     faudes.PrefixClosure(h)

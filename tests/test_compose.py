@@ -8,6 +8,7 @@ from hypothesis import given, settings
 import des_auv
 from des_auv import Automaton, DesError, Event
 from des_auv.algorithms.compose import component_states
+from tests.conftest import oracle
 from tests.faudes_oracle import to_faudes
 from tests.strategies import automata
 
@@ -120,7 +121,7 @@ def test_attribute_clash_is_an_error():
         des_auv.parallel(a, b)
 
 
-faudes = pytest.importorskip("faudes", reason="libFAUDES oracle: pip install faudes")
+faudes = oracle("faudes", "libFAUDES oracle: pip install faudes")
 
 
 @given(automata(max_states=6, max_events=3), automata(max_states=6, max_events=3))

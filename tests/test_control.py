@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 import des_auv
 from des_auv import Automaton, Event
 from des_auv.algorithms.reach import subautomaton
+from tests.conftest import oracle
 from tests.faudes_oracle import to_faudes
 from tests.strategies import automata
 
@@ -93,7 +94,7 @@ def test_controllability_witness(case):
     assert h.run([*c.string, c.event]) is None
 
 
-faudes = pytest.importorskip("faudes", reason="libFAUDES oracle: pip install faudes")
+faudes = oracle("faudes", "libFAUDES oracle: pip install faudes")
 
 
 @given(plant_and_spec())

@@ -11,6 +11,7 @@ import des_auv
 from des_auv import Automaton, Event
 from des_auv.algorithms.diagnosis import diagnosability
 from des_auv.errors import DesError
+from tests.conftest import oracle
 from tests.faudes_oracle import to_faudes
 
 ORACLE_CASES = 300
@@ -90,7 +91,7 @@ def test_unobservable_cycle_after_the_fault_does_not_count():
     assert diagnosability(a, "f").holds
 
 
-faudes = pytest.importorskip("faudes", reason="libFAUDES oracle: pip install faudes")
+faudes = oracle("faudes", "libFAUDES oracle: pip install faudes")
 
 
 def test_equals_libfaudes_is_event_diagnosable():

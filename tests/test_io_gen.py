@@ -11,11 +11,11 @@ from hypothesis import strategies as st
 import des_auv
 from des_auv import DesError, SpecError
 from des_auv.io.gen import generate_gen, parse_gen, read_gen_bytes
-from tests.conftest import DATA, ROOT
+from tests.conftest import DATA, ROOT, oracle
 from tests.faudes_oracle import closure, lists, to_faudes
 from tests.strategies import automata
 
-faudes = pytest.importorskip("faudes", reason="libFAUDES oracle: pip install faudes")
+faudes = oracle("faudes", "libFAUDES oracle: pip install faudes")
 
 
 def test_reads_the_libfaudes_example():
@@ -244,6 +244,7 @@ def test_names_libfaudes_refuses_are_refused(tmp_path: Path, text, message):
 
 @pytest.mark.parametrize("case", sorted(ACCEPTED))
 def test_files_libfaudes_reads_are_read_the_same_way(tmp_path: Path, case):
+    pytest.importorskip("faudes", reason="libFAUDES oracle: pip install faudes")
     sys.path.insert(0, str(ROOT / "tools"))
     import survey_gen
 

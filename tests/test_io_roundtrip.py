@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 import des_auv
 from des_auv import DesError, Event, State
 from des_auv.io import REGISTRY, Carry, dumps, loads
+from tests.conftest import oracle
 from tests.faudes_oracle import lists
 
 WRITABLE = sorted(n for n, f in REGISTRY.items() if f.readable and f.writable)
@@ -118,7 +119,7 @@ def test_yaml_and_json_never_refuse_a_name():
         assert loads(dumps(a, fmt), fmt) == a
 
 
-faudes = pytest.importorskip("faudes")
+faudes = oracle("faudes", "libFAUDES oracle: pip install faudes")
 
 
 @settings(max_examples=120, deadline=None)

@@ -2,12 +2,12 @@ from __future__ import annotations
 
 import itertools
 
-import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
 import des_auv
 from des_auv import Automaton
+from tests.conftest import oracle
 from tests.faudes_oracle import closure, to_faudes
 from tests.strategies import automata
 
@@ -67,7 +67,7 @@ def test_projection_is_the_image_of_the_language(a, data):
     assert {s for s in img_m if len(s) <= 2} <= mp
 
 
-faudes = pytest.importorskip("faudes", reason="libFAUDES oracle: pip install faudes")
+faudes = oracle("faudes", "libFAUDES oracle: pip install faudes")
 
 
 @given(automata(max_states=7, max_events=3))

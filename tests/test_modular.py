@@ -10,6 +10,7 @@ import des_auv
 from des_auv import Automaton, Event
 from des_auv.algorithms.modular import modular_nonblocking
 from des_auv.algorithms.reach import coreachable_mask
+from tests.conftest import oracle
 from tests.faudes_oracle import to_faudes
 from tests.oracle_cases import random_automaton
 
@@ -64,7 +65,7 @@ def test_a_blocking_line():
     assert not res.holds and res.witness is not None
 
 
-faudes = pytest.importorskip("faudes", reason="libFAUDES oracle: pip install faudes")
+faudes = oracle("faudes", "libFAUDES oracle: pip install faudes")
 
 
 def test_equals_libfaudes_isnonblocking_on_a_vector():

@@ -20,6 +20,7 @@ from des_auv.algorithms.observation import (
     supnorm,
 )
 from des_auv.errors import DesError
+from tests.conftest import oracle
 from tests.faudes_oracle import to_faudes
 from tests.oracle_cases import plant_and_spec
 
@@ -104,7 +105,7 @@ def test_supnorm_and_supcon_normal_laws(seed):
         assert des_auv.is_nonblocking(sc)
 
 
-faudes = pytest.importorskip("faudes", reason="libFAUDES oracle: pip install faudes")
+faudes = oracle("faudes", "libFAUDES oracle: pip install faudes")
 
 
 def _to_faudes_obs(a: Automaton):

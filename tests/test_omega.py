@@ -13,6 +13,7 @@ from des_auv.algorithms._graph import restricted
 from des_auv.algorithms.control import align_spec
 from des_auv.algorithms.omega import supcon_live, synthesize_complete
 from des_auv.algorithms.reach import shortest_paths
+from tests.conftest import oracle
 from tests.faudes_oracle import to_faudes
 from tests.oracle_cases import plant_and_spec
 
@@ -177,7 +178,7 @@ def test_gc_needs_forced_orders_to_be_live():
     assert q is None
 
 
-faudes = pytest.importorskip("faudes", reason="libFAUDES oracle: pip install faudes")
+faudes = oracle("faudes", "libFAUDES oracle: pip install faudes")
 
 
 def _pair(seed):

@@ -2,7 +2,6 @@ from __future__ import annotations
 
 import networkx as nx
 import numpy as np
-import pytest
 from hypothesis import given
 
 import des_auv
@@ -12,6 +11,7 @@ from des_auv.algorithms.reach import (
     deadlock_states,
     reachable_mask,
 )
+from tests.conftest import oracle
 from tests.faudes_oracle import blocking_names, lists, to_faudes
 from tests.strategies import automata
 
@@ -86,7 +86,7 @@ def test_witness_limit_keeps_the_count_exact():
     assert count == 3 and [w.state for w in wits] == ["q1", "q2"]
 
 
-faudes = pytest.importorskip("faudes", reason="libFAUDES oracle: pip install faudes")
+faudes = oracle("faudes", "libFAUDES oracle: pip install faudes")
 
 
 @given(automata(max_states=12, max_events=4))

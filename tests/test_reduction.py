@@ -10,6 +10,7 @@ from benchmarks.random_automata import random_automaton, random_spec
 from des_auv.algorithms import reduction
 from des_auv.algorithms.patterns import pattern_spec
 from des_auv.algorithms.reduction import reduce_supervisor
+from tests.conftest import oracle
 from tests.faudes_oracle import to_faudes
 from tests.oracle_cases import plant_and_spec
 from tests.test_control import transfer_line
@@ -70,7 +71,7 @@ def test_look_ahead_changes_no_result(n, monkeypatch):
     assert max(s.n_states for _, s in cases) > 100
 
 
-faudes = pytest.importorskip("faudes", reason="libFAUDES oracle: pip install faudes")
+faudes = oracle("faudes", "libFAUDES oracle: pip install faudes")
 
 
 def test_closed_loop_kept_and_sizes_against_libfaudes_supreduce():

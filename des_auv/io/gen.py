@@ -663,11 +663,16 @@ def parse_gen(text: str, path: str = "<gen>", raw: bytes | None = None) -> Autom
 def read_gen_bytes(data: bytes, path: str) -> Automaton:
     """A .gen file's bytes (UTF-8; bytes that are not are read as Latin-1, as libFAUDES
     reads bytes)."""
-    try:
-        text = data.decode("utf-8")
+    raw: bytes | None = data
+    try:  # ASCII (as libFAUDES writes): one pass, and the fast path reads the bytes
+        text = data.decode("ascii")
     except UnicodeDecodeError:
-        text = data.decode("latin-1")
-    return parse_gen(text, path, raw=data if data.isascii() else None)
+        raw = None
+        try:
+            text = data.decode("utf-8")
+        except UnicodeDecodeError:
+            text = data.decode("latin-1")
+    return parse_gen(text, path, raw=raw)
 
 
 # --------------------------------------------------------------------------- fast path

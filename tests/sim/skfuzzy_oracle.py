@@ -5,12 +5,14 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+import pytest
 
 from sim.control.fuzzy import Controller
 
 
 def to_skfuzzy(c: Controller) -> Any:
-    import skfuzzy as fuzz
+    fuzz = pytest.importorskip("skfuzzy", reason="scikit-fuzzy oracle: pip install "
+                               "scikit-fuzzy")
     from skfuzzy import control as ctrl
 
     def mf(universe: np.ndarray, pts: tuple[float, ...]) -> np.ndarray:
@@ -53,7 +55,8 @@ def skfuzzy_primitives_eval(c: Controller, x: np.ndarray, refine: int = 50) -> n
     scikit-fuzzy's centroid walks the samples in a Python loop; a sample collinear with
     its neighbours adds nothing to the area or moment of the piecewise-linear function
     it integrates, so only the others are handed to it (same value, 100× faster)."""
-    import skfuzzy as fuzz
+    fuzz = pytest.importorskip("skfuzzy", reason="scikit-fuzzy oracle: pip install "
+                               "scikit-fuzzy")
 
     def mf(universe: np.ndarray, pts: tuple[float, ...]) -> np.ndarray:
         return fuzz.trimf(universe, list(pts)) if len(pts) == 3 else \

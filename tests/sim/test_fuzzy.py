@@ -8,6 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from sim.control.fuzzy import FuzzySet, load_controllers
+from tests.conftest import oracle
 
 CONTROLLERS = load_controllers()
 NAMES = ["H1", "H2", "V1", "V2", "holding_distance", "holding_altitude"]
@@ -67,8 +68,7 @@ def test_batch_equals_one_by_one():
         assert np.allclose(batch, [c.evaluate(row) for row in x])
 
 
-skfuzzy = pytest.importorskip("skfuzzy", reason="scikit-fuzzy oracle: pip install "
-                                                "scikit-fuzzy")
+skfuzzy = oracle("skfuzzy", "scikit-fuzzy oracle: pip install scikit-fuzzy")
 
 
 @pytest.mark.parametrize("name", NAMES)
