@@ -495,9 +495,13 @@ def dask_client(scheduler: str | None, workers: int | None) -> Iterator[Any]:
         # the scheduler's HTTP server (metrics, health) binds :8787 even without a
         # dashboard, and says so when another cluster holds it; it then takes a free port
         warnings.filterwarnings("ignore", message=r"Port \d+ is already in use")
+        # CRITICAL: at shutdown a worker may still send a heartbeat to the scheduler that
+        # has just closed and log an ERROR with a traceback (seen on a loaded machine, in
+        # the middle of docs/cli.md); a run's own failure is its error row, and a lost
+        # worker is retried by the scheduler and counted — neither needs distributed's log
         cluster = LocalCluster(n_workers=n, threads_per_worker=1,  # type: ignore[no-untyped-call]
                                processes=True, dashboard_address=None,
-                               silence_logs=logging.ERROR)
+                               silence_logs=logging.CRITICAL)
     with cluster, Client(cluster) as client:  # type: ignore[no-untyped-call]
         yield client
 
