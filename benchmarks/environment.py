@@ -13,7 +13,6 @@ from __future__ import annotations
 import os
 import platform
 import re
-import sys
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 from typing import Any
@@ -74,7 +73,6 @@ def environment() -> dict[str, Any]:
         "system": platform.system(),
         "locked": not moved if pins else None,
         "differs_from_lock": moved,
-        "numba_hidden": "numba" not in sys.modules and _version("numba") is None,
     }
 
 

@@ -57,9 +57,10 @@ def finite(low: float, high: float, *, low_open: bool = False) -> Callable[[str]
     return parse
 
 
-class DeprecatedAlias(argparse._StoreAction):
+class DeprecatedAlias(argparse.Action):
     """A store action whose old spelling still works for one release, with a warning
-    (``DeprecationWarning``) that names the new one."""
+    (``DeprecationWarning``) that names the new one (argparse's public Action: choices
+    and type are applied before it is called)."""
 
     def __init__(self, *args: Any, old: str, **kwargs: Any) -> None:
         self.old = old
@@ -71,7 +72,7 @@ class DeprecatedAlias(argparse._StoreAction):
             new = next(s for s in self.option_strings if s != self.old)
             warnings.warn(f"{self.old} is deprecated: use {new}", DeprecationWarning,
                           stacklevel=2)
-        super().__call__(parser, namespace, values, option_string)
+        setattr(namespace, self.dest, values)
 
 
 def seed() -> Callable[[str], int]:
