@@ -105,7 +105,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/run.py
 
 lint: $(STAMP)
-	$(VENV)/bin/ruff check des_auv sim tests benchmarks proofs docs tools
+	$(VENV)/bin/ruff check des_auv sim tests testsupport benchmarks proofs docs tools
 	$(VENV)/bin/mypy
 
 clean:

@@ -38,7 +38,7 @@ def par(gs: list[Any]) -> Any:
 
 
 def line(n: int) -> tuple[list[Any], list[Any]]:
-    """The transfer line's machines and buffers (benchmarks/transfer_line.py)."""
+    """The transfer line's machines and buffers (testsupport/transfer_line.py)."""
     ms = [gen(["I", "W"], [(f"s{i}", True), (f"f{i}", False)],
               [("I", f"s{i}", "W"), ("W", f"f{i}", "I")], f"M{i}") for i in range(1, n + 1)]
     bs = [gen(["E", "F"], [(f"f{i}", False), (f"s{i + 1}", True)],
@@ -47,11 +47,10 @@ def line(n: int) -> tuple[list[Any], list[Any]]:
 
 
 def random_gen(n: int) -> Any:
-    """benchmarks/random_automata.py's automaton of n states, written as .gen by des-auv
+    """testsupport/random_automata.py's automaton of n states, written as .gen by des-auv
     and read by libFAUDES."""
-    from random_automata import random_automaton
-
     import des_auv
+    from testsupport.random_automata import random_automaton
 
     path = os.path.join(tempfile.mkdtemp(), "r.gen")
     des_auv.save(random_automaton(n), path)

@@ -23,9 +23,9 @@ sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(HERE.parent))
 
 from environment import environment, line  # noqa: E402
-from random_automata import random_automaton  # noqa: E402
 
 import des_auv  # noqa: E402
+from testsupport.random_automata import random_automaton  # noqa: E402
 
 RESULTS = HERE / "results"
 
@@ -203,8 +203,8 @@ def bench_supcon(sizes: list[int], faudes_sizes: list[int]) -> dict[str, Any]:
     for n in sizes:
         ours = _run_child(f"""
 import json, resource, sys, time
-sys.path.insert(0, {str(HERE)!r})
-from transfer_line import plant_and_spec
+sys.path.insert(0, {str(HERE)!r}); sys.path.insert(0, {str(HERE.parent)!r})
+from testsupport.transfer_line import plant_and_spec
 import des_auv
 p, k = plant_and_spec({n})
 t0 = time.perf_counter(); sup = des_auv.supcon(p, k); t1 = time.perf_counter()
@@ -218,7 +218,7 @@ print(json.dumps({{"supcon_s": t1 - t0, "states": sup.n_states,
         if n in faudes_sizes and _faudes_available():
             fa = _run_child(f"""
 import json, sys, time, faudes
-sys.path.insert(0, {str(HERE)!r})
+sys.path.insert(0, {str(HERE)!r}); sys.path.insert(0, {str(HERE.parent)!r})
 from faudes_models import line, par
 ms, bs = line({n})
 p, k = par(ms), par(bs)
@@ -239,7 +239,7 @@ def bench_fuzzy(n: int) -> dict[str, Any]:
     import numpy as np
 
     from sim.control.fuzzy import load_controllers
-    from tests.sim.skfuzzy_oracle import skfuzzy_eval, to_skfuzzy
+    from testsupport.skfuzzy_oracle import skfuzzy_eval, to_skfuzzy
 
     rows = []
     for name, c in load_controllers().items():
@@ -441,8 +441,8 @@ def bench_scale(quick: bool) -> dict[str, Any]:
     for n in (n_mem, n_big):
         row = _run_child(f"""
 import json, resource, sys, time
-sys.path.insert(0, {str(HERE)!r})
-from transfer_line import machines, buffers
+sys.path.insert(0, {str(HERE)!r}); sys.path.insert(0, {str(HERE.parent)!r})
+from testsupport.transfer_line import machines, buffers
 import des_auv
 from des_auv.algorithms.reach import blocking_states, deadlock_states
 parts = machines({n}) + buffers({n})
@@ -460,8 +460,8 @@ print(json.dumps({{"op": "parallel + nonblocking + deadlock", "N": {n},
         res["rows"].append(row)
     row = _run_child(f"""
 import json, resource, sys, time
-sys.path.insert(0, {str(HERE)!r})
-from transfer_line import plant_and_spec
+sys.path.insert(0, {str(HERE)!r}); sys.path.insert(0, {str(HERE.parent)!r})
+from testsupport.transfer_line import plant_and_spec
 import des_auv
 p, k = plant_and_spec({n_sup})
 t0 = time.perf_counter(); sup = des_auv.supcon(p, k); t1 = time.perf_counter()

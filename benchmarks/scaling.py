@@ -8,8 +8,8 @@ passes the limit ends that operation's series (larger ones would too).
     python benchmarks/scaling.py [--quick] [--limit 120] [--ops trim,check,...]
     python benchmarks/scaling.py --table      # the Markdown table from the last results
 
-Inputs: random automata (benchmarks/random_automata.py: 8 events, 3 transitions a state)
-for trim, check and minimise; the transfer line (benchmarks/transfer_line.py: N machines
+Inputs: random automata (testsupport/random_automata.py: 8 events, 3 transitions a state)
+for trim, check and minimise; the transfer line (testsupport/transfer_line.py: N machines
 and N − 1 buffers, 2^(2N−1) states) for parallel, project (onto the s_i: the f_i hidden)
 and supcon (plant ‖ spec, 2·3^(N−1) supervisor states); the paper's Gc under M for
 verify with the livelock bound k from 2 to 200.
@@ -40,35 +40,35 @@ def done(**kw):
 
 OURS = {
     "trim": """
-from random_automata import random_automaton
+from testsupport.random_automata import random_automaton
 import des_auv
 a = random_automaton({n})
 t = time.perf_counter(); b = des_auv.trim(a); s = time.perf_counter() - t
 done(seconds=s, states=a.n_states, transitions=a.n_transitions, result=b.n_states)
 """,
     "check": """
-from random_automata import random_automaton
+from testsupport.random_automata import random_automaton
 import des_auv
 a = random_automaton({n})
 t = time.perf_counter(); r = des_auv.check(a); s = time.perf_counter() - t
 done(seconds=s, states=a.n_states, transitions=a.n_transitions, result=r.blocking_count)
 """,
     "minimise": """
-from random_automata import random_automaton
+from testsupport.random_automata import random_automaton
 import des_auv
 a = random_automaton({n})
 t = time.perf_counter(); b = des_auv.minimize(a); s = time.perf_counter() - t
 done(seconds=s, states=a.n_states, transitions=a.n_transitions, result=b.n_states)
 """,
     "parallel": """
-from transfer_line import machines, buffers
+from testsupport.transfer_line import machines, buffers
 import des_auv
 parts = machines({n}) + buffers({n})
 t = time.perf_counter(); g = des_auv.parallel(*parts); s = time.perf_counter() - t
 done(seconds=s, states=g.n_states, transitions=g.n_transitions, result=g.n_states)
 """,
     "project": """
-from transfer_line import machines, buffers
+from testsupport.transfer_line import machines, buffers
 import des_auv
 g = des_auv.parallel(*(machines({n}) + buffers({n})))
 keep = [e for e in g.events if e.startswith("s")]
@@ -76,7 +76,7 @@ t = time.perf_counter(); p = des_auv.project(g, keep); s = time.perf_counter() -
 done(seconds=s, states=g.n_states, transitions=g.n_transitions, result=p.n_states)
 """,
     "supcon": """
-from transfer_line import plant_and_spec
+from testsupport.transfer_line import plant_and_spec
 import des_auv
 p, k = plant_and_spec({n})
 t = time.perf_counter(); sup = des_auv.supcon(p, k); s = time.perf_counter() - t
@@ -85,7 +85,8 @@ done(seconds=s, states=sup.n_states, transitions=sup.n_transitions, result=sup.n
     "verify": """
 import des_auv
 from des_auv.verify import verify
-g, m = des_auv.load("Gc"), des_auv.load_supervisor("M")
+g = des_auv.load_packaged("Gc")
+m = des_auv.load_supervisor(des_auv.resources.packaged_spec("M"))
 t = time.perf_counter(); r = verify(g, m, bound={n}); s = time.perf_counter() - t
 done(seconds=s, states={n}, transitions=0, result=int(r.ok))
 """,

@@ -23,7 +23,7 @@ RESULTS = HERE / "results"
 FAUDES_LIMIT = 60.0
 
 # (op, family, sizes, quick sizes); the size is N of the transfer line or n of a random
-# plant (the specification benchmarks/random_automata.py's random_spec of 6 states).
+# plant (the specification testsupport/random_automata.py's random_spec of 6 states).
 PLAN: list[tuple[str, str, list[int], list[int]]] = [
     ("supcon_live", "line", [4, 5, 6, 7, 8, 9, 10], [4, 5]),
     ("supcon_live", "random", [1000, 3000, 10000, 30000], [300]),
@@ -37,42 +37,42 @@ PLAN: list[tuple[str, str, list[int], list[int]]] = [
 
 SETUP = f"""
 import json, sys, time
-sys.path.insert(0, {str(HERE)!r})
+sys.path.insert(0, {str(HERE)!r}); sys.path.insert(0, {str(HERE.parent)!r})
 sys.path.insert(0, {str(HERE.parent)!r})
 """
 
 OURS = {
     ("supcon_live", "line"): """
-from transfer_line import plant_and_spec
+from testsupport.transfer_line import plant_and_spec
 import des_auv
 p, k = plant_and_spec(N)
-t0 = time.perf_counter(); r = des_auv.supcon_live(p, k); t = time.perf_counter() - t0
+t0 = time.perf_counter(); r = des_auv.synthesize_live(p, k); t = time.perf_counter() - t0
 out = {"s": t, "states": r.omega.n_states, "live_states": r.supervisor.n_states}
 """,
     ("supcon_live", "random"): """
-from random_automata import random_automaton, random_spec
+from testsupport.random_automata import random_automaton, random_spec
 import des_auv
 p = random_automaton(N, marked=0.3, seed=1); k = random_spec(6, seed=2)
-t0 = time.perf_counter(); r = des_auv.supcon_live(p, k); t = time.perf_counter() - t0
+t0 = time.perf_counter(); r = des_auv.synthesize_live(p, k); t = time.perf_counter() - t0
 out = {"s": t, "states": r.omega.n_states, "live_states": r.supervisor.n_states}
 """,
     ("reduce", "line"): """
-from transfer_line import plant_and_spec
+from testsupport.transfer_line import plant_and_spec
 import des_auv
 p, k = plant_and_spec(N); sup = des_auv.supcon(p, k)
-t0 = time.perf_counter(); r = des_auv.reduce_supervisor(sup, p); t = time.perf_counter() - t0
+t0 = time.perf_counter(); r = des_auv.reduction_report(p, sup); t = time.perf_counter() - t0
 out = {"s": t, "from": sup.n_states, "states": r.supervisor.n_states}
 """,
     ("reduce", "random"): """
-from random_automata import random_automaton, random_spec
+from testsupport.random_automata import random_automaton, random_spec
 import des_auv
 p = random_automaton(N, marked=0.3, seed=1); k = random_spec(6, seed=2)
 sup = des_auv.supcon(p, k)
-t0 = time.perf_counter(); r = des_auv.reduce_supervisor(sup, p); t = time.perf_counter() - t0
+t0 = time.perf_counter(); r = des_auv.reduction_report(p, sup); t = time.perf_counter() - t0
 out = {"s": t, "from": sup.n_states, "states": r.supervisor.n_states}
 """,
     ("supcon_normal", "line"): """
-from transfer_line import plant_and_spec
+from testsupport.transfer_line import plant_and_spec
 import des_auv
 p, k = plant_and_spec(N)
 obs = [e for e in p.events if e != f"f{N}"]
@@ -80,7 +80,7 @@ t0 = time.perf_counter(); r = des_auv.supcon_normal(p, k, obs); t = time.perf_co
 out = {"s": t, "states": r.n_states}
 """,
     ("supcon_normal", "random"): """
-from random_automata import random_automaton, random_spec
+from testsupport.random_automata import random_automaton, random_spec
 import des_auv
 p = des_auv.trim(random_automaton(N, marked=0.3, seed=1))
 k = random_spec(6, seed=2)
@@ -89,7 +89,7 @@ t0 = time.perf_counter(); r = des_auv.supcon_normal(p, k, obs); t = time.perf_co
 out = {"s": t, "states": r.n_states}
 """,
     ("modular", "line"): """
-from transfer_line import machines, buffers
+from testsupport.transfer_line import machines, buffers
 import des_auv
 comps = machines(N) + buffers(N)
 t0 = time.perf_counter(); r = des_auv.modular_nonblocking(comps); t = time.perf_counter() - t0
@@ -117,7 +117,7 @@ out = {"s": t, "states": r.Size()}
 """,
     ("supcon_live", "random"): """
 import faudes, tempfile, os
-from random_automata import random_automaton, random_spec
+from testsupport.random_automata import random_automaton, random_spec
 import des_auv
 d = tempfile.mkdtemp()
 des_auv.save(random_automaton(N, marked=0.3, seed=1), os.path.join(d, "p.gen"))
@@ -139,7 +139,7 @@ out = {"s": t, "states": r.Size()}
 """,
     ("reduce", "random"): """
 import faudes, tempfile, os
-from random_automata import random_automaton, random_spec
+from testsupport.random_automata import random_automaton, random_spec
 import des_auv
 d = tempfile.mkdtemp()
 p = random_automaton(N, marked=0.3, seed=1)
@@ -161,7 +161,7 @@ out = {"s": t, "states": r.Size()}
 """,
     ("supcon_normal", "random"): """
 import faudes, tempfile, os
-from random_automata import random_automaton, random_spec
+from testsupport.random_automata import random_automaton, random_spec
 import des_auv
 d = tempfile.mkdtemp()
 des_auv.save(des_auv.trim(random_automaton(N, marked=0.3, seed=1)), os.path.join(d, "p.gen"))

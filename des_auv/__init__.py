@@ -4,7 +4,7 @@ an under-actuated AUV (Xu & Feng, OCEANS 2009).
 Quick tour:
 
 >>> import des_auv
->>> G = des_auv.load("G")           # the paper's G, packaged (or a path: specs/G.yaml)
+>>> G = des_auv.load_packaged("G")  # the paper's G, packaged (or a path: load("specs/G.yaml"))
 >>> report = des_auv.check(G)
 >>> report.ok                       # G has the livelock (Σ12 Σ24 Σ41)^ω
 False
@@ -41,7 +41,7 @@ from .algorithms.observation import (
     supcon_normal,
     supnorm,
 )
-from .algorithms.omega import supcon_complete, supcon_live, synthesize_complete
+from .algorithms.omega import supcon_complete, supcon_live, synthesize_complete, synthesize_live
 from .algorithms.reach import (
     accessible,
     blocking_states,
@@ -50,10 +50,17 @@ from .algorithms.reach import (
     is_trim,
     trim,
 )
-from .algorithms.reduction import reduce_supervisor
+from .algorithms.reduction import reduce, reduce_supervisor, reduction_report
 from .automaton import Automaton, Event, NondeterminismError, Progress, State
 from .check import CheckReport, check
-from .errors import DesError, InformationLostWarning, SpecError, UsageError, ValidationError
+from .errors import (
+    DesError,
+    InformationLostWarning,
+    PackagedFallbackWarning,
+    SpecError,
+    UsageError,
+    ValidationError,
+)
 from .io import load, load_components, load_packaged, save
 from .supervisor import SupervisorSpec, closed_loop, load_supervisor
 from .verify import VerifyReport, verify
@@ -73,6 +80,9 @@ __all__ = [
     "supcon_complete",
     "supcon_live",
     "synthesize_complete",
+    "synthesize_live",
+    "reduce",
+    "reduction_report",
     "reduce_supervisor",
     "Automaton",
     "CheckReport",
@@ -92,6 +102,7 @@ __all__ = [
     "UsageError",
     "ValidationError",
     "InformationLostWarning",
+    "PackagedFallbackWarning",
     "__version__",
     "accessible",
     "blocking_states",

@@ -96,6 +96,15 @@ class CheckReport:
         return self.blocking_count == 0 and self.deadlock_count == 0 and not self.livelock.found
 
     @property
+    def holds(self) -> bool:
+        """The verdict (docs/conventions.md: every report has ``holds`` and is truthy
+        exactly when it holds)."""
+        return self.ok
+
+    def __bool__(self) -> bool:
+        return self.ok
+
+    @property
     def failures(self) -> list[str]:
         out = []
         if self.blocking_count:
@@ -167,7 +176,7 @@ def check(
     deadlock states (the counts are always exact); ``max_cycles`` and ``budget`` bound
     the enumeration of elementary cycles (livelock *existence* is always decided).
 
-    >>> from des_auv import load
+    >>> from des_auv import load_packaged as load
     >>> rep = check(load("G"))
     >>> rep.ok, rep.failures, rep.blocking_count, rep.deadlock_count
     (False, ['livelock'], 0, 0)

@@ -6,34 +6,33 @@ with a ``handler`` — so the built-in ``check``, ``verify``, ``synth``, ``rende
 ``des_auv.commands``; ``sim`` adds ``simulate``, ``scenarios``, ``campaign``) are built and
 dispatched alike.  Reports are written by :mod:`des_auv.report`.
 
-Exit codes (ESCET's convention, documented in docs/cli.md): 0 the property holds,
-1 a property fails, 2 bad input or usage (one line ``error: FILE:LINE: …``, never a
-traceback), 3 internal error.
+Exit codes (ESCET's convention, :class:`des_auv.shell.Exit`, docs/conventions.md): 0 the
+property holds, 1 a property fails, 2 bad input or usage (one line ``error: FILE:LINE:
+…``, never a traceback), 3 internal error, 130 interrupted.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 import traceback
 import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import Any
 
-from . import _accel, arguments
+from . import _accel, shell
 from .algorithms.cycles import DEFAULT_MAX_CYCLES
-from .automaton import Automaton, NondeterminismError
+from .automaton import Automaton
 from .check import DEFAULT_WITNESSES, check
 from .errors import DesError, InformationLostWarning, UsageError
 from .io import load as _load
 from .io import save
-from .outputs import check_output_file
 from .version import __version__
 
-EXIT_OK, EXIT_FAIL, EXIT_USAGE, EXIT_INTERNAL = 0, 1, 2, 3
+Exit = shell.Exit
+EXIT_OK, EXIT_FAIL, EXIT_USAGE, EXIT_INTERNAL = Exit.OK, Exit.FAIL, Exit.USAGE, Exit.INTERNAL
 RAW = argparse.RawDescriptionHelpFormatter
 # a pattern repeated K times is a detector of K·L states, composed with the loop: past this
 # the verification would not end in any useful time (or memory)
@@ -41,26 +40,7 @@ MAX_BOUND = 10_000
 MAX_LISTED = 10**9  # witnesses, cycles, states: any count that fits in memory
 
 
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> NoReturn:
-        sys.stderr.write(f"error: {self.prog}: {message}\n"
-                         f"hint: run '{self.prog} --help'\n")
-        raise SystemExit(EXIT_USAGE)
-
-
-def _json(obj: Any) -> None:
-    # One write: json.dump's many small writes are slow on large reports.
-    sys.stdout.write(json.dumps(obj, ensure_ascii=False) + "\n")
-
-
-def _names(arg: str | None) -> list[str] | None:
-    return None if arg is None else [x.strip() for x in arg.split(",") if x.strip()]
-
-
-def _output(path: str | None) -> None:
-    """Refuse a bad output path before any work is done ('-' is standard output)."""
-    if path is not None and path != "-":
-        check_output_file(path)
+_json, _names, _output = shell.print_json, shell.names, shell.output_file
 
 
 # --------------------------------------------------------------------------- check
@@ -79,10 +59,10 @@ def _register_check(sub: Any) -> None:
                    help="comma-separated events and/or states that count as progress "
                         "(overrides the spec; an empty string means nothing does)")
     c.add_argument("--json", action="store_true", help="print one JSON object")
-    c.add_argument("--max-witnesses", type=arguments.integer(0, MAX_LISTED),
+    c.add_argument("--max-witnesses", type=shell.integer(0, MAX_LISTED),
                    default=DEFAULT_WITNESSES, metavar="N",
                    help=f"list at most N blocking/deadlock states (default {DEFAULT_WITNESSES})")
-    c.add_argument("--max-cycles", type=arguments.integer(0, MAX_LISTED),
+    c.add_argument("--max-cycles", type=shell.integer(0, MAX_LISTED),
                    default=DEFAULT_MAX_CYCLES, metavar="N",
                    help=f"stop enumerating elementary cycles after N (default "
                         f"{DEFAULT_MAX_CYCLES})")
@@ -104,10 +84,8 @@ def _cmd_check(args: argparse.Namespace) -> int:
     finally:
         if warming is not None:
             warming.join()
-    progress = None if args.progress is None else args.progress.split(",")
-    if args.max_witnesses < 0 or args.max_cycles < 0:
-        raise UsageError("--max-witnesses and --max-cycles must not be negative")
-    rep = check(aut, progress, max_witnesses=args.max_witnesses, max_cycles=args.max_cycles)
+    rep = check(aut, shell.progress(aut, args.progress), max_witnesses=args.max_witnesses,
+                max_cycles=args.max_cycles)
     if args.certificate:
         from .certificate import check_certificate, write_certificate
 
@@ -137,7 +115,7 @@ def _register_verify(sub: Any) -> None:
     v.add_argument("plant", help="the plant automaton (e.g. specs/Gc.yaml)")
     v.add_argument("--supervisor", metavar="SUP", help="supervisor spec (e.g. specs/M.yaml)")
     v.add_argument("--pattern", metavar="EVENTS", help="comma-separated event pattern")
-    v.add_argument("--bound", type=arguments.count(MAX_BOUND), metavar="K",
+    v.add_argument("--bound", type=shell.count(MAX_BOUND), metavar="K",
                    help=f"the pattern may repeat K times (1 to {MAX_BOUND})")
     v.add_argument("--json", action="store_true", help="print one JSON object")
     v.add_argument("--loop", metavar="OUT", help="also write the closed loop (any format)")
@@ -154,7 +132,6 @@ def _register_verify(sub: Any) -> None:
 
 def _cmd_verify(args: argparse.Namespace) -> int:
     from .report import format_verify
-    from .supervisor import load_supervisor
     from .verify import verify
 
     _output(args.loop)
@@ -184,6 +161,7 @@ def _cmd_verify(args: argparse.Namespace) -> int:
         else:
             spec = load(args.maximal)
             spec_desc = {"file": args.maximal}
+    _pattern_events(args.pattern, plant, args.plant)
     rep = verify(plant, sup, pattern=_names(args.pattern), bound=args.bound, maximal=spec)
     if args.loop:
         save(rep.subject, args.loop)
@@ -197,6 +175,20 @@ def _cmd_verify(args: argparse.Namespace) -> int:
     else:
         sys.stdout.write(format_verify(rep))
     return EXIT_OK if rep.ok else EXIT_FAIL
+
+
+def _pattern_events(pattern: str | None, plant: Automaton, path: str) -> None:
+    """--pattern names events of the plant (else exit 2, naming the flag and the file)."""
+    if pattern is None:
+        return
+    names = _names(pattern) or []
+    if not names:
+        raise UsageError("--pattern: the pattern is empty")
+    missing = [e for e in names if e not in plant.events]
+    if missing:
+        raise UsageError(f"--pattern: {', '.join(map(repr, missing))} "
+                         f"{'is not an event' if len(missing) == 1 else 'are not events'} "
+                         f"of {path}")
 
 
 # --------------------------------------------------------------------------- synth
@@ -217,7 +209,7 @@ def _register_synth(sub: Any) -> None:
     y.add_argument("plant", help="the plant automaton")
     y.add_argument("spec", nargs="?", help="the specification automaton")
     y.add_argument("--pattern", metavar="EVENTS", help="comma-separated event pattern")
-    y.add_argument("--bound", type=arguments.count(MAX_BOUND), metavar="K",
+    y.add_argument("--bound", type=shell.count(MAX_BOUND), metavar="K",
                    help=f"the pattern may repeat K times (1 to {MAX_BOUND})")
     y.add_argument("-o", "--output", metavar="OUT", help="write the supervisor here (any "
                    "format by extension; '-' for YAML on stdout)")
@@ -272,6 +264,7 @@ def _cmd_synth(args: argparse.Namespace) -> int:
     elif args.pattern is not None and args.bound is not None:
         if args.bound < 1:
             raise UsageError("--bound must be at least 1")
+        _pattern_events(args.pattern, plant, args.plant)
         pattern = _names(args.pattern) or []
         spec = pattern_spec(plant.event_objects, pattern, args.bound)
         desc = {"pattern": pattern, "bound": args.bound}
@@ -314,20 +307,13 @@ def _write_result(aut: Any, output: str | None) -> None:
         save(aut, output)
 
 
-def _progress_arg(plant: Any, names: str | None) -> Any:
-    """--progress of synth, read as check reads it (event:/state: prefixes included)."""
-    from .check import parse_progress
-
-    return None if names is None else parse_progress(plant, names.split(","))
-
-
 def _synth_variant(args: argparse.Namespace, plant: Any, spec: Any) -> int:
     from .algorithms.observation import supcon_normal
-    from .algorithms.omega import supcon_live, synthesize_complete
+    from .algorithms.omega import synthesize_complete, synthesize_live
 
     out: dict[str, Any]
     if args.live:
-        res = supcon_live(plant, spec, _progress_arg(plant, args.progress),
+        res = synthesize_live(plant, spec, shell.progress(plant, args.progress),
                           forcible=_names(args.forcible) or [],
                           tolerate_unbreakable=not args.strict)
         result, empty = res.supervisor, res.empty
@@ -372,26 +358,54 @@ def _register_reduce(sub: Any) -> None:
     r = sub.add_parser(
         "reduce", help="a smaller supervisor with the same closed loop (Su & Wonham)",
         description="Reduce SUPERVISOR (over the plant's alphabet, e.g. what synth wrote) "
-                    "for PLANT: merge control-consistent states (Su & Wonham 2004).  The "
+                    "for PLANT: merge control-consistent states (Su & Wonham 2004).  Plant "
+                    "first, as everywhere (libFAUDES's SupReduce(plant, supervisor)).  The "
                     "closed loop PLANT ‖ result is compared with PLANT ‖ SUPERVISOR "
-                    "(marked and generated languages) before anything is written.",
-        epilog="example: des-auv reduce /tmp/supG.yaml specs/G.yaml -o /tmp/red.yaml",
+                    "(marked and generated languages) before anything is written.  Given "
+                    "in the order of the release before (SUPERVISOR PLANT) — a 'supervisor' "
+                    "that allows everything the 'plant' does and more — the command refuses "
+                    "and says so (--as-given reduces them as they are).",
+        epilog="example: des-auv reduce specs/G.yaml /tmp/supG.yaml -o /tmp/red.yaml",
         formatter_class=RAW)
-    r.add_argument("supervisor", help="the supervisor automaton")
     r.add_argument("plant", help="the plant automaton")
+    r.add_argument("supervisor", help="the supervisor automaton")
     r.add_argument("-o", "--output", metavar="OUT", help="write the reduced supervisor")
+    r.add_argument("--as-given", action="store_true",
+                   help="reduce even when the arguments look swapped (a supervisor that "
+                        "restricts nothing the plant does)")
     r.add_argument("--json", action="store_true", help="print the outcome as JSON")
     r.set_defaults(handler=_cmd_reduce)
+
+
+def _swapped(plant: Automaton, sup: Automaton) -> bool:
+    """The arguments in the old order (SUPERVISOR PLANT): the 'supervisor' generates all
+    the 'plant' generates and more, so it restricts nothing — while the 'plant' is a
+    restriction of it, as a supervisor of it would be."""
+    from .algorithms.language import language_included
+
+    if set(plant.events) != set(sup.events):
+        return False
+    return bool(language_included(plant, sup, marked=False)) and not bool(
+        language_included(sup, plant, marked=False))
 
 
 def _cmd_reduce(args: argparse.Namespace) -> int:
     from .algorithms.compose import parallel
     from .algorithms.language import language_equal
-    from .algorithms.reduction import reduce_supervisor
+    from .algorithms.reduction import reduction_report
 
     _output(args.output)
-    sup, plant = load(args.supervisor), load(args.plant)
-    red = reduce_supervisor(sup, plant)
+    plant, sup = load(args.plant), load(args.supervisor)
+    from .automaton import require_deterministic
+
+    require_deterministic(plant, "reduce a supervisor")
+    require_deterministic(sup, "reduce a supervisor")
+    if not args.as_given and _swapped(plant, sup):
+        raise UsageError(f"reduce takes PLANT SUPERVISOR (plant first, as libFAUDES's "
+                         f"SupReduce); {args.supervisor} allows everything {args.plant} "
+                         f"does and more, so they look swapped: des-auv reduce "
+                         f"{args.supervisor} {args.plant} (or --as-given)")
+    red = reduction_report(plant, sup)
     a, b = parallel(plant, sup), parallel(plant, red.supervisor)
     same = language_equal(a, b)
     same_closed = language_equal(a, b, marked=False)
@@ -485,7 +499,7 @@ def _register_render(sub: Any) -> None:
                    "supervisor spec")
     r.add_argument("--no-disabled", action="store_true",
                    help="with --supervisor: do not draw the disabled events")
-    r.add_argument("--max-states", type=arguments.count(MAX_LISTED), default=300, metavar="N",
+    r.add_argument("--max-states", type=shell.count(MAX_LISTED), default=300, metavar="N",
                    help="refuse diagrams with more states (default 300)")
     r.add_argument("--condense", action="store_true",
                    help="draw the SCC condensation instead of every state")
@@ -496,7 +510,7 @@ def _cmd_render(args: argparse.Namespace) -> int:
     from .algorithms.cycles import condensation
     from .highlight import highlight_from, needs_report
     from .render import FORMATS, render, to_dot
-    from .supervisor import closed_loop, disabled_events, load_supervisor
+    from .supervisor import closed_loop, disabled_events
 
     if args.output != "-":
         ext = args.output.rsplit(".", 1)[-1].lower() if "." in args.output else ""
@@ -513,8 +527,8 @@ def _cmd_render(args: argparse.Namespace) -> int:
         aut = condensation(aut)
     hl = None
     if args.highlight:
-        progress = None if args.progress is None else args.progress.split(",")
-        source = check(aut, progress) if needs_report(args.highlight) else aut
+        source = (check(aut, shell.progress(aut, args.progress))
+                  if needs_report(args.highlight) else aut)
         hl = highlight_from(source, args.highlight)
     disabled = (disabled_events(plant, aut) if plant is not None and not args.no_disabled
                 and not args.condense else None)
@@ -561,7 +575,11 @@ def _cmd_convert(args: argparse.Namespace) -> int:
         aut = determinize(aut)
     with warnings.catch_warnings():  # said below, as a note
         warnings.simplefilter("ignore", InformationLostWarning)
-        save(aut, args.output, to)
+        try:
+            save(aut, args.output, to)
+        except DesError as exc:  # what cannot be written: name the file it was meant for
+            where = "standard output" if args.output == "-" else args.output
+            raise DesError(f"{where}: {exc}") from None
     fmt = REGISTRY[to]
     lost = fmt.lost(aut)
     if lost:
@@ -588,7 +606,8 @@ def _cmd_info(args: argparse.Namespace) -> int:
     from .io import load_components
     from .report import format_info, info_dict
 
-    comps = {"": ("", load(args.file))} if "#" in args.file else load_components(args.file)
+    comps = ({"": ("", load(args.file))} if "#" in args.file
+             else load_components(_resolved(args.file)))
     infos = [info_dict(aut, kind) for kind, aut in comps.values()]
     if args.json:
         _json(infos[0] if len(infos) == 1 else {"components": infos})
@@ -615,7 +634,8 @@ def _register_prove(sub: Any) -> None:
     p.add_argument("-o", "--output", metavar="DIR",
                    help="where the certificates go (default: certs/ beside the theorems)")
     p.add_argument("--checker", metavar="PY",
-                   help="the checker (default: checker.py beside the theorems)")
+                   help="the checker (default: checker.py beside the theorems, else the "
+                        "one des-auv ships)")
     p.add_argument("--root", metavar="DIR", default=".",
                    help="the folder the theorems' spec paths start from (default .)")
     p.set_defaults(handler=_cmd_prove)
@@ -631,6 +651,10 @@ def _cmd_prove(args: argparse.Namespace) -> int:
     out = Path(args.output) if args.output else here / "certs"
     check_output_dir(str(out))
     checker = Path(args.checker) if args.checker else here / "checker.py"
+    if not args.checker and not checker.is_file():
+        from .resources import packaged_checker
+
+        checker = packaged_checker()
     if not checker.is_file():
         raise UsageError(f"no checker at {checker} (give --checker PATH)")
     theorems = load_theorems(args.theorems)
@@ -663,13 +687,14 @@ def _plugins(sub: Any) -> None:
 
 
 def _parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="des-auv",
+    p = shell.Parser(prog="des-auv",
                 description="Check, verify and synthesise discrete-event models: blocking, "
                             "deadlock, livelock, supervisors.",
-                epilog="exit codes: 0 holds, 1 a property fails, 2 bad input or usage, "
-                       "3 internal error")
+                epilog="exit codes: 0 holds (a run met its expectation), 1 a property "
+                       "fails (a run missed), 2 bad input or usage, 3 internal error, 130 "
+                       "interrupted; docs/conventions.md")
     p.add_argument("--version", action="version", version=f"des-auv {__version__}")
-    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=shell.Parser)
     for register in BUILTINS:
         register(sub)
     _plugins(sub)
@@ -681,18 +706,39 @@ def _parser() -> argparse.ArgumentParser:
 _loaded: dict[str, str] = {}
 
 
+def _resolved(path: str | Path) -> str:
+    """The command line keeps the packaged-spec fallback (``des-auv check G`` anywhere)
+    and says so; the library warns instead (PackagedFallbackWarning)."""
+    from .resources import resolve_input
+
+    got = resolve_input(str(path))
+    if got != str(path):
+        sys.stderr.write(f"note: {path}: not in this folder; read the packaged spec {got}\n")
+    return got
+
+
 def load(path: str | Path, fmt: str | None = None) -> Automaton:
-    aut = _load(path, fmt)
+    aut = _load(_resolved(path), fmt)
     _loaded.setdefault(aut.name, str(path))
     return aut
 
 
+def load_supervisor(path: str | Path) -> Any:
+    from .supervisor import load_supervisor as _load_supervisor
+
+    return _load_supervisor(_resolved(path))
+
+
 def _error_text(exc: DesError) -> str:
+    """The error, naming its file: a message about an automaton this run loaded (it
+    starts with the automaton's name) is prefixed with the file it came from."""
     text = str(exc)
-    if isinstance(exc, NondeterminismError):
-        for name, path in _loaded.items():
-            if text.startswith(f"{name or 'the automaton'} is nondeterministic"):
-                return f"{path}: {text}"
+    for name, path in _loaded.items():
+        if path in text:
+            return text
+        label = name or "the automaton"
+        if text.startswith((f"{label}:", f"{label} ")):
+            return f"{path}: {text}"
     return text
 
 
@@ -715,6 +761,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         with warnings.catch_warnings():  # a warning is one line: "warning: …"
             warnings.showwarning = _warn
+            # our own deprecations are said (others' stay as their packages set them)
+            warnings.filterwarnings("always", category=DeprecationWarning,
+                                    module=r"(des_auv|sim)(\.|$)")
             return int(args.handler(args))
     except DesError as exc:
         sys.stderr.write(f"error: {_error_text(exc)}\n")
@@ -722,7 +771,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BrokenPipeError:
         return EXIT_OK
     except KeyboardInterrupt:
-        return 130
+        return Exit.INTERRUPTED
     except MemoryError:
         sys.stderr.write("error: out of memory (the model is too large for this machine)\n")
         return EXIT_USAGE

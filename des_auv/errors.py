@@ -53,6 +53,13 @@ class UsageError(DesError):
     """The command line or an API call was used wrongly (unknown name, bad option)."""
 
 
+class PackagedFallbackWarning(DeprecationWarning):
+    """``load("G")`` (a bare name, or ``specs/…`` missing from the working folder) read
+    the packaged spec instead of a file.  This fallback goes in the next release: say
+    ``load_packaged("G")``, or give a path.  (The command line keeps the fallback and
+    says so in a note.)"""
+
+
 class InformationLostWarning(UserWarning):
     """A writer dropped something the automaton holds (its format cannot carry it): the
     file reads back as a different value.  ``des_auv.save`` warns with it; the CLI says

@@ -1,6 +1,7 @@
 """``des-auv prove THEOREMS.yaml``: decide each theorem, write its certificate, and have
-the independent checker (``proofs/checker.py``, beside the theorems file unless
-``--checker`` says) accept or reject it.
+the independent checker (``--checker``; by default ``checker.py`` beside the theorems
+file, else the copy of ``proofs/checker.py`` the wheel ships as ``des_auv.proofs``)
+accept or reject it.
 
 A theorem (``proofs/theorems.yaml``) names its subject — ``{check: AUTOMATON}``,
 ``{verify: PLANT, supervisor: SUP}`` (with ``maximal: livelock`` or ``maximal: SPEC`` for
@@ -14,7 +15,6 @@ lasso instead of the first one found, so the checker confirms the theorem's own 
 
 from __future__ import annotations
 
-import contextlib
 import os
 import subprocess
 import sys
@@ -184,7 +184,8 @@ def prove(theorems: list[Theorem], out: Path, checker: Path, root: Path = Path("
             f = th.subject["check"]
             aut = load(root / f)
             rep = check(aut)
-            cert = check_certificate(rep, f)
+            cert = check_certificate(rep, root / f)
+            _relative(cert, root)
             if th.lasso is not None:
                 _with_lasso(cert, aut, th.lasso, rep.progress, f"theorem {th.id}")
         elif "synth" in th.subject:
@@ -233,11 +234,10 @@ def _relative(cert: dict[str, Any], root: Path) -> None:
     """Spec paths relative to ``root``, so the certificate is portable with the repo."""
     base = root.resolve()
     for entry in cert["inputs"].values():
-        p = Path(entry["path"])
-        if p.is_absolute():
-            with contextlib.suppress(ValueError):
-                entry["path"] = str(p.resolve().relative_to(base))
-        else:
+        p = Path(entry["path"]).resolve()  # (a relative path is the working folder's)
+        try:
+            entry["path"] = str(p.relative_to(base))
+        except ValueError:  # outside the root: the checker reads it where it is
             entry["path"] = os.path.normpath(p)
 
 

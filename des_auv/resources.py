@@ -15,7 +15,8 @@ from pathlib import Path
 
 from .errors import UsageError
 
-__all__ = ["specs_dir", "packaged_spec", "packaged_names", "resolve_input"]
+__all__ = ["specs_dir", "packaged_spec", "packaged_names", "resolve_input",
+           "resolve_with_warning", "packaged_checker"]
 
 _PACKAGE = "des_auv.specs"
 
@@ -63,3 +64,30 @@ def resolve_input(path: str) -> str:
         except UsageError:
             continue
     return path
+
+
+def resolve_with_warning(path: str, caller: str) -> str:
+    """:func:`resolve_input`, warning (:class:`PackagedFallbackWarning`) when it falls back
+    to the packaged spec — the library's loaders do not swap a missing file for another
+    one silently."""
+    import warnings
+
+    from .errors import PackagedFallbackWarning
+
+    got = resolve_input(path)
+    if got != path:
+        name = Path(path.partition("#")[0]).stem
+        say = (f"load_supervisor(packaged_spec({name!r}))" if caller == "load_supervisor"
+               else f"load_packaged({name!r})")
+        warnings.warn(f"{caller}({path!r}): no such file here, so the packaged spec "
+                      f"{got} was read; this fallback goes in the next release: say {say} "
+                      f"or give a path", PackagedFallbackWarning, stacklevel=3)
+    return got
+
+
+def packaged_checker() -> Path:
+    """The independent checker des-auv ships (``proofs/checker.py`` of the checkout, the
+    data package ``des_auv.proofs`` of a wheel): standard library and PyYAML only."""
+    from importlib.resources import files
+
+    return Path(str(files("des_auv.proofs") / "checker.py"))

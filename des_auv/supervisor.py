@@ -214,12 +214,13 @@ def _detectors(ck: Checker, doc: LocatedMap, lines: dict[str, int]) -> dict[str,
 
 
 def load_supervisor(path: str | Path) -> SupervisorSpec:
-    """Read a supervisor spec (YAML); ``automaton`` and ``plant`` are paths relative to it
-    (a bare name such as ``M`` is the packaged spec)."""
+    """Read a supervisor spec (YAML); ``automaton`` and ``plant`` are paths relative to it.
+    The packaged M is ``load_supervisor(packaged_spec("M"))`` (a bare name still reads it
+    for one release, with a PackagedFallbackWarning)."""
     from .io import load
-    from .resources import resolve_input
+    from .resources import resolve_with_warning
 
-    p = Path(resolve_input(str(path)))
+    p = Path(resolve_with_warning(str(path), "load_supervisor"))
     text = read_text(p, MAX_YAML_BYTES)
     doc = load_located(text, str(p), "the supervisor spec", _TOP,
                        ("automaton", "control", "feedback", "livelock"))
@@ -445,8 +446,9 @@ def closed_loop(plant: Automaton, supervisor: SupervisorSpec) -> Automaton:
 
     State names join the components: ``S4.X1.trap3.wander0.budget0``.
 
-    >>> from des_auv import load
-    >>> loop = closed_loop(load("Gc"), load_supervisor("M"))
+    >>> from des_auv import load_packaged as load
+    >>> from des_auv.resources import packaged_spec
+    >>> loop = closed_loop(load("Gc"), load_supervisor(packaged_spec("M")))
     >>> loop.n_states, loop.initial
     (987, 'S1.X1.trap0.wander0.budget0')
     """

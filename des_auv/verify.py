@@ -97,6 +97,15 @@ class VerifyReport:
     def ok(self) -> bool:
         return all(p.holds for p in self.properties.values())
 
+    @property
+    def holds(self) -> bool:
+        """The verdict (docs/conventions.md: every report has ``holds`` and is truthy
+        exactly when it holds)."""
+        return self.ok
+
+    def __bool__(self) -> bool:
+        return self.ok
+
     def to_json(self) -> dict[str, Any]:
         return {"ok": self.ok, "subject": self.subject.name,
                 "states": self.subject.n_states, "transitions": self.subject.n_transitions,
@@ -372,8 +381,9 @@ def verify(plant: Automaton, supervisor: SupervisorSpec | None = None, *,
     supervisor they are required.  ``maximal`` (a specification) adds the property
     *maximal*: the loop allows everything supcon(plant, spec) allows.
 
-    >>> from des_auv import load, load_supervisor
-    >>> rep = verify(load("Gc"), load_supervisor("M"))
+    >>> from des_auv import load_packaged as load, load_supervisor
+    >>> from des_auv.resources import packaged_spec
+    >>> rep = verify(load("Gc"), load_supervisor(packaged_spec("M")))
     >>> rep.ok, list(rep.properties)[:3]
     (True, ['admissible', 'nonblocking', 'deadlock_free'])
     >>> verify(load("G"), pattern=["s12", "s24", "s41"], bound=2).ok

@@ -32,10 +32,10 @@ campaign samples them reproducibly from (family, seed, index), runs every sample
 closed loop on `dask.distributed`, and writes one row per run.
 
 ```
-des-auv campaign sim/families/standard.yaml --runs 1000 -o out/std    # LocalCluster
-des-auv campaign sim/families/u_trap.yaml --runs 50 --modes supervised,G
-des-auv campaign sim/families/standard.yaml --runs 1000 --scheduler tcp://HOST:8786
-des-auv campaign --resume out/std          # after Ctrl-C, a dead worker or a power cut
+des-auv campaign run sim/families/standard.yaml --runs 1000 -o out/std    # LocalCluster
+des-auv campaign run sim/families/u_trap.yaml --runs 50 --modes supervised,G
+des-auv campaign run sim/families/standard.yaml --runs 1000 --scheduler tcp://HOST:8786
+des-auv campaign resume out/std          # after Ctrl-C, a dead worker or a power cut
 des-auv campaign report out/std            # Markdown + PNG in out/std/report/
 ```
 
@@ -80,7 +80,7 @@ des-auv campaign report out/std            # Markdown + PNG in out/std/report/
 U-traps turned up to 45° (declared 20°) and 150–900 m deep, 3–40 m thick; walls up to
 80° off square (60°) and 200–1,600 m long; four to seven cubes (one to four) spread over
 250 m; pillar fields of 14–30 pillars per km² (4–14) only 50–80 m apart (80–140), radii
-from 10 m; mazes of up to 4 × 5 rooms (3 × 4).  Measured 2026-12-21 (`des-auv campaign
+from 10 m; mazes of up to 4 × 5 rooms (3 × 4).  Measured 2026-12-21 (`des-auv campaign run
 sim/families/stretched.yaml --runs 250`, 300 runs, 4 min 26 s):
 
 | family | Gc+M at the goal | … and within the 10 m radius | G alone |
@@ -116,7 +116,7 @@ def main() -> int:
         if folder.exists():
             shutil.rmtree(folder)
         t0 = time.perf_counter()
-        subprocess.run([sys.executable, "-m", "des_auv", "campaign",
+        subprocess.run([sys.executable, "-m", "des_auv", "campaign", "run",
                         str(ROOT / "sim" / "families" / "standard.yaml"), "--runs",
                         str(args.runs), "-o", str(folder), "--no-report", "--quiet"],
                        check=False)
@@ -132,7 +132,7 @@ def main() -> int:
     report = report.replace("# Campaign", "## The standard campaign:", 1)
     report = report.replace("\n## ", "\n### ")
     if timing:
-        report += (f"\nWall clock of `des-auv campaign sim/families/standard.yaml --runs "
+        report += (f"\nWall clock of `des-auv campaign run sim/families/standard.yaml --runs "
                    f"{manifest['runs']}` on this 2-core machine (LocalCluster of 2 "
                    f"workers): {timing}.\n")
     (ROOT / "docs" / "campaigns.md").write_text(HEAD + report, encoding="utf-8")

@@ -33,10 +33,14 @@ Every command prints a human-readable report by default and one JSON object with
 
 | code | meaning |
 |---|---|
-| 0 | the property holds |
-| 1 | a property fails (the report says which, with a witness) |
-| 2 | bad input or usage: one line `error: FILE:LINE: message`, never a traceback |
-| 3 | internal error (a bug: the traceback is printed, please report it) |
+| 0 | the property holds; the run met its expected outcome; the campaign finished |
+| 1 | a property fails (the report says which, with a witness); a run missed its expected outcome |
+| 2 | bad input or usage: one line `error: FILE:LINE: message` (or naming the flag), never a traceback |
+| 3 | internal error (a bug: the traceback is printed, please report it; a campaign run that raised) |
+| 130 | interrupted (Ctrl-C) |
+
+The conventions every command follows — names, argument order, numbers, `--progress`,
+outputs, deprecated spellings — are in [conventions.md](conventions.md).
 
 The outputs below are real: `python docs/build_cli_md.py` regenerates this page, and
 the test suite fails when it no longer matches the program.
@@ -90,11 +94,14 @@ SECTIONS: list[tuple[str, str, list[str]]] = [
       "--bound 2"]),
     ("des-auv reduce", "Supervisor reduction (Su & Wonham 2004): merge control-consistent "
      "states; the closed loop with the plant is compared (marked and generated languages) "
-     "before anything is written.  The cells say which states were merged.",
+     "before anything is written.  The cells say which states were merged.  Plant first, "
+     "as libFAUDES's `SupReduce(plant, supervisor)`: the order of the release before "
+     "(supervisor first) is refused with the command that works.",
      ["des-auv reduce --help",
       "des-auv synth specs/G.yaml --pattern s12,s24,s41 --bound 2 -o /tmp/supG.yaml",
-      "des-auv reduce /tmp/supG.yaml specs/G.yaml -o /tmp/supG-reduced.yaml",
-      "des-auv reduce /tmp/supG.yaml specs/G.yaml --json"]),
+      "des-auv reduce specs/G.yaml /tmp/supG.yaml -o /tmp/supG-reduced.yaml",
+      "des-auv reduce specs/G.yaml /tmp/supG.yaml --json",
+      "des-auv reduce /tmp/supG.yaml specs/G.yaml"]),
     ("des-auv diagnose", "Diagnosability of a fault event (Sampath et al. 1995) with the "
      "verifier of Jiang et al. (2001); when it fails, a faulty run and a fault-free run "
      "that look alike for ever.",
@@ -144,19 +151,24 @@ SECTIONS: list[tuple[str, str, list[str]]] = [
       "des-auv scenarios list",
       "des-auv scenarios run cube_ahead u_trap wall_across_30 concave_corner -j 1",
       "des-auv scenarios run nope"]),
-    ("des-auv campaign", "Sample scenes of scene families (`sim/families/*.yaml`, or a "
-     "campaign file weighing several: `sim/families/standard.yaml`) and run each in closed "
-     "loop on `dask.distributed` (a LocalCluster of one worker per core, or `--scheduler`). "
-     "One row per run in `rows.jsonl` as it finishes, `rows.parquet` and `rows.csv` at the "
-     "end, failing runs' traces in `traces/`; `--resume DIR` finishes a campaign that was "
-     "stopped; `campaign report DIR` prints the statistics (Markdown, PNG figures beside "
-     "it).  The standard campaign's results are in [campaigns.md](campaigns.md).",
+    ("des-auv campaign", "`campaign run FILE…` samples scenes of scene families "
+     "(`sim/families/*.yaml`, or a campaign file weighing several: "
+     "`sim/families/standard.yaml`) and runs each in closed loop on `dask.distributed` (a "
+     "LocalCluster of one worker per core, or `--scheduler`).  One row per run in "
+     "`rows.jsonl` as it finishes, `rows.parquet` and `rows.csv` at the end, failing runs' "
+     "traces in `traces/`; `campaign resume DIR` finishes a campaign that was stopped; "
+     "`campaign report DIR` prints the statistics (Markdown, PNG figures beside it).  A "
+     "campaign measures rates, so a run that misses is data, not a failed command: exit 0 "
+     "when every run finished, 3 when a run raised (a bug; its row says where), 130 when "
+     "interrupted.  The standard campaign's results are in [campaigns.md](campaigns.md).",
      ["des-auv campaign --help",
-      "des-auv campaign tests/data/families/short_cubes.yaml tests/data/families/short_u.yaml "
-      "--runs 2 --modes supervised,G -o /tmp/des-auv-cli-campaign --quiet",
+      "des-auv campaign run --help",
+      "des-auv campaign run tests/data/families/short_cubes.yaml "
+      "tests/data/families/short_u.yaml --runs 2 --modes supervised,G "
+      "-o /tmp/des-auv-cli-campaign --quiet",
       "des-auv campaign report /tmp/des-auv-cli-campaign",
-      "des-auv campaign --resume /tmp/des-auv-cli-campaign --quiet --no-report",
-      "des-auv campaign tests/data/families/short_cubes.yaml --modes H"]),
+      "des-auv campaign resume /tmp/des-auv-cli-campaign --quiet --no-report",
+      "des-auv campaign run tests/data/families/short_cubes.yaml --modes H"]),
     ("Machine-readable output", "`--json` prints one object; `ok`, `unreachable`, "
      "`blocking`, `deadlocks`, `sccs` and `livelocks` are always present (event names are "
      "the declared ids).",

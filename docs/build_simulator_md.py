@@ -389,10 +389,12 @@ def results_section() -> str:
            "runs of Σ12 Σ24 Σ41 repeated at least twice.\n\n"
            + results_table(res) + "\n")
     out += ("\n### Known failures\n\nA run that misses its expectation stays in the "
-            "library, marked `known_failure:` in its scene with the reason, until it is "
-            "fixed; expectations are never loosened to make a run pass.  "
-            "`tools/library.py mark` keeps the marks true (and removes a mark whose run "
-            "meets its expectation again).\n\n")
+            "library, marked `known_failure:` in its scene with the reason and the failure "
+            "it shows — its outcome and its measured clearance (rounded down, 5 cm to "
+            "spare) — until it is fixed; expectations are never loosened to make a run "
+            "pass, and a marked run that does worse than its mark (another outcome, less "
+            "clearance) fails the suite.  `tools/library.py mark` keeps the marks true (and "
+            "removes a mark whose run meets its expectation again).\n\n")
     out += "".join(f"* `{r.scenario}` ({'Gc+M' if r.supervised else 'G'}): "
                    f"{'; '.join(r.missed or [r.error])}\n" for r in known) or "None.\n"
     out += WHY_THEY_FAIL
@@ -439,7 +441,7 @@ Why, for the one that bore on the supervisor, and the one that bore on the paper
   widths and rotations of ±30°), and G alone livelocks in it to the end.  The old scene
   stays in the library as `u_trap_mouth_edge_on_path` (with So2's cone G alone
   livelocks there as well; Gc under M reaches the goal).  Measured on fresh U-traps
-  (`des-auv campaign sim/families/u_trap.yaml --runs 60 --seed 31 --modes supervised,G`,
+  (`des-auv campaign run sim/families/u_trap.yaml --runs 60 --seed 31 --modes supervised,G`,
   2 min 14 s): G alone trapped in 60 of 60 (the campaign's class "livelock of G"), the
   cycle at least 8 times read through the hand-overs Σ24/Σ42 (as M's trap detector and
   `verify` read it; 56 of 60 at least 3 times strictly in a row — a U met off its axis

@@ -109,7 +109,7 @@ def main() -> int:
     print()
 
     for title, forcible in (("disabling only", []), ("forcing M's orders", orders)):
-        res = des_auv.supcon_live(Gc, spec, progress, forcible=forcible)
+        res = des_auv.synthesize_live(Gc, spec, progress, forcible=forcible)
         print(f"## derived, {title}")
         print(f"   {res.reason}")
         for x in res.unbreakable[:4]:
@@ -118,7 +118,7 @@ def main() -> int:
         if res.empty:
             print()
             continue
-        red = des_auv.reduce_supervisor(res.supervisor, Gc)
+        red = des_auv.reduction_report(Gc, res.supervisor)
         print(f"   reduced: {red.reason}")
         print(*enabled_table(Gc, red.supervisor), sep="\n")
         # as a supervisor it restricts what happens, not what is marked: the closed loop

@@ -2,8 +2,9 @@
 the des-auv command line (registered through the ``des_auv.commands`` entry point, so
 that des_auv never imports sim).
 
-Exit codes follow des-auv's: 0 the run met the scene's expected outcome, 1 it missed it
-(or collided), 2 bad input or usage.
+Exit codes are des-auv's (:class:`des_auv.shell.Exit`, docs/conventions.md): 0 the run
+met the scene's expected outcome, 1 it missed it (or collided), 2 bad input or usage,
+3 internal error (a campaign run that raised), 130 interrupted.
 """
 
 from __future__ import annotations
@@ -14,11 +15,12 @@ import json
 import math
 import sys
 import time
+import warnings
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
-from des_auv import arguments
-from des_auv.outputs import check_output_dir
+from des_auv import shell
 
 RAW = argparse.RawDescriptionHelpFormatter
 MAX_DURATION = 86_400.0  # simulated seconds: a day (a trace of 10 Hz rows stays in memory)
@@ -48,13 +50,13 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--behaviour", metavar="NAME",
                    help="run one behaviour, or a schedule '0:go-to-destination,60:…', "
                         "instead of the automata")
-    p.add_argument("--duration", type=arguments.finite(0, MAX_DURATION, low_open=True),
+    p.add_argument("--duration", type=shell.finite(0, MAX_DURATION, low_open=True),
                    metavar="S",
                    help="simulated seconds (default: the scene's duration)")
     p.add_argument("--heading-mode", "--mode", dest="mode", choices=("TCLC", "PCLC"),
-                   default="TCLC", action=arguments.DeprecatedAlias, old="--mode",
+                   default="TCLC", action=shell.DeprecatedAlias, old="--mode",
                    help="go-to-destination's heading mode (default TCLC)")
-    p.add_argument("--seed", type=arguments.seed(), default=0,
+    p.add_argument("--seed", type=shell.seed(), default=0,
                    help="seed for sonar noise and dropouts")
     p.add_argument("-o", "--output", metavar="DIR", help="folder for the results and figures")
     p.add_argument("--no-figures", action="store_true", help="write no figures")
@@ -86,9 +88,9 @@ def register_scenarios(sub: argparse._SubParsersAction) -> None:  # type: ignore
                       formatter_class=RAW)
     r.add_argument("names", nargs="*", metavar="NAME", help="scene names or files")
     r.add_argument("--all", action="store_true", help="every scene of the library")
-    r.add_argument("-j", "--jobs", type=arguments.count(MAX_JOBS), default=2, metavar="N",
+    r.add_argument("-j", "--jobs", type=shell.count(MAX_JOBS), default=2, metavar="N",
                    help="worker processes (default 2)")
-    r.add_argument("--seed", type=arguments.seed(), default=0)
+    r.add_argument("--seed", type=shell.seed(), default=0)
     r.add_argument("-o", "--output", metavar="DIR",
                    help="also write the results table (results.md) and JSON there")
     r.add_argument("--json", action="store_true", help="print the results as JSON")
@@ -112,7 +114,7 @@ def run_command(args: argparse.Namespace) -> int:
     if duration <= 0:
         raise UsageError("--duration must be positive")
     if args.output is not None:
-        check_output_dir(args.output)
+        shell.output_dir(args.output)
     if args.behaviour:
         return _behaviour_run(args, sc, duration)
     from .experiment.metrics import check_expectation, run_metrics
@@ -154,12 +156,16 @@ def run_command(args: argparse.Namespace) -> int:
                              + "\n")
         known = sc.known_failure.get(kind)
         if known:
+            from .experiment.metrics import worse_than_known
+
+            worse = worse_than_known(m, known) if missed else []
             sys.stdout.write(f"  known failure of this scene: {known}"
                              + ("" if missed else " — but it met its expectation now")
+                             + (" — and it does WORSE: " + "; ".join(worse) if worse else "")
                              + "\n")
         if args.output:
             sys.stdout.write(f"  written to {args.output}/\n")
-    return 1 if missed or run.trace.outcome == "collision" else 0
+    return shell.verdict(not missed and run.trace.outcome != "collision")
 
 
 def _behaviour_run(args: argparse.Namespace, sc: Any, duration: float) -> int:
@@ -223,7 +229,7 @@ def _behaviour_run(args: argparse.Namespace, sc: Any, duration: float) -> int:
                          f"clearance {metrics['min_clearance']:.1f} m, min altitude "
                          f"{metrics['min_altitude']:.1f} m"
                          + (f"; written to {args.output}/" if args.output else "") + "\n")
-    return 1 if tr.outcome == "collision" else 0
+    return shell.verdict(tr.outcome != "collision")
 
 
 def list_command(args: argparse.Namespace) -> int:
@@ -264,7 +270,7 @@ def suite_command(args: argparse.Namespace) -> int:
     for n in names:
         find_scenario(n)  # unknown names fail before any work starts
     if args.output is not None:
-        check_output_dir(args.output)
+        shell.output_dir(args.output)
     t0 = time.perf_counter()
     res = run_suite(names, jobs=args.jobs, seed=args.seed,
                     progress=None if args.json else sys.stderr)
@@ -286,50 +292,120 @@ def suite_command(args: argparse.Namespace) -> int:
         sys.stdout.write(json.dumps(data) + "\n")
     else:
         sys.stdout.write(table + "\n" + summary + "\n")
-    return 1 if failed else 0
+    return shell.verdict(not failed)
+
+
+class _LegacyCampaignForms(argparse._SubParsersAction):  # type: ignore[type-arg]
+    """``campaign``'s actions, with the forms of the release before ``run``/``resume``
+    still read for one release, with a warning: ``campaign FILE…`` is ``campaign run
+    FILE…``.  (argparse checks an action's name against ``choices`` before it calls the
+    action, so the choices answer yes to any name and the call sorts them out.)"""
+
+    class _AnyName(Mapping[str, Any]):
+        """The actions, as argparse's ``choices``: every name is one (see above)."""
+
+        def __init__(self, actions: dict[str, Any]) -> None:
+            self.actions = actions
+
+        def __contains__(self, key: object) -> bool:
+            return True
+
+        def __getitem__(self, key: str) -> Any:
+            return self.actions[key]
+
+        def __iter__(self) -> Iterator[str]:
+            return iter(self.actions)
+
+        def __len__(self) -> int:
+            return len(self.actions)
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self.choices = self._AnyName(self._name_parser_map)  # type: ignore[assignment]
+
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace,
+                 values: Any, option_string: str | None = None) -> None:
+        if values and values[0] not in self._name_parser_map:
+            if values[0].startswith("-") or not values[0]:
+                parser.error(f"unknown action {values[0]!r} (run, resume or report)")
+            warnings.warn(f"'des-auv campaign {values[0]} …' is deprecated: say "
+                          f"'des-auv campaign run {values[0]} …'", DeprecationWarning,
+                          stacklevel=2)
+            values = ["run", *values]
+        super().__call__(parser, namespace, values, option_string)
+
+
+def _run_options(p: argparse.ArgumentParser) -> None:
+    """The options of running a campaign, started or resumed."""
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="a running Dask scheduler (tcp://HOST:PORT) instead of a "
+                        "LocalCluster")
+    p.add_argument("--workers", type=shell.count(MAX_JOBS), metavar="N",
+                   help="LocalCluster worker processes (default: one per core)")
+    p.add_argument("--no-report", action="store_true", help="write no report at the end")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
 def register_campaign(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p = sub.add_parser(
         "campaign",
-        help="run sampled scenes of scene families on a Dask cluster; 'campaign report DIR'",
-        description="Run the first N scenes sampled from FAMILY files (sim/families/*.yaml)"
-                    " or a campaign file that weighs several (sim/families/standard.yaml),"
-                    " each in every mode, on dask.distributed: a LocalCluster of one worker"
-                    " per core, or --scheduler.  One row per run goes to DIR/rows.jsonl as "
-                    "it finishes (rows.parquet and rows.csv at the end), the failing runs' "
-                    "traces to DIR/traces/, the report to DIR/report/.  A campaign stopped "
-                    "midway resumes with --resume DIR.  'des-auv campaign report DIR' "
-                    "writes and prints the statistics.  Exit 0 when every run finished, 1 "
-                    "when a run raised (an 'error' row), 2 bad input, 130 interrupted.",
-        epilog="example: des-auv campaign sim/families/standard.yaml --runs 1000 -o out/std\n"
-               "example: des-auv campaign sim/families/u_trap.yaml --runs 50 --modes "
+        help="run sampled scenes of scene families on a Dask cluster: run, resume, report",
+        description="'campaign run FILE…' runs the first N scenes sampled from FAMILY "
+                    "files (sim/families/*.yaml) or a campaign file that weighs several "
+                    "(sim/families/standard.yaml), each in every mode, on "
+                    "dask.distributed: a LocalCluster of one worker per core, or "
+                    "--scheduler.  One row per run goes to DIR/rows.jsonl as it finishes "
+                    "(rows.parquet and rows.csv at the end), the failing runs' traces to "
+                    "DIR/traces/, the report to DIR/report/.  'campaign resume DIR' "
+                    "finishes a campaign stopped midway; 'campaign report DIR' writes and "
+                    "prints its statistics.  Exit 0 when every run finished (whatever its "
+                    "outcome: a campaign measures rates), 2 bad input, 3 when a run raised "
+                    "(an 'error' row: a bug), 130 interrupted.",
+        epilog="example: des-auv campaign run sim/families/standard.yaml --runs 1000 "
+               "-o out/std\n"
+               "example: des-auv campaign run sim/families/u_trap.yaml --runs 50 --modes "
                "supervised,G\n"
-               "example: des-auv campaign --resume out/std\n"
+               "example: des-auv campaign resume out/std\n"
                "example: des-auv campaign report out/std",
         formatter_class=RAW,
     )
-    p.add_argument("inputs", nargs="*", metavar="FILE",
-                   help="family or campaign files ('report DIR' for the report)")
-    p.add_argument("--runs", type=arguments.count(MAX_RUNS), metavar="N",
+    # the form of the release before: 'campaign --resume DIR' (deprecated)
+    p.add_argument("--resume", metavar="DIR", help=argparse.SUPPRESS)
+    p.add_argument("--scheduler", dest="legacy_scheduler", help=argparse.SUPPRESS)
+    p.add_argument("--workers", dest="legacy_workers", type=shell.count(MAX_JOBS),
+                   help=argparse.SUPPRESS)
+    p.add_argument("--no-report", dest="legacy_no_report", action="store_true",
+                   help=argparse.SUPPRESS)
+    p.add_argument("--quiet", dest="legacy_quiet", action="store_true",
+                   help=argparse.SUPPRESS)
+    ss = p.add_subparsers(dest="action", metavar="ACTION", action=_LegacyCampaignForms)
+    r = ss.add_parser("run", help="sample scenes from families and run them",
+                      epilog="example: des-auv campaign run sim/families/standard.yaml "
+                             "--runs 1000 -o out/std", formatter_class=RAW)
+    r.add_argument("inputs", nargs="+", metavar="FILE", help="family or campaign files")
+    r.add_argument("--runs", type=shell.count(MAX_RUNS), metavar="N",
                    help="scenes to sample (default 20)")
-    p.add_argument("--seed", type=arguments.seed(),
+    r.add_argument("--seed", type=shell.seed(),
                    help="sampling seed (default: the campaign's, or 0)")
-    p.add_argument("--modes", metavar="M[:SHARE],…",
+    r.add_argument("--modes", metavar="M[:SHARE],…",
                    help="supervised and/or G, each on a share of the scenes "
                         "(e.g. supervised,G:0.2; default: the campaign's, or supervised)")
-    p.add_argument("-o", "--output", metavar="DIR",
-                   help="campaign folder (default out/campaign/NAME); for report, the "
-                        "report's folder (default DIR/report)")
-    p.add_argument("--resume", metavar="DIR", help="finish the campaign in DIR")
-    p.add_argument("--scheduler", metavar="ADDRESS",
-                   help="a running Dask scheduler (tcp://HOST:PORT) instead of a "
-                        "LocalCluster")
-    p.add_argument("--workers", type=arguments.count(MAX_JOBS), metavar="N",
-                   help="LocalCluster worker processes (default: one per core)")
-    p.add_argument("--no-report", action="store_true", help="write no report at the end")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
-    p.set_defaults(handler=campaign_command)
+    r.add_argument("-o", "--output", metavar="DIR",
+                   help="campaign folder (default out/campaign/NAME)")
+    _run_options(r)
+    r.set_defaults(handler=campaign_run)
+    m = ss.add_parser("resume", help="finish a campaign stopped midway, as it was started",
+                      epilog="example: des-auv campaign resume out/std", formatter_class=RAW)
+    m.add_argument("folder", metavar="DIR", help="the campaign folder")
+    _run_options(m)
+    m.set_defaults(handler=campaign_resume)
+    t = ss.add_parser("report", help="write and print a campaign's statistics",
+                      epilog="example: des-auv campaign report out/std", formatter_class=RAW)
+    t.add_argument("folder", metavar="DIR", help="the campaign folder")
+    t.add_argument("-o", "--output", metavar="DIR",
+                   help="the report's folder (default DIR/report)")
+    t.set_defaults(handler=campaign_report)
+    p.set_defaults(handler=_campaign_without_action)
 
 
 def _modes_arg(text: str) -> dict[str, float]:
@@ -354,43 +430,67 @@ def _modes_arg(text: str) -> dict[str, float]:
     return out
 
 
-def campaign_command(args: argparse.Namespace) -> int:
+def _campaign_without_action(args: argparse.Namespace) -> int:
     from des_auv.errors import UsageError
 
-    from .experiment.campaign import load_campaign, load_resume, run_campaign, summary_counts
+    if args.resume:  # the form of the release before
+        warnings.warn("'des-auv campaign --resume DIR' is deprecated: say 'des-auv "
+                      "campaign resume DIR'", DeprecationWarning, stacklevel=1)
+        args.folder = args.resume
+        for name in ("scheduler", "workers", "no_report", "quiet"):
+            setattr(args, name, getattr(args, f"legacy_{name}"))
+        return campaign_resume(args)
+    raise UsageError("campaign: say what to do — run FILE…, resume DIR or report DIR "
+                     "(des-auv campaign --help)")
+
+
+def campaign_report(args: argparse.Namespace) -> int:
     from .experiment.report import build_report
 
-    if args.inputs[:1] == ["report"]:
-        if len(args.inputs) != 2:
-            raise UsageError("campaign report: name one campaign folder (report DIR)")
-        if args.output is not None:
-            check_output_dir(args.output)
-        sys.stdout.write(build_report(args.inputs[1], args.output))
-        return 0
+    shell.output_dir(args.output)
+    sys.stdout.write(build_report(args.folder, args.output))
+    return shell.Exit.OK
+
+
+def campaign_run(args: argparse.Namespace) -> int:
+    from .experiment.campaign import load_campaign
+
     if args.resume:
-        if args.inputs or args.runs is not None or args.seed is not None or args.modes:
-            raise UsageError("--resume DIR finishes the campaign as it was started: give "
-                             "no files, --runs, --seed or --modes with it")
-        camp, runs = load_resume(args.resume)
-        folder = Path(args.resume)
-    else:
-        camp = load_campaign(args.inputs)
-        runs = 20 if args.runs is None else args.runs  # (argparse: 1 or more)
-        if args.seed is not None:
-            camp.seed = args.seed
-        if args.modes:
-            camp.modes = _modes_arg(args.modes)
-        folder = Path(args.output or f"out/campaign/{camp.name}")
-        check_output_dir(str(folder))
+        from des_auv.errors import UsageError
+
+        raise UsageError("campaign run starts a campaign; to finish one: campaign resume DIR")
+    camp = load_campaign(args.inputs)
+    runs = 20 if args.runs is None else args.runs  # (argparse: 1 or more)
+    if args.seed is not None:
+        camp.seed = args.seed
+    if args.modes:
+        camp.modes = _modes_arg(args.modes)
+    folder = Path(args.output or f"out/campaign/{camp.name}")
+    shell.output_dir(str(folder))
+    return _run(args, camp, runs, folder, resume=False)
+
+
+def campaign_resume(args: argparse.Namespace) -> int:
+    from .experiment.campaign import load_resume
+
+    camp, runs = load_resume(args.folder)
+    return _run(args, camp, runs, Path(args.folder), resume=True)
+
+
+def _run(args: argparse.Namespace, camp: Any, runs: int, folder: Path, *,
+         resume: bool) -> int:
+    from .experiment.campaign import run_campaign, summary_counts
+    from .experiment.report import build_report
+
     t0 = time.perf_counter()
     try:
         rows = run_campaign(camp, runs, folder, scheduler=args.scheduler,
-                            workers=args.workers, resume=bool(args.resume),
+                            workers=args.workers, resume=resume,
                             progress=None if args.quiet else sys.stderr)
     except KeyboardInterrupt:
         sys.stderr.write(f"\ninterrupted: the finished runs are in {folder}/rows.jsonl; "
-                         f"des-auv campaign --resume {folder} finishes it\n")
-        return 130
+                         f"des-auv campaign resume {folder} finishes it\n")
+        return shell.Exit.INTERRUPTED
     wall = time.perf_counter() - t0
     errors = [r for r in rows if r["outcome"] == "error"]
     for mode, counts in summary_counts(rows).items():
@@ -402,4 +502,8 @@ def campaign_command(args: argparse.Namespace) -> int:
         sys.stdout.write(f"report: {folder}/report/report.md\n")
     for r in errors[:5]:
         sys.stderr.write(f"error in run {r['key']}: {r.get('error')}\n")
-    return 1 if errors else 0
+    if errors:
+        sys.stderr.write(f"internal error: {len(errors)} run{'s' if len(errors) > 1 else ''}"
+                         f" raised (the 'error' rows of {folder}/rows.jsonl; please report "
+                         f"them)\n")
+    return shell.Exit.INTERNAL if errors else shell.Exit.OK

@@ -52,11 +52,17 @@ def oracle(name: str, reason: str) -> Any:
         return MissingOracle(name, reason)
 
 
+# Locally, new random examples each run (the example database replays a failure); in CI
+# (.ci/run sets HYPOTHESIS_PROFILE=ci) the same examples every run, from a fixed seed
+# derived from each test, so a red CI run is reproduced by running it again — with the
+# same budget, so CI time stays what make test measures.
 settings.register_profile("default", max_examples=150, deadline=None,
                           suppress_health_check=[HealthCheck.too_slow])
-settings.register_profile("ci", max_examples=300, deadline=None,
+settings.register_profile("ci", max_examples=150, deadline=None, derandomize=True,
+                          database=None, print_blob=True,
                           suppress_health_check=[HealthCheck.too_slow])
-settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
+PROFILE = os.environ.get("HYPOTHESIS_PROFILE", "default")
+settings.load_profile(PROFILE)
 
 
 @pytest.fixture(scope="session")

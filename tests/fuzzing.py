@@ -27,6 +27,9 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 CORPUS = HERE / "data" / "fuzz"
+# each crafted file's exit code and error line, command by command (python
+# tests/fuzzing.py --pin writes it; tests/test_fuzz.py holds every run to it)
+PINNED = HERE / "data" / "fuzz_pinned.json"
 TIME_LIMIT = 10.0  # seconds
 MEMORY_LIMIT = 1 << 30  # bytes of peak memory above the worker's start
 
@@ -44,15 +47,12 @@ SUPERVISOR_COMMANDS = [["verify", "{dir}/Gc.yaml", "--supervisor", "{f}"],
                        ["render", "{dir}/Gc.yaml", "--supervisor", "{f}", "-o", "-"]]
 SCENE_COMMANDS = [["simulate", "{f}", "--duration", "30", "--no-figures", "-o", "{o}"],
                   ["simulate", "{f}", "--duration", "20", "--no-supervisor", "--json"]]
-FAMILY_COMMANDS = [["campaign", "{f}", "--runs", "2", "--local", "--duration", "20",
-                    "-o", "{o}"]]
 KIND_COMMANDS = {"automaton": AUTOMATON_COMMANDS, "supervisor": SUPERVISOR_COMMANDS,
-                 "scene": SCENE_COMMANDS, "family": FAMILY_COMMANDS,
-                 "controller": [["__controller__", "{f}"]]}
+                 "scene": SCENE_COMMANDS, "controller": [["__controller__", "{f}"]]}
 
 
 def kind_of(name: str) -> str:
-    for prefix in ("supervisor", "scene", "family", "controller"):
+    for prefix in ("supervisor", "scene", "controller"):
         if name.startswith(prefix):
             return prefix
     return "automaton"
@@ -75,6 +75,7 @@ class Outcome:
     peak_bytes: int
     stderr: str
     problem: str = ""  # empty: the case behaved
+    said: str = ""  # the first 'error:' line, its folder written {dir}
 
     @property
     def ok(self) -> bool:
@@ -162,6 +163,8 @@ def run_case(case: Case) -> Outcome:
                 tracemalloc.stop()
             os.chdir(cwd)
         text = err.getvalue()
+        said = next((ln for ln in text.splitlines() if ln.startswith("error")), "")
+        said = said.replace(str(d), "{dir}").replace(os.path.realpath(d), "{dir}")
         if not problem:
             if rc == 3 or "Traceback" in text or "internal error" in text:
                 problem = "internal error: " + text.strip().splitlines()[-1][:300] if text \
@@ -172,7 +175,7 @@ def run_case(case: Case) -> Outcome:
                 problem = "ran out of memory"
         if not problem and peak > MEMORY_LIMIT:
             problem = f"{peak / 2**20:.0f} MB of heap"
-        return Outcome(case.name, case.argv, rc, seconds, peak, text[-2000:], problem)
+        return Outcome(case.name, case.argv, rc, seconds, peak, text[-2000:], problem, said)
 
 
 def run_cases(cases: Sequence[Case], workers: int = 2) -> list[Outcome]:
@@ -276,16 +279,43 @@ def campaign(n: int, seed: int = 0, workers: int = 2) -> list[tuple[Case, Outcom
     return list(zip(cases, run_cases(cases, workers), strict=True))
 
 
+def crafted() -> list[str]:
+    """The crafted files of tests/data/fuzz/ (the side files aside)."""
+    return sorted(p.name for p in CORPUS.iterdir() if p.is_file() and p.name not in SIDE_FILES)
+
+
+def pin(workers: int = 2) -> dict[str, dict[str, list[object]]]:
+    """Every crafted file through every command of its kind: {file: {command: [exit
+    code, error line]}} — what tests/test_fuzz.py expects, written by --pin."""
+    files = corpus()
+    cases = [c for n in crafted() for c in cases_for(n, files[n], files)]
+    out: dict[str, dict[str, list[object]]] = {}
+    for c, o in zip(cases, run_cases(cases, workers), strict=True):
+        if not o.ok:
+            raise SystemExit(f"{c.name} {' '.join(c.argv)}: {o.problem} — fix it, then pin")
+        out.setdefault(c.name, {})[" ".join(c.argv)] = [o.rc, o.said]
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     import argparse
+    import json
 
     ap = argparse.ArgumentParser(description="fuzz des-auv's commands")
+    ap.add_argument("--pin", action="store_true",
+                    help=f"write {PINNED.relative_to(HERE.parent)}: each crafted file's exit "
+                         "code and error line, command by command")
     ap.add_argument("-n", type=int, default=500)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("-j", type=int, default=2)
     ap.add_argument("--save", type=Path, help="write each failing input here")
     args = ap.parse_args(argv)
     sys.path.insert(0, str(HERE.parent))
+    if args.pin:
+        PINNED.write_text(json.dumps(pin(args.j), indent=1, ensure_ascii=False) + "\n",
+                          encoding="utf-8")
+        print(f"wrote {PINNED}")
+        return 0
     pairs = campaign(args.n, args.seed, args.j)
     res = [r for _, r in pairs]
     bad = [r for r in res if not r.ok]

@@ -201,4 +201,4 @@ def test_status_says_what_runs() -> None:
     s = _accel.status()
     assert s["compiled"] == _accel.available()
     assert (s["numba"] is not None) == _accel.available()
-    assert des_auv.load("G").n_states  # (the layer imports with the package)
+    assert des_auv.load_packaged("G").n_states  # (the layer imports with the package)

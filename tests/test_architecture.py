@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import ast
 import re
+import sys
 from pathlib import Path
 
 import pytest
@@ -14,7 +15,7 @@ from tests.conftest import ROOT
 
 # Lowest first.  A module may import modules of earlier layers only.
 DES_AUV_LAYERS = [
-    ["errors", "limits", "version", "arguments", "_accel.backend"],
+    ["errors", "limits", "version", "_accel.backend"],
     ["_accel._graph_kernels", "_accel.gen_scan"],
     ["_accel.graph"],
     ["_accel"],
@@ -40,6 +41,7 @@ DES_AUV_LAYERS = [
     ["prove"],
     ["report"],
     ["highlight", "render"],
+    ["shell"],
     ["cli"],
     ["__main__", ""],
 ]
@@ -160,3 +162,32 @@ def test_pyproject_lists_every_package(pkg):
                             .split("]")[0]))
     found = {".".join(p.relative_to(ROOT).parent.parts) for p in (ROOT / pkg).rglob("__init__.py")}
     assert found <= listed, f"pyproject.toml misses {sorted(found - listed)}"
+
+
+def _top_imports(path: Path) -> set[str]:
+    """The top-level packages a file imports (at module level or in a function, and in
+    the code strings benchmarks run in subprocesses)."""
+    text = path.read_text(encoding="utf-8")
+    out = {m.group(1) for m in re.finditer(r"^\s*(?:from|import)\s+([A-Za-z_]\w*)", text,
+                                           re.M)}
+    return out
+
+
+@pytest.mark.parametrize(("folder", "never"), [
+    ("tests", {"benchmarks"}), ("benchmarks", {"tests"}),
+    ("testsupport", {"tests", "benchmarks"})])
+def test_tests_and_benchmarks_share_testsupport_not_each_other(folder, never):
+    for f in sorted((ROOT / folder).rglob("*.py")):
+        assert not (_top_imports(f) & never), (
+            f"{f.relative_to(ROOT)} imports {sorted(_top_imports(f) & never)}: what tests "
+            f"and benchmarks share lives in testsupport/")
+
+
+def test_architecture_md_module_map_is_current():
+    sys.path.insert(0, str(ROOT / "docs"))
+    import build_architecture_md
+
+    assert (ROOT / "docs" / "architecture.md").read_text(encoding="utf-8") == \
+        build_architecture_md.render(), (
+            "docs/architecture.md's module map is stale: run python "
+            "docs/build_architecture_md.py")

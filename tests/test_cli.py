@@ -177,7 +177,7 @@ def test_verify_usage(capsys):
     assert rc == 2 and err == "error: verify without --supervisor needs --pattern and --bound\n"
     rc, _, err = run(capsys, "verify", str(SPECS / "G.yaml"), "--pattern", "s12,s99",
                      "--bound", "2")
-    assert rc == 2 and err == "error: pattern events ['s99'] are not in the alphabet\n"
+    assert rc == 2 and err == f"error: --pattern: 's99' is not an event of {SPECS / 'G.yaml'}\n"
 
 
 def test_synth(capsys, tmp_path: Path):
@@ -216,7 +216,9 @@ def test_top_level_help_lists_commands_and_exit_codes(capsys):
     out = capsys.readouterr().out
     for cmd in ("check", "verify", "synth", "render", "convert", "info"):
         assert cmd in out
-    assert "exit codes: 0 holds, 1 a property fails, 2 bad input or usage, 3 internal" in out
+    said = " ".join(out.split("exit codes:")[1].split())
+    assert said.startswith("0 holds (a run met its expectation), 1 a property fails (a run "
+                           "missed), 2 bad input or usage, 3 internal error, 130 interrupted")
 
 
 def test_info(capsys):

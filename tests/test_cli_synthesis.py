@@ -6,6 +6,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import pytest
+
 import des_auv
 from tests.conftest import DATA, SPECS
 from tests.test_cli import run
@@ -75,14 +77,43 @@ def test_reduce(capsys, tmp_path: Path):
     assert run(capsys, "synth", str(SPECS / "G.yaml"), "--pattern", "s12,s24,s41",
                "--bound", "2", "-o", str(sup))[0] == 0
     red = tmp_path / "red.gen"
-    code, out, _ = run(capsys, "reduce", str(sup), str(SPECS / "G.yaml"), "-o", str(red))
+    code, out, _ = run(capsys, "reduce", str(SPECS / "G.yaml"), str(sup), "-o", str(red))
     assert code == 0 and "4 states (from 16)" in out and "closed loop unchanged" in out
     assert des_auv.load(red).n_states == 4
-    code, out, _ = run(capsys, "reduce", str(sup), str(SPECS / "G.yaml"), "--json")
+    code, out, _ = run(capsys, "reduce", str(SPECS / "G.yaml"), str(sup), "--json")
     doc = json.loads(out)
     assert doc["states"] == 4 and doc["closed_loop_unchanged"] and len(doc["cells"]) == 4
-    code, _, err = run(capsys, "reduce", str(SPECS / "F.yaml"), str(SPECS / "G.yaml"))
+    code, _, err = run(capsys, "reduce", str(SPECS / "G.yaml"), str(SPECS / "F.yaml"))
     assert code == 2 and "must have the plant's alphabet" in err
+
+
+def test_reduce_in_the_old_order_is_refused_with_the_right_command(capsys, tmp_path: Path):
+    """SUPERVISOR PLANT (the order of the release before) is refused, naming the order
+    that works; --as-given reduces the pair as given."""
+    sup = tmp_path / "sup.yaml"
+    assert run(capsys, "synth", str(SPECS / "G.yaml"), "--pattern", "s12,s24,s41",
+               "--bound", "2", "-o", str(sup))[0] == 0
+    g = str(SPECS / "G.yaml")
+    code, out, err = run(capsys, "reduce", str(sup), g)
+    assert code == 2 and out == ""
+    assert err == (f"error: reduce takes PLANT SUPERVISOR (plant first, as libFAUDES's "
+                   f"SupReduce); {g} allows everything {sup} does and more, so they look "
+                   f"swapped: des-auv reduce {g} {sup} (or --as-given)\n")
+    code, out, _ = run(capsys, "reduce", str(sup), g, "--as-given")
+    assert code == 0 and "closed loop unchanged" in out
+
+
+def test_api_reduce_is_plant_first_and_the_old_name_warns():
+    G = des_auv.load_packaged("G")
+    spec = des_auv.algorithms.patterns.pattern_spec(G.event_objects, ["s12", "s24", "s41"], 2)
+    sup = des_auv.supcon(G, spec)
+    red = des_auv.reduce(G, sup)
+    rep = des_auv.reduction_report(G, sup)
+    assert isinstance(red, des_auv.Automaton) and red.n_states == 4
+    assert rep.supervisor == red and rep.original_states == 16
+    with pytest.warns(DeprecationWarning, match=r"reduction_report\(plant, supervisor\)"):
+        old = des_auv.reduce_supervisor(sup, G)
+    assert old.supervisor == red
 
 
 def test_diagnose(capsys):

@@ -9,8 +9,8 @@ import des_auv
 from des_auv import Automaton, DesError, Event
 from des_auv.algorithms.compose import component_states
 from tests.conftest import oracle
-from tests.faudes_oracle import to_faudes
 from tests.strategies import automata
+from testsupport.faudes_oracle import to_faudes
 
 
 def shuffle(a: Automaton, b: Automaton) -> set[tuple[tuple[str, str], str, tuple[str, str]]]:

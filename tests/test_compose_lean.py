@@ -162,7 +162,7 @@ def test_trim_keeps_names_lazy_and_components_right() -> None:
 
 @pytest.mark.parametrize("n", [3, 5])
 def test_transfer_line_counts(n: int) -> None:
-    from benchmarks.transfer_line import buffers, machines
+    from testsupport.transfer_line import buffers, machines
     g = parallel(*machines(n), *buffers(n))
     assert g.n_states == 2 ** (2 * n - 1)
     order, trans = reference_bfs(machines(n) + buffers(n))

@@ -11,8 +11,9 @@ import des_auv
 from des_auv import Automaton, Event
 from des_auv.algorithms.reach import subautomaton
 from tests.conftest import oracle
-from tests.faudes_oracle import to_faudes
 from tests.strategies import automata
+from testsupport.faudes_oracle import to_faudes
+from testsupport.transfer_line import plant_and_spec as transfer_line
 
 
 @st.composite
@@ -23,16 +24,6 @@ def plant_and_spec(draw, max_states: int = 5):
     k = Automaton(k.states, evs, [t for t in k.transitions if t[1] in g.events], k.initial,
                   k.marked, name="K")
     return g, k
-
-
-def transfer_line(n: int) -> tuple[Automaton, Automaton]:
-    ms = [Automaton(["I", "W"], [Event(f"s{i}", controllable=True), Event(f"f{i}")],
-                    [("I", f"s{i}", "W"), ("W", f"f{i}", "I")], "I", ["I"], name=f"M{i}")
-          for i in range(1, n + 1)]
-    bs = [Automaton(["E", "F"], [Event(f"f{i}"), Event(f"s{i + 1}", controllable=True)],
-                    [("E", f"f{i}", "F"), ("F", f"s{i + 1}", "E")], "E", ["E"], name=f"B{i}")
-          for i in range(1, n)]
-    return des_auv.parallel(*ms, name="plant"), des_auv.parallel(*bs, name="spec")
 
 
 @pytest.mark.parametrize("n", [2, 3, 4, 5])

@@ -12,7 +12,7 @@ from des_auv import Automaton, Event
 from des_auv.algorithms.diagnosis import diagnosability
 from des_auv.errors import DesError
 from tests.conftest import oracle
-from tests.faudes_oracle import to_faudes
+from testsupport.faudes_oracle import to_faudes
 
 ORACLE_CASES = 300
 

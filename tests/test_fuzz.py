@@ -5,6 +5,7 @@ the corpus through random commands (tests/fuzzing.py runs the cases)."""
 
 from __future__ import annotations
 
+import json
 import random
 
 import pytest
@@ -22,12 +23,32 @@ def _report(bad: list[fuzzing.Outcome]) -> str:
                      for o in bad)
 
 
+PINNED = json.loads(fuzzing.PINNED.read_text(encoding="utf-8"))
+
+
 @pytest.mark.parametrize("name", NAMES)
 def test_every_corpus_file_through_every_command(name):
     cases = list(fuzzing.cases_for(name, FILES[name], FILES))
     outcomes = fuzzing.run_cases(cases, workers=2)
     bad = [o for o in outcomes if not o.ok]
     assert not bad, _report(bad)
+    if name in fuzzing.crafted():  # its exit code and message, pinned command by command
+        want = PINNED.get(name)
+        assert want is not None, f"{name} is not pinned: python tests/fuzzing.py --pin"
+        got = {" ".join(o.argv): [o.rc, o.said] for o in outcomes}
+        assert got == want
+
+
+def test_every_crafted_file_is_pinned_and_every_bad_one_names_itself():
+    assert sorted(PINNED) == fuzzing.crafted()
+    for name, runs in PINNED.items():
+        for command, (rc, said) in runs.items():
+            assert rc in (0, 1, 2), (name, command)
+            # a refusal is one line naming the culprit: the file (or the output it was
+            # meant for; and the flag, where a flag does not fit the file)
+            assert (rc == 2) == bool(said), (name, command, said)
+            if said:
+                assert said.startswith("error: ") and "{dir}/" in said, (name, command, said)
 
 
 @settings(max_examples=120, deadline=None,

@@ -12,8 +12,8 @@ import des_auv
 from des_auv import DesError, SpecError
 from des_auv.io.gen import generate_gen, parse_gen, read_gen_bytes
 from tests.conftest import DATA, ROOT, oracle
-from tests.faudes_oracle import closure, lists, to_faudes
 from tests.strategies import automata
+from testsupport.faudes_oracle import closure, lists, to_faudes
 
 faudes = oracle("faudes", "libFAUDES oracle: pip install faudes")
 
@@ -385,9 +385,9 @@ def test_fast_path_reads_what_the_token_reader_reads(monkeypatch, mutation, seed
 def test_a_large_file_libfaudes_wrote_takes_the_fast_path(tmp_path: Path, monkeypatch):
     """libFAUDES writes the relation of named states by index ("1 s1 2"): the fast path
     reads that too, and both readers agree with libFAUDES's own counts."""
-    from benchmarks.transfer_line import buffers, machines
     from des_auv.io import gen as gen_module
     from des_auv.io.token_names import TokenNames
+    from testsupport.transfer_line import buffers, machines
 
     systems = []
     for p in machines(6) + buffers(6):

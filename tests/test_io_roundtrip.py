@@ -15,7 +15,7 @@ import des_auv
 from des_auv import DesError, Event, State
 from des_auv.io import REGISTRY, Carry, dumps, loads
 from tests.conftest import oracle
-from tests.faudes_oracle import lists
+from testsupport.faudes_oracle import lists
 
 WRITABLE = sorted(n for n, f in REGISTRY.items() if f.readable and f.writable)
 # Characters that break naive writers: white space, quotes, markup, comment starters,

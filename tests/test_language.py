@@ -8,8 +8,8 @@ from hypothesis import strategies as st
 import des_auv
 from des_auv import Automaton
 from tests.conftest import oracle
-from tests.faudes_oracle import closure, to_faudes
 from tests.strategies import automata
+from testsupport.faudes_oracle import closure, to_faudes
 
 
 def strings(a: Automaton, max_len: int) -> tuple[set[tuple[str, ...]], set[tuple[str, ...]]]:

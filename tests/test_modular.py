@@ -11,8 +11,8 @@ from des_auv import Automaton, Event
 from des_auv.algorithms.modular import modular_nonblocking
 from des_auv.algorithms.reach import coreachable_mask
 from tests.conftest import oracle
-from tests.faudes_oracle import to_faudes
-from tests.oracle_cases import random_automaton
+from testsupport.faudes_oracle import to_faudes
+from testsupport.oracle_cases import random_automaton
 
 ORACLE_CASES = 300
 

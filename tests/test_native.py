@@ -169,7 +169,7 @@ def test_from_arrays_agrees_on_any_order_and_names_the_same_culprit(monkeypatch,
 def test_synthesis_and_modular_checks_agree(monkeypatch, n):
     """supcon and the modular nonblocking check search their products with
     search_from, which the kernels serve for large graphs."""
-    from benchmarks.transfer_line import plant_and_spec
+    from testsupport.transfer_line import plant_and_spec
 
     plant, spec = plant_and_spec(n)
     got, want = _both(monkeypatch, plant, lambda p: des_auv.supcon(p, spec))

@@ -21,8 +21,8 @@ from des_auv.algorithms.observation import (
 )
 from des_auv.errors import DesError
 from tests.conftest import oracle
-from tests.faudes_oracle import to_faudes
-from tests.oracle_cases import plant_and_spec
+from testsupport.faudes_oracle import to_faudes
+from testsupport.oracle_cases import plant_and_spec
 
 ORACLE_PAIRS = 300
 

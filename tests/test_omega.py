@@ -11,11 +11,11 @@ import des_auv
 from des_auv import Automaton, Event, Progress
 from des_auv.algorithms._graph import restricted
 from des_auv.algorithms.control import align_spec
-from des_auv.algorithms.omega import supcon_live, synthesize_complete
+from des_auv.algorithms.omega import synthesize_complete, synthesize_live
 from des_auv.algorithms.reach import shortest_paths
 from tests.conftest import oracle
-from tests.faudes_oracle import to_faudes
-from tests.oracle_cases import plant_and_spec
+from testsupport.faudes_oracle import to_faudes
+from testsupport.oracle_cases import plant_and_spec
 
 ORACLE_PAIRS = 400
 
@@ -63,7 +63,7 @@ def test_live_supervisor_with_forcing_laws(seed):
     g, k, p = _progress_case(seed)
     rng = np.random.default_rng(30_000 + seed)
     forc = [e.name for e in g.event_objects if e.controllable and rng.random() < 0.5]
-    res = supcon_live(g, k, p, forcible=forc)
+    res = synthesize_live(g, k, p, forcible=forc)
     if res.empty:
         return
     sup = res.supervisor
@@ -94,7 +94,7 @@ def test_live_supervisor_with_forcing_laws(seed):
 @pytest.mark.parametrize("seed", range(150))
 def test_live_supervisor_laws(seed):
     g, k, p = _progress_case(seed)
-    res = supcon_live(g, k, p)
+    res = synthesize_live(g, k, p)
     sup = res.supervisor
     if res.empty:
         assert sup.n_states == 0 and "no live supervisor" in res.reason
@@ -105,7 +105,7 @@ def test_live_supervisor_laws(seed):
     assert not _breakable_cycles_outside(sup, sup.marked_mask)
     if not res.unbreakable:
         assert _acyclic_outside(sup, sup.marked_mask)
-    strict = supcon_live(g, k, p, tolerate_unbreakable=False)
+    strict = synthesize_live(g, k, p, tolerate_unbreakable=False)
     if not strict.empty:
         assert _acyclic_outside(strict.supervisor, strict.supervisor.marked_mask)
     ends = np.flatnonzero(np.diff(sup.indptr) == 0)
@@ -124,7 +124,7 @@ def test_unbreakable_cycle_reported_with_its_lasso():
     plant = Automaton(["a", "b", "c"], [go, u, Event("done")],
                       [("a", "go", "b"), ("b", "u", "b"), ("a", "done", "c"),
                        ("c", "done", "a")], "a", name="P")
-    res = supcon_live(plant, progress=Progress(events=frozenset({"done"})),
+    res = synthesize_live(plant, progress=Progress(events=frozenset({"done"})),
                       tolerate_unbreakable=False)
     assert not res.empty
     lasso = res.unbreakable[0]
@@ -133,7 +133,7 @@ def test_unbreakable_cycle_reported_with_its_lasso():
     # reached uncontrollably, the same cycle leaves no supervisor
     plant2 = Automaton(["a", "b"], [u, Event("done")], [("a", "u", "b"), ("b", "u", "b"),
                                                         ("b", "done", "a")], "a", name="P2")
-    res2 = supcon_live(plant2, progress=Progress(events=frozenset({"done"})),
+    res2 = synthesize_live(plant2, progress=Progress(events=frozenset({"done"})),
                        tolerate_unbreakable=False)
     assert res2.empty and str(res2.unbreakable[0]) == "u (u)^ω"
     assert "cannot" not in res2.reason and "u (u)^ω" in res2.reason
@@ -144,12 +144,12 @@ def test_g_alone_the_wander_cycle_is_unbreakable():
     supervisor of G can break.  Tolerated (and reported), the live supervisor must still
     cut every cycle it can — Σ41 closes the paper's cycle, so it goes; held to the strict
     objective, no supervisor exists."""
-    G = des_auv.load("G")
+    G = des_auv.load_packaged("G")
     p = Progress(states=frozenset({"S5"}))
-    strict = supcon_live(G, progress=p, tolerate_unbreakable=False)
+    strict = synthesize_live(G, progress=p, tolerate_unbreakable=False)
     assert strict.empty
     assert any(x.prefix == ("s12",) and x.cycle == ("s24", "s42") for x in strict.unbreakable)
-    res = supcon_live(G, progress=p)
+    res = synthesize_live(G, progress=p)
     assert not res.empty and res.unbreakable
     assert not _breakable_cycles_outside(res.supervisor, res.supervisor.marked_mask)
     assert "s41" not in {e for _, e, _ in res.supervisor.transitions}
@@ -162,10 +162,10 @@ ORDERS = ["s10", "s40", "s50", "s80", "s01", "s19", "s29", "s39", "s49", "s59", 
 def test_gc_needs_forced_orders_to_be_live():
     """Disabling alone cannot break Σ24 Σ42 (both uncontrollable) even in Gc; forcing the
     supervisor's orders (reverse, plan, surface) can — as M does."""
-    Gc = des_auv.load("Gc")
+    Gc = des_auv.load_packaged("Gc")
     progress = Progress(events=frozenset({"sg"}), states=frozenset({"SR"}))
-    assert supcon_live(Gc, progress=progress, tolerate_unbreakable=False).empty
-    res = supcon_live(Gc, progress=progress, forcible=ORDERS)
+    assert synthesize_live(Gc, progress=progress, tolerate_unbreakable=False).empty
+    res = synthesize_live(Gc, progress=progress, forcible=ORDERS)
     assert not res.empty and not res.unbreakable
     sup = res.supervisor
     assert _acyclic_outside(sup, sup.marked_mask)
@@ -197,7 +197,7 @@ def test_supcon_live_omega_equals_libfaudes_supbuechicon():
         g, k, fg, fk = _pair(seed)
         r = faudes.System()
         faudes.SupBuechiCon(fg, fk, r)
-        ours = supcon_live(g, k).omega
+        ours = synthesize_live(g, k).omega
         nonempty += r.Size() > 0
         if not faudes.BuechiLanguageEquality(r, to_faudes(ours)):
             disagree.append(seed)
@@ -213,7 +213,7 @@ def test_declared_progress_equals_supbuechicon_of_the_progress_spec():
         g, k = plant_and_spec(seed)
         rng = np.random.default_rng(20_000 + seed)
         xs = [s for s in g.states if rng.random() < 0.4]
-        ours = supcon_live(g, k, Progress(states=frozenset(xs)), ends=False,
+        ours = synthesize_live(g, k, Progress(states=frozenset(xs)), ends=False,
                            tolerate_unbreakable=False).omega
         watch = Automaton(g.states, g.event_objects, g.transitions, g.initial, xs, name="X")
         spec = des_auv.parallel(_all_marked(des_auv.selfloop(

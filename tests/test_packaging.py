@@ -32,7 +32,8 @@ def test_the_wheel_holds_the_specs_controllers_and_scenes(wheel: Path):
     for want in ("des_auv/specs/G.yaml", "des_auv/specs/Gc.yaml", "des_auv/specs/M.yaml",
                  "des_auv/specs/F.yaml", "des_auv/specs/fuzzy/H1.yaml",
                  "des_auv/specs/schema/automaton.schema.json",
-                 "sim/scenarios/paper_two_cubes.yaml", "des_auv/py.typed"):
+                 "sim/scenarios/paper_two_cubes.yaml", "des_auv/py.typed",
+                 "des_auv/proofs/checker.py", "des_auv/proofs/theorems.yaml"):
         assert want in names, want
     assert not any(n.startswith(("tests/", "specs/")) for n in names)
 
@@ -86,6 +87,28 @@ def test_the_installed_wheel_runs_from_an_empty_folder(venv: Path, tmp_path: Pat
     lst = _run(venv, empty, "scenarios", "list")
     assert lst.returncode == 0 and "paper_semi_closed" in lst.stdout, lst.stderr
     assert sorted(p.name for p in empty.iterdir()) == ["run"]  # nothing else written
+
+
+def test_prove_runs_with_the_checker_the_wheel_ships(venv: Path, tmp_path: Path):
+    """A theorems file with no checker.py beside it: des-auv prove runs the checker the
+    wheel ships (the checkout's proofs/checker.py, byte for byte)."""
+    (tmp_path / "t").mkdir()
+    theorems = tmp_path / "t" / "theorems.yaml"
+    theorems.write_text((ROOT / "proofs" / "theorems.yaml").read_text(encoding="utf-8"),
+                        encoding="utf-8")
+    shipped = subprocess.run([str(venv / "bin" / "python"), "-c",
+                              "from des_auv.resources import packaged_checker; "
+                              "print(packaged_checker())"],
+                             cwd=tmp_path, capture_output=True, text=True)
+    assert shipped.returncode == 0, shipped.stderr
+    path = Path(shipped.stdout.strip())
+    assert str(venv) in str(path)
+    assert path.read_bytes() == (ROOT / "proofs" / "checker.py").read_bytes()
+    proved = _run(venv, tmp_path, "prove", str(theorems), "--root", str(ROOT),
+                  "-o", str(tmp_path / "certs"))
+    assert proved.returncode == 0, proved.stdout + proved.stderr
+    assert "REJECTED" not in proved.stdout and "accepted by the independent checker" in \
+        proved.stdout
 
 
 def test_every_benchmark_result_says_what_it_ran_on() -> None:

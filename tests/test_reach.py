@@ -12,8 +12,8 @@ from des_auv.algorithms.reach import (
     reachable_mask,
 )
 from tests.conftest import oracle
-from tests.faudes_oracle import blocking_names, lists, to_faudes
 from tests.strategies import automata
+from testsupport.faudes_oracle import blocking_names, lists, to_faudes
 
 
 def nxgraph(a: des_auv.Automaton) -> nx.DiGraph:

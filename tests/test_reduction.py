@@ -6,14 +6,14 @@ from __future__ import annotations
 import pytest
 
 import des_auv
-from benchmarks.random_automata import random_automaton, random_spec
 from des_auv.algorithms import reduction
 from des_auv.algorithms.patterns import pattern_spec
-from des_auv.algorithms.reduction import reduce_supervisor
+from des_auv.algorithms.reduction import reduction_report
 from tests.conftest import oracle
-from tests.faudes_oracle import to_faudes
-from tests.oracle_cases import plant_and_spec
-from tests.test_control import transfer_line
+from testsupport.faudes_oracle import to_faudes
+from testsupport.oracle_cases import plant_and_spec
+from testsupport.random_automata import random_automaton, random_spec
+from testsupport.transfer_line import plant_and_spec as transfer_line
 
 ORACLE_CASES = 600  # seeds; about 225 give a nonempty supervisor
 
@@ -27,23 +27,23 @@ def _same_loop(plant, a, b) -> bool:
 def test_transfer_line_reduces_to_two_to_the_n_minus_one(n):
     plant, spec = transfer_line(n)
     sup = des_auv.supcon(plant, spec)
-    red = reduce_supervisor(sup, plant)
+    red = reduction_report(plant, sup)
     assert red.supervisor.n_states == 2 ** (n - 1)
     assert _same_loop(plant, sup, red.supervisor)
     assert sorted(s for c in red.cells for s in c) == sorted(sup.states)
 
 
 def test_paper_supervisor_reduces_and_keeps_the_closed_loop():
-    G = des_auv.load("G")
+    G = des_auv.load_packaged("G")
     sup = des_auv.supcon(G, pattern_spec(G.event_objects, ["s12", "s24", "s41"], 2))
-    red = reduce_supervisor(sup, G)
+    red = reduction_report(G, sup)
     assert red.supervisor.n_states == 4 < sup.n_states
     assert _same_loop(G, sup, red.supervisor)
 
 
 def test_empty_supervisor():
-    G = des_auv.load("G")
-    red = reduce_supervisor(des_auv.Automaton.empty(G.event_objects), G)
+    G = des_auv.load_packaged("G")
+    red = reduction_report(G, des_auv.Automaton.empty(G.event_objects))
     assert red.supervisor.n_states == 0
 
 
@@ -63,10 +63,10 @@ def test_look_ahead_changes_no_result(n, monkeypatch):
     cases += [(g, des_auv.supcon(g, k)) for g, k in
               (plant_and_spec(seed, max_plant=8, max_spec=6) for seed in range(150))]
     cases = [(p, s) for p, s in cases if s.n_states]
-    fast = [reduce_supervisor(s, p).cells for p, s in cases]
+    fast = [reduction_report(p, s).cells for p, s in cases]
     with monkeypatch.context() as m:
         _without_look_ahead(m)
-        slow = [reduce_supervisor(s, p).cells for p, s in cases]
+        slow = [reduction_report(p, s).cells for p, s in cases]
     assert fast == slow
     assert max(s.n_states for _, s in cases) > 100
 
@@ -85,7 +85,7 @@ def test_closed_loop_kept_and_sizes_against_libfaudes_supreduce():
         if sup.n_states == 0:
             continue
         cases += 1
-        red = reduce_supervisor(sup, g).supervisor
+        red = reduction_report(g, sup).supervisor
         assert _same_loop(g, sup, red), seed
         fg = to_faudes(g)
         r = faudes.System()

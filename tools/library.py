@@ -1,4 +1,8 @@
-"""Maintain the scene library (sim/scenarios/): family instances, and known failures.
+"""Maintain the scene library (sim/scenarios/): family instances, and known failures —
+the one tool that writes scene files (tests/test_library_tool.py).  The hand-designed
+scenes (the paper's, open_water … reduced_sonar_range) are edited by hand; this tool
+rewrites only the fam_*/reg_* scenes it generates, and only the known_failure marks of
+the others — never an expectation.
 
     python tools/library.py families [--seed 100] [--per-family 1] [--more u_trap=2,…]
         write sim/scenarios/fam_<family>_<i>.yaml (clean) and fam_<family>_<i>_noisy.yaml
@@ -8,9 +12,12 @@
         a campaign once failed under M);
     python tools/library.py mark [-j 2]
         run the whole library and, for every run that misses its expectation, write
-        ``known_failure: {run: reason}`` into the scene (the reason: what it missed);
-        a mark whose run now meets its expectation is removed.  Expectations are never
-        touched: a failing run stays in the library, marked, until it is fixed.
+        ``known_failure: {run: {reason, outcome, min_clearance}}`` into the scene — the
+        reason (what it missed) and the failure it shows: its outcome and its measured
+        clearance (rounded down, with 5 cm to spare), so that a marked run that does
+        worse fails the suite; a mark whose run now meets its expectation is removed.
+        Expectations are never touched: a failing run stays in the library, marked,
+        until it is fixed.
 
 Expectations by family (what each run is *meant* to do):
 
@@ -28,6 +35,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from pathlib import Path
 from typing import Any
@@ -37,7 +45,10 @@ import yaml
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-SCENES = ROOT / "sim" / "scenarios"
+from des_auv import shell  # noqa: E402
+
+SCENES = ROOT / "sim" / "scenarios"  # (the tests point it at a copy)
+MARGIN = 0.05  # metres a marked run's measured bound is kept below what it measured
 NOISE = {"noise": 5.0, "dropout": 0.1, "beam_width": 6.0}
 SAFETY_RADIUS = 10.0
 # read through the hand-overs Σ24/Σ42, as M's trap detector and verify's livelock do
@@ -76,9 +87,17 @@ def _write(path: Path, doc: dict[str, Any], comment: str) -> None:
         lines.append(f"  {run}: {_flow(exp)}")
     if doc.get("known_failure"):
         lines.append("known_failure:")
-        for run, why in doc["known_failure"].items():
-            lines.append(f"  {run}: {_flow(why)}")
+        for run, mark in doc["known_failure"].items():
+            lines.append(f"  {run}: {_flow(mark)}")
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+
+
+def _marks(path: Path) -> dict[str, Any]:
+    """The known_failure marks a scene file holds now (kept when it is rewritten)."""
+    if not path.exists():
+        return {}
+    doc = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+    return dict(doc.get("known_failure") or {})
 
 
 # Scenes of the families that a campaign once failed under M, kept as regression scenes
@@ -110,6 +129,7 @@ def _family_scene(fam_name: str, seed: int, i: int, name: str, noisy: bool,
                         + ("; sonar σ 5 m, 10 % dropouts, 6° beam" if noisy else ""))
     if noisy:
         d["sonar"] = dict(NOISE)
+    d["known_failure"] = _marks(SCENES / f"{name}.yaml")
     _write(SCENES / f"{name}.yaml", d, comment)
 
 
@@ -136,64 +156,82 @@ def families(seed: int, per_family: int, more: dict[str, int]) -> int:
     return 0
 
 
-def _set_known(path: Path, run: str, why: str | None) -> None:
-    """Add, replace or remove one ``known_failure`` entry, leaving the rest as it is."""
+def _set_known(path: Path, run: str, mark: dict[str, Any] | None) -> None:
+    """Add, replace or remove one ``known_failure`` entry, leaving the rest of the file
+    as it is (its comments, its expectations, its layout)."""
     text = path.read_text(encoding="utf-8").rstrip("\n").split("\n")
     start = next((k for k, ln in enumerate(text) if ln.startswith("known_failure:")), None)
-    entries: dict[str, str] = {}
+    entries: dict[str, Any] = {}
     if start is not None:
         end = start + 1
         while end < len(text) and text[end].startswith("  "):
-            key, _, val = text[end].strip().partition(":")
-            entries[key] = yaml.safe_load(val)
             end += 1
+        entries = dict(yaml.safe_load("\n".join(text[start:end]))["known_failure"] or {})
         del text[start:end]
-    if why is None:
+    if mark is None:
         entries.pop(run, None)
     else:
-        entries[run] = why
+        entries[run] = mark
     if entries:
         text.append("known_failure:")
         text += [f"  {k}: {_flow(v)}" for k, v in sorted(entries.items(), reverse=True)]
     path.write_text("\n".join(text) + "\n", encoding="utf-8")
 
 
+def known_mark(supervised: bool, missed: list[str], metrics: dict[str, Any]) -> dict[str, Any]:
+    """The mark of a run that missed its expectation: why, and the failure it shows —
+    its outcome and its measured clearance (and altitude, when that is what it missed),
+    rounded down with MARGIN to spare — so that a run doing worse fails."""
+    who = "Gc under M" if supervised else "G alone"
+    mark: dict[str, Any] = {"reason": f"{who}: " + "; ".join(missed),
+                            "outcome": metrics["outcome"]}
+
+    def floor(v: float) -> float:
+        return max(0.0, math.floor((float(v) - MARGIN) * 10) / 10)
+
+    mark["min_clearance"] = floor(metrics["min_clearance"])
+    if any("altitude" in m for m in missed):
+        mark["min_altitude"] = floor(metrics["min_altitude"])
+    return mark
+
+
 def mark(jobs: int) -> int:
-    from sim.experiment.scenario import find_scenario, scenario_names
+    from sim.experiment.scenario import load_scenario
     from sim.experiment.suite import run_suite
 
-    res = run_suite(scenario_names(), jobs=jobs, progress=sys.stderr)
+    paths = {load_scenario(p).name: p for p in sorted(SCENES.glob("*.yaml"))}
+    res = run_suite([str(p) for p in paths.values()], jobs=jobs, progress=sys.stderr)
     changed = 0
     for r in res:
         run = "supervised" if r.supervised else "unsupervised"
-        path = find_scenario(r.scenario)
+        path = paths[r.scenario]
         if r.error:
             print(f"{r.scenario} ({run}): ERROR {r.error}")
             continue
+        old = load_scenario(path).known_failure.get(run)
         if not r.met:
-            who = "Gc under M" if r.supervised else "G alone"
-            why = f"{who}: " + "; ".join(r.missed)
-            if why != r.known_failure:
-                _set_known(path, run, why)
+            new = known_mark(r.supervised, r.missed, r.metrics)
+            if old is None or {"reason": old.reason, **old.bounds()} != new:
+                _set_known(path, run, new)
                 changed += 1
-        elif r.known_failure:
+        elif old is not None:
             _set_known(path, run, None)
             changed += 1
     print(f"{changed} known_failure marks changed")
     return 0
 
 
-def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+def main_args(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=(__doc__ or "").split("\n")[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
     f = sub.add_parser("families")
-    f.add_argument("--seed", type=int, default=100)
-    f.add_argument("--per-family", type=int, default=1)
+    f.add_argument("--seed", type=shell.seed(), default=100)
+    f.add_argument("--per-family", type=shell.count(100), default=1)
     f.add_argument("--more", default="u_trap=2,cubes=2,clutter=2",
                    help="families with more instances: name=count,…")
     m = sub.add_parser("mark")
-    m.add_argument("-j", type=int, default=2)
-    a = ap.parse_args()
+    m.add_argument("-j", type=shell.count(256), default=2)
+    a = ap.parse_args(argv)
     if a.cmd == "families":
         more = {k: int(v) for k, v in (kv.split("=") for kv in a.more.split(",") if kv)}
         return families(a.seed, a.per_family, more)
@@ -201,4 +239,4 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(main_args())

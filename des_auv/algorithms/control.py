@@ -109,6 +109,9 @@ class Controllability:
     event: str | None = None
     state: str | None = None  # the composite state (plant.spec) where it happens
 
+    def __bool__(self) -> bool:
+        return self.holds
+
     def to_json(self) -> dict[str, object]:
         return {"holds": self.holds,
                 "witness": [] if self.holds else [*self.string, self.event]}
@@ -226,7 +229,7 @@ def synthesize(plant: Automaton, spec: Automaton, *, examples: int = 20) -> Synt
     The supervisor is trim and its states are named ``plantstate.specstate``.  When it
     is empty (the empty automaton) the result says so, with the causes of the removals.
 
-    >>> from des_auv import load
+    >>> from des_auv import load_packaged as load
     >>> from des_auv.algorithms.patterns import pattern_spec
     >>> G = load("G")
     >>> syn = synthesize(G, pattern_spec(G.event_objects, ["s12", "s24", "s41"], 2))

@@ -530,6 +530,14 @@ class LivelockReport:
     def found(self) -> bool:
         return bool(self.regions)
 
+    @property
+    def holds(self) -> bool:
+        """No livelock: no reachable cycle avoids progress."""
+        return not self.regions
+
+    def __bool__(self) -> bool:
+        return self.holds
+
 
 def progress_masks(aut: Automaton, progress: Progress | None) -> tuple[BoolArray, BoolArray, str]:
     """(progress-state mask, progress-event mask, where the declaration came from)."""

@@ -37,8 +37,10 @@
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Iterable
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -51,8 +53,8 @@ from .compose import build_composition, component_states, explore, parallel
 from .control import _bad_rule, _coreachable_within, align_spec
 from .reach import shortest_paths, subautomaton
 
-__all__ = ["Lasso", "LiveSynthesis", "supcon_live", "supcon_buechi", "supcon_complete",
-           "CompleteSynthesis", "synthesize_complete"]
+__all__ = ["Lasso", "LiveSynthesis", "synthesize_live", "supcon_live", "supcon_buechi",
+           "supcon_complete", "CompleteSynthesis", "synthesize_complete"]
 
 MAX_LASSOS = 10
 
@@ -76,7 +78,7 @@ class Lasso:
 
 @dataclass
 class LiveSynthesis:
-    """The result of :func:`supcon_live`."""
+    """The result of :func:`synthesize_live`."""
 
     supervisor: Automaton  # live: every closed-loop cycle passes an accepting state
     omega: Automaton  # every transition between winning states (libFAUDES SupBuechiCon)
@@ -347,10 +349,10 @@ def _unbreakable(g: _Game, limit: int) -> tuple[list[Lasso], BoolArray]:
     return out, on_cycle
 
 
-def supcon_live(plant: Automaton, spec: Automaton | None = None,
-                progress: Progress | None = None, *, forcible: Iterable[str] = (),
-                ends: bool = True, tolerate_unbreakable: bool = True,
-                lassos: int = MAX_LASSOS) -> LiveSynthesis:
+def synthesize_live(plant: Automaton, spec: Automaton | None = None,
+                    progress: Progress | None = None, *, forcible: Iterable[str] = (),
+                    ends: bool = True, tolerate_unbreakable: bool = True,
+                    lassos: int = MAX_LASSOS) -> LiveSynthesis:
     """A live supervisor: the closed loop never deadlocks, never takes an uncontrollable
     event the specification refuses, and every run passes progress infinitely often.
 
@@ -374,7 +376,7 @@ def supcon_live(plant: Automaton, spec: Automaton | None = None,
     >>> go, spin = Event("go", controllable=True), Event("spin", controllable=True)
     >>> plant = Automaton(["a", "b"], [go, spin, "back"],
     ...                   [("a", "spin", "a"), ("a", "go", "b"), ("b", "back", "a")], "a")
-    >>> live = supcon_live(plant, progress=Progress(events=frozenset({"back"})))
+    >>> live = synthesize_live(plant, progress=Progress(events=frozenset({"back"})))
     >>> for t in sorted(live.supervisor.transitions):  # spin^ω cut: one spin per return
     ...     print(*t)
     a.*.n go b.*.n
@@ -567,6 +569,65 @@ def _kept_edges(aut: Automaton, keep_edge: BoolArray, marked: BoolArray,
     return subautomaton(cut, reach, name), np.flatnonzero(reach)
 
 
+class _LegacyEmpty:
+    """``empty`` on :class:`_LiveSupervisor`: the class's constructor of the empty
+    automaton, and on an instance the result object's ``empty`` flag, with a warning."""
+
+    def __get__(self, obj: Any, owner: type | None = None) -> Any:
+        if obj is None:
+            return Automaton.__dict__["empty"].__get__(None, owner)
+        return obj._legacy("empty")
+
+
+class _LiveSupervisor(Automaton):
+    """What :func:`supcon_live` returns for one release: the live supervisor, an
+    automaton, that still answers the old result object's attributes (``.supervisor``,
+    ``.empty``, ``.omega``, …) with a DeprecationWarning naming synthesize_live."""
+
+    empty = _LegacyEmpty()
+    _RESULT_NAMES = frozenset(("supervisor", "omega", "empty", "acceptance",
+                               "product_states", "winning_states", "rounds", "unbreakable",
+                               "notes", "reason", "to_json"))
+
+    def _legacy(self, name: str) -> Any:
+        warnings.warn(f"supcon_live(...).{name}: supcon_live returns the supervisor "
+                      f"automaton now; the result object is synthesize_live(...)",
+                      DeprecationWarning, stacklevel=3)
+        return getattr(self.__dict__["_result"], name)
+
+    def __getattr__(self, name: str) -> Any:  # only what the automaton does not have
+        if name in _LiveSupervisor._RESULT_NAMES and "_result" in self.__dict__:
+            return self._legacy(name)
+        raise AttributeError(name)
+
+    @classmethod
+    def of(cls, result: LiveSynthesis) -> _LiveSupervisor:
+        sup = result.supervisor
+        out = cls.__new__(cls)
+        for slot in Automaton.__slots__:
+            object.__setattr__(out, slot, object.__getattribute__(sup, slot))
+        out.__dict__["_result"] = result
+        return out
+
+
+def supcon_live(plant: Automaton, spec: Automaton | None = None,
+                progress: Progress | None = None, *, forcible: Iterable[str] = (),
+                ends: bool = True, tolerate_unbreakable: bool = True) -> Automaton:
+    """The live supervisor of :func:`synthesize_live` (the empty automaton when there is
+    none); the result object, with its lassos and notes, is :func:`synthesize_live`.
+
+    >>> from des_auv import Automaton, Event, Progress
+    >>> go = Event("go", controllable=True)
+    >>> plant = Automaton(["a", "b"], [go, "back"], [("a", "go", "b"), ("b", "back", "a")],
+    ...                   "a")
+    >>> supcon_live(plant, progress=Progress(events=frozenset({"back"}))).n_states
+    3
+    """
+    return _LiveSupervisor.of(synthesize_live(plant, spec, progress, forcible=forcible,
+                                              ends=ends,
+                                              tolerate_unbreakable=tolerate_unbreakable))
+
+
 def buechi_trim(aut: Automaton, *, ends: bool = False,
                 also: BoolArray | None = None) -> Automaton:
     """The states on some accepted infinite run: reachable, and able to reach a cycle
@@ -604,8 +665,8 @@ def buechi_trim(aut: Automaton, *, ends: bool = False,
 
 def supcon_buechi(plant: Automaton, spec: Automaton) -> Automaton:
     """The supremal ω-controllable sublanguage of the Büchi language of plant ‖ spec
-    (libFAUDES's ``SupBuechiCon``): see :func:`supcon_live` (``omega``)."""
-    return supcon_live(plant, spec).omega
+    (libFAUDES's ``SupBuechiCon``): see :func:`synthesize_live` (``omega``)."""
+    return synthesize_live(plant, spec).omega
 
 
 # ------------------------------------------------------------------ complete synthesis

@@ -23,6 +23,7 @@ only the rest get a closure — a necessary condition, so the result is the same
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -32,7 +33,7 @@ from ..errors import DesError
 from .compose import component_states, parallel
 from .reach import accessible
 
-__all__ = ["Reduction", "reduce_supervisor", "reduce"]
+__all__ = ["Reduction", "reduction_report", "reduce", "reduce_supervisor"]
 
 
 @dataclass
@@ -83,9 +84,10 @@ def _control_data(plant: Automaton, sup: Automaton) -> tuple[list[int], list[int
     return enab, dis
 
 
-def reduce_supervisor(supervisor: Automaton, plant: Automaton) -> Reduction:
+def reduction_report(plant: Automaton, supervisor: Automaton) -> Reduction:
     """A supervisor with (usually far) fewer states and the same closed loop with
-    ``plant`` (Su & Wonham 2004); see the module docstring."""
+    ``plant`` (Su & Wonham 2004), with the cells it merged; see the module docstring.
+    Plant first, as everywhere (libFAUDES's ``SupReduce(plant, supervisor, result)``)."""
     require_deterministic(supervisor, "reduce a supervisor")
     require_deterministic(plant, "reduce a supervisor")
     sup = accessible(supervisor)
@@ -259,6 +261,28 @@ def _quotient(sup: Automaton, cell: list[int], must: list[bool]) -> Reduction:
     return Reduction(red, sup.n_states, members)
 
 
-def reduce(supervisor: Automaton, plant: Automaton) -> Automaton:
-    """See :func:`reduce_supervisor`."""
-    return reduce_supervisor(supervisor, plant).supervisor
+def reduce(plant: Automaton, supervisor: Automaton) -> Automaton:
+    """The reduced supervisor of :func:`reduction_report` (plant first).
+
+    >>> from des_auv import Automaton, Event, parallel, language_equal
+    >>> a = Event("a", controllable=True)
+    >>> plant = Automaton(["p"], [a, "b"], [("p", "a", "p"), ("p", "b", "p")], "p", ["p"])
+    >>> sup = Automaton(["x", "y"], [a, "b"],  # a, then b before the next a
+    ...                 [("x", "a", "y"), ("y", "b", "x"), ("x", "b", "x")], "x", ["x", "y"])
+    >>> red = reduce(plant, sup)
+    >>> red.n_states <= sup.n_states
+    True
+    >>> bool(language_equal(parallel(plant, sup), parallel(plant, red)))
+    True
+    """
+    return reduction_report(plant, supervisor).supervisor
+
+
+def reduce_supervisor(supervisor: Automaton, plant: Automaton) -> Reduction:
+    """Deprecated (one release): :func:`reduction_report` with the plant first (this
+    old spelling took the supervisor first, the reverse of libFAUDES's SupReduce)."""
+    warnings.warn("reduce_supervisor(supervisor, plant) is deprecated: use "
+                  "reduction_report(plant, supervisor) — plant first — or "
+                  "reduce(plant, supervisor) for the automaton", DeprecationWarning,
+                  stacklevel=2)
+    return reduction_report(plant, supervisor)

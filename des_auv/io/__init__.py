@@ -7,7 +7,7 @@ declarations, and so are ``des-auv convert``'s notes on what a target cannot car
 
 >>> sorted(REGISTRY)
 ['ads', 'cif', 'dot', 'fsm', 'gen', 'json', 'promela', 'wmod', 'xml', 'yaml']
->>> REGISTRY["fsm"].lost(load("G"))
+>>> REGISTRY["fsm"].lost(load_packaged("G"))
 ['the name', 'state labels', 'event labels and reasons', 'progress declarations']
 """
 
@@ -23,7 +23,7 @@ from pathlib import Path
 from ..automaton import Automaton
 from ..errors import DesError, InformationLostWarning, UsageError
 from ..limits import MAX_FILE_BYTES
-from ..resources import packaged_spec, resolve_input
+from ..resources import packaged_spec, resolve_with_warning
 from . import ads, cif, dot, fsm, gen, promela, spec, wmod, xml_formats
 from .format import Carry, Components, Format, pick_component
 from .located import decode, read_bytes
@@ -121,7 +121,7 @@ def _stdin() -> tuple[str, str]:
 def load_components(path: str | Path, fmt: str | None = None) -> Components:
     """Every automaton of a file, by name: (kind, automaton).  A single-automaton format
     gives one entry, named after the automaton (kind PLANT)."""
-    p = resolve_input(str(path))
+    p = resolve_with_warning(str(path), "load_components")
     if p == "-":
         text, sniffed = _stdin()
         got = _parse(text, format_of("-", fmt) if fmt else sniffed, "-")
@@ -135,13 +135,15 @@ def load_components(path: str | Path, fmt: str | None = None) -> Components:
 def load(path: str | Path, fmt: str | None = None) -> Automaton:
     """Read an automaton; the format follows from the extension (.yaml/.yml/.json/.gen/
     .wmod/.fsm/.ads/.cif/.xml), or ``fmt``.  ``-`` reads standard input (format sniffed).
-    A Waters module or CIF file with several automata takes ``FILE#name``.  A bare name
-    (``G``) or ``specs/…`` missing from the working folder is the packaged spec.
+    A Waters module or CIF file with several automata takes ``FILE#name``.  The packaged
+    specs are :func:`load_packaged`'s (a bare name ``G``, or ``specs/…`` missing from the
+    working folder, still reads the packaged spec for one release, with a
+    :class:`~des_auv.errors.PackagedFallbackWarning`).
 
-    >>> load("G")
+    >>> load(packaged_spec("G"))
     <Automaton 'G': 8 states, 19 events, 19 transitions>
     """
-    p = resolve_input(str(path))
+    p = resolve_with_warning(str(path), "load")
     if p == "-" or p.startswith("-#"):
         text, sniffed = _stdin()
         return loads(text, format_of("-", fmt) if fmt else sniffed, "-", p[2:] or None)
@@ -156,7 +158,7 @@ def load_packaged(name: str) -> Automaton:
     >>> load_packaged("Gc")
     <Automaton 'Gc': 11 states, 37 events, 37 transitions>
     """
-    return load(packaged_spec(name))
+    return load(str(packaged_spec(name)))
 
 
 def dumps(automaton: Automaton, fmt: str) -> str:

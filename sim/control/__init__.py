@@ -1,0 +1,1 @@
+"""The vehicle's own control: fuzzy inference, the five behaviours, the run loop."""

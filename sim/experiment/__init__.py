@@ -1,0 +1,1 @@
+"""Scenes as data and runs as experiments: the library, metrics, families, campaigns."""

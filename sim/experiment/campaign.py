@@ -519,12 +519,12 @@ def run_campaign(campaign: Campaign, runs: int, folder: str | Path, *,
     mpath = folder / MANIFEST
     if resume:
         if not mpath.exists():
-            raise UsageError(f"--resume {folder}: no {MANIFEST} there (not a campaign "
-                             "folder)")
+            raise UsageError(f"campaign resume {folder}: no {MANIFEST} there (not a "
+                             "campaign folder)")
     else:
         if (folder / ROWS).exists() and read_rows(folder):
-            raise UsageError(f"{folder} already holds a campaign: --resume {folder} to "
-                             "finish it, or choose another folder")
+            raise UsageError(f"{folder} already holds a campaign: des-auv campaign resume "
+                             f"{folder} finishes it; or choose another folder")
         mpath.write_text(json.dumps(manifest, indent=1) + "\n", encoding="utf-8")
     jobs = campaign.jobs(runs)
     _repair(folder / ROWS)
@@ -607,7 +607,8 @@ def load_resume(folder: str | Path) -> tuple[Campaign, int]:
     """The campaign and its run count, as its folder's manifest keeps them."""
     mpath = Path(folder) / MANIFEST
     if not mpath.exists():
-        raise UsageError(f"--resume {folder}: no {MANIFEST} there (not a campaign folder)")
+        raise UsageError(f"campaign resume {folder}: no {MANIFEST} there (not a campaign "
+                         "folder)")
     try:
         m = json.loads(mpath.read_text(encoding="utf-8"))
         if m.get("format") != FORMAT:

@@ -29,13 +29,14 @@ from typing import Any
 import numpy as np
 
 from ..control.loop import vehicle_params
+from ..physics.scene import KnownFailure
 from ..supervision.closed_loop import AutomatonRun
 from ..supervision.mapping import L_MAX, OccupancyMap
 from ..supervision.planner import plan
 from .scenario import Scenario
 
-__all__ = ["run_metrics", "check_expectation", "max_repeats", "time_trapped",
-           "reference_path", "clearances", "LIVELOCK", "HAND_OVERS"]
+__all__ = ["run_metrics", "check_expectation", "worse_than_known", "max_repeats",
+           "time_trapped", "reference_path", "clearances", "LIVELOCK", "HAND_OVERS"]
 
 LIVELOCK = ("s12", "s24", "s41")
 HAND_OVERS = ("s24", "s42")  # read through, as M's trap detector reads the cycle
@@ -179,6 +180,21 @@ def run_metrics(run: AutomatonRun, sc: Scenario) -> dict[str, Any]:
 def _subsequence(want: Sequence[str], seq: Sequence[str]) -> bool:
     it = iter(seq)
     return all(any(s == w for s in it) for w in want)
+
+
+def worse_than_known(m: dict[str, Any], known: KnownFailure) -> list[str]:
+    """How a run marked as a known failure does worse than the failure its mark
+    states (empty: it fails as known)."""
+    out: list[str] = []
+    if known.outcome is not None and m["outcome"] != known.outcome:
+        out.append(f"outcome {m['outcome']}, the known failure ends in {known.outcome}")
+    if known.min_clearance is not None and m["min_clearance"] < known.min_clearance:
+        out.append(f"min clearance {m['min_clearance']:.2f} m < the known failure's "
+                   f"{known.min_clearance:g} m")
+    if known.min_altitude is not None and m["min_altitude"] < known.min_altitude:
+        out.append(f"min altitude {m['min_altitude']:.2f} m < the known failure's "
+                   f"{known.min_altitude:g} m")
+    return out
 
 
 def check_expectation(m: dict[str, Any], exp: dict[str, Any], states: Sequence[str],

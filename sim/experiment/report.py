@@ -230,7 +230,7 @@ def build_report(folder: str | Path, out: str | Path | None = None,
              f"({manifest['runs']} scenes, seed {manifest['seed']})", ""]
     if len(rows) < jobs:
         lines += [f"**Incomplete**: {jobs - len(rows)} runs have no row yet "
-                  f"(`des-auv campaign --resume {folder}` finishes it).", ""]
+                  f"(`des-auv campaign resume {folder}` finishes it).", ""]
     if not rows:
         text = "\n".join([*lines, "No runs yet."]) + "\n"
         (dest / "report.md").write_text(text, encoding="utf-8")

@@ -23,11 +23,14 @@
     expect:                                              # expected outcomes, per run
       supervised: {outcome: goal, visits: [S2, S4, S6], min_clearance: 10}
       unsupervised: {outcome: time, repeats: {pattern: [s12, s24, s41], at_least: 3}}
-    known_failure:                                       # a run that fails, and why
-      unsupervised: "G alone collides: …"
+    known_failure:                   # a run that fails: why, and the failure it expects
+      unsupervised: {reason: "G alone: outcome time, expected the goal", outcome: time,
+                     min_clearance: 11.2}
 
 ``supervised`` is Gc under M, ``unsupervised`` G alone; the keys an expectation may
-hold are :data:`EXPECT_KEYS` (checked by :mod:`sim.experiment.metrics`).
+hold are :data:`EXPECT_KEYS` (checked by :mod:`sim.experiment.metrics`).  A
+``known_failure`` mark states the failure it expects (:data:`KNOWN_FAILURE_KEYS`: the
+outcome and/or the measured bounds), so a marked run that does worse still fails.
 
 The parser is one small rule per section (:mod:`des_auv.io.located`): every error
 names the file and line — unknown keys, wrong types, negative sizes, a start inside an
@@ -51,7 +54,7 @@ from des_auv.limits import (
     MAX_YAML_BYTES,
 )
 
-from ..physics.scene import DEFAULT_DURATION, Scenario
+from ..physics.scene import DEFAULT_DURATION, KnownFailure, Scenario
 from ..physics.sonar import SONAR_NAMES
 from ..physics.world import (
     Cylinder,
@@ -67,14 +70,20 @@ from ..physics.world import (
 from ..supervision.closed_loop import SupervisorParams
 from ..supervision.mapping import grid_shape
 
-__all__ = ["Scenario", "load_scenario", "parse_scenario", "SCENARIO_DIR",
-           "EXPECT_KEYS", "RUNS", "scenario_names", "find_scenario"]
+__all__ = ["Scenario", "KnownFailure", "load_scenario", "parse_scenario", "SCENARIO_DIR",
+           "EXPECT_KEYS", "KNOWN_FAILURE_KEYS", "RUNS", "scenario_names", "find_scenario"]
 
 PLANNER_CELL = SupervisorParams().cell  # the grid the scene must fit (metres per cell)
 SCENARIO_DIR = Path(str(resources.files("sim") / "scenarios"))
 TOP_KEYS = ("name", "description", "bounds", "seabed", "obstacles", "start", "goal", "path",
             "current", "expect", "sonar", "duration", "vehicle", "known_failure", "family")
 RUNS = ("supervised", "unsupervised")
+KNOWN_FAILURE_KEYS = {
+    "reason": "why the run fails (what it missed)",
+    "outcome": "the outcome the failing run ends in: goal, time, surfaced or collision",
+    "min_clearance": "metres: the clearance the failing run still keeps (measured)",
+    "min_altitude": "metres: the altitude the failing run still keeps (measured)",
+}
 EXPECT_KEYS = {
     "outcome": "goal, time (no goal, no collision), surfaced (the supervisor's safe end) or "
                "safe (anything but a collision)",
@@ -327,11 +336,36 @@ def _expect(ck: Checker, doc: LocatedMap) -> dict[str, dict[str, Any]]:
     return {run: _expectation(ck, expect, run) for run in expect}
 
 
-def _known_failures(ck: Checker, doc: LocatedMap) -> dict[str, str]:
+def _known_failures(ck: Checker, doc: LocatedMap,
+                    expect: dict[str, dict[str, Any]]) -> dict[str, KnownFailure]:
     if "known_failure" not in doc or doc["known_failure"] is None:
         return {}
     m = ck.mapping(doc, "known_failure", "known_failure", RUNS)
-    return {run: ck.string(m, run, f"known_failure.{run}") for run in m}
+    out: dict[str, KnownFailure] = {}
+    for run in m:
+        what = f"known_failure.{run}"
+        if not isinstance(m[run], LocatedMap):
+            raise ck.fail(m, f"{what}: say the failure the mark expects, so that a run "
+                             f"that does worse fails: {{reason: \"…\", outcome: time}} "
+                             f"and/or a measured bound (min_clearance: 5.7)", run)
+        k = ck.mapping(m, run, what, tuple(KNOWN_FAILURE_KEYS), ("reason",))
+        if run not in expect:
+            raise ck.fail(m, f"{what}: the scene expects nothing of this run", run)
+        outcome = None
+        if "outcome" in k:
+            outcome = ck.string(k, "outcome", f"{what}.outcome")
+            if outcome not in ("goal", "time", "surfaced", "collision"):
+                raise ck.fail(k, f"{what}.outcome must be goal, time, surfaced or "
+                                 f"collision, not {outcome!r}", "outcome")
+        bounds = {b: ck.number(k, b, f"{what}.{b}", lo=0) if b in k else None
+                  for b in ("min_clearance", "min_altitude")}
+        if outcome is None and all(v is None for v in bounds.values()):
+            raise ck.fail(m, f"{what}: say the failure the mark expects (outcome, "
+                             f"min_clearance or min_altitude), so that a run that does "
+                             f"worse fails", run)
+        out[run] = KnownFailure(ck.string(k, "reason", f"{what}.reason"), outcome,
+                                bounds["min_clearance"], bounds["min_altitude"])
+    return out
 
 
 def parse_scenario(text: str, path: str = "<scenario>") -> Scenario:
@@ -350,7 +384,7 @@ def parse_scenario(text: str, path: str = "<scenario>") -> Scenario:
     duration = ck.number(doc, "duration", "duration", lo=0, lo_open=True,
                          hi=MAX_SCENE_DURATION) if "duration" in doc else DEFAULT_DURATION
     expect = _expect(ck, doc)
-    known = _known_failures(ck, doc)
+    known = _known_failures(ck, doc, expect)
     meta: dict[str, Any] = {}
     if "family" in doc:
         meta = plain(ck.mapping(doc, "family", "family"))

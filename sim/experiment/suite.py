@@ -2,10 +2,12 @@
 alone — in parallel worker processes, compute each run's metrics and check them against
 the scene's expected outcome for that run.
 
-A run a scene marks ``known_failure: {run: reason}`` is still run and checked: it is
-*known* while it misses its expectation (reported, with the reason, not hidden), and
-*fixed* once it meets it — which the suite reports too, so a stale mark is removed
-rather than left to hide the next regression."""
+A run a scene marks ``known_failure: {run: {reason, outcome, min_clearance, …}}`` is
+still run and checked: it is *known* while it misses its expectation the way its mark
+says (reported, with the reason, not hidden); *worse* when it does worse than the mark
+states (another outcome, less clearance) — a regression, and the suite fails; and
+*fixed* once it meets its expectation — which the suite reports too, so a stale mark is
+removed rather than left to hide the next regression."""
 
 from __future__ import annotations
 
@@ -33,6 +35,7 @@ class RunResult:
     wall_time: float = 0.0
     error: str = ""
     known_failure: str = ""  # the scene's reason, when it marks this run as failing
+    worse: list[str] = field(default_factory=list)  # how it does worse than its mark
 
     @property
     def met(self) -> bool:
@@ -41,22 +44,27 @@ class RunResult:
 
     @property
     def ok(self) -> bool:
-        """As the library says: met, or a known failure that still fails (an error is
-        never ok)."""
+        """As the library says: met, or a known failure that fails as its mark states
+        (an error is never ok)."""
         if self.error:
             return False
-        return self.met != bool(self.known_failure)
+        if self.known_failure:
+            return not self.met and not self.worse
+        return self.met
 
     @property
     def status(self) -> str:
         if self.known_failure:
-            return "known failure" if not self.met else "FIXED (remove known_failure)"
+            if self.met:
+                return "FIXED (remove known_failure)"
+            return "WORSE than its known failure" if self.worse else "known failure"
         return "met" if self.met else "MISSED"
 
     def as_dict(self) -> dict[str, Any]:
         return {"scenario": self.scenario, "supervised": self.supervised, "ok": self.ok,
                 "missed": self.missed, "expected": self.expected, "error": self.error,
                 "status": self.status, "known_failure": self.known_failure,
+                "worse": self.worse,
                 "wall_time": round(self.wall_time, 3), **{
                     k: v for k, v in self.metrics.items() if k not in ("scenario",
                                                                       "supervised")}}
@@ -66,11 +74,12 @@ def run_scene(name_or_path: str | Path, supervised: bool, seed: int = 0,
               out_dir: str | Path | None = None) -> RunResult:
     """One run of one scene, checked against its expectation for that run."""
     from ..supervision.closed_loop import run_closed_loop
-    from .metrics import check_expectation, run_metrics
+    from .metrics import check_expectation, run_metrics, worse_than_known
 
     sc = load_scenario(find_scenario(name_or_path))
     kind = "supervised" if supervised else "unsupervised"
-    known = sc.known_failure.get(kind, "")
+    mark = sc.known_failure.get(kind)
+    known = mark.reason if mark else ""
     t0 = time.perf_counter()
     try:
         run = run_closed_loop(sc, sc.duration, supervised=supervised, seed=seed)
@@ -85,7 +94,9 @@ def run_scene(name_or_path: str | Path, supervised: bool, seed: int = 0,
         from ..output.files import write_run
 
         write_run(run, sc, m, Path(out_dir))
-    return RunResult(sc.name, supervised, m, missed, exp, wall, known_failure=known)
+    worse = worse_than_known(m, mark) if mark and missed else []
+    return RunResult(sc.name, supervised, m, missed, exp, wall, known_failure=known,
+                     worse=worse)
 
 
 def _jobs_of(names: Iterable[str]) -> list[tuple[str, bool]]:
@@ -141,6 +152,8 @@ def _fmt(v: Any, spec: str = ".0f") -> str:
 
 def _verdict(r: RunResult) -> str:
     why = "; ".join(r.missed or ([r.error] if r.error else []))
+    if r.known_failure and r.worse:
+        return f"WORSE than its known failure ({r.known_failure}): {'; '.join(r.worse)}"
     if r.known_failure and not r.met:
         return f"known failure: {r.known_failure}"
     if r.known_failure:

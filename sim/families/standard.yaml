@@ -1,5 +1,5 @@
 # The standard campaign: every family, clean and with sonar noise, weighted towards the
-# scenes that test the supervisor (U-traps, walls, clutter).  `des-auv campaign
+# scenes that test the supervisor (U-traps, walls, clutter).  `des-auv campaign run
 # sim/families/standard.yaml --runs 1000` samples 1,000 scenes; Gc under M runs every one,
 # G alone every tenth (its runs are the long ones: they end in the time limit or a livelock).
 # docs/campaigns.md holds its results (docs/build_campaigns_md.py regenerates them).

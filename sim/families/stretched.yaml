@@ -1,7 +1,7 @@
 # The families stretched past their declared ranges: U-traps turned up to 45° and from
 # 150 to 900 m deep, walls up to 80° off square, four to seven cubes, pillar fields twice
 # as dense, mazes of up to 4 × 5 rooms.  Not part of the standard campaign: a check that
-# the closed loop is not tuned to the ranges it was developed on.  `des-auv campaign
+# the closed loop is not tuned to the ranges it was developed on.  `des-auv campaign run
 # sim/families/stretched.yaml --runs 250`; docs/campaigns.md ("Beyond the declared
 # ranges") holds its results.
 campaign: stretched

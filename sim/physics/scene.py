@@ -9,9 +9,30 @@ from typing import Any
 
 from .world import World
 
-__all__ = ["Scenario", "DEFAULT_DURATION"]
+__all__ = ["Scenario", "KnownFailure", "DEFAULT_DURATION"]
 
 DEFAULT_DURATION = 2500.0
+
+
+@dataclass(frozen=True)
+class KnownFailure:
+    """A run the scene marks as failing: why, and the failure it expects — the outcome
+    it ends in and/or the measured bounds it keeps (its clearance, its altitude).  A
+    marked run that does worse than this is a regression, not a known failure."""
+
+    reason: str
+    outcome: str | None = None  # goal, time, surfaced or collision
+    min_clearance: float | None = None  # metres: the run keeps at least this
+    min_altitude: float | None = None
+
+    def bounds(self) -> dict[str, Any]:
+        """What the mark expects, as the scene file says it (reason aside)."""
+        return {k: v for k, v in (("outcome", self.outcome),
+                                  ("min_clearance", self.min_clearance),
+                                  ("min_altitude", self.min_altitude)) if v is not None}
+
+    def __str__(self) -> str:
+        return self.reason
 
 
 @dataclass(frozen=True)
@@ -28,4 +49,4 @@ class Scenario:
     duration: float = DEFAULT_DURATION
     vehicle: dict[str, float] = field(default_factory=dict)  # safety radius, depth envelope
     meta: dict[str, Any] = field(default_factory=dict)  # e.g. the family and parameters
-    known_failure: dict[str, str] = field(default_factory=dict)  # run -> why it fails
+    known_failure: dict[str, KnownFailure] = field(default_factory=dict)  # by run

@@ -12,4 +12,4 @@ expect:
   supervised: {outcome: goal}
   unsupervised: {outcome: goal}
 known_failure:
-  unsupervised: "G alone: outcome time, expected the goal"
+  unsupervised: {reason: 'G alone: outcome time, expected the goal', outcome: time, min_clearance: 29.6}

@@ -16,4 +16,4 @@ expect:
   supervised: {outcome: goal}
   unsupervised: {outcome: time, repeats: {pattern: [s12, s24, s41], at_least: 3, interleaved: [s24, s42]}}
 known_failure:
-  unsupervised: "G alone: min clearance 9.7 m < the safety radius 10 m"
+  unsupervised: {reason: 'G alone: min clearance 9.7 m < the safety radius 10 m', outcome: time, min_clearance: 9.6}

@@ -12,5 +12,5 @@ expect:
   supervised: {outcome: goal}
   unsupervised: {outcome: goal}
 known_failure:
-  unsupervised: "G alone: min clearance 7.5 m < the safety radius 10 m"
-  supervised: "Gc under M: min clearance 7.6 m < the safety radius 10 m"
+  unsupervised: {reason: 'G alone: min clearance 7.5 m < the safety radius 10 m', outcome: goal, min_clearance: 7.4}
+  supervised: {reason: 'Gc under M: min clearance 7.6 m < the safety radius 10 m', outcome: goal, min_clearance: 7.5}

@@ -14,4 +14,4 @@ expect:
   supervised: {outcome: goal}
   unsupervised: {outcome: goal}
 known_failure:
-  unsupervised: "G alone: min clearance 9.3 m < the safety radius 10 m"
+  unsupervised: {reason: 'G alone: min clearance 9.3 m < the safety radius 10 m', outcome: goal, min_clearance: 9.2}

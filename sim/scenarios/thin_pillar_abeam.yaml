@@ -12,4 +12,4 @@ expect:
   supervised: {outcome: goal}
   unsupervised: {outcome: goal}
 known_failure:
-  unsupervised: "G alone: min clearance 8.5 m < the safety radius 10 m"
+  unsupervised: {reason: 'G alone: min clearance 8.5 m < the safety radius 10 m', outcome: goal, min_clearance: 8.4}

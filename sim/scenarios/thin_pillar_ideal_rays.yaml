@@ -17,5 +17,5 @@ expect:
   supervised: {outcome: goal}
   unsupervised: {outcome: goal}
 known_failure:
-  unsupervised: "G alone: min clearance 3.8 m < the safety radius 10 m"
-  supervised: "Gc under M: min clearance 5.7 m < the safety radius 10 m"
+  unsupervised: {reason: 'G alone: min clearance 3.8 m < the safety radius 10 m', outcome: goal, min_clearance: 3.7}
+  supervised: {reason: 'Gc under M: min clearance 5.7 m < the safety radius 10 m', outcome: goal, min_clearance: 5.6}

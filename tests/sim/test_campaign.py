@@ -123,16 +123,16 @@ def test_mode_shares_pick_every_kth_sample():
 def test_campaign_file_errors_name_file_and_line(tmp_path, capsys, body, line, words):
     f = tmp_path / "c.yaml"
     f.write_text(body)
-    assert main(["campaign", str(f), "--runs", "1", "-o", str(tmp_path / "o")]) == 2
+    assert main(["campaign", "run", str(f), "--runs", "1", "-o", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
     assert f"{f}:{line}:" in err and words in err, err
     assert "Traceback" not in err
 
 
 def test_usage_errors(tmp_path, capsys):
-    assert main(["campaign", FAMS[0], "--runs", "0", "-o", str(tmp_path / "a")]) == 2
-    assert main(["campaign", FAMS[0], "--modes", "G:2", "-o", str(tmp_path / "b")]) == 2
-    assert main(["campaign", "--resume", str(tmp_path)]) == 2
+    assert main(["campaign", "run", FAMS[0], "--runs", "0", "-o", str(tmp_path / "a")]) == 2
+    assert main(["campaign", "run", FAMS[0], "--modes", "G:2", "-o", str(tmp_path / "b")]) == 2
+    assert main(["campaign", "resume", str(tmp_path)]) == 2
     assert main(["campaign", "report", str(tmp_path)]) == 2
     assert main(["campaign"]) == 2
     err = capsys.readouterr().err
@@ -151,8 +151,8 @@ def test_a_run_that_raises_is_an_error_row():
 def local_run(tmp_path_factory):
     """A 20-run campaign (10 scenes, Gc+M and G alone) on a real LocalCluster."""
     out = tmp_path_factory.mktemp("campaign") / "local"
-    r = subprocess.run([*DES, "campaign", *FAMS, "--runs", "10", "--modes", "supervised,G",
-                        "--seed", "4", "-o", str(out), "--workers", "2"],
+    r = subprocess.run([*DES, "campaign", "run", *FAMS, "--runs", "10", "--modes",
+                        "supervised,G", "--seed", "4", "-o", str(out), "--workers", "2"],
                        capture_output=True, text=True, cwd=ROOT, timeout=600)
     assert r.returncode == 0, r.stderr
     return out, r
@@ -197,6 +197,34 @@ def test_report_rates_intervals_figures_gallery(local_run, tmp_path):
         assert (tmp_path / "rep" / png).stat().st_size > 5000
 
 
+def test_the_old_forms_warn_and_still_work(local_run, capsys):
+    out, _ = local_run
+    assert main(["campaign", "--resume", str(out), "--quiet", "--no-report"]) == 0
+    err = capsys.readouterr().err
+    assert "warning: 'des-auv campaign --resume DIR' is deprecated: say 'des-auv campaign " \
+        "resume DIR'" in err
+    assert main(["campaign", FAMS[0], "--runs", "0"]) == 2
+    err = capsys.readouterr().err
+    assert f"warning: 'des-auv campaign {FAMS[0]} …' is deprecated: say 'des-auv campaign " \
+        f"run {FAMS[0]} …'" in err
+
+
+def test_a_run_that_raised_is_exit_3_naming_it(local_run, tmp_path, capsys, monkeypatch):
+    """A campaign measures rates: a missed run is data (exit 0), a run that raised is a
+    bug (exit 3, its row named)."""
+    import sim.experiment.campaign as campaign
+
+    rows = read_rows(local_run[0])
+    broken = {**rows[0], "outcome": "error", "error": "ValueError: boom"}
+    monkeypatch.setattr(campaign, "run_campaign", lambda *a, **k: [broken, *rows[1:]])
+    out = tmp_path / "c"
+    assert main(["campaign", "run", FAMS[0], "--runs", "1", "-o", str(out), "--quiet",
+                 "--no-report"]) == 3
+    err = capsys.readouterr().err
+    assert f"error in run {broken['key']}: ValueError: boom" in err
+    assert "internal error: 1 run raised" in err
+
+
 def _free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
@@ -215,7 +243,7 @@ def test_scheduler_gives_the_same_rows(local_run, tmp_path):
                                "--nworkers", "2", "--no-dashboard"], cwd=ROOT,
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
-        r = subprocess.run([*DES, "campaign", *FAMS, "--runs", "10", "--modes",
+        r = subprocess.run([*DES, "campaign", "run", *FAMS, "--runs", "10", "--modes",
                             "supervised,G", "--seed", "4", "-o", str(tmp_path / "remote"),
                             "--scheduler", addr, "--no-report"],
                            capture_output=True, text=True, cwd=ROOT, timeout=600)
@@ -231,13 +259,13 @@ def test_scheduler_gives_the_same_rows(local_run, tmp_path):
 def test_unreachable_scheduler_is_a_usage_error(tmp_path, capsys, monkeypatch):
     monkeypatch.setenv("DES_AUV_SCHEDULER_TIMEOUT", "2s")
     addr = f"tcp://127.0.0.1:{_free_port()}"
-    assert main(["campaign", FAMS[0], "--runs", "1", "-o", str(tmp_path / "x"),
+    assert main(["campaign", "run", FAMS[0], "--runs", "1", "-o", str(tmp_path / "x"),
                  "--scheduler", addr, "--quiet"]) == 2
     assert "cannot reach" in capsys.readouterr().err
 
 
 def _start(out: Path) -> subprocess.Popen[str]:
-    return subprocess.Popen([*DES, "campaign", *FAMS, "--runs", "10", "--modes",
+    return subprocess.Popen([*DES, "campaign", "run", *FAMS, "--runs", "10", "--modes",
                              "supervised,G", "--seed", "4", "-o", str(out), "--workers", "2",
                              "--no-report"], cwd=ROOT, text=True,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE,
@@ -262,10 +290,10 @@ def test_ctrl_c_then_resume(local_run, tmp_path):
     os.killpg(proc.pid, signal.SIGINT)  # as a terminal's Ctrl-C: the whole group
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, err
-    assert f"--resume {out}" in err
+    assert f"des-auv campaign resume {out} finishes it" in err
     before = (out / "rows.jsonl").read_text().splitlines()
     assert 3 <= len(before) < 20
-    assert main(["campaign", "--resume", str(out), "--quiet", "--no-report"]) == 0
+    assert main(["campaign", "resume", str(out), "--quiet", "--no-report"]) == 0
     after = (out / "rows.jsonl").read_text().splitlines()
     assert after[:len(before)] == before  # finished rows are kept as they were
     assert _same(read_rows(out)) == _same(read_rows(local_run[0]))
@@ -281,7 +309,7 @@ def test_client_killed_then_resume(local_run, tmp_path):
         f.write('{"key": "short_cubes/4/0/supervised", "outc')  # torn mid-write
     done = len(read_rows(out))
     assert done >= 4
-    assert main(["campaign", "--resume", str(out), "--quiet", "--no-report"]) == 0
+    assert main(["campaign", "resume", str(out), "--quiet", "--no-report"]) == 0
     rows = read_rows(out)
     assert len(rows) == 20 and len({r["key"] for r in rows}) == 20
     assert len((out / "rows.jsonl").read_text().splitlines()) == 20  # nothing twice
@@ -319,13 +347,13 @@ def test_error_rows_do_not_stop_the_campaign(tmp_path):
 
 def test_a_folder_holding_a_campaign_is_not_overwritten(local_run, capsys):
     out, _ = local_run
-    assert main(["campaign", *FAMS, "--runs", "2", "-o", str(out), "--quiet"]) == 2
-    assert "--resume" in capsys.readouterr().err
+    assert main(["campaign", "run", *FAMS, "--runs", "2", "-o", str(out), "--quiet"]) == 2
+    assert f"des-auv campaign resume {out} finishes it" in capsys.readouterr().err
 
 
 def test_resume_refuses_a_foreign_manifest(tmp_path, capsys):
     (tmp_path / "campaign.json").write_text(json.dumps({"format": 99}))
-    assert main(["campaign", "--resume", str(tmp_path)]) == 2
+    assert main(["campaign", "resume", str(tmp_path)]) == 2
     assert "format" in capsys.readouterr().err
 
 

@@ -73,7 +73,7 @@ skfuzzy = oracle("skfuzzy", "scikit-fuzzy oracle: pip install scikit-fuzzy")
 
 @pytest.mark.parametrize("name", NAMES)
 def test_equals_scikit_fuzzy_on_random_inputs(name):
-    from tests.sim.skfuzzy_oracle import skfuzzy_eval, to_skfuzzy
+    from testsupport.skfuzzy_oracle import skfuzzy_eval, to_skfuzzy
 
     c = CONTROLLERS[name]
     sim = to_skfuzzy(c)
@@ -105,7 +105,7 @@ def _inputs(c, rng: np.random.Generator, n: int) -> np.ndarray:
 def test_exact_centroid_equals_scikit_fuzzy_primitives(name, seed):
     """10,000 random inputs per controller and seed: batch and one-by-one both within
     10⁻⁶ of scikit-fuzzy's primitives on a 50× refined output universe."""
-    from tests.sim.skfuzzy_oracle import skfuzzy_primitives_eval
+    from testsupport.skfuzzy_oracle import skfuzzy_primitives_eval
 
     c = CONTROLLERS[name]
     x = _inputs(c, np.random.default_rng(seed), 10_000)

@@ -36,8 +36,9 @@ def test_the_library_has_every_type_and_each_declares_its_outcome():
         assert sc.description, n
         # the clearance expectation is the vehicle's declared safety radius, ≥ 10 m
         assert sc.vehicle.get("safety_radius", 0) >= 10, n
-        for run in sc.known_failure:
-            assert run in sc.expect and sc.known_failure[run].strip(), n
+        for run, mark in sc.known_failure.items():
+            # a mark states the failure it expects, so that a run doing worse fails
+            assert run in sc.expect and mark.reason.strip() and mark.bounds(), n
 
 
 FAMILIES_IN_LIBRARY = ("u_trap", "cubes", "wall", "gap", "corridor", "clutter", "maze")
@@ -62,7 +63,8 @@ def test_the_whole_library_meets_its_expected_outcomes():
     once it meets its expectation the mark is stale and this test says so."""
     res = run_suite(scenario_names(), jobs=2, progress=None)
     wrong = {f"{r.scenario} ({'Gc+M' if r.supervised else 'G'})":
-             (r.missed or r.error) if not r.known_failure else "FIXED: remove known_failure"
+             r.error or (r.worse if r.known_failure and not r.met else
+                         "FIXED: remove known_failure" if r.known_failure else r.missed)
              for r in res if not r.ok}
     assert wrong == {}
     assert len(res) == 2 * len(scenario_names())
