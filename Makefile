@@ -5,14 +5,14 @@ PY     := $(VENV)/bin/python
 comma  := ,
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test test-nonumba test-latest bench lint lock clean setup graphviz spin
+.PHONY: demo test test-nonumba test-latest bench lint lock clean setup graphviz spin ctools
 
 # The measured environment: every package pinned with its hashes (requirements/lock.txt,
 # made by `make lock`); pyproject.toml keeps compatible ranges for `pip install des-auv`.
 LOCK   := requirements/lock.txt
 EXTRAS := fast,test,oracles,dev,plots,campaign
 
-setup: $(STAMP) graphviz spin
+setup: $(STAMP) graphviz spin ctools
 
 # Graphviz's dot draws the diagrams: Debian's package when it is missing and apt-get can
 # be used, else a one-line hint.
@@ -42,6 +42,20 @@ spin:
 	    echo "hint: the SPIN cross-check needs spin and a C compiler (Debian: apt-get install spin tcc gcc); its tests will be skipped"; \
 	  command -v tcc >/dev/null 2>&1 || ! command -v spin >/dev/null 2>&1 || \
 	    echo "hint: without tcc the SPIN cross-check compiles with gcc, minutes slower (Debian: apt-get install tcc)"; }
+
+# The generated C code (des-auv codegen) is checked by gcc and clang at -std=c99 -Wall
+# -Wextra -Werror -pedantic, by cppcheck and by Frama-C's EVA: Debian's packages when they are
+# missing and apt-get can be used; without one, its tests are skipped, saying so.
+ctools:
+	@{ command -v gcc >/dev/null 2>&1 && command -v clang >/dev/null 2>&1 && \
+	   command -v cppcheck >/dev/null 2>&1 && command -v frama-c >/dev/null 2>&1; } || { \
+	  if command -v apt-get >/dev/null 2>&1 && [ "$$(id -u)" = 0 ]; then \
+	    echo "installing Debian's gcc, clang, cppcheck and frama-c-base (the generated code's checks)"; \
+	    apt-get update -qq >/dev/null && DEBIAN_FRONTEND=noninteractive \
+	      apt-get install -y -qq gcc clang cppcheck frama-c-base >/dev/null 2>&1 || true; \
+	  fi; \
+	  for t in gcc clang cppcheck frama-c; do command -v $$t >/dev/null 2>&1 || \
+	    echo "hint: the generated C code's checks need $$t (Debian: apt-get install gcc clang cppcheck frama-c-base); its tests will be skipped"; done; }
 
 $(STAMP): pyproject.toml $(LOCK)
 	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info < (3, 10))' || \
@@ -83,12 +97,12 @@ demo: $(STAMP) graphviz
 	$(VENV)/bin/des-auv simulate paper_semi_closed --no-supervisor -o out/sim/semi_closed_G
 
 # two workers (pytest-xdist): the suite's two halves on this 2-core machine's two cores
-test: $(STAMP) graphviz spin lint
+test: $(STAMP) graphviz spin ctools lint
 	$(PY) -m pytest -n 2
 
 # The whole suite as on an install without numba (the `fast` extra): numba and llvmlite
 # hidden from every process (tests/support/hide_numba); every function on numpy/scipy.
-test-nonumba: $(STAMP) graphviz spin
+test-nonumba: $(STAMP) graphviz spin ctools
 	PYTHONPATH=$(CURDIR)/tests/support/hide_numba $(PY) -m pytest -n 2
 
 # Not in CI: the suite and the benchmarks on the newest releases (a venv of its own),
@@ -101,8 +115,9 @@ test-latest: graphviz spin
 	.venv-latest/bin/python -m pytest -n 2 || echo "test-latest: the suite FAILED on the newest releases"
 	.venv-latest/bin/python benchmarks/run.py --compare trim info
 
-bench: $(STAMP)
+bench: $(STAMP) ctools
 	$(PY) benchmarks/run.py
+	$(PY) benchmarks/codegen.py
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check des_auv sim tests testsupport benchmarks proofs docs tools

@@ -617,6 +617,79 @@ def _cmd_info(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+# --------------------------------------------------------------------------- codegen
+def _register_codegen(sub: Any) -> None:
+    g = sub.add_parser(
+        "codegen", help="generate dependency-free C99 for the verified closed loop",
+        description="Write DIR/P.h and DIR/P.c: the closed loop of PLANT under SUP (a "
+                    "supervisor spec such as specs/M.yaml — Gc ‖ F_φ ‖ detectors, as "
+                    "'verify --loop' builds it — or a supervisor automaton a synthesis "
+                    "wrote), or PLANT alone, as static const C99 tables: no heap, no "
+                    "recursion, every loop bounded.  --monitor generates the plant alone, "
+                    "a runtime monitor of the vehicle's own switching (P_step returning -1 "
+                    "is a model violation).  docs/codegen.md: the API and the guarantees.",
+        epilog="example: des-auv codegen specs/Gc.yaml --supervisor specs/M.yaml --prefix mgc "
+               "-o out/c\n"
+               "         des-auv codegen specs/G.yaml --monitor --prefix gmon -o out/c",
+        formatter_class=RAW)
+    g.add_argument("plant", help="the plant automaton (or the automaton to generate)")
+    g.add_argument("--supervisor", metavar="SUP",
+                   help="a supervisor spec (YAML, like specs/M.yaml) or a supervisor "
+                        "automaton (what synth or reduce wrote)")
+    g.add_argument("--target", choices=("c",), default="c", help="the language (c)")
+    g.add_argument("--prefix", default="sup", metavar="P",
+                   help="the C prefix of every name, and of the files (default sup)")
+    g.add_argument("-o", "--output", metavar="DIR", required=True,
+                   help="the folder for P.h and P.c")
+    g.add_argument("--monitor", action="store_true",
+                   help="the plant alone, as a runtime monitor (no supervisor)")
+    g.add_argument("--json", action="store_true", help="print the outcome as JSON")
+    g.set_defaults(handler=_cmd_codegen)
+
+
+def _is_supervisor_spec(path: str) -> bool:
+    """A supervisor spec declares F (automaton:) and φ (control:) at its top level."""
+    import re
+
+    from .io.located import read_text
+    from .limits import MAX_YAML_BYTES
+
+    if not path.endswith((".yaml", ".yml")):
+        return False
+    text = read_text(path, MAX_YAML_BYTES)
+    return bool(re.search(r"^control\s*:", text, re.M) and
+                re.search(r"^automaton\s*:", text, re.M))
+
+
+def _cmd_codegen(args: argparse.Namespace) -> int:
+    from .codegen import generate_c, write_c
+    from .outputs import check_output_dir
+
+    plant = load(args.plant)
+    sup: Any = None
+    if args.supervisor and args.monitor:
+        raise UsageError("--monitor generates the plant alone: give no --supervisor")
+    if args.supervisor:
+        path = _resolved(args.supervisor)
+        sup = load_supervisor(path) if _is_supervisor_spec(path) else load(path)
+    note = (f"From {args.plant}" + (f" under {args.supervisor}" if args.supervisor else "")
+            + (" (monitor)" if args.monitor else "") + f", des-auv {__version__}.")
+    gen = generate_c(plant, sup, prefix=args.prefix, monitor=args.monitor, source_note=note)
+    check_output_dir(args.output)  # (made only now: a refusal leaves nothing behind)
+    h, c = write_c(gen, args.output)
+    if args.json:
+        _json({"header": str(h), "source": str(c), "states": gen.states,
+               "events": gen.events, "transitions": gen.transitions,
+               "reads_per_step": gen.reads_per_step,
+               "bytes": len(gen.header.encode()) + len(gen.source.encode())})
+    else:
+        sys.stdout.write(f"codegen: {gen.states} states, {gen.events} events, "
+                         f"{gen.transitions} transitions → {h}, {c}\n"
+                         f"  worst case {gen.reads_per_step} table reads per "
+                         f"{args.prefix}_step; no heap, no recursion\n")
+    return EXIT_OK
+
+
 # --------------------------------------------------------------------------- prove
 def _register_prove(sub: Any) -> None:
     p = sub.add_parser(
@@ -666,7 +739,7 @@ def _cmd_prove(args: argparse.Namespace) -> int:
 BUILTINS: list[Callable[[Any], None]] = [_register_check, _register_verify, _register_synth,
                                           _register_reduce, _register_diagnose,
                                           _register_render, _register_convert, _register_info,
-                                          _register_prove]
+                                          _register_prove, _register_codegen]
 
 
 def _plugins(sub: Any) -> None:

@@ -72,6 +72,18 @@ SECTIONS: list[tuple[str, str, list[str]]] = [
      "checker.",
      ["des-auv prove --help",
       "des-auv prove proofs/theorems.yaml -o /tmp/des-auv-certs"]),
+    ("des-auv codegen", "Dependency-free C99 for the verified closed loop (Gc under M, a "
+     "synthesised supervisor on its plant, or one automaton; `--monitor`: the plant alone, "
+     "a runtime monitor): static const tables, no heap, no recursion, every loop bounded; "
+     "the header states the worst-case table reads per call.  What is checked, and how, is "
+     "in [codegen.md](codegen.md).  A plant it cannot generate is refused with exit 2 and "
+     "nothing written.",
+     ["des-auv codegen --help",
+      "des-auv codegen specs/Gc.yaml --supervisor specs/M.yaml --prefix mgc "
+      "-o /tmp/des-auv-cli-codegen",
+      "des-auv codegen specs/G.yaml --monitor --prefix gmon -o /tmp/des-auv-cli-codegen "
+      "--json",
+      "des-auv codegen tests/data/fuzz/nondeterministic.gen -o /tmp/des-auv-cli-codegen"]),
     ("des-auv synth", "The supremal controllable nonblocking supervisor (supcon) of a plant "
      "and a specification — a file, or `--pattern`/`--bound` for \"the pattern repeats at "
      "most K times in a row\".  `--live`: a supervisor under which every run passes "

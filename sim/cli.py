@@ -61,6 +61,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("-o", "--output", metavar="DIR", help="folder for the results and figures")
     p.add_argument("--no-figures", action="store_true", help="write no figures")
     p.add_argument("--json", action="store_true", help="print the metrics as JSON")
+    p.add_argument("--backend", choices=("python", "c"), default="python",
+                   help="what steps the automaton: its Python tables, or the C code des-auv "
+                        "codegen generates, compiled and loaded (the same run)")
     p.set_defaults(handler=run_command)
 
 
@@ -123,7 +126,8 @@ def run_command(args: argparse.Namespace) -> int:
 
     supervised = not args.no_supervisor
     t0 = time.perf_counter()
-    run = run_closed_loop(sc, duration, supervised=supervised, seed=args.seed, mode=args.mode)
+    run = run_closed_loop(sc, duration, supervised=supervised, seed=args.seed, mode=args.mode,
+                          backend=args.backend)
     wall = time.perf_counter() - t0
     m = run_metrics(run, sc)
     kind = "supervised" if supervised else "unsupervised"
@@ -344,6 +348,9 @@ def _run_options(p: argparse.ArgumentParser) -> None:
                    help="LocalCluster worker processes (default: one per core)")
     p.add_argument("--no-report", action="store_true", help="write no report at the end")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--backend", choices=("python", "c"), default="python",
+                   help="what steps the automata: their Python tables, or the generated C "
+                        "code (the same rows)")
 
 
 def register_campaign(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -486,7 +493,8 @@ def _run(args: argparse.Namespace, camp: Any, runs: int, folder: Path, *,
     try:
         rows = run_campaign(camp, runs, folder, scheduler=args.scheduler,
                             workers=args.workers, resume=resume,
-                            progress=None if args.quiet else sys.stderr)
+                            progress=None if args.quiet else sys.stderr,
+                            backend=getattr(args, "backend", "python"))
     except KeyboardInterrupt:
         sys.stderr.write(f"\ninterrupted: the finished runs are in {folder}/rows.jsonl; "
                          f"des-auv campaign resume {folder} finishes it\n")

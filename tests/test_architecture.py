@@ -36,7 +36,7 @@ DES_AUV_LAYERS = [
     ["io.xml_formats"],
     ["io"],
     ["check", "supervisor"],
-    ["verify"],
+    ["verify", "codegen"],
     ["certificate"],
     ["prove"],
     ["report"],

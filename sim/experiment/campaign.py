@@ -43,7 +43,7 @@ import sys
 import time
 import warnings
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, TextIO
 
@@ -99,6 +99,7 @@ class Job:
     mode: str
     livelock_stop: int
     order: int  # the scene's place in the campaign
+    backend: str = "python"  # what steps the automaton (the run is the same either way)
 
     @property
     def key(self) -> str:
@@ -315,7 +316,8 @@ def run_job(job: Job) -> dict[str, Any]:
         sc = parse_scenario(yaml.safe_dump(doc, sort_keys=False), doc["name"])
         run = run_closed_loop(sc, sc.duration, supervised=job.mode == "supervised",
                               seed=job.index,
-                              sup_params=SupervisorParams(livelock_stop=job.livelock_stop))
+                              sup_params=SupervisorParams(livelock_stop=job.livelock_stop),
+                              backend=job.backend)
         m = run_metrics(run, sc)
     except Exception as exc:  # noqa: BLE001 - a campaign records it and goes on
         row.update(outcome="error", failure="error", error=f"{type(exc).__name__}: {exc}",
@@ -509,8 +511,8 @@ def dask_client(scheduler: str | None, workers: int | None) -> Iterator[Any]:
 def run_campaign(campaign: Campaign, runs: int, folder: str | Path, *,
                  scheduler: str | None = None, workers: int | None = None,
                  resume: bool = False, progress: TextIO | None = sys.stderr,
-                 on_row: Callable[[dict[str, Any]], None] | None = None
-                 ) -> list[dict[str, Any]]:
+                 on_row: Callable[[dict[str, Any]], None] | None = None,
+                 backend: str = "python") -> list[dict[str, Any]]:
     """Run (or finish) the campaign's first ``runs`` scenes into ``folder``; returns
     every row, in campaign order."""
     folder = Path(folder)
@@ -526,7 +528,7 @@ def run_campaign(campaign: Campaign, runs: int, folder: str | Path, *,
             raise UsageError(f"{folder} already holds a campaign: des-auv campaign resume "
                              f"{folder} finishes it; or choose another folder")
         mpath.write_text(json.dumps(manifest, indent=1) + "\n", encoding="utf-8")
-    jobs = campaign.jobs(runs)
+    jobs = [replace(j, backend=backend) for j in campaign.jobs(runs)]
     _repair(folder / ROWS)
     have = {r["key"] for r in read_rows(folder)}
     todo = [j for j in jobs if j.key not in have]

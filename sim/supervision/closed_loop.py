@@ -60,7 +60,7 @@ from .guards import GUARDS, SENSORS, Guard, GuardContext, GuardParams, SensorHis
 from .mapping import OCC, OccupancyMap
 from .planner import plan
 from .progress import GoalDistance
-from .runtime import LogEntry, RuntimeAutomaton, replay
+from .runtime import CompiledRuntime, LogEntry, RuntimeAutomaton, replay
 
 __all__ = ["AutomatonRun", "AutomatonDriver", "SupervisorParams", "run_automaton",
            "run_closed_loop", "SPEC_G", "SPEC_GC", "SPEC_M", "feedback_guards"]
@@ -172,12 +172,17 @@ class AutomatonRun:
         return [e.event for e in (self.plant_log if self_loops else self.switches())]
 
 
+BACKENDS = ("python", "c")  # what steps the automaton: its tables, or its generated C
+
+
 class AutomatonDriver:
     """A :class:`sim.run.Driver` that executes G, or the closed loop M/Gc."""
 
     def __init__(self, scenario: Scenario, *, supervised: bool, guards: GuardParams,
                  sup_params: SupervisorParams, plant: Automaton | None = None,
-                 supervisor: SupervisorSpec | None = None) -> None:
+                 supervisor: SupervisorSpec | None = None, backend: str = "python") -> None:
+        if backend not in BACKENDS:
+            raise DesError(f"backend is {' or '.join(BACKENDS)}, not {backend!r}")
         self.scenario = scenario
         self._course = 0.0  # this step's course back to the desired path (rad)
         self.gp, self.sp = guards, sup_params
@@ -226,11 +231,14 @@ class AutomatonDriver:
                             if n in self.sup.detectors]
             F = self.sup.automaton
             self._f_orders = [ORDERS.get(lb or "", "") for lb in F.state_labels]
-            self.rt = RuntimeAutomaton(self.aut, {**GUARDS, **feedback_guards(self.sup)})
+            events = {**GUARDS, **feedback_guards(self.sup)}
+            self.rt = (CompiledRuntime(self.aut, events, plant=self.plant, supervisor=self.sup)
+                       if backend == "c" else RuntimeAutomaton(self.aut, events))
         else:
             self.plant = plant if plant is not None else load(SPEC_G)
             self.aut = self.plant
-            self.rt = RuntimeAutomaton(self.aut)
+            self.rt = (CompiledRuntime(self.aut, dict(GUARDS)) if backend == "c"
+                       else RuntimeAutomaton(self.aut))
 
     # --- the components of the current state
     def plant_state(self) -> int:
@@ -520,11 +528,13 @@ def run_closed_loop(scenario: Scenario, duration: float, *, supervised: bool = T
                     seed: int = 0, guards: GuardParams | None = None,
                     sup_params: SupervisorParams | None = None,
                     plant: Automaton | None = None, supervisor: SupervisorSpec | None = None,
-                    mode: str = "TCLC") -> AutomatonRun:
-    """Run G (``supervised=False``) or Gc under M on the scenario, replaying the logs."""
+                    mode: str = "TCLC", backend: str = "python") -> AutomatonRun:
+    """Run G (``supervised=False``) or Gc under M on the scenario, replaying the logs.
+    ``backend="c"``: the automaton steps through its generated C code
+    (:class:`~sim.supervision.runtime.CompiledRuntime`), the same run."""
     drv = AutomatonDriver(scenario, supervised=supervised, guards=guards or GuardParams(),
                           sup_params=sup_params or SupervisorParams(), plant=plant,
-                          supervisor=supervisor)
+                          supervisor=supervisor, backend=backend)
     trace = simulate(scenario, drv, duration, seed=seed, mode=mode)
     trace.state = drv.plant_states
     plant_log = drv.plant_log()

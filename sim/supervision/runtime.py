@@ -13,13 +13,14 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass, field
+from typing import Any, ClassVar
 
 from des_auv import Automaton, DesError
 
 from .guards import GUARDS, Guard, GuardContext
 
-__all__ = ["RuntimeAutomaton", "LogEntry", "RuntimeVerificationError", "replay",
-           "missing_guards"]
+__all__ = ["RuntimeAutomaton", "CompiledRuntime", "LogEntry", "RuntimeVerificationError",
+           "replay", "missing_guards"]
 
 
 class RuntimeVerificationError(DesError):
@@ -82,6 +83,63 @@ class RuntimeAutomaton:
             if self.guards[name][0](ctx):
                 self.log.append(LogEntry(time, self.state_name, name, self.aut.states[dst]))
                 self.state = dst
+                return name
+        return None
+
+
+@dataclass
+class CompiledRuntime(RuntimeAutomaton):
+    """The same runtime, stepping through the generated C code (des_auv.codegen) instead
+    of the Python tables: the events tried in the same order, each enabled one asked of
+    the code (P_enabled), the one whose guard holds taken by P_step; the state is the
+    code's own (its index is the closed loop's, so the rest of the driver reads it as
+    before).  Built once per closed loop and process (a shared library in the cache)."""
+
+    plant: Automaton | None = None  # with supervisor: the code des-auv codegen writes
+    supervisor: Any = None
+    _loaded: ClassVar[dict[int, Any]] = {}
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        from des_auv.codegen import Compiled, build, generate_c
+
+        key = id(self.aut)
+        if key not in CompiledRuntime._loaded:
+            if self.plant is not None and self.supervisor is not None:
+                gen = generate_c(self.plant, self.supervisor, prefix="desauv_loop")
+            else:
+                gen = generate_c(self.aut, None, prefix="desauv_loop")
+            if gen.states != self.aut.n_states or gen.transitions != self.aut.n_transitions:
+                raise RuntimeVerificationError(f"{self.aut.name}: the generated code has "
+                                               f"{gen.states} states, the loop "
+                                               f"{self.aut.n_states}")
+            CompiledRuntime._loaded[key] = (self.aut, Compiled(build(gen), gen.prefix))
+        self.code = CompiledRuntime._loaded[key][1]
+        self._c_state = self.code.new_state()
+        self._c_state.q = self.state
+        self._order = sorted(range(self.aut.n_events), key=self._rank.__getitem__)
+
+    @property
+    def state_name(self) -> str:
+        return str(self.code.state_name(self._c_state))
+
+    def step(self, time: float, ctx: GuardContext, allowed: Iterable[str] | None = None
+             ) -> str | None:
+        allow = None if allowed is None else set(allowed)
+        code, s = self.code, self._c_state
+        for e in self._order:
+            if not code.enabled(s, e):
+                continue
+            name = self.aut.events[e]
+            if allow is not None and self.aut.controllable_mask[e] and name not in allow:
+                continue
+            if self.guards[name][0](ctx):
+                source = code.state_name(s)
+                if code.step(s, e) != 0:
+                    raise RuntimeVerificationError(f"t = {time:.1f} s: the generated code "
+                                                   f"refused {name} it had enabled")
+                self.state = int(s.q)
+                self.log.append(LogEntry(time, source, name, code.state_name(s)))
                 return name
         return None
 
