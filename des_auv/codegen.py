@@ -180,6 +180,10 @@ def generate_c(plant: Automaton, supervisor: SupervisorSpec | Automaton | None =
     if loop.n_states == 0 or loop.initial_index < 0:
         raise UsageError(f"{loop.name or 'the automaton'} has no initial state: there is "
                          f"nothing to run")
+    for e in loop.events:
+        if "\0" in e:
+            raise UsageError(f"{plant.name or 'the plant'}: event name {e!r} cannot be a "
+                             f"C string (it holds a NUL character)")
     P = prefix
     n, k = loop.n_states, loop.n_events
     composed = loop is not plant
@@ -215,6 +219,10 @@ def generate_c(plant: Automaton, supervisor: SupervisorSpec | Automaton | None =
         in_plant = np.ones(k, dtype=np.int64)
         comp_names = [list(loop.states)]
         comp_digits = np.arange(n).reshape(n, 1)
+    bad = next((nm for names_ in comp_names for nm in names_ if "\0" in nm), None)
+    if bad is not None:
+        raise UsageError(f"{plant.name or 'the plant'}: state name {bad!r} cannot be a C "
+                         f"string (it holds a NUL character)")
     p_max_out = int(np.diff(p_ptr).max()) if len(p_ptr) > 1 else 0
     n_comp = len(comp_names)
     due = due_events(loop, supervisor if isinstance(supervisor, SupervisorSpec)
@@ -303,7 +311,6 @@ size_t      {P}_state_name(const {P}_state *s, char *buf, size_t cap);
 
 #define {P}_N_STATES {n}L
 #define {P}_N_EVENTS {k}
-#define {P}_N_PLANT {len(p_ptr) - 1}L /* (the plant's states) */
 #define {P}_N_COMP {n_comp}
 #define {P}_INITIAL {loop.initial_index}L
 

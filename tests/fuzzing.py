@@ -42,9 +42,11 @@ AUTOMATON_COMMANDS = [
     ["render", "{f}", "-o", "-"], ["render", "{f}", "-o", "{o}.svg", "--highlight", "livelock"],
     ["synth", "{f}", "{f}", "-o", "{o}.yaml"],
     ["verify", "{f}", "--pattern", "a,b", "--bound", "2"],
+    ["codegen", "{f}", "--prefix", "p", "-o", "{o}"],
 ]
 SUPERVISOR_COMMANDS = [["verify", "{dir}/Gc.yaml", "--supervisor", "{f}"],
-                       ["render", "{dir}/Gc.yaml", "--supervisor", "{f}", "-o", "-"]]
+                       ["render", "{dir}/Gc.yaml", "--supervisor", "{f}", "-o", "-"],
+                       ["codegen", "{dir}/Gc.yaml", "--supervisor", "{f}", "-o", "{o}"]]
 SCENE_COMMANDS = [["simulate", "{f}", "--duration", "30", "--no-figures", "-o", "{o}"],
                   ["simulate", "{f}", "--duration", "20", "--no-supervisor", "--json"]]
 KIND_COMMANDS = {"automaton": AUTOMATON_COMMANDS, "supervisor": SUPERVISOR_COMMANDS,

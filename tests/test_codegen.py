@@ -89,6 +89,28 @@ def test_compiles_strictly_and_links_no_heap(cc, generated, tmp_path):
         assert {s.lstrip("_") for s in undefined if not s.startswith("U")} <= {"strcmp"}
 
 
+def test_clang_weverything_and_gcc_conversion_warnings_are_clean(generated, tmp_path):
+    """Past the issue's flags: clang's every warning (but padding and C89's declaration
+    order) and gcc's conversion, shadow and prototype warnings, as errors; and the code
+    compiles as C++ too (a vehicle's executive may be C++)."""
+    extra = {"clang": ["-Weverything", "-Wno-padded", "-Wno-declaration-after-statement"],
+             "gcc": ["-Wconversion", "-Wsign-conversion", "-Wshadow", "-Wstrict-prototypes",
+                     "-Wmissing-prototypes", "-Wcast-qual", "-Wundef"]}
+    for cc, flags in extra.items():
+        _need(cc)
+        for g in generated.values():
+            write_c(g, tmp_path)
+            proc = subprocess.run([cc, *STRICT, *flags, "-c", str(tmp_path / f"{g.prefix}.c"),
+                                   "-o", str(tmp_path / "x.o")], capture_output=True, text=True)
+            assert proc.returncode == 0, (cc, proc.stderr)
+    if shutil.which("g++"):
+        g = generated["mgc"]
+        proc = subprocess.run(["g++", "-x", "c++", "-std=c++11", "-Wall", "-Wextra", "-Werror",
+                               "-c", str(tmp_path / f"{g.prefix}.c"), "-o",
+                               str(tmp_path / "x.o")], capture_output=True, text=True)
+        assert proc.returncode == 0, proc.stderr
+
+
 def test_cppcheck_finds_nothing(generated, tmp_path):
     _need("cppcheck")
     for g in generated.values():
@@ -229,8 +251,9 @@ def bisimulation(code: Compiled, loop: des_auv.Automaton, plant: des_auv.Automat
                               and composed) else -1
                 if got != want or enabled or code.state_name(t) != loop.states[q]:
                     diffs.append(f"{loop.states[q]} refuses {e}: {got}, want {want}")
-    if not diffs and len(seen) != loop.n_states:
-        diffs.append(f"{len(seen)} states reached, the loop has {loop.n_states}")
+    reachable = des_auv.accessible(loop).n_states
+    if not diffs and len(seen) != reachable:
+        diffs.append(f"{len(seen)} states reached, the loop has {reachable} reachable")
     return diffs
 
 
@@ -422,3 +445,22 @@ def test_the_example_main_loop_of_the_docs_compiles_and_runs(generated, tmp_path
     lines = run.stdout.splitlines()
     assert lines[0] == "s12 -> S2.X1.trap1.wander0.budget0", lines
     assert len(lines) + run.stderr.count("model violation") == 7
+
+
+@pytest.mark.parametrize("name", ["names_unicode.yaml", "windows1252.wmod", "index_sparse.gen"])
+def test_any_name_reaches_c_and_back_intact(name, tmp_path):
+    """Names with quotes, backslashes, '?', non-ASCII: octal escapes in the C, the same
+    bytes back from P_event_name and P_state_name; the code bisimilar to the automaton."""
+    from tests.conftest import ROOT
+
+    _need("gcc")
+    aut = des_auv.load(ROOT / "tests" / "data" / "fuzz" / name)
+    g = generate_c(aut, None, prefix="names")
+    write_c(g, tmp_path)
+    proc = subprocess.run(["gcc", *STRICT, "-c", str(tmp_path / "names.c"), "-o",
+                           str(tmp_path / "names.o")], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    code = Compiled(build(g, folder=tmp_path / "lib"), g.prefix)
+    assert code.events == list(aut.events)
+    assert all(code.event_id(e) == i for i, e in enumerate(aut.events))
+    assert bisimulation(code, aut, aut, None) == []
