@@ -32,7 +32,7 @@ from .algorithms.reach import (
 from .automaton import Automaton, LazyNames, Progress, nondeterminism
 from .errors import UsageError
 
-__all__ = ["CheckReport", "check", "parse_progress", "DEFAULT_WITNESSES"]
+__all__ = ["CheckReport", "ReportVerdict", "check", "parse_progress", "DEFAULT_WITNESSES"]
 
 DEFAULT_WITNESSES = 100
 
@@ -75,8 +75,26 @@ def parse_progress(aut: Automaton, names: Iterable[str] | Progress | None) -> Pr
     return Progress(frozenset(evs), frozenset(sts))
 
 
+class ReportVerdict:
+    """What a report whose verdict is ``ok`` answers too (docs/conventions.md): ``holds``,
+    and truthiness — exactly when it holds.  CheckReport and VerifyReport."""
+
+    @property
+    def ok(self) -> bool:
+        raise NotImplementedError
+
+    @property
+    def holds(self) -> bool:
+        """The verdict (docs/conventions.md: every report has ``holds`` and is truthy
+        exactly when it holds)."""
+        return self.ok
+
+    def __bool__(self) -> bool:
+        return self.ok
+
+
 @dataclass(frozen=True)
-class CheckReport:
+class CheckReport(ReportVerdict):
     """What :func:`check` found.  ``to_json()`` is the CLI's ``--json`` object."""
 
     automaton: Automaton
@@ -94,15 +112,6 @@ class CheckReport:
     @property
     def ok(self) -> bool:
         return self.blocking_count == 0 and self.deadlock_count == 0 and not self.livelock.found
-
-    @property
-    def holds(self) -> bool:
-        """The verdict (docs/conventions.md: every report has ``holds`` and is truthy
-        exactly when it holds)."""
-        return self.ok
-
-    def __bool__(self) -> bool:
-        return self.ok
 
     @property
     def failures(self) -> list[str]:

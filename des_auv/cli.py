@@ -24,7 +24,7 @@ from typing import Any
 
 from . import _accel, shell
 from .algorithms.cycles import DEFAULT_MAX_CYCLES
-from .automaton import Automaton
+from .automaton import Automaton, require_deterministic
 from .check import DEFAULT_WITNESSES, check
 from .errors import DesError, InformationLostWarning, UsageError
 from .io import load as _load
@@ -396,8 +396,6 @@ def _cmd_reduce(args: argparse.Namespace) -> int:
 
     _output(args.output)
     plant, sup = load(args.plant), load(args.supervisor)
-    from .automaton import require_deterministic
-
     require_deterministic(plant, "reduce a supervisor")
     require_deterministic(sup, "reduce a supervisor")
     if not args.as_given and _swapped(plant, sup):
@@ -663,7 +661,6 @@ def _is_supervisor_spec(path: str) -> bool:
 
 def _cmd_codegen(args: argparse.Namespace) -> int:
     from .codegen import generate_c, write_c
-    from .outputs import check_output_dir
 
     plant = load(args.plant)
     sup: Any = None
@@ -675,7 +672,7 @@ def _cmd_codegen(args: argparse.Namespace) -> int:
     note = (f"From {args.plant}" + (f" under {args.supervisor}" if args.supervisor else "")
             + (" (monitor)" if args.monitor else "") + f", des-auv {__version__}.")
     gen = generate_c(plant, sup, prefix=args.prefix, monitor=args.monitor, source_note=note)
-    check_output_dir(args.output)  # (made only now: a refusal leaves nothing behind)
+    shell.output_dir(args.output)  # (made only now: a refusal leaves nothing behind)
     h, c = write_c(gen, args.output)
     if args.json:
         _json({"header": str(h), "source": str(c), "states": gen.states,

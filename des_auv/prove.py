@@ -15,7 +15,6 @@ lasso instead of the first one found, so the checker confirms the theorem's own 
 
 from __future__ import annotations
 
-import os
 import subprocess
 import sys
 from dataclasses import dataclass, field
@@ -238,7 +237,7 @@ def _relative(cert: dict[str, Any], root: Path) -> None:
         try:
             entry["path"] = str(p.relative_to(base))
         except ValueError:  # outside the root: the checker reads it where it is
-            entry["path"] = os.path.normpath(p)
+            entry["path"] = str(p)
 
 
 def format_results(results: list[ProofResult]) -> str:

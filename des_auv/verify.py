@@ -56,6 +56,7 @@ from .algorithms.control import first_refused_uncontrollable
 from .algorithms.patterns import pattern_monitor
 from .algorithms.reach import blocking_states, deadlock_states, shortest_paths
 from .automaton import Automaton
+from .check import ReportVerdict
 from .supervisor import SupervisorSpec, closed_loop
 
 __all__ = ["PropertyResult", "VerifyReport", "verify", "PROPERTY_NAMES"]
@@ -87,7 +88,7 @@ class PropertyResult:
 
 
 @dataclass
-class VerifyReport:
+class VerifyReport(ReportVerdict):
     subject: Automaton  # the closed loop, or the plant alone
     properties: dict[str, PropertyResult] = field(default_factory=dict)
     supervised: bool = True
@@ -96,15 +97,6 @@ class VerifyReport:
     @property
     def ok(self) -> bool:
         return all(p.holds for p in self.properties.values())
-
-    @property
-    def holds(self) -> bool:
-        """The verdict (docs/conventions.md: every report has ``holds`` and is truthy
-        exactly when it holds)."""
-        return self.ok
-
-    def __bool__(self) -> bool:
-        return self.ok
 
     def to_json(self) -> dict[str, Any]:
         return {"ok": self.ok, "subject": self.subject.name,

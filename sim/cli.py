@@ -26,6 +26,7 @@ RAW = argparse.RawDescriptionHelpFormatter
 MAX_DURATION = 86_400.0  # simulated seconds: a day (a trace of 10 Hz rows stays in memory)
 MAX_JOBS = 256  # worker processes
 MAX_RUNS = 1_000_000  # scenes a campaign samples
+BACKENDS = ("python", "c")  # sim.supervision.closed_loop.BACKENDS (not imported: it is heavy)
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -61,7 +62,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("-o", "--output", metavar="DIR", help="folder for the results and figures")
     p.add_argument("--no-figures", action="store_true", help="write no figures")
     p.add_argument("--json", action="store_true", help="print the metrics as JSON")
-    p.add_argument("--backend", choices=("python", "c"), default="python",
+    p.add_argument("--backend", choices=BACKENDS, default="python",
                    help="what steps the automaton: its Python tables, or the C code des-auv "
                         "codegen generates, compiled and loaded (the same run)")
     p.set_defaults(handler=run_command)
@@ -348,7 +349,7 @@ def _run_options(p: argparse.ArgumentParser) -> None:
                    help="LocalCluster worker processes (default: one per core)")
     p.add_argument("--no-report", action="store_true", help="write no report at the end")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
-    p.add_argument("--backend", choices=("python", "c"), default="python",
+    p.add_argument("--backend", choices=BACKENDS, default="python",
                    help="what steps the automata: their Python tables, or the generated C "
                         "code (the same rows)")
 
@@ -446,6 +447,7 @@ def _campaign_without_action(args: argparse.Namespace) -> int:
         args.folder = args.resume
         for name in ("scheduler", "workers", "no_report", "quiet"):
             setattr(args, name, getattr(args, f"legacy_{name}"))
+        args.backend = "python"
         return campaign_resume(args)
     raise UsageError("campaign: say what to do — run FILE…, resume DIR or report DIR "
                      "(des-auv campaign --help)")
@@ -494,7 +496,7 @@ def _run(args: argparse.Namespace, camp: Any, runs: int, folder: Path, *,
         rows = run_campaign(camp, runs, folder, scheduler=args.scheduler,
                             workers=args.workers, resume=resume,
                             progress=None if args.quiet else sys.stderr,
-                            backend=getattr(args, "backend", "python"))
+                            backend=args.backend)
     except KeyboardInterrupt:
         sys.stderr.write(f"\ninterrupted: the finished runs are in {folder}/rows.jsonl; "
                          f"des-auv campaign resume {folder} finishes it\n")

@@ -191,3 +191,10 @@ def test_architecture_md_module_map_is_current():
         build_architecture_md.render(), (
             "docs/architecture.md's module map is stale: run python "
             "docs/build_architecture_md.py")
+
+
+def test_the_cli_knows_the_backends_the_closed_loop_runs():
+    from sim.cli import BACKENDS as CLI_BACKENDS
+    from sim.supervision.closed_loop import BACKENDS
+
+    assert CLI_BACKENDS == BACKENDS

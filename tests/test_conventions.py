@@ -36,7 +36,8 @@ def test_each_public_function_returns_what_its_category_says(name, fn):
     elif cat == "verdict":
         fields = {f.name for f in dataclasses.fields(hint)} if dataclasses.is_dataclass(
             hint) else set()
-        assert ("holds" in fields or hasattr(hint, "holds")) and "__bool__" in vars(hint), name
+        # truthy by its verdict: its own __bool__, or ReportVerdict's (a dataclass has none)
+        assert ("holds" in fields or hasattr(hint, "holds")) and hasattr(hint, "__bool__"), name
 
 
 def test_verdicts_are_truthy_exactly_when_they_hold():
