@@ -10,7 +10,7 @@ STAMP  := $(VENV)/.installed
 # The measured environment: every package pinned with its hashes (requirements/lock.txt,
 # made by `make lock`); pyproject.toml keeps compatible ranges for `pip install des-auv`.
 LOCK   := requirements/lock.txt
-EXTRAS := fast,test,oracles,dev,plots,campaign
+EXTRAS := fast,test,testing,oracles,dev,plots,campaign
 
 setup: $(STAMP) graphviz spin ctools
 
@@ -118,6 +118,7 @@ test-latest: graphviz spin
 bench: $(STAMP) ctools
 	$(PY) benchmarks/run.py
 	$(PY) benchmarks/codegen.py
+	$(PY) benchmarks/testing.py
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check des_auv sim tests testsupport benchmarks proofs docs tools

@@ -161,7 +161,10 @@ object's attributes — `.supervisor`, `.empty`, `.omega` — with a warning, an
 `verify(plant, supervisor)`, `des-auv reduce PLANT SUPERVISOR` — libFAUDES's order
 (`SupReduce(plant, supervisor, result)`).  `des-auv reduce` given the order of the
 release before (a "supervisor" that allows everything the "plant" does and more) refuses
-and prints the command that works; `--as-given` reduces the pair as given.
+and prints the command that works; `--as-given` reduces the pair as given.  The one
+exception is des_auv.testing's assertions, which read as sentences about their subject —
+`assert_controllable(sup, plant)`, `assert_language_included(a, b)` — and refuse a swapped
+pair the same way (`as_given=True`; docs/testing.md).
 
 **Files are files.**  `load(path)` reads a file; the packaged specs are
 `load_packaged("G")` (and `des_auv.resources.packaged_spec("M")` for the supervisor).

@@ -42,3 +42,12 @@ def test_proofs_md_is_current():
 
     assert (ROOT / "docs" / "proofs.md").read_text() == build_proofs_md.render(), (
         "docs/proofs.md is stale: run python docs/build_proofs_md.py")
+
+
+def test_testing_md_is_current_and_its_example_runs():
+    """docs/testing.md is what its example's tests report now: building it runs them —
+    the bug caught by both the property test and model_test, the fix passing all four."""
+    import build_testing_md
+
+    assert (ROOT / "docs" / "testing.md").read_text() == build_testing_md.render(), (
+        "docs/testing.md is stale: run python docs/build_testing_md.py")

@@ -131,3 +131,52 @@ def test_G_never_leaves_the_depth_envelope_over_deep_water():
         tr = simulate(sc, name, 400)
         lo, hi = tr.meta["min_depth"], tr.meta["max_depth"]
         assert tr.depth.min() >= lo and tr.depth.max() <= hi, name
+
+
+# ----------------------------------------- model-based: the runtime against its spec
+class _RuntimeAdapter:
+    """The simulator's runtime automaton driven event by event: each event's guard holds
+    exactly when that event is the one asked for, so a step fires it if the runtime
+    enables it (and nothing else can fire)."""
+
+    def __init__(self, make):
+        self.make = make
+        self.reset()
+
+    def reset(self):
+        self.rt = self.make()
+        self.rt.guards = {e: ((lambda c, e=e: c == e), "") for e in self.rt.aut.events}
+        self.t = 0.0
+
+    def fire(self, event):
+        self.t += 0.5
+        return self.rt.step(self.t, event) == event
+
+    def state(self):
+        return self.rt.state_name
+
+
+@pytest.mark.parametrize("spec", ["G.yaml", "Gc.yaml"])
+def test_the_runtime_automaton_is_its_spec(spec):
+    from des_auv.testing import model_test
+
+    aut = des_auv.load(SPECS / spec)
+    res = model_test(aut, _RuntimeAdapter(lambda: RuntimeAutomaton(aut)), max_examples=30)
+    assert res.transitions_covered == aut.n_transitions
+
+
+def test_the_compiled_runtime_on_the_closed_loop_is_the_loop():
+    from des_auv.codegen import compiler
+    from des_auv.testing import model_test
+    from sim.supervision.closed_loop import feedback_guards
+    from sim.supervision.runtime import CompiledRuntime
+
+    if compiler() is None:
+        pytest.skip("no C compiler (make test installs Debian's gcc)")
+    gc = des_auv.load(SPECS / "Gc.yaml")
+    sup = des_auv.load_supervisor(SPECS / "M.yaml")
+    loop = des_auv.closed_loop(gc, sup)
+    guards = {**GUARDS, **feedback_guards(sup)}
+    res = model_test(loop, _RuntimeAdapter(lambda: CompiledRuntime(
+        loop, dict(guards), plant=gc, supervisor=sup)), max_examples=10, steps=30)
+    assert res.transitions_covered == loop.n_transitions
