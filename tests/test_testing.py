@@ -95,8 +95,12 @@ def test_automata_keep_a_given_alphabet():
 
 
 def test_automata_shrink_to_the_smallest_that_fails():
+    """Shrunk to a minimal automaton with three transitions: none to spare, and neither a
+    state nor an event fewer could hold three (one state, three events; or two and two —
+    Hypothesis's shrinker finds a minimal example, not always the same one)."""
     a = find(automata(states=(1, 8)), lambda a: a.n_transitions >= 3)
-    assert (a.n_states, a.n_events, a.n_transitions) == (1, 3, 3)
+    n, k = a.n_states, a.n_events
+    assert a.n_transitions == 3 and (n - 1) * k < 3 and n * (k - 1) < 3, (n, k)
 
 
 def test_automata_refuse_impossible_bounds():
@@ -559,3 +563,13 @@ def test_model_test_of_an_automaton_without_events():
     one = Automaton(["only"], [], [], "only", name="still")
     res = model_test(one, AutomatonAdapter(one))
     assert (res.transitions, res.examples) == (0, 0)
+
+
+def test_a_run_reads_as_its_string():
+    G = des_auv.load_packaged("G")
+    lasso = find(lassos(G), lambda lv: "s41" in lv.cycle.events)
+    assert G.run(lasso.prefix + lasso.cycle + lasso.cycle) == G.run(lasso.prefix)
+    assert lasso.cycle == ("s12", "s24", "s41") and list(lasso.cycle) == ["s12", "s24", "s41"]
+    assert lasso.cycle[-1] == "s41" and len(lasso.cycle) == 3
+    assert ("s01",) + lasso.cycle == ("s01", "s12", "s24", "s41")
+    assert {lasso.cycle: 1}[("s12", "s24", "s41")] == 1

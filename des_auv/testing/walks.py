@@ -54,19 +54,36 @@ class Run:
         """The state the run ends in."""
         return self.automaton.states[self.state_ids[-1]]
 
+    # A run reads as its string of event names: len, iteration, indexing, + (giving a
+    # tuple), and == with a tuple or list of names.
     def __len__(self) -> int:
         return len(self.events)
 
     def __iter__(self) -> Iterator[str]:
         return iter(self.events)
 
+    def __getitem__(self, i: Any) -> Any:
+        return self.events[i]
+
+    def __add__(self, other: object) -> tuple[str, ...]:
+        if isinstance(other, (Run, tuple, list)):
+            return self.events + tuple(other)
+        return NotImplemented
+
+    def __radd__(self, other: object) -> tuple[str, ...]:
+        if isinstance(other, (tuple, list)):
+            return tuple(other) + self.events
+        return NotImplemented
+
     def __eq__(self, other: object) -> bool:
+        if isinstance(other, (tuple, list)):
+            return self.events == tuple(other)
         if not isinstance(other, Run):
             return NotImplemented
         return self.events == other.events and self.states == other.states
 
     def __hash__(self) -> int:
-        return hash((self.events, self.state_ids))
+        return hash(self.events)  # equal runs, and a run and its tuple, hash alike
 
     def __repr__(self) -> str:
         return f"Run(events={self.events!r}, states={self.states!r})"
