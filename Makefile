@@ -5,14 +5,14 @@ PY     := $(VENV)/bin/python
 comma  := ,
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test test-nonumba test-latest bench lint lock clean setup graphviz spin ctools
+.PHONY: demo test test-nonumba test-latest bench lint lock clean setup graphviz spin ctools browser
 
 # The measured environment: every package pinned with its hashes (requirements/lock.txt,
 # made by `make lock`); pyproject.toml keeps compatible ranges for `pip install des-auv`.
 LOCK   := requirements/lock.txt
 EXTRAS := fast,test,testing,oracles,dev,plots,campaign
 
-setup: $(STAMP) graphviz spin ctools
+setup: $(STAMP) graphviz spin ctools browser
 
 # Graphviz's dot draws the diagrams: Debian's package when it is missing and apt-get can
 # be used, else a one-line hint.
@@ -57,6 +57,19 @@ ctools:
 	  for t in gcc clang cppcheck frama-c; do command -v $$t >/dev/null 2>&1 || \
 	    echo "hint: the generated C code's checks need $$t (Debian: apt-get install gcc clang cppcheck frama-c-base); its tests will be skipped"; done; }
 
+# The HTML report (des-auv report) is tested in a real browser: headless Chromium driven
+# by Selenium.  Debian's chromium and chromium-driver when they are missing and apt-get
+# can be used; without them the browser tests are skipped, saying so.
+browser:
+	@{ command -v chromium >/dev/null 2>&1 && command -v chromedriver >/dev/null 2>&1; } || { \
+	  if command -v apt-get >/dev/null 2>&1 && [ "$$(id -u)" = 0 ]; then \
+	    echo "installing Debian's chromium and chromium-driver (the report's browser tests)"; \
+	    apt-get update -qq >/dev/null && DEBIAN_FRONTEND=noninteractive \
+	      apt-get install -y -qq chromium chromium-driver >/dev/null 2>&1 || true; \
+	  fi; \
+	  { command -v chromium >/dev/null 2>&1 && command -v chromedriver >/dev/null 2>&1; } || \
+	    echo "hint: the report's browser tests need chromium and chromedriver (Debian: apt-get install chromium chromium-driver); they will be skipped"; }
+
 $(STAMP): pyproject.toml $(LOCK)
 	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info < (3, 10))' || \
 	  { echo "hint: des-auv needs Python >= 3.10 (found $$($(PYTHON) --version 2>&1))"; exit 2; }
@@ -95,14 +108,19 @@ demo: $(STAMP) graphviz
 	$(VENV)/bin/des-auv simulate paper_two_cubes --no-supervisor -o out/sim/two_cubes_G
 	$(VENV)/bin/des-auv simulate paper_semi_closed -o out/sim/semi_closed
 	$(VENV)/bin/des-auv simulate paper_semi_closed --no-supervisor -o out/sim/semi_closed_G
+	@echo
+	@echo "== all of it on one page: out/report.html (open it in a browser; nothing to install)"
+	$(VENV)/bin/des-auv report specs/G.yaml specs/Gc.yaml --supervisor specs/M.yaml \
+	  --certificates proofs/certs --run out/sim/semi_closed --run out/sim/semi_closed_G \
+	  --run out/sim/two_cubes --run out/sim/two_cubes_G -o out/report.html
 
 # two workers (pytest-xdist): the suite's two halves on this 2-core machine's two cores
-test: $(STAMP) graphviz spin ctools lint
+test: $(STAMP) graphviz spin ctools browser lint
 	$(PY) -m pytest -n 2
 
 # The whole suite as on an install without numba (the `fast` extra): numba and llvmlite
 # hidden from every process (tests/support/hide_numba); every function on numpy/scipy.
-test-nonumba: $(STAMP) graphviz spin ctools
+test-nonumba: $(STAMP) graphviz spin ctools browser
 	PYTHONPATH=$(CURDIR)/tests/support/hide_numba $(PY) -m pytest -n 2
 
 # Not in CI: the suite and the benchmarks on the newest releases (a venv of its own),
@@ -115,10 +133,11 @@ test-latest: graphviz spin
 	.venv-latest/bin/python -m pytest -n 2 || echo "test-latest: the suite FAILED on the newest releases"
 	.venv-latest/bin/python benchmarks/run.py --compare trim info
 
-bench: $(STAMP) ctools
+bench: $(STAMP) ctools browser
 	$(PY) benchmarks/run.py
 	$(PY) benchmarks/codegen.py
 	$(PY) benchmarks/testing.py
+	$(PY) benchmarks/report.py
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check des_auv sim tests testsupport benchmarks proofs docs tools

@@ -287,7 +287,7 @@ def load_supervisor(path: str | Path) -> SupervisorSpec:
 def _check_against(plant: Automaton, sup: SupervisorSpec) -> None:
     F = sup.automaton
     for x, evs in sup.control.items():
-        for e in evs:
+        for e in sorted(evs):  # (a set: the first culprit named the same every run)
             if e not in plant.events:
                 raise DesError(f"{sup.where('control.' + x)}control of {x} enables {e!r}, "
                                f"which is not an event of {plant.name}")

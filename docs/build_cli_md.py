@@ -181,6 +181,18 @@ SECTIONS: list[tuple[str, str, list[str]]] = [
       "des-auv campaign report /tmp/des-auv-cli-campaign",
       "des-auv campaign resume /tmp/des-auv-cli-campaign --quiet --no-report",
       "des-auv campaign run tests/data/families/short_cubes.yaml --modes H"]),
+    ("des-auv report", "One self-contained HTML page (inline SVG, CSS and script; its "
+     "Content Security Policy lets the browser fetch nothing): each model drawn and "
+     "searchable, a click on a state shows its transitions and why it looks as it does, "
+     "the check and verify verdicts as tables, each failing property's witness stepped "
+     "through the diagram (→ / ← keys), des-auv prove's certificates with what the checker "
+     "says of each now, a campaign's rates with Wilson intervals and its failing runs, and "
+     "a run with a time slider.  Tested in headless Chromium; see "
+     "[index.md](index.md#see-it-the-html-report).",
+     ["des-auv report --help",
+      "des-auv report specs/G.yaml specs/Gc.yaml --supervisor specs/M.yaml --run /tmp/semi "
+      "--campaign /tmp/des-auv-cli-campaign -o /tmp/des-auv-report.html",
+      "des-auv report specs/G.yaml --supervisor specs/M.yaml -o /tmp/des-auv-report.html"]),
     ("Machine-readable output", "`--json` prints one object; `ok`, `unreachable`, "
      "`blocking`, `deadlocks`, `sccs` and `livelocks` are always present (event names are "
      "the declared ids).",

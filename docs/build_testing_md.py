@@ -131,7 +131,8 @@ The property test's runs shrink to the shortest string that shows the bug, and
 {after}
 ```
 
-and `model_test` returns `{result}`.
+and `model_test` returns its `ModelTestResult` quietly: {result} (its `str()` also
+counts the walks and the events fired).
 
 ## Speed
 
@@ -160,7 +161,11 @@ def run_tests(module: ModuleType) -> tuple[list[tuple[str, str]], str]:
     settings.load_profile("docs-testing")
     try:
         try:
-            result = str(module.model_test(module.MODES, module.ManagerAdapter()))
+            got = module.model_test(module.MODES, module.ManagerAdapter())
+            # (how many walks Hypothesis ran, and so how many events, varies with what ran
+            # before it in the process: the page shows what does not)
+            result = (f"all {got.transitions_covered} of {got.transitions} transitions fired, "
+                      f"{got.pairs} state pairs paired, and the random walks find nothing")
         except AssertionError:
             result = ""
         for name in [n for n in vars(module) if n.startswith("test_")]:

@@ -37,9 +37,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                     "default Gc under the supervisor M (specs/Gc.yaml, specs/M.yaml); with "
                     "--no-supervisor G alone (specs/G.yaml); with --behaviour one behaviour "
                     "or a schedule 'T:behaviour,…'.  Writes trace.csv, trace.json, "
-                    "events.csv, plans.json, metrics.json and the figures (track, states, "
-                    "motion, grid, view3d .png) to the output folder.  Exit 1 when the run "
-                    "misses the scene's expected outcome.",
+                    "events.csv, plans.json, metrics.json, the scene (scene.yaml) and the "
+                    "figures (track, states, motion, grid, view3d .png) to the output "
+                    "folder.  Exit 1 when the run misses the scene's expected outcome.",
         epilog="example: des-auv simulate paper_semi_closed -o out/semi\n"
                "example: des-auv simulate paper_semi_closed --no-supervisor -o out/semi_G\n"
                "example: des-auv simulate sim/scenarios/cube_ahead.yaml --seed 3 --json",
@@ -138,6 +138,9 @@ def run_command(args: argparse.Namespace) -> int:
              speed_up=round(float(run.trace.t[-1]) / wall, 1) if wall > 0 else None)
     if args.output:
         write_run(run, sc, m, Path(args.output), figures=not args.no_figures)
+        # the scene beside its run: des-auv report draws the track over it
+        (Path(args.output) / "scene.yaml").write_bytes(find_scenario(args.scenario)
+                                                       .read_bytes())
     if args.json:
         sys.stdout.write(json.dumps(json_safe(m)) + "\n")
     else:
@@ -517,3 +520,93 @@ def _run(args: argparse.Namespace, camp: Any, runs: int, folder: Path, *,
                          f" raised (the 'error' rows of {folder}/rows.jsonl; please report "
                          f"them)\n")
     return shell.Exit.INTERNAL if errors else shell.Exit.OK
+
+
+# ----------------------------------------------------------------------------- report
+def register_report(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        "report",
+        help="one self-contained HTML page of models, verdicts, proofs, campaigns and runs",
+        description="Write one HTML file (inline SVG, CSS and script; it makes no network "
+                    "request) that shows each MODEL drawn, searchable, with its check "
+                    "verdicts and each failing property's witness stepped through the "
+                    "diagram; with --supervisor, verify's verdicts on the closed loop (the "
+                    "first MODEL it supervises is the plant, and its automaton F is drawn "
+                    "too); with --certificates, each certificate of des-auv prove and what "
+                    "the independent checker says of it now; with --campaign, the rates per "
+                    "family with Wilson intervals and the failing runs' tracks; with --run, "
+                    "a des-auv simulate folder with a time slider.",
+        epilog="example: des-auv report specs/G.yaml specs/Gc.yaml --supervisor specs/M.yaml "
+               "--run out/semi -o out/report.html\n"
+               "example: des-auv report --campaign out/standard -o out/campaign.html",
+        formatter_class=RAW,
+    )
+    p.add_argument("models", nargs="*", metavar="MODEL", help="automata to draw and check")
+    p.add_argument("--supervisor", metavar="SUP",
+                   help="a supervisor spec: verify it on the first MODEL it supervises")
+    p.add_argument("--certificates", metavar="DIR",
+                   help="a folder of des-auv prove's certificates")
+    p.add_argument("--campaign", metavar="DIR", help="a des-auv campaign run folder")
+    p.add_argument("--run", metavar="DIR", action="append", default=[],
+                   help="a des-auv simulate output folder (repeat for several)")
+    p.add_argument("--title", default="des-auv report", help="the page's title")
+    p.add_argument("-o", "--output", required=True, metavar="FILE",
+                   help="the HTML file to write")
+    p.set_defaults(handler=report_command)
+
+
+def report_command(args: argparse.Namespace) -> int:
+    from des_auv import cli as des_cli
+    from des_auv.errors import DesError, UsageError
+    from des_auv.webreport import (
+        Page,
+        certificates_section,
+        model_section,
+        render_page,
+        verify_section,
+    )
+
+    from .output.webreport import campaign_section, run_section
+
+    if not (args.models or args.campaign or args.run or args.certificates):
+        raise UsageError("report: nothing to show: give MODEL files, --campaign, --run or "
+                         "--certificates")
+    if args.supervisor and not args.models:
+        raise UsageError("report --supervisor needs the MODEL it supervises")
+    shell.output_file(args.output)
+    models = [(des_cli.load(m), m) for m in args.models]
+    page = Page(args.title)
+    sup_plant = None
+    if args.supervisor:
+        sup = des_cli.load_supervisor(args.supervisor)
+        errors = []
+        for i, (aut, src) in enumerate(models):
+            try:
+                verify_sec = verify_section(aut, src, sup, args.supervisor, f"m{i}")
+                sup_plant = i
+                break
+            except DesError as exc:
+                errors.append(f"{src}: {exc}")
+        if sup_plant is None:
+            raise UsageError(f"--supervisor {args.supervisor} supervises none of the models: "
+                             + "; ".join(errors))
+        models.append((sup.automaton, f"{args.supervisor} (its automaton F)"))
+    if models:
+        page.sections.append(model_section(models))
+    if sup_plant is not None:
+        page.sections.append(verify_sec)
+    if args.certificates:
+        page.sections.append(certificates_section(Path(args.certificates)))
+    if args.campaign:
+        page.sections.append(campaign_section(Path(args.campaign)))
+    if args.run:
+        page.sections.append(run_section([Path(r) for r in args.run]))
+    text = render_page(page)
+    out = Path(args.output)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(out.name + ".tmp")
+    tmp.write_text(text, encoding="utf-8")
+    tmp.replace(out)
+    sys.stdout.write(f"report: {out} ({len(text.encode()) / 1e6:.2f} MB; "
+                     f"{', '.join(s.title.lower() for s in page.sections)})\n")
+    return int(shell.Exit.OK)

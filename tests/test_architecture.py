@@ -43,7 +43,7 @@ DES_AUV_LAYERS = [
     ["certificate"],
     ["prove"],
     ["report"],
-    ["highlight", "render"],
+    ["highlight", "render", "webreport"],
     ["shell"],
     ["cli"],
     ["__main__", ""],
@@ -71,6 +71,7 @@ SIM_LAYERS = [
     ["experiment.campaign"],
     ["experiment.report"],
     ["experiment"],
+    ["output.webreport"],
     ["cli", ""],
 ]
 

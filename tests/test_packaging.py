@@ -33,7 +33,8 @@ def test_the_wheel_holds_the_specs_controllers_and_scenes(wheel: Path):
                  "des_auv/specs/F.yaml", "des_auv/specs/fuzzy/H1.yaml",
                  "des_auv/specs/schema/automaton.schema.json",
                  "sim/scenarios/paper_two_cubes.yaml", "des_auv/py.typed",
-                 "des_auv/proofs/checker.py", "des_auv/proofs/theorems.yaml"):
+                 "des_auv/proofs/checker.py", "des_auv/proofs/theorems.yaml",
+                 "des_auv/web/report.js", "des_auv/web/report.css"):
         assert want in names, want
     assert not any(n.startswith(("tests/", "specs/")) for n in names)
 
@@ -84,6 +85,11 @@ def test_the_installed_wheel_runs_from_an_empty_folder(venv: Path, tmp_path: Pat
     sim = _run(venv, empty, "simulate", "paper_two_cubes", "--no-figures", "-o", "run")
     assert sim.returncode == 0, sim.stdout + sim.stderr
     assert "reached the goal" in sim.stdout and (empty / "run" / "metrics.json").exists()
+    rep = _run(venv, empty, "report", "G", "Gc", "--supervisor", "M", "--run", "run", "-o",
+               "run/report.html")  # the page's script and styles come from the wheel
+    assert rep.returncode == 0, rep.stdout + rep.stderr
+    page = (empty / "run" / "report.html").read_text(encoding="utf-8")
+    assert "document.body.dataset.ready" in page and ".diagram svg" in page
     lst = _run(venv, empty, "scenarios", "list")
     assert lst.returncode == 0 and "paper_semi_closed" in lst.stdout, lst.stderr
     assert sorted(p.name for p in empty.iterdir()) == ["run"]  # nothing else written

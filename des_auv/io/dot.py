@@ -61,8 +61,13 @@ def _q(s: str) -> str:
 
 def generate_dot(aut: Automaton, highlight: Highlight | None = None,
                  disabled: dict[int, list[int]] | None = None, plant: Automaton | None = None,
-                 max_states: int = MAX_STATES, title: str | None = None) -> str:
+                 max_states: int = MAX_STATES, title: str | None = None,
+                 ids: str | None = None) -> str:
     """DOT text for ``aut``; refuses (DesError) beyond ``max_states`` states.
+
+    ``ids``: a prefix P for ids in the drawing (SVG element ids, for a page's script):
+    state q is ``Ps<q>``, the arrow of the events of one kind from s to d
+    ``Pe<s>_<d>_<1 controllable, 0 not>``.
 
     >>> from des_auv import Automaton
     >>> print(generate_dot(Automaton(["p"], ["x"], [("p", "x", "p")], "p", ["p"]))
@@ -94,6 +99,8 @@ def generate_dot(aut: Automaton, highlight: Highlight | None = None,
             attrs.append("peripheries=2")  # double circle (ellipse) for a marked state
         if q in hl.states:
             attrs += [f'color="{HIGHLIGHT}"', "penwidth=2.2", f'fontcolor="{HIGHLIGHT}"']
+        if ids is not None:
+            attrs.append(f'id="{escape(ids)}s{q}"')
         lines.append(f"  s{q} [{', '.join(attrs)}];")
     for k, q in enumerate(aut.initial_states.tolist()):
         if k:
@@ -113,6 +120,8 @@ def generate_dot(aut: Automaton, highlight: Highlight | None = None,
             attrs.append("style=dashed")
         if lit:
             attrs += [f'color="{HIGHLIGHT}"', f'fontcolor="{HIGHLIGHT}"', "penwidth=2.2"]
+        if ids is not None:
+            attrs.append(f'id="{escape(ids)}e{s}_{d}_{int(ctrl)}"')
         lines.append(f"  s{s} -> s{d} [{', '.join(attrs)}];")
     if disabled and plant is not None:
         for q, evs in disabled.items():

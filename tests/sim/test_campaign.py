@@ -381,3 +381,23 @@ def test_the_failure_class_reads_the_cycle_through_hand_overs():
     assert _failure("time", "supervised", m) == "loop of M"
     assert _failure("time", "G", {**m, "livelock_rounds": 2}) == "time limit"
     assert _failure("goal", "G", m) == ""
+
+
+def test_the_html_report_of_a_campaign(local_run, tmp_path):
+    """des-auv report --campaign: the four rates per family and run with their Wilson
+    intervals (the numbers campaign report prints), and every failing run's track."""
+    import re
+
+    out, _ = local_run
+    page = tmp_path / "c.html"
+    assert main(["report", "--campaign", str(out), "-o", str(page)]) == 0
+    text = page.read_text(encoding="utf-8")
+    for title in ("success", "collision", "livelock", "surfaced"):
+        assert f"{title} (95 % Wilson)" in text
+    assert "short_u · G alone: 0 of 5 = 0.0 % [0.0, 43.4]" in text  # as report.md says
+    assert "short_u · Gc+M: 5 of 5 = 100.0 % [56.6, 100.0]" in text
+    rows = read_rows(out)
+    traced = [r for r in rows if r.get("failure") and (out / "traces" / r["key"].replace(
+        "/", "_") / "track.csv").exists()]
+    assert len(re.findall(r"<figure>", text)) == min(len(traced), 24) > 0
+    assert "livelock of G" in text and len(text.encode()) < 2_000_000
