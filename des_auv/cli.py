@@ -28,7 +28,7 @@ from .automaton import Automaton, require_deterministic
 from .check import DEFAULT_WITNESSES, check
 from .errors import DesError, InformationLostWarning, UsageError
 from .io import load as _load
-from .io import save
+from .io import load_components, save
 from .version import __version__
 
 Exit = shell.Exit
@@ -601,7 +601,6 @@ def _register_info(sub: Any) -> None:
 
 
 def _cmd_info(args: argparse.Namespace) -> int:
-    from .io import load_components
     from .report import format_info, info_dict
 
     comps = ({"": ("", load(args.file))} if "#" in args.file
@@ -791,6 +790,17 @@ def load(path: str | Path, fmt: str | None = None) -> Automaton:
     aut = _load(_resolved(path), fmt)
     _loaded.setdefault(aut.name, str(path))
     return aut
+
+
+def load_models(path: str) -> list[tuple[Automaton, str]]:
+    """Every automaton of one file argument with how to name it: one (as :func:`load`),
+    or each component of a file of several (a Waters module, CIF) as ``FILE#NAME``."""
+    if "#" in path:
+        return [(load(path), path)]
+    found = load_components(_resolved(path))
+    if len(found) == 1:
+        return [(load(path), path)]
+    return [(aut, f"{path}#{name}") for name, (_, aut) in found.items()]
 
 
 def load_supervisor(path: str | Path) -> Any:

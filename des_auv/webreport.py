@@ -130,29 +130,45 @@ def _state_reasons(aut: Automaton, rep: CheckReport) -> list[list[str]]:
     return out
 
 
-def _steps(aut: Automaton, prefix: str, start: int, events: Sequence[str]
+def _steps(aut: Automaton, prefix: str, states: Sequence[int], events: Sequence[str]
            ) -> list[dict[str, Any]]:
-    """A run as the stepper shows it: the state, and the arrow taken into it."""
-    steps: list[dict[str, Any]] = [{"state": start, "edge": None, "event": None,
-                                    "text": aut.states[start]}]
-    q = start
-    for name in events:
+    """A run as the stepper shows it — each state, and the arrow taken into it — from
+    its states and events (so a nondeterministic automaton's run is drawn as found)."""
+    steps: list[dict[str, Any]] = [{"state": states[0], "edge": None, "event": None,
+                                    "text": aut.states[states[0]]}]
+    for q, nxt, name in zip(states[:-1], states[1:], events, strict=True):
         e = aut.event_index(name)
-        nxt = aut.step(q, e)
-        if nxt is None:
-            raise DesError(f"{aut.name}: the witness {' '.join(events)} is not a run")
         ctrl = int(bool(aut.controllable_mask[e]))
         steps.append({"state": nxt, "edge": f"{prefix}e{q}_{nxt}_{ctrl}",
                       "event": aut.event_label(e), "text": aut.states[nxt]})
-        q = nxt
     return steps
 
 
-def _witness(aut: Automaton, prefix: str, wid: str, title: str, string: Sequence[str],
-             cycle: Sequence[str] = ()) -> dict[str, Any]:
-    steps = _steps(aut, prefix, aut.initial_index, [*string, *cycle])
-    return {"id": wid, "model": prefix, "title": title, "steps": steps,
-            "loop": len(string) if cycle else None}
+def _run_states(aut: Automaton, events: Sequence[str]) -> list[int]:
+    """The states a string passes in a deterministic automaton, from its initial state."""
+    q = aut.initial_index
+    out = [q]
+    for name in events:
+        nxt = aut.step(q, aut.event_index(name))
+        if nxt is None:
+            raise DesError(f"{aut.name}: the witness {' '.join(events)} is not a run")
+        q = nxt
+        out.append(q)
+    return out
+
+
+def _witness(aut: Automaton, prefix: str, wid: str, title: str, states: Sequence[int],
+             events: Sequence[str], loop: int | None = None) -> dict[str, Any]:
+    """A witness to step through: ``loop`` the step a lasso's cycle starts from."""
+    return {"id": wid, "model": prefix, "title": title,
+            "steps": _steps(aut, prefix, states, events), "loop": loop}
+
+
+def _to(aut: Automaton, state: str) -> tuple[list[int], list[str]]:
+    """States and events of a shortest run from the initial state to ``state``."""
+    paths = shortest_paths(aut)
+    q = aut.state_index(state)
+    return paths.state_path(q), [aut.events[e] for e in paths.event_path(q)]
 
 
 def _verdict_rows(rep: CheckReport, prefix: str) -> tuple[list[list[str]], list[Any]]:
@@ -173,7 +189,9 @@ def _verdict_rows(rep: CheckReport, prefix: str) -> tuple[list[list[str]], list[
             continue
         w = found[0]
         wid = f"{prefix}w_{kind}"
-        witnesses.append(_witness(aut, prefix, wid, f"{kind} state {w.state}", w.path))
+        states, events = _to(aut, w.state)
+        witnesses.append(_witness(aut, prefix, wid, f"{kind} state {w.state}", states,
+                                  events))
         rows.append([prop, "fails", f"{count} {kind} state(s); {w.state} after "
                      f"{format_string(aut, w.path)}", wid])
     if lv.found:
@@ -182,7 +200,10 @@ def _verdict_rows(rep: CheckReport, prefix: str) -> tuple[list[list[str]], list[
             cyc = [aut.events[e] for e in lk.cycle.events]
             wid = f"{prefix}w_livelock{k}"
             text = f"{format_string(aut, pre)} · ({format_string(aut, cyc)})^ω"
-            witnesses.append(_witness(aut, prefix, wid, f"livelock {k}: {text}", pre, cyc))
+            entry = lk.cycle.states[0]
+            states = [*shortest_paths(aut).state_path(entry), *lk.cycle.states[1:], entry]
+            witnesses.append(_witness(aut, prefix, wid, f"livelock {k}: {text}", states,
+                                      [*pre, *cyc], len(pre)))
             rows.append([f"no livelock ({k})" if k > 1 else "no livelock", "fails",
                          text + (" — all uncontrollable" if lk.uncontrollable else ""), wid])
         more = len(lv.livelocks) - 12
@@ -284,8 +305,10 @@ def verify_section(plant: Automaton, plant_source: str, sup: SupervisorSpec,
                 f"after {' '.join(pre) or 'ε'}")
             if plant_prefix is not None:
                 wid = f"v{k}"
+                ppre, pcyc = _project(plant, pre), _project(plant, cyc)
                 w = _witness(plant, plant_prefix, wid, f"{name}: {detail}",
-                             _project(plant, pre), _project(plant, cyc))
+                             _run_states(plant, [*ppre, *pcyc]), [*ppre, *pcyc],
+                             len(ppre) if pcyc else None)
                 witnesses.append(w)
         rows.append([name, "holds" if res.holds else "fails", detail, wid])
     loop = rep.subject
@@ -352,7 +375,8 @@ def render_page(page: Page) -> str:
                 data[k] += v
             else:
                 data[k] = v
-    blob = json.dumps(data, separators=(",", ":")).replace("</", "<\\/")
+    # "<" only occurs inside JSON strings: as \u003c the blob can never close its script
+    blob = json.dumps(data, separators=(",", ":")).replace("<", "\\u003c")
     nav = " · ".join(f'<a href="#sec-{esc(s.key)}">{esc(s.title)}</a>' for s in page.sections)
     body = "\n".join(f'<section id="sec-{esc(s.key)}"><h2>{esc(s.title)}</h2>\n{s.html}'
                      f"</section>" for s in page.sections)

@@ -541,7 +541,9 @@ def register_report(sub: argparse._SubParsersAction) -> None:  # type: ignore[ty
                "example: des-auv report --campaign out/standard -o out/campaign.html",
         formatter_class=RAW,
     )
-    p.add_argument("models", nargs="*", metavar="MODEL", help="automata to draw and check")
+    p.add_argument("models", nargs="*", metavar="MODEL",
+                   help="automata to draw and check (a file of several — a Waters module, "
+                        "CIF — gives each; FILE#NAME one)")
     p.add_argument("--supervisor", metavar="SUP",
                    help="a supervisor spec: verify it on the first MODEL it supervises")
     p.add_argument("--certificates", metavar="DIR",
@@ -574,7 +576,7 @@ def report_command(args: argparse.Namespace) -> int:
     if args.supervisor and not args.models:
         raise UsageError("report --supervisor needs the MODEL it supervises")
     shell.output_file(args.output)
-    models = [(des_cli.load(m), m) for m in args.models]
+    models = [model for m in args.models for model in des_cli.load_models(m)]
     page = Page(args.title)
     sup_plant = None
     if args.supervisor:

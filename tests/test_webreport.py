@@ -50,7 +50,7 @@ def _data(text: str) -> dict:
     m = re.search(r'<script type="application/json" id="report-data">(.*?)</script>', text,
                   re.S)
     assert m
-    return json.loads(m.group(1).replace("<\\/", "</"))
+    return json.loads(m.group(1))
 
 
 # ------------------------------------------------------------------ the page as text
@@ -275,3 +275,69 @@ def test_a_screenshot_shows_the_diagram(browser, report: Path, tmp_path: Path):
     assert (pixels.std(axis=(0, 1)) > 0.05).all()  # the page is not one colour
     if os.environ.get("DES_AUV_SCREENSHOT") == "1":
         SCREENSHOT.write_bytes(shot.read_bytes())
+
+
+@pytest.fixture(scope="module")
+def odd_report(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """Models des-auv reads but the paper's are not: a Waters module of two components,
+    a nondeterministic .gen, and a blocking, deadlocking automaton whose names are markup."""
+    if shutil.which("dot") is None:
+        pytest.skip("the report draws with Graphviz's dot (make test installs it)")
+    tmp = tmp_path_factory.mktemp("odd")
+    names = ['<script>alert("s")</script>', "a&b", "</svg>", "q'3"]
+    odd = des_auv.Automaton(names, [des_auv.Event("<e>", controllable=True), "e&f"],
+                            [(names[0], "<e>", names[1]), (names[1], "e&f", names[0]),
+                             (names[0], "e&f", names[2]), (names[1], "<e>", names[3])],
+                            names[0], [names[1]], name="odd<1>")
+    des_auv.save(odd, tmp / "odd.yaml")
+    out = tmp / "odd.html"
+    assert main(["report", "tests/data/supremica_machine.wmod",
+                 "tests/data/fuzz/nondeterministic.gen", str(tmp / "odd.yaml"),
+                 "-o", str(out)]) == 0
+    return out
+
+
+def test_other_models_are_drawn_with_their_witnesses(odd_report: Path):
+    text = odd_report.read_text(encoding="utf-8")
+    data = _data(text)
+    assert [m["name"] for m in data["models"]] == ["machine", "at_most_one_break", "n",
+                                                  "odd<1>"]
+    assert text.count("<script") == 2  # the data and the script: names stay text
+    odd = data["models"][3]
+    kinds = {w["title"].split()[0] for w in data["witnesses"] if w["model"] == "m3"}
+    assert {"blocking", "deadlock"} <= kinds
+    for w in data["witnesses"]:
+        for s in w["steps"][1:]:
+            assert f'id="{s["edge"]}"' in text, (w["title"], s)
+    assert any("deadlock" in r for st in odd["states"] for r in st["reasons"])
+
+
+def test_other_models_step_through_in_the_browser(browser, odd_report: Path):
+    from selenium.webdriver.common.by import By
+
+    _open(browser, odd_report)
+    assert browser.get_log("browser") == []
+    data = _data(odd_report.read_text(encoding="utf-8"))
+    for w in data["witnesses"]:
+        browser.find_element(By.CSS_SELECTOR, f'button[data-witness="{w["id"]}"]').click()
+        box = browser.find_element(By.ID, f'{w["model"]}_stepper')
+        for s in w["steps"][1:]:
+            box.find_element(By.CSS_SELECTOR, "button.next").click()
+            assert box.get_attribute("data-state") == s["text"]
+            assert "cur" in browser.find_element(By.ID, s["edge"]).get_attribute("class")
+    assert browser.get_log("browser") == []
+
+
+def test_a_failing_supervisor_property_steps_through_the_plant(tmp_path: Path):
+    """The paper's own M (tests/data/m_paper) intervenes for ever: verify's lasso on the
+    closed loop, its plant events stepped through Gc's diagram."""
+    out = tmp_path / "m.html"
+    assert main(["report", "tests/data/m_paper/Gc.yaml", "--supervisor",
+                 "tests/data/m_paper/M.yaml", "-o", str(out)]) == 0
+    text = out.read_text(encoding="utf-8")
+    (w,) = [w for w in _data(text)["witnesses"] if w["title"].startswith(
+        "interventions_bounded")]
+    assert w["model"] == "m0" and w["loop"] is not None and len(w["steps"]) > 1
+    for s in w["steps"][1:]:
+        assert f'id="{s["edge"]}"' in text
+    assert '<tr class="fails"><td>interventions_bounded' in text
