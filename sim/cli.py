@@ -108,6 +108,13 @@ def _said(outcome: str) -> str:
                 outcome, outcome)
 
 
+def _keep_scene(scenario: str, out: Path) -> None:
+    """The scene beside its run (scene.yaml): des-auv report draws the track over it."""
+    from .experiment.scenario import find_scenario
+
+    (out / "scene.yaml").write_bytes(find_scenario(scenario).read_bytes())
+
+
 def run_command(args: argparse.Namespace) -> int:
     from des_auv.errors import UsageError
 
@@ -138,9 +145,7 @@ def run_command(args: argparse.Namespace) -> int:
              speed_up=round(float(run.trace.t[-1]) / wall, 1) if wall > 0 else None)
     if args.output:
         write_run(run, sc, m, Path(args.output), figures=not args.no_figures)
-        # the scene beside its run: des-auv report draws the track over it
-        (Path(args.output) / "scene.yaml").write_bytes(find_scenario(args.scenario)
-                                                       .read_bytes())
+        _keep_scene(args.scenario, Path(args.output))
     if args.json:
         sys.stdout.write(json.dumps(json_safe(m)) + "\n")
     else:
@@ -220,6 +225,7 @@ def _behaviour_run(args: argparse.Namespace, sc: Any, duration: float) -> int:
         tr.to_csv(out / "trace.csv")
         tr.to_json(out / "trace.json")
         (out / "metrics.json").write_text(json.dumps(json_safe(metrics), indent=2) + "\n")
+        _keep_scene(args.scenario, out)
         if not args.no_figures:
             from .output.figures import plot_trace
 

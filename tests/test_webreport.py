@@ -341,3 +341,21 @@ def test_a_failing_supervisor_property_steps_through_the_plant(tmp_path: Path):
     for s in w["steps"][1:]:
         assert f'id="{s["edge"]}"' in text
     assert '<tr class="fails"><td>interventions_bounded' in text
+
+
+def test_runs_of_any_scene_and_of_one_behaviour(tmp_path: Path):
+    """A scene file from outside the library, and a run of one behaviour (no automaton):
+    each folder keeps its scene, and the page draws both."""
+    beh = tmp_path / "beh"
+    r = subprocess.run([*DES, "simulate", "tests/data/fuzz/scene_two_cubes.yaml",
+                        "--behaviour", "holding-distance + holding-altitude", "--duration",
+                        "60", "--no-figures", "-o", str(beh)], capture_output=True,
+                       text=True, cwd=ROOT, timeout=300)
+    assert r.returncode in (0, 1), r.stderr
+    assert (beh / "scene.yaml").read_text() == (
+        ROOT / "tests/data/fuzz/scene_two_cubes.yaml").read_text()
+    out = tmp_path / "r.html"
+    assert main(["report", "--run", str(beh), "-o", str(out)]) == 0
+    data = _data(out.read_text(encoding="utf-8"))
+    (run,) = data["runs"]
+    assert len(run["samples"]["t"]) > 10 and set(run["samples"]["supervisor"]) == {""}
