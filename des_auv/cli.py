@@ -797,10 +797,12 @@ def load_models(path: str) -> list[tuple[Automaton, str]]:
     or each component of a file of several (a Waters module, CIF) as ``FILE#NAME``."""
     if "#" in path:
         return [(load(path), path)]
-    found = load_components(_resolved(path))
-    if len(found) == 1:
-        return [(load(path), path)]
-    return [(aut, f"{path}#{name}") for name, (_, aut) in found.items()]
+    found = load_components(_resolved(path))  # read once: one parse, one fallback note
+    named = [(aut, path if len(found) == 1 else f"{path}#{name}")
+             for name, (_, aut) in found.items()]
+    for aut, label in named:
+        _loaded.setdefault(aut.name, label)
+    return named
 
 
 def load_supervisor(path: str | Path) -> Any:

@@ -251,7 +251,7 @@ def _stepper(prefix: str) -> str:
             f'<span class="where"></span></div>')
 
 
-def model_section_html(aut: Automaton, prefix: str, source: str, svg: str,
+def _model_html(aut: Automaton, prefix: str, source: str, svg: str,
                        table: str) -> str:
     return (f'<article class="model" id="{prefix}" data-model="{prefix}">'
             f"<h3>{esc(aut.name)} <small>{esc(source)} — {aut.n_states} states, "
@@ -276,7 +276,7 @@ def model_section(models: Sequence[tuple[Automaton, str]]) -> Section:
         rows, wit = _verdict_rows(rep, prefix)
         svg = svg_of(generate_dot(aut, ids=prefix), prefix)
         table = _verdict_table(rows, f"des-auv check {source}")
-        parts.append(model_section_html(aut, prefix, source, svg, table))
+        parts.append(_model_html(aut, prefix, source, svg, table))
         data.append(_model_data(aut, prefix, _state_reasons(aut, rep)))
         witnesses += wit
     return Section("models", "Models", "\n".join(parts),

@@ -566,6 +566,7 @@ def register_report(sub: argparse._SubParsersAction) -> None:  # type: ignore[ty
 def report_command(args: argparse.Namespace) -> int:
     from des_auv import cli as des_cli
     from des_auv.errors import DesError, UsageError
+    from des_auv.outputs import write_text
     from des_auv.webreport import (
         Page,
         certificates_section,
@@ -610,11 +611,7 @@ def report_command(args: argparse.Namespace) -> int:
     if args.run:
         page.sections.append(run_section([Path(r) for r in args.run]))
     text = render_page(page)
-    out = Path(args.output)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(out.name + ".tmp")
-    tmp.write_text(text, encoding="utf-8")
-    tmp.replace(out)
-    sys.stdout.write(f"report: {out} ({len(text.encode()) / 1e6:.2f} MB; "
+    write_text(args.output, text)
+    sys.stdout.write(f"report: {args.output} ({len(text.encode()) / 1e6:.2f} MB; "
                      f"{', '.join(s.title.lower() for s in page.sections)})\n")
     return int(shell.Exit.OK)

@@ -22,7 +22,7 @@ state machines — a survey", Proc. IEEE 84(8), 1996) with the model as its guid
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any, Protocol
 
@@ -227,7 +227,7 @@ def cover(driver: Driver, budget: int = 200_000) -> CoverResult:
         # events the model refuses here: in a row, the implementation reset once
         refused = [e for e in order if row[driver.index[e]] < 0]
         if refused:
-            got = _goto(driver, s)
+            got = driver.replay(s)  # reset, and the string again (it agreed before)
             replays += 1
             if got is not None:
                 return CoverResult(got, len(seen), replays, True)
@@ -244,7 +244,7 @@ def cover(driver: Driver, budget: int = 200_000) -> CoverResult:
         for ev in order:
             if row[driver.index[ev]] < 0:
                 continue
-            got = _goto(driver, s)
+            got = driver.replay(s)  # reset, and the string again (it agreed before)
             replays += 1
             if got is not None:
                 return CoverResult(got, len(seen), replays, True)
@@ -256,11 +256,6 @@ def cover(driver: Driver, budget: int = 200_000) -> CoverResult:
                 seen.add(key)
                 queue.append(((*s, ev), q2))
     return CoverResult(None, len(seen), replays, True)
-
-
-def _goto(driver: Driver, s: Sequence[str]) -> Mismatch | None:
-    """Reset and replay ``s`` (already found to agree), checking it still does."""
-    return driver.replay(s)
 
 
 def shrink(driver: Driver, mismatch: Mismatch) -> Mismatch:

@@ -231,7 +231,6 @@ class Walker:
         self.aut = aut
         starts = [aut.state_index(start)] if start is not None else \
             aut.initial_states.tolist()
-        self.marked = marked
         self._complete: list[int] | None = None
         if marked:
             good = coreachable_mask(aut)

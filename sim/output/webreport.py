@@ -20,6 +20,10 @@ from typing import Any
 from des_auv.errors import UsageError
 from des_auv.webreport import Section, esc
 
+from ..experiment.campaign import MANIFEST, read_rows
+from ..experiment.report import MODE_NAMES
+from ..experiment.scenario import SCENARIO_DIR, load_scenario, parse_scenario
+from ..experiment.statistics import success, wilson
 from ..physics.scene import Scenario
 from ..physics.sonar import PAPER_SONARS, SONAR_NAMES
 from ..physics.world import Cylinder, Prism
@@ -83,8 +87,6 @@ def _read_json(path: Path) -> Any:
 
 
 def _scene_of(folder: Path, name: str | None) -> Scenario:
-    from ..experiment.scenario import SCENARIO_DIR, load_scenario
-
     if (folder / "scene.yaml").exists():
         return load_scenario(folder / "scene.yaml")
     if name and (SCENARIO_DIR / f"{name}.yaml").exists():
@@ -171,8 +173,8 @@ def _timeline(behaviours: Sequence[str], times: Sequence[float], width: int = 10
             f'x2="{pad}" y1="10" y2="40" stroke="#d62728" stroke-width="1.5"/></svg>')
 
 
-def _run_html(rid: str, title: str, sc: Scenario, samples: dict[str, Any], metrics: dict[str, Any],
-              size: float) -> str:
+def _run_html(rid: str, title: str, sc: Scenario, samples: dict[str, Any],
+              metrics: dict[str, Any]) -> str:
     track = " ".join(f"{_f(x)},{_f(y)}" for x, y in
                      _decimate(list(zip(samples["x"], samples["y"], strict=True)), 3000))
     stroke = max(sc.world.bounds[1] - sc.world.bounds[0],
@@ -213,8 +215,8 @@ def run_section(folders: Sequence[Path]) -> Section:
             raise UsageError(f"--run {folder}: its trace.json holds no samples")
         sc = _scene_of(folder, metrics.get("scenario") or trace.get("meta", {}).get(
             "scenario"))
-        cols = ("t", "x", "y", "depth", "heading")
-        samples: dict[str, Any] = {c: [round(float(r[c]), 2) for r in rows] for c in cols}
+        samples: dict[str, Any] = {c: [round(float(r[c]), 2) for r in rows]
+                                   for c in ("t", "x", "y", "depth")}
         samples["heading"] = [round(float(r["heading"]), 4) for r in rows]
         samples["behaviour"] = [str(r.get("behaviour", "")) for r in rows]
         samples["state"] = [str(r.get("state", "")) for r in rows]
@@ -225,7 +227,7 @@ def run_section(folders: Sequence[Path]) -> Section:
         x0, x1, y0, y1 = sc.world.bounds
         size = max(x1 - x0, y1 - y0) / 60
         who = "Gc under M" if metrics.get("supervised") else "G alone"
-        parts.append(_run_html(rid, f"{folder.name}: {who}", sc, samples, metrics, size))
+        parts.append(_run_html(rid, f"{folder.name}: {who}", sc, samples, metrics))
         runs.append({"id": rid, "samples": samples, "size": size,
                      "t0": samples["t"][0], "t1": samples["t"][-1],
                      "sonars": [{"name": n, "yaw": math.radians(s.yaw_deg),
@@ -237,8 +239,6 @@ def run_section(folders: Sequence[Path]) -> Section:
 # --------------------------------------------------------------------------- campaign
 def _rate_plot(title: str, colour: str, groups: list[tuple[str, int, int]]) -> str:
     """Rates with their Wilson 95 % intervals: one row per family and run."""
-    from ..experiment.statistics import wilson
-
     row_h, left, width = 18, 190, 460
     height = 30 + row_h * len(groups)
     out = [f'<svg class="plot" viewBox="0 0 {width} {height}" width="{width}" '
@@ -265,8 +265,6 @@ def _rate_plot(title: str, colour: str, groups: list[tuple[str, int, int]]) -> s
 
 
 def _is(row: dict[str, Any], what: str) -> bool:
-    from ..experiment.statistics import success
-
     if what == "success":
         return success(row)
     return row.get("outcome") == what
@@ -274,10 +272,6 @@ def _is(row: dict[str, Any], what: str) -> bool:
 
 def campaign_section(folder: Path, gallery: int = 24) -> Section:
     """A ``des-auv campaign run`` folder: the rates per family and run, the gallery."""
-    from ..experiment.campaign import MANIFEST, read_rows
-    from ..experiment.report import MODE_NAMES
-    from ..experiment.scenario import parse_scenario
-
     if not (folder / MANIFEST).exists():
         raise UsageError(f"--campaign {folder}: not a campaign folder (no {MANIFEST})")
     manifest = json.loads((folder / MANIFEST).read_text(encoding="utf-8"))
