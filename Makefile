@@ -10,7 +10,7 @@ STAMP  := $(VENV)/.installed
 # The measured environment: every package pinned with its hashes (requirements/lock.txt,
 # made by `make lock`); pyproject.toml keeps compatible ranges for `pip install des-auv`.
 LOCK   := requirements/lock.txt
-EXTRAS := fast,test,testing,oracles,dev,plots,campaign
+EXTRAS := fast,test,testing,oracles,dev,plots,campaign,symbolic
 
 setup: $(STAMP) graphviz spin ctools browser
 
@@ -138,6 +138,7 @@ bench: $(STAMP) ctools browser
 	$(PY) benchmarks/codegen.py
 	$(PY) benchmarks/testing.py
 	$(PY) benchmarks/report.py
+	$(PY) benchmarks/large.py
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check des_auv sim tests testsupport benchmarks proofs docs tools

@@ -51,10 +51,13 @@ def _register_check(sub: Any) -> None:
                     "strongly connected components and livelocks (non-progress cycles), "
                     "each with a witness string.",
         epilog="example: des-auv check specs/G.yaml --json\n"
-               "         des-auv check specs/G.yaml --progress s41   # Σ41 counts as progress",
+               "         des-auv check specs/G.yaml --progress s41   # Σ41 counts as progress\n"
+               "         des-auv check --compositional phil1000.wmod  # 2,000 components",
         formatter_class=RAW)
-    c.add_argument("file", help="automaton file (.yaml .yml .json .gen .wmod .fsm .ads .cif "
-                                ".xml; FILE.wmod#component; '-' for standard input)")
+    c.add_argument("file", nargs="+",
+                   help="automaton file (.yaml .yml .json .gen .wmod .fsm .ads .cif "
+                        ".xml; FILE.wmod#component; '-' for standard input); several, or "
+                        "a module of several components, with --symbolic/--compositional")
     c.add_argument("--progress", metavar="NAMES",
                    help="comma-separated events and/or states that count as progress "
                         "(overrides the spec; an empty string means nothing does)")
@@ -69,12 +72,24 @@ def _register_check(sub: Any) -> None:
     c.add_argument("--certificate", metavar="FILE",
                    help="also write the evidence of every verdict (JSON) for "
                         "proofs/checker.py")
+    from .cli_components import add_check_options
+
+    add_check_options(c)
     c.set_defaults(handler=_cmd_check)
 
 
 def _cmd_check(args: argparse.Namespace) -> int:
+    from .cli_components import check_components, engine_requested
     from .report import format_check
 
+    if engine_requested(args):
+        if args.certificate:
+            raise UsageError("--certificate is written for the explicit check only")
+        return check_components(args)
+    if len(args.file) > 1:
+        raise UsageError("check takes one automaton; for the product of several use "
+                         "--symbolic or --compositional")
+    args.file = args.file[0]
     _output(args.certificate)
     warming = None
     if args.file != "-" and os.path.isfile(args.file):
@@ -206,8 +221,10 @@ def _register_synth(sub: Any) -> None:
         epilog="example: des-auv synth specs/G.yaml --pattern s12,s24,s41 --bound 2 "
                "-o out/sup.yaml",
         formatter_class=RAW)
-    y.add_argument("plant", help="the plant automaton")
-    y.add_argument("spec", nargs="?", help="the specification automaton")
+    y.add_argument("plant", nargs="+", metavar="FILE",
+                   help="PLANT and SPEC: the plant automaton, then the specification "
+                        "automaton (with --symbolic: any number of component files or "
+                        "modules)")
     y.add_argument("--pattern", metavar="EVENTS", help="comma-separated event pattern")
     y.add_argument("--bound", type=shell.count(MAX_BOUND), metavar="K",
                    help=f"the pattern may repeat K times (1 to {MAX_BOUND})")
@@ -240,17 +257,31 @@ def _register_synth(sub: Any) -> None:
                    help="with --live: a cycle no supervisor can break, once reachable "
                         "uncontrollably, leaves no supervisor (default: reported, tolerated)")
     y.add_argument("--json", action="store_true", help="print the outcome as JSON")
+    from .cli_components import add_synth_options
+
+    add_synth_options(y)
     y.set_defaults(handler=_cmd_synth)
 
 
 def _cmd_synth(args: argparse.Namespace) -> int:
     from .algorithms.control import make_uncontrollable, synthesize
     from .algorithms.patterns import pattern_spec
+    from .cli_components import synth_components
     from .io.spec import generate_spec
     from .report import format_synth
 
     _output(args.output)
     _output(args.certificate)
+    if args.symbolic:
+        if args.live or args.complete or args.observable or args.pattern or args.certificate:
+            raise UsageError("--symbolic computes supcon: it does not take --live, "
+                             "--complete, --observable, --pattern or --certificate")
+        return synth_components(args, args.plant)
+    if args.spec_files:
+        raise UsageError("--spec goes with --symbolic (otherwise SPEC is the second file)")
+    if len(args.plant) > 2:
+        raise UsageError("synth takes PLANT and SPEC; for many components use --symbolic")
+    args.plant, args.spec = args.plant[0], (args.plant[1] if len(args.plant) > 1 else None)
     plant = load(args.plant)
     made: list[str] = []
     if args.uncontrollable:

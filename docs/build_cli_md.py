@@ -197,6 +197,20 @@ SECTIONS: list[tuple[str, str, list[str]]] = [
      "`blocking`, `deadlocks`, `sccs` and `livelocks` are always present (event names are "
      "the declared ids).",
      ["des-auv check specs/F.yaml --json"]),
+    ("Many components: --symbolic, --compositional", "`check` and `synth` on a set of "
+     "components — several files, or a Waters module of many — without building the "
+     "product: on BDDs (`--symbolic`: nonblocking with exact state counts, supcon) or by "
+     "conflict-preserving abstraction (`--compositional`: nonblocking, the counterexample "
+     "string expanded back to the real events).  The families come from "
+     "`python -m benchmarks.families NAME SIZE… -o FILE.wmod`; the engines, their choices "
+     "and their limits are in [symbolic.md](symbolic.md).",
+     ["des-auv check --symbolic tests/data/families/philosophers6.wmod",
+      "des-auv check --compositional tests/data/families/philosophers6.wmod",
+      "des-auv check --symbolic tests/data/families/transfer_line5.wmod",
+      "des-auv check --compositional tests/data/families/agv3.wmod --json",
+      "des-auv synth --symbolic tests/data/families/transfer_line5.wmod -o /tmp/line5.yaml",
+      "des-auv synth --symbolic tests/data/families/agv3.wmod --json",
+      "des-auv check tests/data/families/philosophers6.wmod"]),
     ("Errors", "A user error is one line naming the file and line, exit code 2.",
      ["des-auv check tests/data/bad_unknown_event.yaml",
       "des-auv check tests/data/bad_nondeterministic.yaml",
@@ -213,6 +227,9 @@ def stable(text: str) -> str:
     text = re.sub(r"\d+(\.\d+)? s with (\d+) worker", r"‹t› s with \2 worker", text)
     text = re.sub(r"\(\d+ s this session\)", "(‹t› s this session)", text)
     text = re.sub(r"in [\d.]+ worker-minutes: \d+×", "in ‹t› worker-minutes: ‹x›×", text)
+    text = re.sub(r"^(des-auv (?:check|synth) --(?:symbolic|compositional):.*?)\d+\.\d+ s",
+                  r"\1‹t› s", text, flags=re.MULTILINE)
+    text = re.sub(r'"seconds": [\d.]+', '"seconds": ‹t›', text)
     return re.sub(r'"(wall_time|speed_up)": [\d.]+', r'"\1": ‹t›', text)
 
 
