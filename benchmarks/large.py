@@ -144,6 +144,14 @@ def _cell(r: dict[str, Any] | None) -> str:
     return f"{r['s']:.2f} s"
 
 
+def _big(n: int) -> str:
+    """1,234,567 below ten million, else 1.23 × 10^k (exact integers of any size)."""
+    if n < 10_000_000:
+        return f"{n:,}"
+    digits = str(n)
+    return f"{digits[0]}.{digits[1:3]} × 10^{len(digits) - 1}"
+
+
 def table(path: Path) -> str:
     data = json.loads(path.read_text())
     by: dict[tuple[str, str, str], dict[str, dict[str, Any]]] = {}
@@ -159,14 +167,13 @@ def table(path: Path) -> str:
             res = "nonblocking" if first.get("holds") else "blocking"
             reach = got.get("symbolic", got.get("explicit", {})).get("reachable")
             if reach:
-                res += f", {reach:.3g} states" if reach > 1e6 else f", {reach:,} states"
+                res += f", {_big(reach)} states"
             wl = got.get("compositional", got.get("symbolic", {})).get("witness_len")
             if wl:
                 res += f", string of {wl}"
         else:
             st = first.get("states")
-            res = (f"{st:.3g} states" if st and st > 1e6 else f"{st:,} states") \
-                if st is not None else ""
+            res = f"{_big(st)} states" if st is not None else ""
         out.append(f"| {op} | {FAMILY[family].split('(')[0]}({size}) | {res} | "
                    f"{_cell(got.get('symbolic'))} | {_cell(got.get('compositional'))} | "
                    f"{_cell(got.get('explicit'))} | {_cell(got.get('faudes'))} |")

@@ -25,8 +25,8 @@ def add_check_options(c: Any) -> None:
     g = c.add_argument_group("many components (FILE… or a module of several)")
     engine = g.add_mutually_exclusive_group()
     engine.add_argument("--symbolic", action="store_true",
-                        help="nonblocking of the product of every component, on BDDs, "
-                             "without building it")
+                        help="nonblocking of the product of every component, and the "
+                             "specifications' controllability, on BDDs, without building it")
     engine.add_argument("--compositional", action="store_true",
                         help="nonblocking of the product by conflict-preserving "
                              "abstraction (Flordal & Malik), with a counterexample string")
@@ -108,12 +108,20 @@ def check_components(args: argparse.Namespace) -> int:
     if not comps:
         raise UsageError("no components to check")
     if args.symbolic:
+        from .symbolic import symbolic_controllable
+
         v = symbolic_nonblocking(comps, order=args.order, backend=args.backend,
                                  count_blocking=args.count_blocking)
         v.notes = notes + v.notes
+        # with specifications among the components: are they controllable, too?
+        ctrl = symbolic_controllable(plants, specs, order=args.order, backend=args.backend) \
+            if specs and plants else None
+        holds = v.holds and (ctrl is None or ctrl.holds)
         if args.json:
-            sys.stdout.write(json.dumps({"files": list(args.file), **v.to_json()},
-                                        indent=2) + "\n")
+            out = {"files": list(args.file), **v.to_json()}
+            if ctrl is not None:
+                out["controllable"] = ctrl.to_json()
+            sys.stdout.write(json.dumps(out, indent=2) + "\n")
         else:
             head = (f"des-auv check --symbolic: {len(comps)} components "
                     f"({v.backend}, {v.order} order), {v.reachable:,} reachable states "
@@ -129,9 +137,18 @@ def check_components(args: argparse.Namespace) -> int:
                              "reachable states deadlock")
                 lines.append(f"    reached by: {_string_text(v.witness or [])}")
                 lines.append(f"    state: {_state_text(v.state or [], comps)}")
+            if ctrl is not None and ctrl.holds:
+                lines.append(f"  controllable: holds — the {len(specs)} specifications "
+                             f"never refuse an uncontrollable event the {len(plants)} plants "
+                             "enable")
+            elif ctrl is not None:
+                lines.append(f"  controllable: FAILS — after the string below the plants "
+                             f"enable {ctrl.event}, a specification refuses it")
+                lines.append(f"    reached by: {_string_text(ctrl.witness or [])}")
+                lines.append(f"    state: {_state_text(ctrl.state or [], plants + specs)}")
             lines += [f"  note: {n}" for n in v.notes]
             sys.stdout.write("\n".join(lines) + "\n")
-        return EXIT_OK if v.holds else EXIT_FAIL
+        return EXIT_OK if holds else EXIT_FAIL
     import time
 
     t0 = time.perf_counter()

@@ -294,3 +294,18 @@ def test_a_specification_takes_the_plants_attributes():
     r = symbolic_supcon(fam.plants, specs)
     assert r.states == fam.supcon_states
     assert any("are the plants'" in n for n in r.notes)
+
+
+def test_cli_check_symbolic_checks_the_specifications_controllability(tmp_path, capsys):
+    from benchmarks.families import transfer_line
+
+    fam = transfer_line(4, 2)
+    path = wmod(tmp_path, fam.plants, fam.specs)
+    assert main(["check", "--symbolic", path, "--json"]) == 1  # the buffers overflow
+    got = json.loads(capsys.readouterr().out)
+    assert got["holds"] is True and got["controllable"]["holds"] is False
+    plant, spec = des_auv.parallel(*fam.plants), des_auv.parallel(*fam.specs)
+    loop = des_auv.parallel(plant, spec)
+    w, e = got["controllable"]["witness"], got["controllable"]["event"]
+    assert loop.run(w) is not None and loop.run([*w, e]) is None
+    assert plant.run([*w, e]) is not None
