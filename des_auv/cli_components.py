@@ -118,10 +118,10 @@ def check_components(args: argparse.Namespace) -> int:
             if specs and plants else None
         holds = v.holds and (ctrl is None or ctrl.holds)
         if args.json:
-            out = {"files": list(args.file), **v.to_json()}
+            got = {"files": list(args.file), **v.to_json()}
             if ctrl is not None:
-                out["controllable"] = ctrl.to_json()
-            sys.stdout.write(json.dumps(out, indent=2) + "\n")
+                got["controllable"] = ctrl.to_json()
+            sys.stdout.write(json.dumps(got, indent=2) + "\n")
         else:
             head = (f"des-auv check --symbolic: {len(comps)} components "
                     f"({v.backend}, {v.order} order), {v.reachable:,} reachable states "
