@@ -85,7 +85,7 @@ def _cmd_check(args: argparse.Namespace) -> int:
     if engine_requested(args):
         if args.certificate:
             raise UsageError("--certificate is written for the explicit check only")
-        return check_components(args)
+        return check_components(args, load_kinded_models)
     if len(args.file) > 1:
         raise UsageError("check takes one automaton; for the product of several use "
                          "--symbolic or --compositional")
@@ -276,7 +276,7 @@ def _cmd_synth(args: argparse.Namespace) -> int:
         if args.live or args.complete or args.observable or args.pattern or args.certificate:
             raise UsageError("--symbolic computes supcon: it does not take --live, "
                              "--complete, --observable, --pattern or --certificate")
-        return synth_components(args, args.plant)
+        return synth_components(args, args.plant, load_kinded_models)
     if args.spec_files:
         raise UsageError("--spec goes with --symbolic (otherwise SPEC is the second file)")
     if len(args.plant) > 2:
@@ -826,12 +826,18 @@ def load(path: str | Path, fmt: str | None = None) -> Automaton:
 def load_models(path: str) -> list[tuple[Automaton, str]]:
     """Every automaton of one file argument with how to name it: one (as :func:`load`),
     or each component of a file of several (a Waters module, CIF) as ``FILE#NAME``."""
+    return [(aut, label) for aut, label, _ in load_kinded_models(path)]
+
+
+def load_kinded_models(path: str) -> list[tuple[Automaton, str, str]]:
+    """:func:`load_models` with each component's kind (PLANT, SPEC, PROPERTY, …)."""
     if "#" in path:
-        return [(load(path), path)]
+        aut = load(path)
+        return [(aut, path, str(aut.meta.get("kind", "PLANT")))]
     found = load_components(_resolved(path))  # read once: one parse, one fallback note
-    named = [(aut, path if len(found) == 1 else f"{path}#{name}")
-             for name, (_, aut) in found.items()]
-    for aut, label in named:
+    named = [(aut, path if len(found) == 1 else f"{path}#{name}", kind)
+             for name, (kind, aut) in found.items()]
+    for aut, label, _ in named:
         _loaded.setdefault(aut.name, label)
     return named
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 from .automaton import Automaton
@@ -21,8 +21,8 @@ EXIT_OK, EXIT_FAIL = 0, 1
 SHOWN = 8  # component states and string events shown in text output before "…"
 
 
-def add_check_options(c: Any) -> None:
-    g = c.add_argument_group("many components (FILE… or a module of several)")
+def add_check_options(g: Any) -> None:
+    # in the one "options" block, as every command's options are (docs/conventions.md)
     engine = g.add_mutually_exclusive_group()
     engine.add_argument("--symbolic", action="store_true",
                         help="nonblocking of the product of every component, and the "
@@ -36,8 +36,7 @@ def add_check_options(c: Any) -> None:
                         "already settles the verdict")
 
 
-def add_synth_options(y: Any) -> None:
-    g = y.add_argument_group("many components")
+def add_synth_options(g: Any) -> None:
     g.add_argument("--symbolic", action="store_true",
                    help="supcon of every plant component under every specification "
                         "component (a module's kinds; --spec files), on BDDs")
@@ -59,22 +58,21 @@ def engine_requested(args: argparse.Namespace) -> bool:
     return bool(getattr(args, "symbolic", False) or getattr(args, "compositional", False))
 
 
-def _components(files: Sequence[str], spec_files: Sequence[str] = ()
+# what the command line reads a file argument with: (automaton, label, kind) per
+# component (des_auv.cli.load_kinded_models, which names the files in its errors)
+Loader = Callable[[str], list[tuple[Automaton, str, str]]]
+
+
+def _components(load: Loader, files: Sequence[str], spec_files: Sequence[str] = ()
                 ) -> tuple[list[Automaton], list[Automaton], list[str]]:
     """Plants and specifications of the given files (a module's PROPERTY components are
     left out, said in the notes)."""
-    from .cli import load_models
-    from .io import load_components
-
     plants: list[Automaton] = []
     specs: list[Automaton] = []
     notes: list[str] = []
     for path, as_spec in [(f, False) for f in files] + [(f, True) for f in spec_files]:
-        kinds: dict[str, str] = {}
-        if "#" not in path:
-            kinds = {aut.name: kind for kind, aut in load_components(path).values()}
-        for aut, label in load_models(path):
-            kind = kinds.get(aut.name, str(aut.meta.get("kind", "PLANT"))).upper()
+        for aut, label, kind in load(path):
+            kind = kind.upper()
             if kind == "PROPERTY":
                 notes.append(f"{label}: a property, left out of the product")
             elif as_spec or kind in ("SPEC", "SPECIFICATION"):
@@ -99,11 +97,11 @@ def _string_text(events: Sequence[str]) -> str:
             + " ".join(events[-SHOWN:]))
 
 
-def check_components(args: argparse.Namespace) -> int:
+def check_components(args: argparse.Namespace, load: Loader) -> int:
     from .algorithms.modular import modular_nonblocking
     from .symbolic import symbolic_nonblocking
 
-    plants, specs, notes = _components(args.file)
+    plants, specs, notes = _components(load, args.file)
     comps = plants + specs
     if not comps:
         raise UsageError("no components to check")
@@ -176,11 +174,11 @@ def check_components(args: argparse.Namespace) -> int:
     return EXIT_OK if r.holds else EXIT_FAIL
 
 
-def synth_components(args: argparse.Namespace, files: Sequence[str]) -> int:
+def synth_components(args: argparse.Namespace, files: Sequence[str], load: Loader) -> int:
     from .io import save
     from .symbolic import symbolic_supcon
 
-    plants, specs, notes = _components(files, args.spec_files)
+    plants, specs, notes = _components(load, files, args.spec_files)
     if not plants:
         raise UsageError("synth --symbolic needs at least one plant component")
     if not specs:

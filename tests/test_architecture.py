@@ -29,6 +29,10 @@ DES_AUV_LAYERS = [
     ["algorithms.omega", "algorithms.observation", "algorithms.reduction"],
     ["algorithms.diagnosis"],
     ["algorithms"],
+    ["symbolic.bdd", "symbolic.order"],
+    ["symbolic.system"],
+    ["symbolic.verify"],
+    ["symbolic"],
     ["io.bulk"],
     ["io.located", "io.format", "io.xmlsafe", "io.gen_tokens", "io.token_names"],
     ["io.efa", "io.spec", "io.gen", "io.fsm", "io.ads", "io.dot", "io.promela"],
@@ -45,6 +49,7 @@ DES_AUV_LAYERS = [
     ["report"],
     ["highlight", "render", "webreport"],
     ["shell"],
+    ["cli_components"],
     ["cli"],
     ["__main__", ""],
 ]

@@ -6,18 +6,17 @@ from __future__ import annotations
 import pytest
 
 import des_auv
-from benchmarks.families import (
+from des_auv.algorithms.control import synthesize
+from des_auv.algorithms.modular import modular_nonblocking
+from des_auv.algorithms.reach import coreachable_mask, deadlock_mask
+from des_auv.symbolic import symbolic_nonblocking, symbolic_supcon
+from testsupport.families import (
     agv_zones,
     cat_mouse_tower,
     philosophers,
     philosophers_reachable,
     transfer_line,
 )
-from benchmarks.families.__main__ import main as write_family
-from des_auv.algorithms.control import synthesize
-from des_auv.algorithms.modular import modular_nonblocking
-from des_auv.algorithms.reach import coreachable_mask, deadlock_mask
-from des_auv.symbolic import symbolic_nonblocking, symbolic_supcon
 
 
 @pytest.mark.parametrize(("n", "c"), [(1, 1), (2, 1), (3, 2), (4, 1), (5, 3), (6, 1)])
@@ -95,11 +94,19 @@ def test_philosophers_blocking_string_at_three_hundred_compositionally():
     assert all(a.states[states[a.name]] in ("hungry", "left") for a in fam.components)
 
 
-def test_write_a_family_as_a_module(tmp_path, capsys):
+def test_write_a_family_as_a_module(tmp_path):
+    import subprocess
+    import sys
+
+    from tests.conftest import ROOT
+
     out = tmp_path / "line.wmod"
-    assert write_family(["transfer_line", "3", "2", "-o", str(out)]) == 0
+    cmd = [sys.executable, "-m", "benchmarks.families", "transfer_line", "3", "2", "-o",
+           str(out)]
+    subprocess.run(cmd, cwd=ROOT, check=True, capture_output=True)
     comps = des_auv.io.load_components(str(out))
     kinds = sorted(kind for kind, _ in comps.values())
     assert kinds == ["PLANT"] * 3 + ["SPEC"] * 2
-    with pytest.raises(SystemExit):
-        write_family(["philosophers", "1", "-o", str(out)])
+    bad = subprocess.run(cmd[:3] + ["philosophers", "1", "-o", str(out)], cwd=ROOT,
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and "n >= 2" in bad.stderr

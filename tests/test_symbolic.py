@@ -220,7 +220,7 @@ def wmod(tmp_path, plants, specs, name="m"):
 
 
 def test_cli_check_symbolic_and_compositional_on_a_module(tmp_path, capsys):
-    from benchmarks.families import philosophers
+    from testsupport.families import philosophers
 
     fam = philosophers(6)
     path = wmod(tmp_path, fam.plants, [])
@@ -253,7 +253,7 @@ def test_cli_check_several_files(tmp_path, capsys):
 
 
 def test_cli_synth_symbolic_writes_the_supervisor(tmp_path, capsys):
-    from benchmarks.families import transfer_line
+    from testsupport.families import transfer_line
 
     fam = transfer_line(4, 2)
     path = wmod(tmp_path, fam.plants, fam.specs)
@@ -276,7 +276,7 @@ def test_cli_synth_symbolic_writes_the_supervisor(tmp_path, capsys):
 
 
 def test_cli_synth_symbolic_usage_errors(tmp_path, capsys):
-    from benchmarks.families import philosophers
+    from testsupport.families import philosophers
 
     path = wmod(tmp_path, philosophers(3).plants, [])
     assert main(["synth", "--symbolic", path]) == 2
@@ -286,7 +286,7 @@ def test_cli_synth_symbolic_usage_errors(tmp_path, capsys):
 
 
 def test_a_specification_takes_the_plants_attributes():
-    from benchmarks.families import transfer_line
+    from testsupport.families import transfer_line
 
     fam = transfer_line(3)
     # the buffers declared with every event uncontrollable: the plants' s_i still decide
@@ -297,7 +297,7 @@ def test_a_specification_takes_the_plants_attributes():
 
 
 def test_cli_check_symbolic_checks_the_specifications_controllability(tmp_path, capsys):
-    from benchmarks.families import transfer_line
+    from testsupport.families import transfer_line
 
     fam = transfer_line(4, 2)
     path = wmod(tmp_path, fam.plants, fam.specs)
@@ -309,3 +309,20 @@ def test_cli_check_symbolic_checks_the_specifications_controllability(tmp_path, 
     w, e = got["controllable"]["witness"], got["controllable"]["event"]
     assert loop.run(w) is not None and loop.run([*w, e]) is None
     assert plant.run([*w, e]) is not None
+
+
+def test_without_dd_the_symbolic_engine_names_the_package(tmp_path):
+    import subprocess
+    import sys
+
+    from tests.conftest import ROOT
+
+    path = ROOT / "tests" / "data" / "families" / "philosophers6.wmod"
+    code = ("import sys; sys.modules['dd'] = None\n"
+            "from des_auv.cli import main\n"
+            f"sys.exit(main(['check', '--symbolic', {str(path)!r}]))\n")
+    got = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert got.returncode == 2
+    assert "pip install dd" in got.stderr and "Traceback" not in got.stderr
+    code = code.replace("'--symbolic'", "'--compositional'")  # needs no dd
+    assert subprocess.run([sys.executable, "-c", code], capture_output=True).returncode == 1

@@ -7,9 +7,7 @@ import argparse
 import inspect
 import sys
 
-from des_auv.io.wmod import generate_wmod
-
-from . import FAMILIES
+from . import FAMILIES, module_text
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -24,10 +22,8 @@ def main(argv: list[str] | None = None) -> int:
         fam = make(*args.sizes)
     except (TypeError, ValueError) as exc:
         p.error(f"{args.family}{inspect.signature(make)}: {exc}")
-    comps = {a.name: ("PLANT", a) for a in fam.plants}
-    comps.update({a.name: ("SPEC", a) for a in fam.specs})
     with open(args.output, "w", encoding="utf-8") as f:
-        f.write(generate_wmod(comps, fam.name.split("(")[0]))
+        f.write(module_text(fam))
     sys.stdout.write(f"{args.output}: {fam.name}, {len(fam.plants)} plants, "
                      f"{len(fam.specs)} specifications\n")
     return 0

@@ -1,6 +1,6 @@
 """The BDD manager behind the symbolic engine: ``dd``'s CUDD binding when its wheel
 provides it (Somenzi's CUDD 3), else ``dd``'s pure-Python ``autoref`` backend — the same
-API, some 10–100× slower (docs/performance.md measures both).
+API, 8–25× slower on the families (docs/symbolic.md gives the figures).
 
 Two things ``dd`` does not give exactly are here: the number of satisfying assignments
 over a chosen variable set as a Python integer (CUDD's count is a double, which is inexact
