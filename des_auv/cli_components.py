@@ -19,6 +19,9 @@ __all__ = ["add_check_options", "add_synth_options", "check_components", "synth_
 
 EXIT_OK, EXIT_FAIL = 0, 1
 SHOWN = 8  # component states and string events shown in text output before "…"
+# the kinds that are specifications: Waters's SPEC and SUPERVISOR (a supervisor must be
+# controllable like a specification), CIF's requirements
+SPEC_KINDS = ("SPEC", "SPECIFICATION", "SUPERVISOR", "REQUIREMENT")
 
 
 def add_check_options(g: Any) -> None:
@@ -75,7 +78,7 @@ def _components(load: Loader, files: Sequence[str], spec_files: Sequence[str] = 
             kind = kind.upper()
             if kind == "PROPERTY":
                 notes.append(f"{label}: a property, left out of the product")
-            elif as_spec or kind in ("SPEC", "SPECIFICATION"):
+            elif as_spec or kind in SPEC_KINDS:
                 specs.append(aut)
             else:
                 plants.append(aut)

@@ -326,3 +326,14 @@ def test_without_dd_the_symbolic_engine_names_the_package(tmp_path):
     assert "pip install dd" in got.stderr and "Traceback" not in got.stderr
     code = code.replace("'--symbolic'", "'--compositional'")  # needs no dd
     assert subprocess.run([sys.executable, "-c", code], capture_output=True).returncode == 1
+
+
+def test_cli_a_cif_requirement_is_a_specification(capsys):
+    from tests.conftest import ROOT
+
+    cif = ROOT / "tests" / "data" / "families" / "machine_requirement.cif"
+    assert main(["check", "--symbolic", str(cif), "--json"]) in (0, 1)
+    got = json.loads(capsys.readouterr().out)
+    assert got["components"] == 2 and "controllable" in got
+    assert main(["synth", "--symbolic", str(cif), "--json"]) in (0, 1)
+    assert json.loads(capsys.readouterr().out)["specifications"] == 1
