@@ -3,7 +3,6 @@ vector, on seeded random component sets; the transfer line; the witness."""
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
 import des_auv
@@ -12,21 +11,13 @@ from des_auv.algorithms.modular import modular_nonblocking
 from des_auv.algorithms.reach import coreachable_mask
 from tests.conftest import oracle
 from testsupport.faudes_oracle import to_faudes
-from testsupport.oracle_cases import random_automaton
+from testsupport.oracle_cases import random_component_set
 
 ORACLE_CASES = 300
 
 
 def components(seed: int) -> list[Automaton]:
-    rng = np.random.default_rng(seed)
-    pool = [Event(f"e{j}", controllable=bool(rng.random() < .5))
-            for j in range(int(rng.integers(2, 7)))]
-    out = []
-    for c in range(int(rng.integers(2, 6))):
-        evs = [e for e in pool if rng.random() < 0.5] or [pool[int(rng.integers(len(pool)))]]
-        out.append(random_automaton(rng, int(rng.integers(1, 6)), evs, f"G{c}",
-                                    float(rng.uniform(.3, .9)), float(rng.uniform(.3, 1))))
-    return out
+    return random_component_set(seed, events=(2, 7), components=(2, 6), states=(1, 6))
 
 
 def line(n: int) -> list[Automaton]:

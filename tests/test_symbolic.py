@@ -28,22 +28,14 @@ from des_auv.symbolic import (
 )
 from des_auv.symbolic.bdd import new_manager
 from des_auv.symbolic.order import force_order, total_span
-from testsupport.oracle_cases import random_automaton
+from testsupport.oracle_cases import random_automaton, random_component_set
 
 NONBLOCKING_CASES = 300
 SYNTHESIS_CASES = 200
 
 
 def random_components(seed: int) -> list[Automaton]:
-    rng = np.random.default_rng(seed)
-    pool = [Event(f"e{j}", controllable=bool(rng.random() < .5))
-            for j in range(int(rng.integers(2, 8)))]
-    out = []
-    for c in range(int(rng.integers(2, 6))):
-        evs = [e for e in pool if rng.random() < 0.5] or [pool[int(rng.integers(len(pool)))]]
-        out.append(random_automaton(rng, int(rng.integers(1, 7)), evs, f"G{c}",
-                                    float(rng.uniform(.3, .9)), float(rng.uniform(.3, 1))))
-    return out
+    return random_component_set(seed, events=(2, 8), components=(2, 6), states=(1, 7))
 
 
 def plants_and_specs(seed: int) -> tuple[list[Automaton], list[Automaton]]:

@@ -36,3 +36,20 @@ def plant_and_spec(seed: int, max_plant: int = 6, max_spec: int = 5, max_events:
     k = random_automaton(rng, int(rng.integers(1, max_spec + 1)), sub, "K",
                          float(rng.uniform(0.4, 1)), float(rng.uniform(0.3, 1)))
     return g, k
+
+
+def random_component_set(seed: int, events: tuple[int, int] = (2, 7),
+                         components: tuple[int, int] = (2, 6),
+                         states: tuple[int, int] = (1, 6)) -> list[Automaton]:
+    """Components G0, G1, … over a shared pool of events e0, e1, … (each component uses
+    about half of it), for the compositional and symbolic differential tests; the ranges
+    are numpy's half-open integer ranges, drawn per seed."""
+    rng = np.random.default_rng(seed)
+    pool = [Event(f"e{j}", controllable=bool(rng.random() < .5))
+            for j in range(int(rng.integers(*events)))]
+    out = []
+    for c in range(int(rng.integers(*components))):
+        evs = [e for e in pool if rng.random() < 0.5] or [pool[int(rng.integers(len(pool)))]]
+        out.append(random_automaton(rng, int(rng.integers(*states)), evs, f"G{c}",
+                                    float(rng.uniform(.3, .9)), float(rng.uniform(.3, 1))))
+    return out

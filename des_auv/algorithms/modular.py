@@ -427,15 +427,12 @@ class _Composed:
         lseg, rseg = self.left.expand(ls), self.right.expand(rs)
         out: list[Segment] = []
         for (e, _), (i, j) in zip(steps, parts, strict=True):
-            got = [lseg[i] if i is not None else None, rseg[j] if j is not None else None]
-            segs = [g for g in got if g is not None]
-            pre = [v for g in segs for v in g[0]]
-            post = [v for g in segs for v in g[2]]
-            ev = e if e != TAU else None
-            if ev is None:
-                pre = [v for g in segs for v in _flat(g)]
-                post = []
-            out.append((pre, ev, post))
+            segs = ([lseg[i]] if i is not None else []) + ([rseg[j]] if j is not None else [])
+            if e == TAU:  # one part moved silently: all of it comes before the next step
+                out.append(([v for g in segs for v in _flat(g)], None, []))
+            else:  # the shared event once, each part's own events around it
+                out.append(([v for g in segs for v in g[0]], e,
+                            [v for g in segs for v in g[2]]))
         out.append((_flat(lseg[-1]) + _flat(rseg[-1]), None, []))
         return out
 

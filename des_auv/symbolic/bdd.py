@@ -62,9 +62,6 @@ class Manager:
             return self._and_exists(u, v, qvars)
         return self.bdd.exist(qvars, u & v)
 
-    def exist(self, qvars: set[str], u: Any) -> Any:
-        return self.bdd.exist(qvars, u) if qvars else u
-
     def rename(self, u: Any, mapping: dict[str, str]) -> Any:
         """u with each variable k replaced by mapping[k] (measured: CUDD's vector
         compose, which ``let`` uses, is some 10× faster here than SwapVariables)."""
@@ -91,9 +88,6 @@ class Manager:
 
     def nodes(self, u: Any) -> int:
         return len(u)
-
-    def level(self, name: str) -> int:
-        return int(self.bdd.level_of_var(name))
 
     def count(self, u: Any, counted: set[str]) -> int:
         """Exactly how many assignments of the variables ``counted`` satisfy ``u``, which
