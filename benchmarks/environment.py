@@ -17,7 +17,7 @@ from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 from typing import Any
 
-LIBRARIES = ("numpy", "scipy", "numba", "llvmlite", "networkx", "faudes")
+LIBRARIES = ("numpy", "scipy", "numba", "llvmlite", "networkx", "faudes", "dd")
 LOCK = Path(__file__).resolve().parent.parent / "requirements" / "lock.txt"
 
 
