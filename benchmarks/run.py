@@ -290,21 +290,44 @@ def bench_closed_loop() -> dict[str, Any]:
     automaton (G, or the verified M/Gc), the online grid and the planner every step —
     against real time (best of three)."""
     from sim.experiment.scenario import SCENARIO_DIR, load_scenario
-    from sim.supervision.closed_loop import run_closed_loop
 
     rows = []
     for scene in ("paper_two_cubes", "paper_semi_closed"):
         sc = load_scenario(SCENARIO_DIR / f"{scene}.yaml")
         for supervised in (True, False):
-            best, simulated, outcome = float("inf"), 0.0, ""
-            for _ in range(3):
-                t = time.perf_counter()
-                run = run_closed_loop(sc, sc.duration, supervised=supervised)
-                best = min(best, time.perf_counter() - t)
-                simulated, outcome = float(run.trace.t[-1]), run.trace.outcome
-            rows.append({"scene": scene, "run": "Gc+M" if supervised else "G",
-                         "outcome": outcome, "simulated_s": simulated, "wall_s": best,
-                         "x_real_time": simulated / best})
+            rows.append({"scene": scene, **_best_closed_loop(sc, supervised)})
+    return {"rows": rows}
+
+
+def _best_closed_loop(sc: Any, supervised: bool) -> dict[str, Any]:
+    """The best of three closed-loop runs of ``sc`` against real time."""
+    from sim.supervision.closed_loop import run_closed_loop
+
+    best, simulated, outcome = float("inf"), 0.0, ""
+    for _ in range(3):
+        t = time.perf_counter()
+        run = run_closed_loop(sc, sc.duration, supervised=supervised)
+        best = min(best, time.perf_counter() - t)
+        simulated, outcome = float(run.trace.t[-1]), run.trace.outcome
+    return {"run": "Gc+M" if supervised else "G", "outcome": outcome,
+            "simulated_s": simulated, "wall_s": best, "x_real_time": simulated / best}
+
+
+def bench_closed_loop_6dof() -> dict[str, Any]:
+    """Issue 36: the paper's two scenes in closed loop on the 6-DOF REMUS 100 with beam
+    sonars (target ≥ 300× real time), beside the reduced model with rays (best of
+    three)."""
+    from sim.experiment.scenario import SCENARIO_DIR, load_scenario, with_models
+
+    rows = []
+    for scene in ("paper_two_cubes", "paper_semi_closed"):
+        base = load_scenario(SCENARIO_DIR / f"{scene}.yaml")
+        for vehicle, sonar in (("remus6dof", "beam"), ("remus6dof", "ray"),
+                               ("reduced", "ray")):
+            sc = with_models(base, vehicle, sonar)
+            for supervised in (True, False):
+                rows.append({"scene": scene, "vehicle": vehicle, "sonar": sonar,
+                             **_best_closed_loop(sc, supervised)})
     return {"rows": rows}
 
 
@@ -480,6 +503,7 @@ BENCHMARKS = {
     "fuzzy": (lambda quick: bench_fuzzy(1000 if quick else 10000)),
     "sim": (lambda quick: bench_sim()),
     "closed_loop": (lambda quick: bench_closed_loop()),
+    "closed_loop_6dof": (lambda quick: bench_closed_loop_6dof()),
     "library": (lambda quick: bench_library()),
     "info": (lambda quick: bench_info(50_000 if quick else 1_000_000)),
     "campaign": (lambda quick: bench_campaign(40 if quick else 1000)),

@@ -1,7 +1,8 @@
-"""Regenerate docs/campaigns.md: the standard campaign's results.
+"""Regenerate docs/campaigns.md: the standard campaign's results, and the 6-DOF
+vehicle's campaigns beside them.
 
-    python docs/build_campaigns_md.py               # runs the standard campaign (~17 min)
-    python docs/build_campaigns_md.py --from DIR    # from a finished campaign folder
+    python docs/build_campaigns_md.py               # runs the campaigns (~45 min)
+    python docs/build_campaigns_md.py --from DIR --six-dof DIR6 --six-dof-stretched DIR7
 
 The report of ``des-auv campaign report`` is embedded as it is (its figures copied to
 docs/figures/campaign/), after the text that says how to run and read a campaign.
@@ -101,9 +102,105 @@ passing it at 8.6 m (now astern from whatever is nearer than 20 m forward of the
 """
 
 
+SIX_DOF_HEAD = """## The 6-DOF vehicle
+
+The same families on the 6-DOF REMUS 100 (`sim/physics/remus6dof.py`) with beam-pattern
+sonars (`sim/physics/beam_sonar.py`): `sim/families/standard_6dof.yaml` — the standard
+campaign's families and weights under a seed of its own (3636: a hold-out set nothing
+was tuned on), its noisy variants in water that varies (a uniform stream of 0–0.25 m/s,
+a shear of 0–0.2 m/s at the surface, a Lamb–Oseen vortex of ±200 m²/s near the path, a
+tidal sinusoid of 0–0.15 m/s over 15–60 min) on top of the sonar noise — and the
+stretched families with `--vehicle-model remus6dof --sonar-model beam`.  The summary is
+BARN's (Perille et al. 2020; the BARN Challenge, Xiao et al. 2023): success, collision
+(an envelope breach counted with it) and timeout (no goal, no collision) with Wilson 95 %
+intervals, and the time score OT / clip(AT, OT, 8 OT) of a success (0 otherwise), OT the
+reference path on the true map at the nominal 2 m/s.  The reduced model's rows are the
+standard campaign below (seed 2026), which predates the time score.
+
+"""
+
+
+# what the 6-DOF campaigns showed, written from their rows (re-read it when they change)
+SIX_DOF_NOTES = """**What it shows** (measured 2026-12-24).  Against the targets: Gc+M reaches the goal
+within the safety radius in 99.9 % of the clean scenes (target ≥ 99 %) and 98.1 % of the
+noisy ones with currents (target ≥ 97 %) — but **not with 0 collisions**: 4 of the 264
+noisy scenes end in a collision and a fifth grazes a pillar at 1 cm.  All five end the
+same way — S9, the supervisor's emergency reverse (σm: s29/s19, or Σ0f's back-off), on a
+hull that cannot hold its heading astern (docs/simulator.md: beyond ~2.4° of sideslip the
+REMUS's leading fins and its Munk moment turn it; with the rudder hard over it swings
+2°/s), in a current of 0.1–0.3 m/s: the stern meets a wall the forward-looking sonars
+never saw.  The reduced model backs straight and does not fail there.  The sixth failure
+is clean: in `corridor/3636/30` M plans nine times in a row, each path handed over and
+at once re-planned (a loop of M; with the library's settings it surfaces).  Every one is
+kept as a scene, marked with the failure it shows (`sim/scenarios/reg_standard_6dof_*`,
+`CAMPAIGN_REGRESSIONS` in `tools/library.py`), for the fix still owed: an S9 that does
+not back blind on a hull that cannot back straight (a turn-away ahead using the hull's
+12 m circle, or a sonar astern).  A first try — stopping a reverse whose heading swung
+30° — kept these off the walls but brought clean U-trap runs within 9 m of them; it was
+not kept.
+
+G alone still livelocks in every clean U-trap (16 of 16: the paper's Σ12 Σ24 Σ41, 12
+stopped by the livelock detector, 4 at the time limit after three rounds) and in 10 of 11
+noisy ones (the eleventh collides) — the paper's claim holds on the 6-DOF vehicle.  The
+first version of this campaign, before two modelling fixes (lift ∝ |u| astern; the heading
+loop's turn limit relaxed below the nominal speed), had 7 collisions and 96.6 % on the
+noisy scenes.  Cost: 1,000 scenes in 18.8 min on 2 cores (target < 45 min).
+
+"""
+
+
+def _six_dof_part(title: str, folder: Path, command: str, timing: str) -> str:
+    from sim.experiment.campaign import read_rows
+    from sim.experiment.report import _barn_rows, _failures, _outcome_rows, _table
+    from sim.experiment.statistics import CLASSES
+
+    rows = read_rows(folder)
+    manifest = json.loads((folder / "campaign.json").read_text(encoding="utf-8"))
+    wall = sum(float(r.get("wall_time") or 0) for r in rows)
+    sim_t = sum(float(r.get("time") or 0) for r in rows)
+    out = [f"### {title}: {len(rows)} runs ({manifest['runs']} scenes, seed "
+           f"{manifest['seed']})", "", f"`{command}`" + (f" — {timing} on 2 cores" if timing
+                                                         else "") +
+           f"; {sim_t / wall if wall else 0:.0f}× real time per worker.", ""]
+    out += _table(["run", "scenes", "runs", "success [95 % CI]", "collision [95 % CI]",
+                   "timeout [95 % CI]", "time score"], _barn_rows(rows))
+    out += ["", "Outcomes per family:", ""]
+    out += _table(["family", "run", "runs", "success [95 % CI]", *CLASSES],
+                  _outcome_rows(rows))
+    fails = _failures(rows)
+    out += ["", "Failures, classified:", ""]
+    out += _table(["run", "class", "runs", "by family", "examples"], fails) if fails \
+        else ["No failures."]
+    return "\n".join(out) + "\n\n"
+
+
+def six_dof_section(std: Path, stretched: Path | None, timing: str = "",
+                    timing_stretched: str = "", notes: str = "") -> str:
+    text = SIX_DOF_HEAD + _six_dof_part(
+        "standard_6dof", std, "des-auv campaign run sim/families/standard_6dof.yaml "
+        "--runs 1000", timing)
+    if stretched is not None:
+        text += _six_dof_part(
+            "stretched on the 6-DOF vehicle", stretched,
+            "des-auv campaign run sim/families/stretched.yaml --runs 250 --vehicle-model "
+            "remus6dof --sonar-model beam", timing_stretched)
+    return text + notes
+
+
+def _run_campaign(args: list[str], folder: Path) -> str:
+    if folder.exists():
+        shutil.rmtree(folder)
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-m", "des_auv", "campaign", "run", *args, "-o",
+                    str(folder), "--no-report", "--quiet"], check=False)
+    return f"{(time.perf_counter() - t0) / 60:.1f} min"
+
+
 def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--from", dest="src", help="a finished campaign folder")
+    ap.add_argument("--six-dof", help="a finished standard_6dof campaign folder")
+    ap.add_argument("--six-dof-stretched", help="a finished stretched 6-DOF campaign folder")
     ap.add_argument("--runs", type=int, default=1000)
     ap.add_argument("--timing", default="", help="the wall clock of the campaign, when "
                                                  "--from names one run elsewhere")
@@ -135,7 +232,21 @@ def main() -> int:
         report += (f"\nWall clock of `des-auv campaign run sim/families/standard.yaml --runs "
                    f"{manifest['runs']}` on this 2-core machine (LocalCluster of 2 "
                    f"workers): {timing}.\n")
-    (ROOT / "docs" / "campaigns.md").write_text(HEAD + report, encoding="utf-8")
+    if args.six_dof:
+        six, t6 = Path(args.six_dof), ""
+    else:
+        six = ROOT / "out" / "campaign" / "standard-6dof-docs"
+        t6 = _run_campaign([str(ROOT / "sim" / "families" / "standard_6dof.yaml"),
+                            "--runs", str(args.runs)], six)
+    if args.six_dof_stretched:
+        six_s, t6s = Path(args.six_dof_stretched), ""
+    else:
+        six_s = ROOT / "out" / "campaign" / "stretched-6dof-docs"
+        t6s = _run_campaign([str(ROOT / "sim" / "families" / "stretched.yaml"), "--runs",
+                             "250", "--vehicle-model", "remus6dof", "--sonar-model",
+                             "beam"], six_s)
+    text = HEAD + six_dof_section(six, six_s, t6, t6s, SIX_DOF_NOTES) + report
+    (ROOT / "docs" / "campaigns.md").write_text(text, encoding="utf-8")
     print("wrote docs/campaigns.md")
     return 0
 

@@ -146,10 +146,14 @@ SECTIONS: list[tuple[str, str, list[str]]] = [
      "closed loop — Gc under the supervisor M by default, G alone with `--no-supervisor`, "
      "one behaviour or a schedule with `--behaviour` — and write the trace (CSV, JSON), the "
      "event logs, the planned paths, the metrics and the figures.  Exit 1 when the run "
-     "misses the scene's expected outcome.",
+     "misses the scene's expected outcome.  `--vehicle-model remus6dof` runs the 6-DOF "
+     "REMUS 100 instead of the reduced model, `--sonar-model beam` sonars with beam "
+     "patterns (docs/simulator.md).",
      ["des-auv simulate --help",
       "des-auv simulate paper_semi_closed -o /tmp/semi",
       "des-auv simulate paper_semi_closed --no-supervisor --no-figures -o /tmp/semi_G",
+      "des-auv simulate paper_semi_closed --vehicle-model remus6dof --sonar-model beam "
+      "--no-figures -o /tmp/semi_6dof",
       "des-auv simulate paper_two_cubes --no-figures",
       "des-auv simulate cube_ahead --json",
       "des-auv simulate paper_two_cubes --behaviour 'holding-distance + holding-altitude' "

@@ -9,6 +9,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from dataclasses import fields as dataclass_fields  # noqa: E402
+
 from sim.control.fuzzy import load_controllers  # noqa: E402
 
 HEAD = """# The simulator
@@ -359,6 +361,203 @@ def guards_section() -> str:
     return "".join(lines)
 
 
+SIX_DOF = """
+## The 6-DOF REMUS 100 (`sim/physics/remus6dof.py`, `sim/_remus_kernel.py`)
+
+`vehicle: {model: remus6dof}` in a scene, or `--vehicle-model remus6dof` on `simulate`,
+`scenarios run` and `campaign run`, replaces the reduced model by a six-degree-of-freedom
+model of the REMUS 100 in Fossen's matrix form (*Handbook of Marine Craft Hydrodynamics
+and Motion Control*, 2nd ed., 2021, eqs. 6.1–6.5, §10.3 for currents):
+
+    M_RB ν' + C_RB(ν) ν + M_A ν_r' + C_A(ν_r) ν_r + D(ν_r) ν_r + g(η) = τ,   η' = J(η) ν
+
+ν = (u, v, w, p, q, r) in BODY, ν_r = ν − ν_c through the water, η = (N, E, D, φ, θ, ψ).
+The coefficients are those of T. Prestero, *Verification of a Six-Degree of Freedom
+Simulation Model for the REMUS Autonomous Underwater Vehicle* (MIT/WHOI MSc thesis, 2001):
+mass and inertia, the centre of gravity 1.96 cm below the centre of buoyancy, the added
+masses, axial and cross-flow drag, his "combined" body-and-fin lift coefficients (less the
+Munk moments C_A already gives), fin lift, and his propeller thrust X_prop = 3.86 N and
+torque K_prop = −0.543 N m at 1500 rpm.  `PresteroCoefficients` lists every value under
+his name (X_u|u|, Y_v̇, M_uw, N_uδr, …), in SI units, as the thesis's coefficient tables
+give them (mass properties, added mass, drag, lift, fins, propeller) and as the models
+built on it reproduce them (Fossen's MSS `remus100`, HoloOcean).  **The thesis
+itself could not be consulted while this was written** (no network but the package
+registries): the values are transcribed, the table numbers are not checked, and the
+cross-check below is internal — C_A must give back his added-mass cross terms.
+
+What is ours, where Prestero is silent or a closed loop needs more:
+
+* **Trim**: B − W = 3.34 N (0.75 lbf, the trim of the DSTO REMUS model, Hall & Anstee
+  2011) rather than the 7 N of Prestero's as-tested vehicle, which the planes cannot hold
+  level below ~1.3 m/s (measured: a 1 m/s loiter rose through the envelope);
+  `Remus6DofParams(net_buoyancy=None)` restores B = 306 N.
+* **Propeller**: Prestero's thrust is a constant; a speed command needs a law.  T = ρ D⁴
+  K_T0 (n|n| − |n| u_r / (D J0)), D = 0.14 m, K_T0 = 0.10, its zero J0 set so that
+  X_prop balances X_u|u| u² at 1500 rpm (1.544 m/s); torque in Prestero's ratio; the shaft
+  a 0.5 s lag, at most 2700 rpm.
+* **Fins**: Prestero's ±13.6°; servos a 0.1 s lag with a 20°/s slew limit (our figure);
+  fin force ∝ u|u| (it reverses astern).
+* **Lift astern**: Prestero's lift coefficients are for u > 0.  A lift force opposes the
+  cross-flow whichever way the water comes, so the kernel takes it ∝ |u| v (the Munk
+  moments, from C_A, keep their sign).  Astern the REMUS is then what a torpedo hull is:
+  directionally unstable — the fins lead and the Munk moment (X_u̇ − Y_v̇) u v wins.  Full
+  rudder holds a sideslip of at most ~2.4° at any speed astern; past it the hull spins
+  (measured: 2°/s at 0.4 m/s with the rudder hard over), and at low speed astern the
+  planes cannot hold the trim level either (pitch ~19° at 0.4 m/s).  The behaviours are
+  unchanged: S9's "astern, holding heading" backs along an arc on this hull, through
+  water the sonars never saw (docs/campaigns.md: where the 6-DOF campaign's failures
+  are).  (A limit on the heading's swing per astern run was tried: it kept the noisy
+  U-traps off the walls but brought clean U-trap runs within 9 m of them; not kept.)
+* **Currents** (§10.3): ν_r = ν − R(Θ)ᵀ ν_c with the NED current of the scene's field at
+  the vehicle (read once per 0.5 s control step, held over its ten RK4 steps, ν_c' = −ω ×
+  ν_c in BODY).
+
+**Integration**: classical RK4 at 0.05 s, ten steps per control step, compiled through
+numba like the reduced step (`tests/sim/test_remus6dof.py` checks the compiled kernel
+against its Python).  **Frames**: the simulator's x east, y north, z depth map to NED as
+(N, E, D) = (y, x, z); heading and pitch agree with the reduced model's; the rudder and
+planes are logged in our signs (positive rudder to starboard, positive planes nose up;
+Prestero's δr, δs are the opposite).
+
+### Validating the 6-DOF model
+
+The manoeuvres are `sim/physics/remus_validation.py`; the tests pin every figure below
+with the tolerance shown.  Prestero's field trials (turning circles and planes steps
+against the model) are in the thesis, which we could not read here: where the reference
+column says *ours*, the figure is a regression pin on physics we can check (balances,
+symmetry, energy), not a comparison with field data — that comparison is still owed.
+
+"""
+
+TUNING = """
+### Tuning the 6-DOF autopilots
+
+Three loops on the kernel's 0.05 s step (`Remus6DofParams`):
+
+* **heading** — the heading error asks a yaw rate, r_c = (K_ψ / K_r) e_ψ, limited to
+  max(|u|, 2 m/s) / 20 m (the reduced model's 20 m turn at the nominal 2 m/s: G's guards
+  read Σ24 while the side sonars still see the obstacle — unlimited, the hull turns on a
+  12 m circle and an emergency yaw loses the obstacle before S2 → S4, leaving S2 with no
+  event out); the rudder is K_r (r_c − r), K_ψ = 1.2, K_r = 1.5 rad per rad/s;
+* **depth** — an outer PI (0.06 rad/m, 0.002 rad/m·s, the integral bounded at 60 m·s)
+  commands pitch within ±25°, an inner PD (2.0, 2.0) drives the planes;
+* **speed** — feed-forward n = u_d / κ (κ the steady speed per rps of the propeller law)
+  plus 10 rps per m/s of error.
+
+The fin loops' gains go with (2 m/s / u)², bounded below 0.7 m/s (fin force ∝ u²), so the
+response is about the same at every speed.  The gains were set by hand against three
+criteria, which the tests check at 1.0, 1.5 and 2.0 m/s
+(`test_the_autopilots_meet_their_tuning_criteria`): a 90° heading step within 2° of
+overshoot and 30 s; a 20 m depth step within 2 m (10 %) of overshoot, settled (inside
+5 %) within 90 s; no steady depth error under the trim's 3.34 N.  A retune (another
+trim, another vehicle) goes inner loop first: the planes' PD with the pitch command held
+(raise K_θ until a 5° pitch step rises in ~3 s, then K_q until it overshoots < 10 %),
+the yaw-rate loop the same way; then the outer loops at 2 m/s (K_z for the depth step's
+overshoot, K_i for the steady error); then the three speeds.  The supervisor, G and the
+behaviours are unchanged.
+
+"""
+
+
+def six_dof_section() -> str:
+    """The 6-DOF model: its text, the validation figures measured now, its coefficients."""
+    from sim.physics.remus6dof import PRESTERO, Remus6DofParams
+    from sim.physics.remus_validation import (
+        depth_step,
+        heading_step,
+        planes_step,
+        steady_speed,
+        turning_circle,
+    )
+
+    p = Remus6DofParams()
+    tc, port, half = turning_circle(13.6), turning_circle(-13.6), turning_circle(6.8)
+    up = planes_step(5.0)
+    rows = [
+        ("steady speed, 1500 rpm", f"{steady_speed(1500):.3f} m/s",
+         "1.51–1.54 m/s (Prestero's balance X_prop = −X_u|u| u²)", "± 0.02 m/s"),
+        ("steady speed, 1000 / 2000 rpm",
+         f"{steady_speed(1000):.3f} / {steady_speed(2000):.3f} m/s",
+         "linear in rpm above ~1 m/s (the thrust law)", "± 0.02 m/s"),
+        ("turning circle, 13.6° rudder, 1500 rpm: diameter", f"{tc.diameter:.1f} m",
+         "ours (1.9 body lengths; published REMUS models 6–22 m)", "± 0.6 m"),
+        ("… speed loss", f"{100 * tc.speed_loss:.1f} %", "ours", "± 1.5 %"),
+        ("… drift angle", f"{tc.drift_deg:.1f}°", "ours", "± 0.6°"),
+        ("… to port", f"{port.diameter:.1f} m", "symmetric (propeller torque aside)",
+         "within 0.5 m"),
+        ("turning circle, 6.8° rudder", f"{half.diameter:.1f} m", "wider than full rudder",
+         "> full + 2 m"),
+        ("planes +5°, 1500 rpm: pitch after 2 s", f"{up['pitch_2s_deg']:.1f}°", "ours",
+         "± 0.6°"),
+        ("… depth change over 10 s", f"{up['depth_change']:.1f} m", "rises", "< 0"),
+    ]
+    for u in (1.0, 1.5, 2.0):
+        hs, ds = heading_step(90.0, u), depth_step(20.0, u)
+        rows.append((f"autopilot at {u:g} m/s: 90° heading step",
+                     f"overshoot {hs.overshoot:.2f}°, rise {hs.rise_time:.1f} s",
+                     "tuning criterion", "< 2°, < 30 s"))
+        rows.append((f"autopilot at {u:g} m/s: 20 m depth step",
+                     f"overshoot {ds.overshoot:.2f} m, settled {ds.settle_time:.0f} s",
+                     "tuning criterion", "< 2 m, < 90 s"))
+    rows += [
+        ("ideal fluid (no drag, no lift, neutral, G at B): ½νᵀMν and the NED impulse over "
+         "60 s", "drift < 10⁻⁴", "conserved (Kirchhoff)", "< 10⁻⁴"),
+        ("propeller off, fins amidships, neutral: mechanical energy", "never grows",
+         "damping only dissipates (Hypothesis, random states)", "≤ 10⁻⁹ per step"),
+        ("C_A(ν)ν against Prestero's cross terms (X_wq, X_vr, Y_wp, …, M_rp, N_pq)",
+         "equal; M_rp, N_pq 4.81 vs his 4.86", "his table", "2 %"),
+    ]
+    out = [SIX_DOF, "| figure | measured | reference | tolerance (tests) |",
+           "|---|---|---|---|"]
+    out += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in rows]
+    out.append(TUNING)
+    out.append("### Prestero's coefficients as the model uses them\n\n"
+               "| coefficient | value | | coefficient | value |\n|---|---|---|---|---|")
+    names = [f.name for f in dataclass_fields(PRESTERO)]
+    vals = [(n, getattr(PRESTERO, n)) for n in names]
+    half_n = (len(vals) + 1) // 2
+    right = vals[half_n:] + [("", "")] * (half_n - len(vals[half_n:]))
+    for (a, va), b in zip(vals[:half_n], right, strict=True):
+        vb = b[1] if b[1] == "" else f"{b[1]:.4g}"
+        out.append(f"| {a} | {va:.4g} | | {b[0]} | {vb} |")
+    out.append(f"\nThe propeller law and the autopilot gains: `Remus6DofParams` "
+               f"(prop D {p.prop_diameter} m, K_T0 {p.kt0}, ≤ {p.max_rpm:.0f} rpm, fin "
+               f"slew {p.fin_rate_deg}°/s).\n")
+    out.append(SONARS_AND_WATER)
+    return "\n".join(out)
+
+
+SONARS_AND_WATER = """
+## Sonars with beams (`sim/physics/beam_sonar.py`)
+
+`sonar: {model: beam}` (or `--sonar-model beam`) makes each of the five sonars a circular
+piston of its beam width (6° where the scene gives none): pattern b(θ) = [2 J1(x)/x]²,
+x = ka sin θ, ka set by the −3 dB point at half the width; sampled by the axis, a ring of
+four at the half-power angle and a ring of eight at the first side lobe (−17.6 dB one
+way, 9.6° off the axis of a 6° beam).  A ray's echo is 2·b(θ) + S + 10 log cos²α −
+40 log(R / R_max) dB — two-way pattern, the surface's scattering S (0 dB an obstacle,
+`seabed_db` −10 dB the seabed), Lambert's incidence loss (the normal from two neighbour
+rays 0.3° off) and two-way spreading; the sonar reports the nearest return at or above
+`threshold_db` (−20 dB: 20 dB of margin on a square hard target at R_max).  The main lobe
+reads what the ray reads except at grazing incidence; the side lobe hears a hard target
+beside the beam up to 0.42 R_max (a near pillar read short and off the axis), the forward
+beams hear a near seabed.  The ideal ray stays the default (`model: ray`).  Cost: 195
+rays a step (13 per sonar, three for the normals), 0.1 ms.
+
+## Currents that vary (`sim/physics/currents.py`)
+
+A scene's `current:` is `[east, north, down]` (uniform) or a field of four parts that add:
+`uniform`, `shear` (the horizontal current falling linearly from `surface` at depth 0 to
+`bottom` at `depth`), `vortex` (Lamb–Oseen: v_θ = Γ/(2πr)(1 − e^(−r²/r_c²)), peak at
+1.12 r_c; one or a list, each may `drift`), `tidal` (`amplitude` · sin(2πt/`period` +
+`phase`)).  The parser refuses a field faster than 10 m/s anywhere (its bound).  Families
+take the generic parameters `current_speed`, `current_direction`, `shear_speed`,
+`vortex_circulation`, `vortex_core`, `vortex_along`, `vortex_offset`, `tidal_amplitude`,
+`tidal_period`, `tidal_phase` (`sim/experiment/families.py`).  Both vehicle models read
+the field where the vehicle is at each control step.
+"""
+
+
 def results_section() -> str:
     """The library's results (this runs every scene, G alone and Gc under M)."""
     from sim.experiment.scenario import scenario_names
@@ -381,7 +580,10 @@ def results_section() -> str:
            "the goal elsewhere (in U-traps, three rounds at least, read through the "
            "hand-overs Σ24/Σ42 as M's trap detector reads them).  The `reg_*` scenes are "
            "family scenes a campaign once failed under M, kept as they were sampled "
-           "(`REGRESSIONS` in `tools/library.py`).  *path ratio* is the length flown over "
+           "(`REGRESSIONS` in `tools/library.py`); the `reg_standard_6dof_*` scenes are "
+           "the 6-DOF campaign's failures under M with its settings — the 6-DOF REMUS, "
+           "beam sonars, the water, the run's noise seed (`CAMPAIGN_REGRESSIONS`; "
+           "docs/campaigns.md).  *path ratio* is the length flown over "
            "the length of the "
            "planner's path on the true map; *min clear* the clearance to any obstacle; "
            "*min alt* the distance to whatever lies below; *changes* the state changes of "
@@ -507,6 +709,7 @@ def main() -> int:
         fig.savefig(ROOT / "docs" / "figures" / f"fuzzy_{name}.png", dpi=90)
         plt.close(fig)
         out.append(f"\n![{name} control surface](figures/fuzzy_{name}.png)\n")
+    out.append(six_dof_section())
     out.append(guards_section())
     out.append(paper_section())
     out.append(results_section())

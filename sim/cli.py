@@ -27,6 +27,25 @@ MAX_DURATION = 86_400.0  # simulated seconds: a day (a trace of 10 Hz rows stays
 MAX_JOBS = 256  # worker processes
 MAX_RUNS = 1_000_000  # scenes a campaign samples
 BACKENDS = ("python", "c")  # sim.supervision.closed_loop.BACKENDS (not imported: it is heavy)
+VEHICLE_MODELS = ("reduced", "remus6dof")  # sim.control.loop.VEHICLE_MODELS
+SONAR_MODELS = ("ray", "beam")  # sim.experiment.scenario.SONAR_MODELS
+
+
+def _model_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--vehicle-model", choices=VEHICLE_MODELS, metavar="MODEL",
+                   help="the vehicle: reduced (the fast kinematic model) or remus6dof (the "
+                        "6-DOF REMUS 100); default: the scene's, else reduced")
+    p.add_argument("--sonar-model", choices=SONAR_MODELS, metavar="MODEL",
+                   help="the sonars: ray (nearest return of ideal rays) or beam (beam "
+                        "patterns, threshold, incidence loss); default: the scene's, else ray")
+
+
+def _with_models(sc: Any, args: argparse.Namespace) -> Any:
+    """The scene with the models the command line chose."""
+    from .experiment.scenario import with_models
+
+    return with_models(sc, getattr(args, "vehicle_model", None),
+                       getattr(args, "sonar_model", None))
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -58,13 +77,14 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                    default="TCLC", action=shell.DeprecatedAlias, old="--mode",
                    help="go-to-destination's heading mode (default TCLC)")
     p.add_argument("--seed", type=shell.seed(), default=0,
-                   help="seed for sonar noise and dropouts")
+                   help="seed for sonar noise and dropouts (added to the scene's seed:)")
     p.add_argument("-o", "--output", metavar="DIR", help="folder for the results and figures")
     p.add_argument("--no-figures", action="store_true", help="write no figures")
     p.add_argument("--json", action="store_true", help="print the metrics as JSON")
     p.add_argument("--backend", choices=BACKENDS, default="python",
                    help="what steps the automaton: its Python tables, or the C code des-auv "
                         "codegen generates, compiled and loaded (the same run)")
+    _model_options(p)
     p.set_defaults(handler=run_command)
 
 
@@ -98,6 +118,7 @@ def register_scenarios(sub: argparse._SubParsersAction) -> None:  # type: ignore
     r.add_argument("-o", "--output", metavar="DIR",
                    help="also write the results table (results.md) and JSON there")
     r.add_argument("--json", action="store_true", help="print the results as JSON")
+    _model_options(r)
     r.set_defaults(handler=suite_command)
 
 
@@ -120,7 +141,7 @@ def run_command(args: argparse.Namespace) -> int:
 
     from .experiment.scenario import find_scenario, load_scenario
 
-    sc = load_scenario(find_scenario(args.scenario))
+    sc = _with_models(load_scenario(find_scenario(args.scenario)), args)
     duration = args.duration if args.duration is not None else sc.duration
     if duration <= 0:
         raise UsageError("--duration must be positive")
@@ -134,7 +155,8 @@ def run_command(args: argparse.Namespace) -> int:
 
     supervised = not args.no_supervisor
     t0 = time.perf_counter()
-    run = run_closed_loop(sc, duration, supervised=supervised, seed=args.seed, mode=args.mode,
+    run = run_closed_loop(sc, duration, supervised=supervised, seed=args.seed + sc.seed,
+                          mode=args.mode,
                           backend=args.backend)
     wall = time.perf_counter() - t0
     m = run_metrics(run, sc)
@@ -207,7 +229,7 @@ def _behaviour_run(args: argparse.Namespace, sc: Any, duration: float) -> int:
         if name not in BEHAVIOURS:
             raise UsageError(f"--behaviour: unknown behaviour {name!r} (known: "
                              f"{', '.join(BEHAVIOURS)})")
-    tr = simulate(sc, schedule, duration, seed=args.seed, mode=args.mode)
+    tr = simulate(sc, schedule, duration, seed=args.seed + sc.seed, mode=args.mode)
     from .experiment.metrics import clearances
 
     clear = float(clearances(sc, tr.x[::4], tr.y[::4], tr.depth[::4]).min())
@@ -287,7 +309,8 @@ def suite_command(args: argparse.Namespace) -> int:
         shell.output_dir(args.output)
     t0 = time.perf_counter()
     res = run_suite(names, jobs=args.jobs, seed=args.seed,
-                    progress=None if args.json else sys.stderr)
+                    progress=None if args.json else sys.stderr,
+                    vehicle_model=args.vehicle_model, sonar_model=args.sonar_model)
     wall = time.perf_counter() - t0
     failed = [r for r in res if not r.ok]
     data = {"wall_time": round(wall, 2), "runs": len(res), "missed": len(failed),
@@ -409,6 +432,7 @@ def register_campaign(sub: argparse._SubParsersAction) -> None:  # type: ignore[
                         "(e.g. supervised,G:0.2; default: the campaign's, or supervised)")
     r.add_argument("-o", "--output", metavar="DIR",
                    help="campaign folder (default out/campaign/NAME)")
+    _model_options(r)
     _run_options(r)
     r.set_defaults(handler=campaign_run)
     m = ss.add_parser("resume", help="finish a campaign stopped midway, as it was started",
@@ -471,7 +495,7 @@ def campaign_report(args: argparse.Namespace) -> int:
 
 
 def campaign_run(args: argparse.Namespace) -> int:
-    from .experiment.campaign import load_campaign
+    from .experiment.campaign import load_campaign, with_settings
 
     if args.resume:
         from des_auv.errors import UsageError
@@ -483,6 +507,8 @@ def campaign_run(args: argparse.Namespace) -> int:
         camp.seed = args.seed
     if args.modes:
         camp.modes = _modes_arg(args.modes)
+    camp = with_settings(camp, {k: v for k, v in (("vehicle_model", args.vehicle_model),
+                                                  ("sonar_model", args.sonar_model)) if v})
     folder = Path(args.output or f"out/campaign/{camp.name}")
     shell.output_dir(str(folder))
     return _run(args, camp, runs, folder, resume=False)

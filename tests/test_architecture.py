@@ -54,9 +54,10 @@ DES_AUV_LAYERS = [
     ["__main__", ""],
 ]
 SIM_LAYERS = [
-    ["_compiled"],
-    ["physics.vehicle", "physics.world"],
-    ["physics.sonar", "physics.scene"],
+    ["_compiled", "_remus_kernel"],
+    ["physics.vehicle", "physics.world", "physics.currents"],
+    ["physics.sonar", "physics.scene", "physics.remus6dof"],
+    ["physics.beam_sonar", "physics.remus_validation"],
     ["physics"],
     ["control.fuzzy", "control.filtering"],
     ["control.behaviours"],

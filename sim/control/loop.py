@@ -23,15 +23,19 @@ from typing import Any, Protocol, runtime_checkable
 import numpy as np
 import numpy.typing as npt
 
+from ..physics import remus6dof
+from ..physics.beam_sonar import BeamSonarSuite
 from ..physics.scene import Scenario
 from ..physics.sonar import PAPER_SONARS, SONAR_NAMES, SonarSpec, SonarSuite, with_beams
-from ..physics.vehicle import VehicleParams, VehicleState, step
+from ..physics.vehicle import Command, VehicleParams, VehicleState, step
 from .behaviours import Memory, Mission, Perception, Tuning, behaviour
 from .filtering import RangeFilter
 
-__all__ = ["Trace", "simulate", "CONTROL_STEP", "vehicle_params"]
+__all__ = ["Trace", "simulate", "CONTROL_STEP", "vehicle_params", "VEHICLE_MODELS",
+           "vehicle_model"]
 
 CONTROL_STEP = 0.5  # s, the paper's
+VEHICLE_MODELS = ("reduced", "remus6dof")  # the first is the default
 Array = npt.NDArray[np.float64]
 
 
@@ -106,7 +110,8 @@ Selector = Callable[[float, np.ndarray], str]
 def sonar_suite(scenario: Scenario, seed: int) -> SonarSuite:
     """The scene's sonars: the paper's five (So2 a 6° cone, the others rays), with its
     noise, dropouts, beam widths (one for all, or per sonar) and (reduced) range of the
-    four forward sonars."""
+    four forward sonars; ``model: beam`` makes them beams with a pattern and a threshold
+    (:mod:`sim.physics.beam_sonar`; a ray's beam is then 6°)."""
     so = scenario.sonar
     specs: tuple[SonarSpec, ...] = PAPER_SONARS
     if "range" in so:
@@ -116,6 +121,11 @@ def sonar_suite(scenario: Scenario, seed: int) -> SonarSuite:
         specs = with_beams(specs, {s.name: so["beam_width"] for s in specs})
     specs = with_beams(specs, {k.split(".", 1)[1]: v for k, v in so.items()
                                if k.startswith("beam_width.")})
+    if so.get("model") == "beam":
+        return BeamSonarSuite(specs, noise_std=float(so.get("noise", 0.0)),
+                              dropout=float(so.get("dropout", 0.0)), seed=seed,
+                              threshold_db=float(so.get("threshold_db", -20.0)),
+                              seabed_db=float(so.get("seabed_db", -10.0)))
     return SonarSuite(specs, noise_std=float(so.get("noise", 0.0)),
                       dropout=float(so.get("dropout", 0.0)), seed=seed)
 
@@ -141,6 +151,36 @@ def vehicle_params(scenario: Scenario, base: VehicleParams | None = None) -> Veh
     return replace(p, **over) if over else p
 
 
+def vehicle_model(scenario: Scenario) -> str:
+    """The scene's vehicle model: ``vehicle: {model: remus6dof}``, else the reduced one."""
+    return str(scenario.vehicle.get("model", VEHICLE_MODELS[0]))
+
+
+Advance = Callable[[Any, Command, float], Any]
+
+
+def _vehicle(scenario: Scenario, p: VehicleParams, speed: float,
+             remus: remus6dof.Remus6DofParams | None) -> tuple[Any, Advance]:
+    """The start state and the control step of the scene's vehicle model, the current
+    read where the vehicle is at the step's start (:mod:`sim.physics.currents`)."""
+    x, y, z, psi = scenario.start
+    field_ = scenario.current
+    model = vehicle_model(scenario)
+    if model == "remus6dof":
+        rp = remus or remus6dof.Remus6DofParams()
+
+        def advance6(s: Any, cmd: Command, t: float) -> Any:
+            return remus6dof.step(s, cmd, p, rp, CONTROL_STEP,
+                                  field_.at(s.x, s.y, s.depth, t))
+        return remus6dof.initial_state(x, y, z, psi, speed, rp), advance6
+    if model != "reduced":
+        raise ValueError(f"unknown vehicle model {model!r} ({', '.join(VEHICLE_MODELS)})")
+
+    def advance(s: Any, cmd: Command, t: float) -> Any:
+        return step(s, cmd, p, CONTROL_STEP, field_.at(s.x, s.y, s.depth, t))
+    return VehicleState(x=x, y=y, depth=z, heading=psi, speed=speed), advance
+
+
 def _no_selector(t: float, r: np.ndarray) -> str:
     return ""
 
@@ -149,11 +189,13 @@ def simulate(scenario: Scenario,
              schedule: str | Sequence[tuple[float, str]] | Selector | Driver,
              duration: float, *, seed: int = 0, params: VehicleParams | None = None,
              tuning: Tuning | None = None, mode: str = "TCLC", speed: float | None = None,
-             goal_radius: float = 15.0, sonar: SonarSuite | None = None) -> Trace:
+             goal_radius: float = 15.0, sonar: SonarSuite | None = None,
+             remus: remus6dof.Remus6DofParams | None = None) -> Trace:
     """Run one behaviour (a name), a schedule [(start time, name), …], a selector — a
     function of (time, sonar ranges) naming the behaviour of each step — or a
     :class:`Driver`, for ``duration`` seconds, or until the goal is reached or the
-    vehicle collides."""
+    vehicle collides.  The vehicle is the scene's model (:func:`vehicle_model`;
+    ``remus`` the 6-DOF model's parameters when it is REMUS)."""
     p = vehicle_params(scenario, params)
     t_ = tuning or Tuning()
     driver: Driver | None = schedule if isinstance(schedule, Driver) else None
@@ -171,8 +213,7 @@ def simulate(scenario: Scenario,
             return [b for s0, b in sched if s0 <= t][-1]
     suite = sonar or sonar_suite(scenario, seed)
     filt = RangeFilter(suite.max_ranges)
-    x, y, z, psi = scenario.start
-    state = VehicleState(x=x, y=y, depth=z, heading=psi, speed=speed or p.nominal_speed)
+    state, advance = _vehicle(scenario, p, speed or p.nominal_speed, remus)
     mission = Mission((scenario.path[0][0], scenario.path[0][1]), scenario.goal,
                       speed or p.nominal_speed, mode, tuple(scenario.path))
     mem = Memory()
@@ -230,11 +271,12 @@ def simulate(scenario: Scenario,
             break
         if k == n - 1:
             break
-        state = step(state, cmd, p, CONTROL_STEP, scenario.current)
+        state = advance(state, cmd, t)
     m = k + 1
     return Trace(**{c: v[:m] for c, v in cols.items()},  # type: ignore[arg-type]
                  ranges=ranges[:m], raw_ranges=raw[:m],
                  dangers=dangers[:m], behaviour=names, outcome=outcome,
                  meta={"scenario": scenario.name, "seed": seed, "mode": mode,
                        "min_depth": p.min_depth, "max_depth": p.max_depth,
-                       "safety_radius": p.safety_radius})
+                       "safety_radius": p.safety_radius,
+                       "vehicle_model": vehicle_model(scenario)})

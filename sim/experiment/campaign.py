@@ -7,6 +7,7 @@ that weighs several families, with overrides (``sim/families/standard.yaml``)::
     seed: 2026
     modes: {supervised: 1.0, G: 0.2}   # the share of the scenes run in each mode
     livelock_stop: 8                    # end a run after a cycle repeated 8× in place
+    set: {vehicle_model: remus6dof}     # optional: settings for every family below
     families:
       - {family: u_trap, weight: 3}
       - {family: u_trap, name: u_trap_noisy, weight: 2,
@@ -55,7 +56,7 @@ from .families import FAMILY_DIR, Family, parse_family
 from .suite import _bar
 
 __all__ = ["Campaign", "Entry", "Job", "load_campaign", "run_job", "run_campaign",
-           "read_rows", "OUTCOMES", "MODES", "ROW_FIELDS"]
+           "read_rows", "OUTCOMES", "MODES", "ROW_FIELDS", "with_settings", "time_score"]
 
 MODES = ("supervised", "G")
 OUTCOMES = ("goal", "collision", "envelope", "livelock", "time", "surfaced", "error")
@@ -64,7 +65,8 @@ MANIFEST = "campaign.json"
 FORMAT = 1
 # The columns every row has, in this order; the family's parameters follow as p_<name>.
 ROW_FIELDS = ("key", "scene", "family", "template", "seed", "index", "mode", "noisy",
-              "outcome", "failure", "safe", "time", "path_length", "min_clearance",
+              "outcome", "failure", "safe", "time", "path_length", "reference_length",
+              "time_score", "min_clearance",
               "safety_radius", "min_altitude", "min_depth", "max_depth", "in_envelope",
               "interventions", "plans", "state_changes", "livelock_repeats",
               "livelock_rounds", "time_trapped", "events", "wall_time", "error")
@@ -188,8 +190,12 @@ def _campaign_file(text: str, path: str) -> Campaign:
 
     doc = load_located(text, path, "a campaign",
                        ("campaign", "description", "seed", "modes", "livelock_stop",
-                        "families"), ("campaign", "families"))
+                        "set", "families"), ("campaign", "families"))
     ck = Checker(path)
+    every: dict[str, Any] = {}  # the campaign's settings for all its families
+    if "set" in doc:
+        s_all = ck.mapping(doc, "set", "set")
+        every = {str(k): _distribution(ck, s_all, k) for k in s_all}
     base = Path(path).resolve().parent
     entries: list[Entry] = []
     seen: set[str] = set()
@@ -213,10 +219,10 @@ def _campaign_file(text: str, path: str) -> Campaign:
             if "weight" in item else 1.0
         if weight <= 0:
             raise ck.fail(item, f"families[{i}].weight must be positive", "weight")
-        over: dict[str, Any] = {}
+        over: dict[str, Any] = dict(every)
         if "set" in item:
             s = ck.mapping(item, "set", f"families[{i}].set")
-            over = {str(k): _distribution(ck, s, k) for k in s}
+            over.update({str(k): _distribution(ck, s, k) for k in s})
         entry = Entry(name, ftext, str(fpath), float(weight), over)
         try:
             from .families import sample_scene
@@ -237,6 +243,15 @@ def _campaign_file(text: str, path: str) -> Campaign:
         ck.integer(doc, "livelock_stop", "livelock_stop", lo=0)
         if "livelock_stop" in doc else 8,
         [path])
+
+
+def with_settings(campaign: Campaign, settings: Mapping[str, Any]) -> Campaign:
+    """The campaign with ``settings`` set in every family (``--vehicle-model``): they
+    win over the files' own; kept in the manifest, so a resumed campaign has them."""
+    if not settings:
+        return campaign
+    entries = [replace(e, overrides={**e.overrides, **settings}) for e in campaign.entries]
+    return replace(campaign, entries=entries)
 
 
 def load_campaign(paths: Sequence[str | Path]) -> Campaign:
@@ -280,6 +295,22 @@ def _failure(outcome: str, mode: str, m: Mapping[str, Any]) -> str:
     return {"time": "time limit", "surfaced": "surfaced (M gave up)"}.get(outcome, outcome)
 
 
+def time_score(row: Mapping[str, Any], speed: float) -> float | None:
+    """BARN's score of a run (Perille et al., *Benchmarking Metric Ground Navigation*,
+    SSRR 2020; the BARN Challenge, Xiao et al. 2023): 0 unless a success, else the
+    optimal time OT over the actual time AT clipped to [OT, 8 OT] — OT the reference
+    path on the true map (:func:`sim.experiment.metrics.reference_path`) at the
+    vehicle's nominal speed.  BARN clips from 4 OT (its robots are slow); from OT the
+    score still tells a direct run from a long way round.  None: no reference path."""
+    ref = row.get("reference_length")
+    if not ref:
+        return None
+    if row.get("failure") or row.get("outcome") != "goal":
+        return 0.0
+    ot = float(ref) / speed
+    return round(ot / min(max(float(row["time"]), ot), 8 * ot), 4)
+
+
 def _scalar(v: Any) -> Any:
     if isinstance(v, (list, tuple, dict)):
         return json.dumps(v)
@@ -296,8 +327,9 @@ def run_job(job: Job) -> dict[str, Any]:
     goal safely: the client writes it (workers may not share its disk)."""
     import yaml
 
+    from ..control.loop import vehicle_params
     from ..supervision.closed_loop import SupervisorParams, run_closed_loop
-    from .families import sample_scene
+    from .families import DISTURBANCE_PARAMS, sample_scene
     from .metrics import run_metrics
     from .scenario import parse_scenario
 
@@ -310,8 +342,7 @@ def run_job(job: Job) -> dict[str, Any]:
         row["template"] = fam.template
         doc, params = sample_scene(fam, job.seed, job.index)
         row["scene"] = doc["name"]
-        row["noisy"] = any(float(params.get(k) or 0) > 0
-                           for k in ("noise", "dropout", "beam_width"))
+        row["noisy"] = any(float(params.get(k) or 0) != 0 for k in DISTURBANCE_PARAMS)
         row.update({f"p_{k}": _scalar(v) for k, v in params.items()})
         sc = parse_scenario(yaml.safe_dump(doc, sort_keys=False), doc["name"])
         run = run_closed_loop(sc, sc.duration, supervised=job.mode == "supervised",
@@ -332,6 +363,8 @@ def run_job(job: Job) -> dict[str, Any]:
         safe=outcome not in ("collision", "envelope") and
         m["min_clearance"] >= m["safety_radius"],
         time=m["time"], path_length=round(m["path_length"], 1),
+        reference_length=None if m["reference_length"] is None
+        else round(m["reference_length"], 1),
         min_clearance=_finite(round(m["min_clearance"], 2)),
         safety_radius=m["safety_radius"], min_altitude=_finite(round(m["min_altitude"], 2)),
         min_depth=round(m["min_depth"], 2), max_depth=round(m["max_depth"], 2),
@@ -340,6 +373,7 @@ def run_job(job: Job) -> dict[str, Any]:
         livelock_rounds=m["livelock_rounds"], time_trapped=m["time_trapped"],
         events=" ".join(events[:200]) + (" …" if len(events) > 200 else ""),
         wall_time=round(time.perf_counter() - t0, 3), error="")
+    row["time_score"] = time_score(row, vehicle_params(sc).nominal_speed)
     if row["failure"]:
         tr = run.trace
         step = 2

@@ -36,6 +36,20 @@ a flat 250 m seabed unless said otherwise):
   depth-first search, start and goal in opposite corners;
 * ``seamount`` — a Gaussian seamount of ``height`` on the path, and a ``slope``;
 * ``current`` — a cube on the path in a cross ``current``.
+
+Every template also takes the generic parameters of the sonars (``noise``, ``dropout``,
+``beam_width``, ``range``, ``sonar_model``: ray or beam, ``threshold_db``,
+``seabed_db``), of the vehicle (``vehicle_model``: reduced or remus6dof) and of the
+water (:mod:`sim.physics.currents`, added to what the template sets):
+
+* ``current_speed`` m/s toward ``current_direction`` (degrees from north) everywhere;
+* ``shear_speed`` — a shear from that speed at the surface to none at ``shear_depth``
+  (default 250 m), in the same direction;
+* ``vortex_circulation`` m²/s with core ``vortex_core`` (default 80 m), centred
+  ``vortex_along`` (0–1, default 0.5) of the way from the start to the goal and
+  ``vortex_offset`` m to the left of that line (default 0);
+* ``tidal_amplitude`` m/s along ``current_direction`` with period ``tidal_period`` s
+  (default 1800) and phase ``tidal_phase`` degrees.
 """
 
 from __future__ import annotations
@@ -59,7 +73,13 @@ __all__ = ["Family", "load_family", "parse_family", "sample_scene", "BUILDERS", 
 
 FAMILY_DIR = Path(__file__).resolve().parent.parent / "families"
 DISTRIBUTIONS = ("uniform", "integer", "choice")
-SONAR_PARAMS = ("noise", "dropout", "beam_width", "range")
+SONAR_PARAMS = ("noise", "dropout", "beam_width", "range", "threshold_db", "seabed_db")
+CURRENT_PARAMS = ("current_speed", "current_direction", "shear_speed", "shear_depth",
+                  "vortex_circulation", "vortex_core", "vortex_along", "vortex_offset",
+                  "tidal_amplitude", "tidal_period", "tidal_phase")
+# what makes a sampled scene "noisy" in a campaign's tables: its sonars or its water
+DISTURBANCE_PARAMS = ("noise", "dropout", "beam_width", "current_speed", "shear_speed",
+                      "vortex_circulation", "tidal_amplitude")
 # A goal behind a wall is at least this far from it (m): the safety radius and a full turn
 # of the vehicle's diameter.  A steep wall off the path can otherwise run past the goal or
 # through it (6 of 20,000 samples of the wall family within 15 m, one inside): a goal that
@@ -379,6 +399,42 @@ def family_names() -> list[str]:
                   if "campaign" not in (yaml.safe_load(f.read_text(encoding="utf-8")) or {}))
 
 
+def _water(p: Mapping[str, Any], doc: Doc) -> Doc:
+    """The current field of the generic water parameters (module docstring), with the
+    template's own uniform current; {} when there is none of either."""
+    out: Doc = {}
+    a = math.radians(float(p.get("current_direction", 90)))
+    east, north = math.sin(a), math.cos(a)
+    uniform = list(doc.get("current") or [0.0, 0.0, 0.0])
+    v = float(p.get("current_speed") or 0.0)
+    uniform = [round(uniform[0] + v * east, 3), round(uniform[1] + v * north, 3), uniform[2]]
+    if any(uniform):
+        out["uniform"] = uniform
+    shear = float(p.get("shear_speed") or 0.0)
+    if shear:
+        out["shear"] = {"surface": [round(shear * east, 3), round(shear * north, 3)],
+                        "bottom": [0.0, 0.0], "depth": float(p.get("shear_depth", 250))}
+    gamma = float(p.get("vortex_circulation") or 0.0)
+    if gamma:
+        sx, sy = doc["start"]["x"], doc["start"]["y"]
+        gx, gy = doc["goal"]["x"], doc["goal"]["y"]
+        f = float(p.get("vortex_along", 0.5))
+        length = math.hypot(gx - sx, gy - sy) or 1.0
+        left = (-(gy - sy) / length, (gx - sx) / length)
+        off = float(p.get("vortex_offset", 0.0))
+        out["vortex"] = {"center": [round(sx + f * (gx - sx) + off * left[0], 1),
+                                    round(sy + f * (gy - sy) + off * left[1], 1)],
+                         "circulation": gamma, "core": float(p.get("vortex_core", 80))}
+    tide = float(p.get("tidal_amplitude") or 0.0)
+    if tide:
+        out["tidal"] = {"amplitude": [round(tide * east, 3), round(tide * north, 3)],
+                        "period": float(p.get("tidal_period", 1800)),
+                        "phase": float(p.get("tidal_phase", 0))}
+    if set(out) <= {"uniform"} and not v:
+        return {}  # nothing generic: the template's own current (if any) stands
+    return out
+
+
 def sample_scene(family: Family, seed: int, index: int) -> tuple[Doc, dict[str, Any]]:
     """The scene document of sample ``index`` of ``family`` under ``seed``, and the
     parameters drawn (reproducible from the three)."""
@@ -391,8 +447,15 @@ def sample_scene(family: Family, seed: int, index: int) -> tuple[Doc, dict[str, 
     doc["description"] = (family.description or family.name) + ": " + ", ".join(
         f"{k}={v}" for k, v in params.items())
     sonar = {k: params[k] for k in SONAR_PARAMS if k in params and params[k]}
+    if params.get("sonar_model"):
+        sonar["model"] = params["sonar_model"]
     if sonar:
         doc["sonar"] = sonar
+    if params.get("vehicle_model"):
+        doc["vehicle"] = {**doc.get("vehicle", {}), "model": params["vehicle_model"]}
+    water = _water(params, doc)
+    if water:
+        doc["current"] = water
     doc["family"] = {"name": family.name, "seed": seed, "index": index, **params}
     if family.expect:
         doc["expect"] = family.expect

@@ -1,6 +1,9 @@
 """``des-auv campaign report DIR``: the statistics of a campaign folder, as Markdown
 (printed, and written to ``DIR/report/report.md``) and PNG figures beside it.
 
+* a BARN-style summary per mode, clean and noisy: success, collision and timeout
+  rates with Wilson 95 % intervals and the mean time score
+  (:func:`sim.experiment.campaign.time_score`);
 * outcome rates per family and mode, clean and noisy, with Wilson 95 % intervals
   (:mod:`sim.experiment.statistics`);
 * the failures, classified: collision, envelope, livelock of G, loop of M, surfaced (M
@@ -61,6 +64,29 @@ def _outcome_rows(rows: Sequence[Row]) -> list[list[Any]]:
             cells += [_pct(Rate(sum(1 for r in rs if r["outcome"] == c), len(rs)))
                       for c in CLASSES]
             out.append(cells)
+    return out
+
+
+TIMEOUTS = ("time", "livelock", "surfaced")  # BARN's "timeout": no goal, no collision
+
+
+def _barn_rows(rows: Sequence[Row]) -> list[list[Any]]:
+    """Per mode, clean and noisy: runs, success, collision (or envelope), timeout, mean
+    time score."""
+    out: list[list[Any]] = []
+    for mode in MODES:
+        for label, noisy in (("clean", False), ("noisy", True), ("all", None)):
+            rs = [r for r in rows if r["mode"] == mode and r.get("outcome") != "error"
+                  and (noisy is None or bool(r.get("noisy")) == noisy)]
+            if not rs:
+                continue
+            scores = [float(r["time_score"]) for r in rs
+                      if isinstance(r.get("time_score"), (int, float))]
+            coll = rate(rs, lambda r: r["outcome"] in ("collision", "envelope"))
+            tout = rate(rs, lambda r: r["outcome"] in TIMEOUTS)
+            out.append([MODE_NAMES[mode], label, len(rs), str(rate(rs, success)),
+                        str(coll), str(tout),
+                        f"{sum(scores) / len(scores):.3f}" if scores else "—"])
     return out
 
 
@@ -237,7 +263,15 @@ def build_report(folder: str | Path, out: str | Path | None = None,
         return text
     lines += ["Success = the goal reached with no collision, inside the depth envelope and "
               "never nearer an obstacle than the vehicle's safety radius.  Rates with "
-              "Wilson 95 % intervals.", "", "## Outcomes", ""]
+              "Wilson 95 % intervals.", "", "## Summary (BARN-style)", "",
+              "Collision counts a breach of the depth envelope too; timeout is every run "
+              "that ended without the goal and without a collision (the time limit, a "
+              "livelock, M's surfacing).  The time score is BARN's: 0 for a failure, else "
+              "OT / clip(AT, OT, 8 OT), OT the reference path on the true map at the "
+              "nominal speed.", ""]
+    lines += _table(["run", "scenes", "runs", "success [95 % CI]", "collision [95 % CI]",
+                     "timeout [95 % CI]", "time score"], _barn_rows(rows))
+    lines += ["", "## Outcomes", ""]
     lines += _table(["family", "run", "runs", "success [95 % CI]", *CLASSES],
                     _outcome_rows(rows))
     lines += ["", "## Failures, classified", ""]

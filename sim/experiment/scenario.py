@@ -17,9 +17,16 @@
     goal: {x: 3000, y: 0, depth: 100}
     path: [[0, 0], [3000, 0]]                            # desired path (waypoints)
     current: [0.2, 0, 0]                                 # optional, m/s east, north, down
+    #  or a field: {uniform: [e, n, d], shear: {surface: [e, n], bottom: [e, n], depth},
+    #  vortex: {center: [x, y], circulation, core, drift: [e, n]} (or a list of them),
+    #  tidal: {amplitude: [e, n], period, phase}} (sim.physics.currents)
+    vehicle: {model: remus6dof, safety_radius: 10}       # optional; model: reduced (default)
     duration: 2500                                       # time limit (s) of a run
+    seed: 14                  # optional: the runs' noise seed (a command's --seed adds to it)
     sonar: {noise: 1.0, dropout: 0.02, range: 60, beam_width: 6}   # optional
     #  beam_width: every sonar's cone (°), or per sonar: {F: 0, FL: 4}; default F 6°
+    #  model: ray (default: the nearest return of the cone's rays) or beam (a beam
+    #  pattern with a side lobe, a detection threshold: threshold_db, seabed_db)
     expect:                                              # expected outcomes, per run
       supervised: {outcome: goal, visits: [S2, S4, S6], min_clearance: 10}
       unsupervised: {outcome: time, repeats: {pattern: [s12, s24, s41], at_least: 3}}
@@ -40,6 +47,7 @@ obstacle or below the seabed, a goal outside the world, sizes past the limits.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -54,6 +62,7 @@ from des_auv.limits import (
     MAX_YAML_BYTES,
 )
 
+from ..physics.currents import CurrentField, Vortex
 from ..physics.scene import DEFAULT_DURATION, KnownFailure, Scenario
 from ..physics.sonar import SONAR_NAMES
 from ..physics.world import (
@@ -71,12 +80,14 @@ from ..supervision.closed_loop import SupervisorParams
 from ..supervision.mapping import grid_shape
 
 __all__ = ["Scenario", "KnownFailure", "load_scenario", "parse_scenario", "SCENARIO_DIR",
-           "EXPECT_KEYS", "KNOWN_FAILURE_KEYS", "RUNS", "scenario_names", "find_scenario"]
+           "EXPECT_KEYS", "KNOWN_FAILURE_KEYS", "RUNS", "scenario_names", "find_scenario",
+           "with_models", "VEHICLE_MODELS", "SONAR_MODELS"]
 
 PLANNER_CELL = SupervisorParams().cell  # the grid the scene must fit (metres per cell)
 SCENARIO_DIR = Path(str(resources.files("sim") / "scenarios"))
 TOP_KEYS = ("name", "description", "bounds", "seabed", "obstacles", "start", "goal", "path",
-            "current", "expect", "sonar", "duration", "vehicle", "known_failure", "family")
+            "current", "expect", "sonar", "duration", "vehicle", "known_failure", "family",
+            "seed")
 RUNS = ("supervised", "unsupervised")
 KNOWN_FAILURE_KEYS = {
     "reason": "why the run fails (what it missed)",
@@ -97,8 +108,13 @@ EXPECT_KEYS = {
     "repeats": "{pattern: [events], at_least: N}: the pattern repeats N times in a row",
     "in_envelope": "the depth stays within the vehicle's envelope (default true)",
 }
-SONAR_KEYS = ("noise", "dropout", "range", "beam_width")
-VEHICLE_KEYS = ("safety_radius", "min_depth", "max_depth")
+SONAR_KEYS = ("noise", "dropout", "range", "beam_width", "model", "threshold_db",
+              "seabed_db")
+SONAR_MODELS = ("ray", "beam")  # the first is the default
+VEHICLE_KEYS = ("model", "safety_radius", "min_depth", "max_depth")
+VEHICLE_MODELS = ("reduced", "remus6dof")  # sim.control.loop.VEHICLE_MODELS
+CURRENT_KEYS = ("uniform", "shear", "vortex", "tidal")
+MAX_CURRENT = 10.0  # m/s: faster is not water
 OBSTACLE_SHAPES = ("box", "cylinder", "wall", "polygon")
 OBSTACLE_KEYS = (*OBSTACLE_SHAPES, "top", "thickness", "name", "bottom")
 MAX_EXTENT = 1e7  # metres: coordinates beyond this are a mistake
@@ -251,6 +267,10 @@ def _path(ck: Checker, doc: LocatedMap, start: tuple[float, ...],
 
 
 def _sonar_value(ck: Checker, m: LocatedMap, k: str, key: str, v: object) -> float:
+    if k in ("threshold_db", "seabed_db"):
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not -120 <= v <= 0:
+            raise ck.fail(m, f"sonar.{key} must be a level in dB from -120 to 0", key)
+        return float(v)
     limits = {"dropout": (0.0, 1.0), "noise": (0.0, 100.0), "range": (0.0, 1000.0),
               "beam_width": (0.0, 90.0)}[k]
     if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or \
@@ -260,16 +280,22 @@ def _sonar_value(ck: Checker, m: LocatedMap, k: str, key: str, v: object) -> flo
     return float(v)
 
 
-def _sonar(ck: Checker, doc: LocatedMap) -> dict[str, float]:
+def _sonar(ck: Checker, doc: LocatedMap) -> dict[str, Any]:
     """The sonar section; a per-sonar ``beam_width`` mapping is kept as
     ``beam_width.<sonar>`` keys."""
     if "sonar" not in doc or doc["sonar"] is None:
         return {}
     m = ck.mapping(doc, "sonar", "sonar")
-    out: dict[str, float] = {}
+    out: dict[str, Any] = {}
     for k in m:
         if k not in SONAR_KEYS:
             raise ck.fail(m, f"sonar: unknown key {k!r} (known: {', '.join(SONAR_KEYS)})", k)
+        if k == "model":
+            out[k] = ck.string(m, k, "sonar.model")
+            if out[k] not in SONAR_MODELS:
+                raise ck.fail(m, f"sonar.model: unknown model {out[k]!r} (known: "
+                                 f"{', '.join(SONAR_MODELS)})", k)
+            continue
         if k == "beam_width" and isinstance(m[k], dict):
             beams = ck.mapping(m, k, "sonar.beam_width")
             for name in beams:
@@ -283,14 +309,84 @@ def _sonar(ck: Checker, doc: LocatedMap) -> dict[str, float]:
     return out
 
 
-def _vehicle(ck: Checker, doc: LocatedMap) -> dict[str, float]:
+def _vehicle(ck: Checker, doc: LocatedMap) -> dict[str, Any]:
     if "vehicle" not in doc or doc["vehicle"] is None:
         return {}
     m = ck.mapping(doc, "vehicle", "vehicle", VEHICLE_KEYS)
-    out = {k: ck.number(m, k, f"vehicle.{k}", lo=0, hi=MAX_EXTENT) for k in m}
+    out: dict[str, Any] = {k: ck.number(m, k, f"vehicle.{k}", lo=0, hi=MAX_EXTENT)
+                           for k in m if k != "model"}
+    if "model" in m:
+        out["model"] = ck.string(m, "model", "vehicle.model")
+        if out["model"] not in VEHICLE_MODELS:
+            raise ck.fail(m, f"vehicle.model: unknown model {out['model']!r} (known: "
+                             f"{', '.join(VEHICLE_MODELS)})", "model")
     if "min_depth" in out and "max_depth" in out and out["min_depth"] >= out["max_depth"]:
         raise ck.fail(m, "vehicle.min_depth must be above (less than) max_depth", "min_depth")
     return out
+
+
+def _speed(ck: Checker, parent: Any, key: str | int, what: str, n: int) -> tuple[float, ...]:
+    vals = ck.numbers(parent, key, what, n)
+    if math.hypot(*vals) > MAX_CURRENT:
+        raise ck.fail(parent, f"{what}: more than {MAX_CURRENT:g} m/s is not water", key)
+    return tuple(vals)
+
+
+def _vortex(ck: Checker, parent: Any, key: str | int, what: str) -> Vortex:
+    v = ck.mapping(parent, key, what, ("center", "circulation", "core", "drift"),
+                   ("center", "circulation", "core"))
+    cx, cy = _coords(ck, v, "center", f"{what}.center", 2)
+    vortex = Vortex((cx, cy), ck.number(v, "circulation", f"{what}.circulation",
+                                        lo=-1e6, hi=1e6),
+                    ck.number(v, "core", f"{what}.core", lo=0, lo_open=True, hi=MAX_EXTENT),
+                    _speed(ck, v, "drift", f"{what}.drift", 2) if "drift" in v  # type: ignore[arg-type]
+                    else (0.0, 0.0))
+    if vortex.peak() > MAX_CURRENT:
+        raise ck.fail(parent, f"{what}: its peak speed {vortex.peak():.3g} m/s is more "
+                              f"than {MAX_CURRENT:g} m/s (circulation / core too large)", key)
+    return vortex
+
+
+def _current(ck: Checker, doc: LocatedMap) -> CurrentField:
+    """``current: [e, n, d]`` (uniform) or a field of the four parts
+    (:mod:`sim.physics.currents`)."""
+    if "current" not in doc or doc["current"] is None:
+        return CurrentField()
+    if not isinstance(doc["current"], LocatedMap):
+        return CurrentField(uniform=_speed(ck, doc, "current", "current", 3))  # type: ignore[arg-type]
+    m = ck.mapping(doc, "current", "current", CURRENT_KEYS)
+    parts: dict[str, Any] = {}
+    if "uniform" in m:
+        parts["uniform"] = _speed(ck, m, "uniform", "current.uniform", 3)
+    if "shear" in m:
+        sh = ck.mapping(m, "shear", "current.shear", ("surface", "bottom", "depth"),
+                        ("surface", "depth"))
+        parts["shear_surface"] = _speed(ck, sh, "surface", "current.shear.surface", 2)
+        parts["shear_bottom"] = _speed(ck, sh, "bottom", "current.shear.bottom", 2) \
+            if "bottom" in sh else (0.0, 0.0)
+        parts["shear_depth"] = ck.number(sh, "depth", "current.shear.depth", lo=0,
+                                         lo_open=True, hi=MAX_EXTENT)
+    if "vortex" in m:
+        if isinstance(m["vortex"], LocatedList):
+            vl = ck.sequence(m, "vortex", "current.vortex", max_items=MAX_OBSTACLES)
+            parts["vortices"] = tuple(_vortex(ck, vl, i, f"current.vortex {i + 1}")
+                                      for i in range(len(vl)))
+        else:
+            parts["vortices"] = (_vortex(ck, m, "vortex", "current.vortex"),)
+    if "tidal" in m:
+        td = ck.mapping(m, "tidal", "current.tidal", ("amplitude", "period", "phase"),
+                        ("amplitude", "period"))
+        parts["tidal_amplitude"] = _speed(ck, td, "amplitude", "current.tidal.amplitude", 2)
+        parts["tidal_period"] = ck.number(td, "period", "current.tidal.period", lo=0,
+                                          lo_open=True, hi=1e9)
+        parts["tidal_phase"] = math.radians(ck.number(td, "phase", "current.tidal.phase",
+                                                      lo=-3600, hi=3600)) \
+            if "phase" in td else 0.0
+    field_ = CurrentField(**parts)
+    if field_.bound() > MAX_CURRENT:
+        raise ck.fail(doc, f"current: up to {field_.bound():.3g} m/s where the parts add "
+                           f"up; more than {MAX_CURRENT:g} m/s is not water", "current")
+    return field_
 
 
 def _expectation(ck: Checker, expect: LocatedMap, run: str) -> dict[str, Any]:
@@ -377,10 +473,7 @@ def parse_scenario(text: str, path: str = "<scenario>") -> Scenario:
     world = World(_seabed(ck, doc), tuple(_obstacles(ck, doc)), bounds)
     start = _start(ck, doc, world)
     goal = _goal(ck, doc, world, start[2])
-    current = tuple(ck.numbers(doc, "current", "current", 3)) if "current" in doc \
-        else (0.0, 0.0, 0.0)
-    if any(abs(c) > 10 for c in current):
-        raise ck.fail(doc, "current: more than 10 m/s is not water", "current")
+    current = _current(ck, doc)
     duration = ck.number(doc, "duration", "duration", lo=0, lo_open=True,
                          hi=MAX_SCENE_DURATION) if "duration" in doc else DEFAULT_DURATION
     expect = _expect(ck, doc)
@@ -390,9 +483,27 @@ def parse_scenario(text: str, path: str = "<scenario>") -> Scenario:
         meta = plain(ck.mapping(doc, "family", "family"))
     sc = Scenario(ck.string(doc, "name", "name") if "name" in doc else Path(path).stem,
                   world, start, goal, _path(ck, doc, start, goal),
-                  (current[0], current[1], current[2]), expect, _sonar(ck, doc),
+                  current, expect, _sonar(ck, doc),
                   ck.string(doc, "description", "description") if "description" in doc
-                  else "", duration, _vehicle(ck, doc), meta, known)
+                  else "", duration, _vehicle(ck, doc), meta, known,
+                  ck.integer(doc, "seed", "seed", lo=0, hi=2**32 - 1) if "seed" in doc
+                  else 0)
+    return sc
+
+
+def with_models(sc: Scenario, vehicle_model: str | None = None,
+                sonar_model: str | None = None) -> Scenario:
+    """The scene with its vehicle and/or sonar model replaced (``--vehicle-model``)."""
+    if vehicle_model is not None and vehicle_model not in VEHICLE_MODELS:
+        raise UsageError(f"unknown vehicle model {vehicle_model!r} (known: "
+                         f"{', '.join(VEHICLE_MODELS)})")
+    if sonar_model is not None and sonar_model not in SONAR_MODELS:
+        raise UsageError(f"unknown sonar model {sonar_model!r} (known: "
+                         f"{', '.join(SONAR_MODELS)})")
+    if vehicle_model:
+        sc = replace(sc, vehicle={**sc.vehicle, "model": vehicle_model})
+    if sonar_model:
+        sc = replace(sc, sonar={**sc.sonar, "model": sonar_model})
     return sc
 
 

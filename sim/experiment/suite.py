@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, TextIO
 
-from .scenario import find_scenario, load_scenario
+from .scenario import find_scenario, load_scenario, with_models
 
 __all__ = ["RunResult", "run_scene", "run_suite", "results_table"]
 
@@ -71,18 +71,20 @@ class RunResult:
 
 
 def run_scene(name_or_path: str | Path, supervised: bool, seed: int = 0,
-              out_dir: str | Path | None = None) -> RunResult:
-    """One run of one scene, checked against its expectation for that run."""
+              out_dir: str | Path | None = None, vehicle_model: str | None = None,
+              sonar_model: str | None = None) -> RunResult:
+    """One run of one scene, checked against its expectation for that run (on the
+    vehicle and sonar models given, else the scene's)."""
     from ..supervision.closed_loop import run_closed_loop
     from .metrics import check_expectation, run_metrics, worse_than_known
 
-    sc = load_scenario(find_scenario(name_or_path))
+    sc = with_models(load_scenario(find_scenario(name_or_path)), vehicle_model, sonar_model)
     kind = "supervised" if supervised else "unsupervised"
     mark = sc.known_failure.get(kind)
     known = mark.reason if mark else ""
     t0 = time.perf_counter()
     try:
-        run = run_closed_loop(sc, sc.duration, supervised=supervised, seed=seed)
+        run = run_closed_loop(sc, sc.duration, supervised=supervised, seed=seed + sc.seed)
     except Exception as exc:  # noqa: BLE001 - reported per scene, the suite goes on
         return RunResult(sc.name, supervised, {}, [], sc.expect.get(kind, {}),
                          time.perf_counter() - t0, f"{type(exc).__name__}: {exc}", known)
@@ -110,7 +112,9 @@ def _bar(done: int, total: int, width: int = 30) -> str:
 
 def run_suite(names: Iterable[str], jobs: int = 2, seed: int = 0,
               progress: TextIO | None = sys.stderr,
-              on_result: Callable[[RunResult], None] | None = None) -> list[RunResult]:
+              on_result: Callable[[RunResult], None] | None = None,
+              vehicle_model: str | None = None, sonar_model: str | None = None
+              ) -> list[RunResult]:
     """Run every scene (and G alone where expected) in ``jobs`` worker processes."""
     work = _jobs_of(names)
     results: list[RunResult] = []
@@ -129,10 +133,11 @@ def run_suite(names: Iterable[str], jobs: int = 2, seed: int = 0,
 
     if jobs <= 1 or len(work) <= 1:
         for n, sup in work:
-            report(run_scene(n, sup, seed))
+            report(run_scene(n, sup, seed, None, vehicle_model, sonar_model))
     else:
         with ProcessPoolExecutor(max_workers=min(jobs, os.cpu_count() or jobs)) as pool:
-            futs = [pool.submit(run_scene, n, sup, seed) for n, sup in work]
+            futs = [pool.submit(run_scene, n, sup, seed, None, vehicle_model, sonar_model)
+                    for n, sup in work]
             for f in as_completed(futs):
                 report(f.result())
     if tty and progress is not None:

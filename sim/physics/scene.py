@@ -7,6 +7,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
+from .currents import STILL, CurrentField
 from .world import World
 
 __all__ = ["Scenario", "KnownFailure", "DEFAULT_DURATION"]
@@ -42,11 +43,16 @@ class Scenario:
     start: tuple[float, float, float, float]  # x, y, depth, heading (rad)
     goal: tuple[float, float, float]
     path: tuple[tuple[float, float], ...]
-    current: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    current: CurrentField = STILL
     expect: dict[str, Any] = field(default_factory=dict)
     sonar: dict[str, Any] = field(default_factory=dict)
     description: str = ""
     duration: float = DEFAULT_DURATION
-    vehicle: dict[str, float] = field(default_factory=dict)  # safety radius, depth envelope
+    vehicle: dict[str, Any] = field(default_factory=dict)  # model, safety radius, envelope
     meta: dict[str, Any] = field(default_factory=dict)  # e.g. the family and parameters
     known_failure: dict[str, KnownFailure] = field(default_factory=dict)  # by run
+    seed: int = 0  # the runs' noise seed (a command's --seed adds to it)
+
+    def __post_init__(self) -> None:
+        if isinstance(self.current, tuple):  # (east, north, down): a uniform stream
+            object.__setattr__(self, "current", CurrentField(uniform=self.current))
