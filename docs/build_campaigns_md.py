@@ -146,6 +146,17 @@ first version of this campaign, before two modelling fixes (lift ∝ |u| astern;
 loop's turn limit relaxed below the nominal speed), had 7 collisions and 96.6 % on the
 noisy scenes.  Cost: 1,000 scenes in 18.8 min on 2 cores (target < 45 min).
 
+The scene library on the same models (`des-auv scenarios run --all -j 1 --vehicle-model
+remus6dof --sonar-model beam`, 148 runs, 323 s): 129 met their expectations, 14 failed as
+their marks say, 5 missed — the reduced model's library meets 126 with 22 known
+failures.  Gc+M misses one: `overhang`, by 2 mm of its 10 m radius (G alone too).  G
+alone misses three more: `fam_wall_0` and `wall_across_30` end in the time limit where
+the reduced G reaches the goal, and `two_cubes_narrow_gap` comes to 7.28 m of a cube (its
+mark, from the reduced model, says 7.7).  The beams clear seven of the reduced library's
+known failures — `thin_pillar_ideal_rays` and `slender_pillar_abeam` (both runs),
+`thin_pillar_abeam`, `staggered_cubes` and `reg_u_trap_2026_70` (G alone): mostly
+pillars that five rays miss and the side lobe hears.  The marks stay the reduced model's (the library's default).
+
 """
 
 
