@@ -121,41 +121,29 @@ standard campaign below (seed 2026), which predates the time score.
 
 
 # what the 6-DOF campaigns showed, written from their rows (re-read it when they change)
-SIX_DOF_NOTES = """**What it shows** (measured 2026-12-24).  Against the targets: Gc+M reaches the goal
-within the safety radius in 99.9 % of the clean scenes (target ≥ 99 %) and 98.1 % of the
-noisy ones with currents (target ≥ 97 %) — but **not with 0 collisions**: 4 of the 264
-noisy scenes end in a collision and a fifth grazes a pillar at 1 cm.  All five end the
-same way — S9, the supervisor's emergency reverse (σm: s29/s19, or Σ0f's back-off), on a
-hull that cannot hold its heading astern (docs/simulator.md: beyond ~2.4° of sideslip the
+SIX_DOF_NOTES = """**What it shows** (measured 2026-12-25).  Against the targets: Gc+M reaches the goal
+within the safety radius in 99.9 % of the clean scenes (target ≥ 99 %) and 98.9 % of the
+noisy ones with currents (target ≥ 97 %) — but **not with 0 collisions**: one noisy scene
+(`wall_noisy/3636/52`) ends in a collision and two noisy pillar fields come within 8 m
+and 1 cm of a pillar.  All three are S9, the supervisor's emergency reverse, on a hull
+that cannot hold its heading astern (docs/simulator.md: beyond ~2.4° of sideslip the
 REMUS's leading fins and its Munk moment turn it; with the rudder hard over it swings
-2°/s), in a current of 0.1–0.3 m/s: the stern meets a wall the forward-looking sonars
-never saw.  The reduced model backs straight and does not fail there.  The sixth failure
-is clean: in `corridor/3636/30` M plans nine times in a row, each path handed over and
-at once re-planned (a loop of M; with the library's settings it surfaces).  Every one is
-kept as a scene, marked with the failure it shows (`sim/scenarios/reg_standard_6dof_*`,
-`CAMPAIGN_REGRESSIONS` in `tools/library.py`), for the fix still owed: an S9 that does
-not back blind on a hull that cannot back straight (a turn-away ahead using the hull's
-12 m circle, or a sonar astern).  A first try — stopping a reverse whose heading swung
-30° — kept these off the walls but brought clean U-trap runs within 9 m of them; it was
-not kept.
+2°/s), in a current of 0.1–0.3 m/s.  The first version of this campaign, before S9's
+swing limit (one astern run may turn the heading 30°, then S9 turns away ahead), had 4
+collisions and a graze, all the same story: the stern meeting a wall no sonar saw; and
+before two modelling fixes (lift ∝ |u| astern; the heading loop's turn limit relaxed
+below the nominal speed), 7 collisions and 96.6 % on the noisy scenes.  The fourth
+failure is clean: in `corridor/3636/30` M plans nine times in a row, each path handed
+over and at once re-planned (a loop of M; with the library's settings it surfaces).
+Every failure, the mended ones too, is kept as a scene with the run's noise seed
+(`sim/scenarios/reg_standard_6dof_*`, `CAMPAIGN_REGRESSIONS` in `tools/library.py`),
+marked with the failure it shows where it still fails.  Still owed: an S9 that never
+backs blind on such a hull (a turn-away on the hull's 12 m circle, or a sonar astern).
 
 G alone still livelocks in every clean U-trap (16 of 16: the paper's Σ12 Σ24 Σ41, 12
 stopped by the livelock detector, 4 at the time limit after three rounds) and in 10 of 11
-noisy ones (the eleventh collides) — the paper's claim holds on the 6-DOF vehicle.  The
-first version of this campaign, before two modelling fixes (lift ∝ |u| astern; the heading
-loop's turn limit relaxed below the nominal speed), had 7 collisions and 96.6 % on the
-noisy scenes.  Cost: 1,000 scenes in 18.8 min on 2 cores (target < 45 min).
-
-The scene library on the same models (`des-auv scenarios run --all -j 1 --vehicle-model
-remus6dof --sonar-model beam`, 148 runs, 323 s): 129 met their expectations, 14 failed as
-their marks say, 5 missed — the reduced model's library meets 126 with 22 known
-failures.  Gc+M misses one: `overhang`, by 2 mm of its 10 m radius (G alone too).  G
-alone misses three more: `fam_wall_0` and `wall_across_30` end in the time limit where
-the reduced G reaches the goal, and `two_cubes_narrow_gap` comes to 7.28 m of a cube (its
-mark, from the reduced model, says 7.7).  The beams clear seven of the reduced library's
-known failures — `thin_pillar_ideal_rays` and `slender_pillar_abeam` (both runs),
-`thin_pillar_abeam`, `staggered_cubes` and `reg_u_trap_2026_70` (G alone): mostly
-pillars that five rays miss and the side lobe hears.  The marks stay the reduced model's (the library's default).
+noisy ones (the eleventh collides) — the paper's claim holds on the 6-DOF vehicle.  Cost:
+1,000 scenes in 17.6 min on 2 cores (target < 45 min).
 
 """
 

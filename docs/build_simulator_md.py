@@ -403,11 +403,15 @@ What is ours, where Prestero is silent or a closed loop needs more:
   directionally unstable — the fins lead and the Munk moment (X_u̇ − Y_v̇) u v wins.  Full
   rudder holds a sideslip of at most ~2.4° at any speed astern; past it the hull spins
   (measured: 2°/s at 0.4 m/s with the rudder hard over), and at low speed astern the
-  planes cannot hold the trim level either (pitch ~19° at 0.4 m/s).  The behaviours are
-  unchanged: S9's "astern, holding heading" backs along an arc on this hull, through
-  water the sonars never saw (docs/campaigns.md: where the 6-DOF campaign's failures
-  are).  (A limit on the heading's swing per astern run was tried: it kept the noisy
-  U-traps off the walls but brought clean U-trap runs within 9 m of them; not kept.)
+  planes cannot hold the trim level either (pitch ~19° at 0.4 m/s).  S9's "astern,
+  holding heading" therefore backs along an arc on this hull, through water the sonars
+  never saw; so one astern run of S9 may turn the heading at most `astern_swing_deg`
+  (30°, `Tuning`), and then, for the rest of the episode, S9 turns away from the map's
+  nearest obstacle slowly ahead (stopped, with something within 12 m dead ahead).  The
+  reduced model holds its heading astern, so the limit never acts on it (a spy on the
+  library's 148 runs and the first 200 standard campaign scenes found no trigger).  The
+  same limit on S0's backing too brought clean U-trap runs within 9 m of their walls;
+  not kept.
 * **Currents** (§10.3): ν_r = ν − R(Θ)ᵀ ν_c with the NED current of the scene's field at
   the vehicle (read once per 0.5 s control step, held over its ten RK4 steps, ν_c' = −ω ×
   ν_c in BODY).
@@ -453,8 +457,8 @@ overshoot and 30 s; a 20 m depth step within 2 m (10 %) of overshoot, settled (i
 trim, another vehicle) goes inner loop first: the planes' PD with the pitch command held
 (raise K_θ until a 5° pitch step rises in ~3 s, then K_q until it overshoots < 10 %),
 the yaw-rate loop the same way; then the outer loops at 2 m/s (K_z for the depth step's
-overshoot, K_i for the steady error); then the three speeds.  The supervisor, G and the
-behaviours are unchanged.
+overshoot, K_i for the steady error); then the three speeds.  The supervisor and G are
+unchanged; the behaviours gained the S9 limit above.
 
 """
 

@@ -117,12 +117,16 @@ REGRESSIONS = [
 # went wrong) — the 6-DOF campaign's failures (docs/campaigns.md, "The 6-DOF vehicle")
 SIX = "sim/families/standard_6dof.yaml"
 CAMPAIGN_REGRESSIONS: list[tuple[str, str, int, str]] = [
-    (SIX, "u_trap_noisy", 14, "S9 astern: the hull's heading swung 30° and its stern met "
-     "the arm beside it, in a current"),
-    (SIX, "u_trap_noisy", 57, "S9 astern in a current: the stern met a wall it never saw"),
-    (SIX, "u_trap_noisy", 103, "no path (Σ0f), then S9 astern into the U's corner"),
-    (SIX, "wall_noisy", 52, "S9 astern from the wall's end, swinging into it"),
-    (SIX, "clutter_noisy", 51, "S9 astern past a pillar, 1 cm from it"),
+    (SIX, "u_trap_noisy", 14, "S9 astern: the hull's heading swung and its stern met the "
+     "arm beside it, in a current; passes since S9's astern_swing_deg"),
+    (SIX, "u_trap_noisy", 57, "S9 astern in a current: the stern met a wall it never saw; "
+     "passes since S9's astern_swing_deg"),
+    (SIX, "u_trap_noisy", 103, "no path (Σ0f), then S9 astern into the U's corner; passes "
+     "since S9's astern_swing_deg"),
+    (SIX, "wall_noisy", 52, "S9 at the wall's end, swinging into it"),
+    (SIX, "clutter_noisy", 51, "S9 past a pillar, 1 cm from it"),
+    (SIX, "clutter_noisy", 46, "S9 from a pillar, then 8 m from it (since S9's "
+     "astern_swing_deg)"),
     (SIX, "corridor", 30, "M planned nine times in a row (σm12 after each hand-over): a "
      "loop of M in a clean corridor"),
 ]

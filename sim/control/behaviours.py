@@ -68,6 +68,11 @@ class Tuning:
     loiter_turn_deg: float = 25.0  # … turning this far off the heading each step, …
     loiter_clear: float = 50.0  # … once the map's nearest obstacle is this far or behind
     backing_max: float = 45.0  # m astern at most (net) per S0 episode: nothing sees astern
+    # S9: the heading may swing this far in one astern run — backing blind is safe only
+    # straight back, through the water the vehicle came through; a hull that cannot hold
+    # its heading astern (the 6-DOF REMUS: its fins lead, the Munk moment wins) backs on
+    # an arc (the reduced model holds its heading: the limit never acts on it)
+    astern_swing_deg: float = 30.0
     reflex_forward: float = 45.0  # m: the yaw reflex acts on an obstacle this close ahead …
     reflex_side: float = 40.0  # … or along a side beam (20 m abeam)
     reflex_reverse: float = 12.0  # m: closer than this ahead, back off …
@@ -411,11 +416,20 @@ def emergency_reverse(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Comm
     Beside: astern would run along it (and a current may set the vehicle onto it), so
     turn away from it, slowly, ahead.  The climb reflex stays on."""
     r = p.ranges
+    if _swung_astern(p, mem, t):
+        # astern has turned the hull (one that cannot hold its heading astern backs on
+        # an arc, into water no sonar saw): no more of it — away ahead, slowly, or, with
+        # something close dead ahead, stopped
+        if r[F] < t.reflex_reverse:
+            return reflexes(p, m, mem, t, Command(p.heading, p.depth, 0.0), yaw=False)
+        away = p.heading if mem.threat is None else wrap_angle(mem.threat[1] + math.pi)
+        return reflexes(p, m, mem, t, Command(away, p.depth, t.planning_speed), yaw=False)
     astern = Command(p.heading, p.depth, t.reverse_speed)
     behind = mem.threat is not None and mem.threat[0] < t.reflex_map and abs(
         wrap_angle(mem.threat[1] - p.heading)) > math.radians(120.0)
     if r[F] < t.reflex_forward and not behind:
-        return reflexes(p, m, mem, t, astern, yaw=False)  # never ahead into what is seen
+        return _astern(p, m, mem, t, astern)  # never ahead into what is seen
+    mem.notes.pop("astern_from", None)
     if mem.threat is not None:  # the map knows where it is, abeam too
         rel = abs(wrap_angle(mem.threat[1] - p.heading))
         # hysteresis: astern on while the obstacle is within the cone, turning on until
@@ -430,16 +444,37 @@ def emergency_reverse(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Comm
         close = mem.threat[0] < t.reverse_close and rel < math.radians(90.0)
         if rel < cone or close:
             mem.notes["reverse_astern"] = 1.0
-            return reflexes(p, m, mem, t, astern, yaw=False)
+            return _astern(p, m, mem, t, astern)
         mem.notes["reverse_astern"] = 0.0
+        mem.notes.pop("astern_from", None)
         away = wrap_angle(mem.threat[1] + math.pi)
         return reflexes(p, m, mem, t, Command(away, p.depth, t.planning_speed), yaw=False)
     beside = min(r[FL], r[FR])
     if beside >= r[F] or beside >= t.reflex_side:
-        return reflexes(p, m, mem, t, astern, yaw=False)  # ahead, or nothing near beside
+        return _astern(p, m, mem, t, astern)  # ahead, or nothing near beside
+    mem.notes.pop("astern_from", None)
     side = 1.0 if r[FL] < r[FR] else -1.0  # clockwise (starboard) from a port obstacle
     cmd = Command(wrap_angle(p.heading + side * math.radians(45.0)), p.depth,
                   t.planning_speed)
+    return reflexes(p, m, mem, t, cmd, yaw=False)
+
+
+def _swung_astern(p: Perception, mem: Memory, t: Tuning) -> bool:
+    """An astern run of S9 has turned the heading more than ``astern_swing_deg`` from
+    where it began (spent, then, for the rest of the S9 episode)."""
+    if mem.notes.get("astern_swung"):
+        return True
+    start = mem.notes.get("astern_from")
+    if start is not None and abs(wrap_angle(p.heading - start)) > math.radians(
+            t.astern_swing_deg):
+        mem.notes["astern_swung"] = 1.0
+        return True
+    return False
+
+
+def _astern(p: Perception, m: Mission, mem: Memory, t: Tuning, cmd: Command) -> Command:
+    """``cmd`` (astern), noting the heading this astern run began on."""
+    mem.notes.setdefault("astern_from", p.heading)
     return reflexes(p, m, mem, t, cmd, yaw=False)
 
 

@@ -241,3 +241,29 @@ def test_backing_in_s0_is_bounded_because_nothing_sees_astern():
         again += 1
         assert again < 1000
     assert again == pytest.approx(20.0 / (0.5 * p.dt), abs=3)
+
+
+def test_emergency_reverse_stops_backing_once_astern_has_swung_the_hull():
+    """S9 backs blind only straight back: once an astern run has turned the heading more
+    than astern_swing_deg (a hull that cannot hold its heading astern), the rest of the
+    episode turns away ahead — or stops with something close dead ahead."""
+    from sim.control.behaviours import Memory, Mission, Perception, Tuning, emergency_reverse
+
+    t, mission, mem = Tuning(), Mission((0.0, 0.0), (1000.0, 0.0, 100.0)), Memory()
+    rmax = np.full(5, 100.0)
+
+    def perc(heading_deg: float, ahead: float) -> Perception:
+        r = np.array([100.0, ahead, 100.0, 100.0, 100.0])
+        return Perception(r, np.zeros(5), rmax, 0.0, 0.0, 100.0, math.radians(heading_deg),
+                          0.0, -0.4, 0.5)
+
+    assert emergency_reverse(perc(90.0, 20.0), mission, mem, t).speed == t.reverse_speed
+    assert emergency_reverse(perc(70.0, 20.0), mission, mem, t).speed == t.reverse_speed
+    ahead = emergency_reverse(perc(55.0, 20.0), mission, mem, t)  # 35° off: spent
+    assert ahead.speed == t.planning_speed
+    assert emergency_reverse(perc(90.0, 8.0), mission, mem, t).speed == 0.0  # close: stop
+    assert emergency_reverse(perc(90.0, 20.0), mission, mem, t).speed >= 0.0  # stays spent
+    fresh = Memory()  # a heading that holds astern (the reduced model) backs on
+    for _ in range(20):
+        assert emergency_reverse(perc(90.0, 20.0), mission, fresh, t).speed == \
+            t.reverse_speed
