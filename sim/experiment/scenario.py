@@ -62,6 +62,7 @@ from des_auv.limits import (
     MAX_YAML_BYTES,
 )
 
+from ..control.loop import VEHICLE_MODELS
 from ..physics.currents import CurrentField, Vortex
 from ..physics.scene import DEFAULT_DURATION, KnownFailure, Scenario
 from ..physics.sonar import SONAR_NAMES
@@ -112,7 +113,6 @@ SONAR_KEYS = ("noise", "dropout", "range", "beam_width", "model", "threshold_db"
               "seabed_db")
 SONAR_MODELS = ("ray", "beam")  # the first is the default
 VEHICLE_KEYS = ("model", "safety_radius", "min_depth", "max_depth")
-VEHICLE_MODELS = ("reduced", "remus6dof")  # sim.control.loop.VEHICLE_MODELS
 CURRENT_KEYS = ("uniform", "shear", "vortex", "tidal")
 MAX_CURRENT = 10.0  # m/s: faster is not water
 OBSTACLE_SHAPES = ("box", "cylinder", "wall", "polygon")

@@ -93,3 +93,12 @@ def test_on_the_6dof_model_m_reaches_the_goal_and_g_alone_still_livelocks():
         assert res.met, (name, res.missed)
     sc = load_scenario(find_scenario("u_trap"))
     assert sc.expect["unsupervised"]["repeats"]["pattern"] == ["s12", "s24", "s41"]
+
+
+def test_the_command_line_s_model_names_are_the_modules():
+    """sim.cli keeps its own copies (it imports nothing heavy to build its parser)."""
+    from sim import cli
+    from sim.control.loop import VEHICLE_MODELS
+    from sim.experiment.scenario import SONAR_MODELS
+
+    assert cli.VEHICLE_MODELS == VEHICLE_MODELS and cli.SONAR_MODELS == SONAR_MODELS
