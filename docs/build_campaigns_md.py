@@ -121,29 +121,37 @@ standard campaign below (seed 2026), which predates the time score.
 
 
 # what the 6-DOF campaigns showed, written from their rows (re-read it when they change)
-SIX_DOF_NOTES = """**What it shows** (measured 2026-12-25).  Against the targets: Gc+M reaches the goal
-within the safety radius in 99.9 % of the clean scenes (target ≥ 99 %) and 98.9 % of the
-noisy ones with currents (target ≥ 97 %) — but **not with 0 collisions**: one noisy scene
-(`wall_noisy/3636/52`) ends in a collision and two noisy pillar fields come within 8 m
-and 1 cm of a pillar.  All three are S9, the supervisor's emergency reverse, on a hull
-that cannot hold its heading astern (docs/simulator.md: beyond ~2.4° of sideslip the
-REMUS's leading fins and its Munk moment turn it; with the rudder hard over it swings
-2°/s), in a current of 0.1–0.3 m/s.  The first version of this campaign, before S9's
-swing limit (one astern run may turn the heading 30°, then S9 turns away ahead), had 4
-collisions and a graze, all the same story: the stern meeting a wall no sonar saw; and
-before two modelling fixes (lift ∝ |u| astern; the heading loop's turn limit relaxed
-below the nominal speed), 7 collisions and 96.6 % on the noisy scenes.  The fourth
-failure is clean: in `corridor/3636/30` M plans nine times in a row, each path handed
-over and at once re-planned (a loop of M; with the library's settings it surfaces).
-Every failure, the mended ones too, is kept as a scene with the run's noise seed
-(`sim/scenarios/reg_standard_6dof_*`, `CAMPAIGN_REGRESSIONS` in `tools/library.py`),
-marked with the failure it shows where it still fails.  Still owed: an S9 that never
-backs blind on such a hull (a turn-away on the hull's 12 m circle, or a sonar astern).
+SIX_DOF_NOTES = """**What it shows** (measured 2026-12-25, on the corrected hull: Y_v|v| = −1.31e2,
+docs/choices.md).  Against the targets: Gc+M reaches the goal, never nearer an obstacle
+than the safety radius, in all 736 clean scenes (target ≥ 99 %) and all 264 noisy ones
+with currents (target ≥ 97 %), with **no collision** (target 0); the nearest approach in
+the 1,000 is 10.1 m (`current/3636/11`), the next 10.6 m.  How it got there, all on this
+seed: before S9's swing limit, 4 collisions and a graze (the stern meeting a wall no
+sonar saw); before two modelling fixes (lift ∝ |u| astern; the heading loop's turn limit
+relaxed below the nominal speed), 7 collisions and 96.6 % on the noisy scenes; with the
+limit but its count restarted whenever the map rather than the forward sonar kept the
+vehicle astern, 1 collision, 2 clearance misses and 98.9 %; with the count kept, the
+turn away made a chosen side's (not the shortest way, which swept the bow across a
+pillar dead ahead) and back-and-fill instead of a stop (a stopped hull is set onto the
+wall by the current), no failure on the tabulated Y_v|v| (−1.31e3; nearest approach
+15.7 m) — and on the corrected hull, which spins astern at ~3°/s, one clearance miss
+(9.4 m) until the side of that turn was chosen at the swing rather than at the
+episode's start.  Every failure, the mended ones too, is kept as a scene with the run's
+noise seed (`sim/scenarios/reg_standard_6dof_*`, `reg_stretched_6dof_*`;
+`CAMPAIGN_REGRESSIONS` and `SETTINGS_REGRESSIONS` in `tools/library.py`), marked with the
+failure it shows where it still fails.
 
-G alone still livelocks in every clean U-trap (16 of 16: the paper's Σ12 Σ24 Σ41, 12
-stopped by the livelock detector, 4 at the time limit after three rounds) and in 10 of 11
-noisy ones (the eleventh collides) — the paper's claim holds on the 6-DOF vehicle.  Cost:
-1,000 scenes in 17.6 min on 2 cores (target < 45 min).
+G alone still livelocks in every clean U-trap (16 of 16: the paper's Σ12 Σ24 Σ41, 13
+stopped by the livelock detector, 3 at the time limit after 36–54 rounds) and never
+reaches the goal in a noisy one (11 of 11: 7 livelocks, 4 at the time limit after 22–66
+rounds) — the paper's claim holds on the 6-DOF vehicle.  Cost: 1,000 scenes in 14.5 min
+on 2 cores (target < 45 min).
+
+The stretched families on the 6-DOF vehicle with beams (clean water): Gc+M 250 of 250,
+nearest approach 17.3 m, in 4.7 min; G alone livelocks or runs out of time in 14 of
+the 15 stretched U-traps (the fifteenth, turned far enough, lets it out).  Its one
+failure before the side of S9's turn away was chosen at the swing (`clutter_stretched/
+4242/28`, 8.4 m from a pillar) is kept as a scene.
 
 """
 

@@ -382,8 +382,18 @@ his name (X_u|u|, Y_v̇, M_uw, N_uδr, …), in SI units, as the thesis's coeffi
 give them (mass properties, added mass, drag, lift, fins, propeller) and as the models
 built on it reproduce them (Fossen's MSS `remus100`, HoloOcean).  **The thesis
 itself could not be consulted while this was written** (no network but the package
-registries): the values are transcribed, the table numbers are not checked, and the
-cross-check below is internal — C_A must give back his added-mass cross terms.
+registries): the values are transcribed and the table numbers are not checked.  The
+cross-checks below are internal — C_A must give back his added-mass cross terms — and
+against the hull itself: Myring's profile with his parameters (`MyringHull` in
+`sim/physics/remus_validation.py`) has the vehicle's length, the buoyancy of its volume
+is his B within 5 %, and his own strip integral for the sway cross-flow drag,
+−½ρ c_dc ∫2R dx less the fins', gives −132 kg/m: his Z_w|w| (−1.31e2).  The transcriptions
+we have tabulate Y_v|v| = −1.31e3, ten times that, on a hull whose Y_v|v| must equal its
+Z_w|w| by symmetry; the model takes −1.31e2 (until 2026-12-25 it took −1.31e3, and the
+sway drag held the turning circle to 12.1 m and its drift to 3.4°).  M_q|q| = −188 and
+N_r|r| = −94 differ by a factor of two on the same symmetric hull, and his strip formula,
+as we read it, gives neither; they are kept as tabulated, an open question for whoever
+has the thesis.
 
 What is ours, where Prestero is silent or a closed loop needs more:
 
@@ -402,16 +412,26 @@ What is ours, where Prestero is silent or a closed loop needs more:
   moments, from C_A, keep their sign).  Astern the REMUS is then what a torpedo hull is:
   directionally unstable — the fins lead and the Munk moment (X_u̇ − Y_v̇) u v wins.  Full
   rudder holds a sideslip of at most ~2.4° at any speed astern; past it the hull spins
-  (measured: 2°/s at 0.4 m/s with the rudder hard over), and at low speed astern the
-  planes cannot hold the trim level either (pitch ~19° at 0.4 m/s).  S9's "astern,
-  holding heading" therefore backs along an arc on this hull, through water the sonars
-  never saw; so one astern run of S9 may turn the heading at most `astern_swing_deg`
-  (30°, `Tuning`), and then, for the rest of the episode, S9 turns away from the map's
-  nearest obstacle slowly ahead (stopped, with something within 12 m dead ahead).  The
-  reduced model holds its heading astern, so the limit never acts on it (a spy on the
-  library's 148 runs and the first 200 standard campaign scenes found no trigger).  The
-  same limit on S0's backing too brought clean U-trap runs within 9 m of their walls;
-  not kept.
+  (measured, backing at 0.35 m/s with the heading held: past 30° within 20 s, ~3°/s on,
+  in still water or a current, whatever the rudder asks — the propeller's torque heels
+  it and picks the way, and without that torque the hull backs straight;
+  `test_astern_the_hull_cannot_hold_its_heading`), and at low speed astern the planes
+  cannot hold the trim level either (pitch ~19° at 0.4 m/s).  S9's "astern, holding
+  heading" therefore backs along an arc on this hull, through water the sonars never
+  saw; so one astern run of S9 may turn the heading at most `astern_swing_deg` (30°,
+  `Tuning`) from where it began — counted over the whole run, whether the forward sonar
+  or the map's nearest obstacle keeps it astern — and then S9 turns away ahead,
+  slowly, from the map's nearest obstacle as it lies then: away from its side
+  (whichever way the swing went — this hull swings as its propeller's torque heels it,
+  which may be towards the obstacle; near dead ahead, towards the side sonar that sees
+  clearly further), the side held for the turn, in 90° steps while the reverse bearing
+  is abaft the beam (the autopilot's shortest turn would sweep the bow across an
+  obstacle dead ahead); with something within 12 m dead ahead it backs again, a new
+  run (back and fill: a hull stopped there is set onto the obstacle by the current).
+  The reduced model holds its heading astern, so the limit never acts on it (a spy on
+  the library's reduced scenes, Gc+M and G alone, 136 runs: no trigger).  The same
+  limit on S0's backing too brought clean U-trap runs within 9 m of their walls; not
+  kept.
 * **Currents** (§10.3): ν_r = ν − R(Θ)ᵀ ν_c with the NED current of the scene's field at
   the vehicle (read once per 0.5 s control step, held over its ten RK4 steps, ν_c' = −ω ×
   ν_c in BODY).
@@ -441,7 +461,7 @@ Three loops on the kernel's 0.05 s step (`Remus6DofParams`):
 * **heading** — the heading error asks a yaw rate, r_c = (K_ψ / K_r) e_ψ, limited to
   max(|u|, 2 m/s) / 20 m (the reduced model's 20 m turn at the nominal 2 m/s: G's guards
   read Σ24 while the side sonars still see the obstacle — unlimited, the hull turns on a
-  12 m circle and an emergency yaw loses the obstacle before S2 → S4, leaving S2 with no
+  9 m circle and an emergency yaw loses the obstacle before S2 → S4, leaving S2 with no
   event out); the rudder is K_r (r_c − r), K_ψ = 1.2, K_r = 1.5 rad per rad/s;
 * **depth** — an outer PI (0.06 rad/m, 0.002 rad/m·s, the integral bounded at 60 m·s)
   commands pitch within ±25°, an inner PD (2.0, 2.0) drives the planes;
@@ -467,6 +487,7 @@ def six_dof_section() -> str:
     """The 6-DOF model: its text, the validation figures measured now, its coefficients."""
     from sim.physics.remus6dof import PRESTERO, Remus6DofParams
     from sim.physics.remus_validation import (
+        MyringHull,
         depth_step,
         heading_step,
         planes_step,
@@ -474,7 +495,7 @@ def six_dof_section() -> str:
         turning_circle,
     )
 
-    p = Remus6DofParams()
+    p, hull = Remus6DofParams(), MyringHull()
     tc, port, half = turning_circle(13.6), turning_circle(-13.6), turning_circle(6.8)
     up = planes_step(5.0)
     rows = [
@@ -484,13 +505,14 @@ def six_dof_section() -> str:
          f"{steady_speed(1000):.3f} / {steady_speed(2000):.3f} m/s",
          "linear in rpm above ~1 m/s (the thrust law)", "± 0.02 m/s"),
         ("turning circle, 13.6° rudder, 1500 rpm: diameter", f"{tc.diameter:.1f} m",
-         "ours (1.9 body lengths; published REMUS models 6–22 m)", "± 0.6 m"),
+         f"ours ({tc.diameter / hull.length:.1f} body lengths; published REMUS models "
+         "6–22 m)", "± 0.6 m"),
         ("… speed loss", f"{100 * tc.speed_loss:.1f} %", "ours", "± 1.5 %"),
         ("… drift angle", f"{tc.drift_deg:.1f}°", "ours", "± 0.6°"),
         ("… to port", f"{port.diameter:.1f} m", "symmetric (propeller torque aside)",
          "within 0.5 m"),
-        ("turning circle, 6.8° rudder", f"{half.diameter:.1f} m", "wider than full rudder",
-         "> full + 2 m"),
+        ("turning circle, 6.8° rudder", f"{half.diameter:.1f} m", "ours; wider than full "
+         "rudder", "± 0.6 m"),
         ("planes +5°, 1500 rpm: pitch after 2 s", f"{up['pitch_2s_deg']:.1f}°", "ours",
          "± 0.6°"),
         ("… depth change over 10 s", f"{up['depth_change']:.1f} m", "rises", "< 0"),
@@ -510,6 +532,15 @@ def six_dof_section() -> str:
          "damping only dissipates (Hypothesis, random states)", "≤ 10⁻⁹ per step"),
         ("C_A(ν)ν against Prestero's cross terms (X_wq, X_vr, Y_wp, …, M_rp, N_pq)",
          "equal; M_rp, N_pq 4.81 vs his 4.86", "his table", "2 %"),
+        ("the hull (Myring's profile, his parameters): length; buoyancy of its volume",
+         f"{hull.length:.4f} m; {hull.displaced_mass() * 9.81:.0f} N",
+         f"1.3327 m; his B {PRESTERO.B:.0f} N", "10⁻⁴ m; 5 %"),
+        ("… sway cross-flow drag −½ρ c_dc ∫2R dx − 2·½ρ S_fin c_df",
+         f"{hull.sway_crossflow_drag():.0f} kg/m",
+         f"his Z_w|w| {PRESTERO.Zww:.0f} (= Y_v|v| by symmetry)", "5 %"),
+        ("… its strip added mass in sway −ρ∫πR² dx",
+         f"{-hull.displaced_mass():.1f} kg", f"his Y_v̇ {PRESTERO.Yvd:.1f} (the rest the "
+         "fins')", "10 %"),
     ]
     out = [SIX_DOF, "| figure | measured | reference | tolerance (tests) |",
            "|---|---|---|---|"]
@@ -587,7 +618,9 @@ def results_section() -> str:
            "(`REGRESSIONS` in `tools/library.py`); the `reg_standard_6dof_*` scenes are "
            "the 6-DOF campaign's failures under M with its settings — the 6-DOF REMUS, "
            "beam sonars, the water, the run's noise seed (`CAMPAIGN_REGRESSIONS`; "
-           "docs/campaigns.md).  *path ratio* is the length flown over "
+           "docs/campaigns.md), and the `reg_stretched_6dof_*` scenes the stretched "
+           "campaign's on the 6-DOF vehicle (`SETTINGS_REGRESSIONS`: the models its "
+           "command line set).  *path ratio* is the length flown over "
            "the length of the "
            "planner's path on the true map; *min clear* the clearance to any obstacle; "
            "*min alt* the distance to whatever lies below; *changes* the state changes of "

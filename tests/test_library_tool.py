@@ -39,6 +39,20 @@ def test_families_rewrites_the_generated_scenes_as_they_are(tmp_path: Path):
         q.name for q in SCENARIO_DIR.iterdir())
 
 
+def test_a_settings_regression_keeps_the_command_lines_models(tmp_path: Path):
+    """A scene a campaign failed when run with --vehicle-model/--sonar-model is written
+    with those models, so it replays the failing run (the stretched campaign on the
+    6-DOF vehicle: its family file names no model)."""
+    tool = _tool(tmp_path)
+    for settings, camp, entry, i, why in tool.SETTINGS_REGRESSIONS:
+        name = tool._campaign_scene(camp, entry, i, why, settings)
+        sc = load_scenario(tmp_path / f"{name}.yaml")
+        assert sc.vehicle.get("model") == settings["vehicle_model"]
+        assert sc.sonar.get("model") == settings["sonar_model"]
+        assert f"--vehicle-model {settings['vehicle_model']}" in (
+            tmp_path / f"{name}.yaml").read_text(encoding="utf-8").split("\n")[0]
+
+
 def test_set_known_changes_one_mark_and_nothing_else(tmp_path: Path):
     tool = _tool(tmp_path)
     marked = next(p for p in sorted(SCENARIO_DIR.glob("*.yaml"))

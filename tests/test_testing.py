@@ -213,8 +213,19 @@ def test_words_stay_in_the_alphabet_and_bounds(data):
 
 
 def test_words_reach_every_letter_of_a_large_alphabet():
+    """Every letter of a 1,000-letter alphabet is some pair of bytes' (the decoder), and
+    the strategy finds the last — derandomized: a random search for one letter in a
+    thousand missed it now and then within find's 2,000 examples (a flaky test)."""
+    from hypothesis import settings
+
+    from des_auv.testing.walks import decode_word
+
     names = [f"x{i}" for i in range(1000)]
-    assert find(words(names, max_len=1), lambda w: w == ("x999",)) == ("x999",)
+    reached = {decode_word(bytes([a, b]), names) for a in range(256) for b in range(256)}
+    assert reached == {(n,) for n in names}
+    fixed = settings(max_examples=2000, database=None, derandomize=True)
+    assert find(words(names, max_len=1), lambda w: w == ("x999",), settings=fixed) == \
+        ("x999",)
     assert find(words([], max_len=3), lambda w: True) == ()
 
 

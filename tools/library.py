@@ -11,7 +11,9 @@ the others — never an expectation.
         regression scenes reg_<family>_<seed>_<index>.yaml (REGRESSIONS: family scenes
         a campaign once failed under M) and reg_<campaign>_<family>_<index>.yaml
         (CAMPAIGN_REGRESSIONS: scenes of a campaign file's families, with its settings —
-        the 6-DOF vehicle, beam sonars, currents — that it failed under M);
+        the 6-DOF vehicle, beam sonars, currents — that it failed under M;
+        SETTINGS_REGRESSIONS: the same for a campaign run with settings on its command
+        line, reg_<campaign>_6dof_<family>_<index>.yaml for --vehicle-model remus6dof);
     python tools/library.py mark [-j 2]
         run the whole library and, for every run that misses its expectation, write
         ``known_failure: {run: {reason, outcome, min_clearance}}`` into the scene — the
@@ -114,8 +116,11 @@ REGRESSIONS = [
 
 # Scenes of a campaign's families (with the campaign's settings: the vehicle and sonar
 # models, the water) that it failed under M: (campaign file, family entry, index, what
-# went wrong) — the 6-DOF campaign's failures (docs/campaigns.md, "The 6-DOF vehicle")
+# went wrong) — the 6-DOF campaign's failures (docs/campaigns.md, "The 6-DOF vehicle");
+# and of a campaign run with settings on its command line (--vehicle-model,
+# --sonar-model): (those settings, campaign file, family entry, index, what went wrong)
 SIX = "sim/families/standard_6dof.yaml"
+ON_6DOF = {"vehicle_model": "remus6dof", "sonar_model": "beam"}
 CAMPAIGN_REGRESSIONS: list[tuple[str, str, int, str]] = [
     (SIX, "u_trap_noisy", 14, "S9 astern: the hull's heading swung and its stern met the "
      "arm beside it, in a current; passes since S9's astern_swing_deg"),
@@ -123,26 +128,41 @@ CAMPAIGN_REGRESSIONS: list[tuple[str, str, int, str]] = [
      "passes since S9's astern_swing_deg"),
     (SIX, "u_trap_noisy", 103, "no path (Σ0f), then S9 astern into the U's corner; passes "
      "since S9's astern_swing_deg"),
-    (SIX, "wall_noisy", 52, "S9 at the wall's end, swinging into it"),
-    (SIX, "clutter_noisy", 51, "S9 past a pillar, 1 cm from it"),
-    (SIX, "clutter_noisy", 46, "S9 from a pillar, then 8 m from it (since S9's "
-     "astern_swing_deg)"),
+    (SIX, "wall_noisy", 52, "S9 at the wall's end, swinging into it: the swing went "
+     "uncounted while the map, not the forward sonar, kept it astern; passes since it "
+     "counts"),
+    (SIX, "clutter_noisy", 51, "S9 past a pillar, 1 cm from it; passes since the swing "
+     "counts across S9's reasons to back"),
+    (SIX, "clutter_noisy", 46, "S9 from a pillar dead ahead, then, swung, a turn away the "
+     "shortest way across it, 8 m off; passes since the turn goes the side chosen"),
     (SIX, "corridor", 30, "M planned nine times in a row (σm12 after each hand-over): a "
-     "loop of M in a clean corridor"),
+     "loop of M in a clean corridor; passes since Y_v|v| = −1.31e2"),
+    (SIX, "cubes", 93, "S9, swung astern (the hull spins astern since Y_v|v| = "
+     "−1.31e2), then a 225° turn away ahead the side chosen at the episode's start, its "
+     "bow past a cube 9.4 m off; passes since the side is chosen at the swing"),
+]
+SETTINGS_REGRESSIONS: list[tuple[dict[str, str], str, str, int, str]] = [
+    (ON_6DOF, "sim/families/stretched.yaml", "clutter_stretched", 28, "S9 swung astern to "
+     "port, then turned away to starboard, the side chosen at the episode's start, back "
+     "across the pillar it had backed from, 8.4 m off; passes since the side is chosen "
+     "at the swing"),
 ]
 
 
-def _campaign_scene(campaign_file: str, entry_name: str, i: int, why: str) -> str:
-    """Write scene ``i`` of a campaign's family entry (its seed, its settings) as a
-    regression scene, the family's expectations and the marks it holds kept."""
-    from sim.experiment.campaign import load_campaign
+def _campaign_scene(campaign_file: str, entry_name: str, i: int, why: str,
+                    settings: dict[str, str] | None = None) -> str:
+    """Write scene ``i`` of a campaign's family entry (its seed, its settings — and
+    ``settings``, as a campaign run's command line sets them) as a regression scene, the
+    family's expectations and the marks it holds kept."""
+    from sim.experiment.campaign import load_campaign, with_settings
     from sim.experiment.families import sample_scene
 
-    camp = load_campaign([ROOT / campaign_file])
+    camp = with_settings(load_campaign([ROOT / campaign_file]), settings or {})
     entry = next(e for e in camp.entries if e.name == entry_name)
     fam = entry.family()
     d, params = sample_scene(fam, camp.seed, i)
-    name = f"reg_{camp.name}_{entry_name}_{i}"
+    suffix = "_6dof" if (settings or {}).get("vehicle_model") == "remus6dof" else ""
+    name = f"reg_{camp.name}{suffix}_{entry_name}_{i}"
     d.pop("expect", None)
     d["vehicle"] = {**d.get("vehicle", {}), "safety_radius": SAFETY_RADIUS}
     if fam.template in DURATION:
@@ -155,8 +175,9 @@ def _campaign_scene(campaign_file: str, entry_name: str, i: int, why: str) -> st
     d["description"] = f"{fam.description}: " + ", ".join(
         f"{k} {v}" for k, v in params.items())
     d["known_failure"] = _marks(SCENES / f"{name}.yaml")
+    ran = "".join(f" --{k.replace('_', '-')} {v}" for k, v in (settings or {}).items())
     _write(SCENES / f"{name}.yaml", d,
-           f"Generated by tools/library.py from {campaign_file} (family {entry_name}, "
+           f"Generated by tools/library.py from {campaign_file}{ran} (family {entry_name}, "
            f"seed {camp.seed}, index {i}): a regression scene, failed under M ({why}); "
            f"the expectations are the family's.")
     return name
@@ -206,6 +227,9 @@ def families(seed: int, per_family: int, more: dict[str, int]) -> int:
         n += 1
     for camp_file, entry_name, i, why in CAMPAIGN_REGRESSIONS:
         _campaign_scene(camp_file, entry_name, i, why)
+        n += 1
+    for settings, camp_file, entry_name, i, why in SETTINGS_REGRESSIONS:
+        _campaign_scene(camp_file, entry_name, i, why, settings)
         n += 1
     print(f"wrote {n} scenes")
     return 0

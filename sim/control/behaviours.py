@@ -46,6 +46,7 @@ __all__ = ["Perception", "Mission", "Memory", "BEHAVIOURS", "STATE_BEHAVIOURS", 
            "Tuning", "course", "reflexes"]
 
 FL, F, FR, FD, D = range(5)
+REVERSE_SIDE_MARGIN = 15.0  # m between the side sonars: one side clearly the open one
 
 
 @dataclass(frozen=True)
@@ -414,22 +415,29 @@ def emergency_reverse(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Comm
     ``reverse_cone_deg`` of the bow; or the forward sonar nearest): astern, slowly,
     holding heading (turning the rudder going astern would swing the bow towards it).
     Beside: astern would run along it (and a current may set the vehicle onto it), so
-    turn away from it, slowly, ahead.  The climb reflex stays on."""
+    turn away from it, slowly, ahead.  One astern run may swing the heading
+    ``astern_swing_deg`` (a hull that cannot hold it astern backs on an arc); then S9
+    turns away ahead, the side chosen then (:func:`_reverse_side`), and backs again only
+    with something within ``reflex_reverse`` dead ahead.  The climb reflex stays on."""
     r = p.ranges
     if _swung_astern(p, mem, t):
         # astern has turned the hull (one that cannot hold its heading astern backs on
-        # an arc, into water no sonar saw): no more of it — away ahead, slowly, or, with
-        # something close dead ahead, stopped
+        # an arc, into water no sonar saw): no more of it — round ahead, slowly, away
+        # from the obstacle as it lies now; with something close dead ahead, a new
+        # astern run (back and fill: a stopped hull is set onto the obstacle by the
+        # current)
         if r[F] < t.reflex_reverse:
-            return reflexes(p, m, mem, t, Command(p.heading, p.depth, 0.0), yaw=False)
-        away = p.heading if mem.threat is None else wrap_angle(mem.threat[1] + math.pi)
-        return reflexes(p, m, mem, t, Command(away, p.depth, t.planning_speed), yaw=False)
+            for note in ("astern_swung", "astern_from", "reverse_side"):
+                mem.notes.pop(note, None)
+        else:
+            return reflexes(p, m, mem, t, Command(
+                _away_heading(p, mem, _reverse_side(p, mem)), p.depth, t.planning_speed),
+                yaw=False)
     astern = Command(p.heading, p.depth, t.reverse_speed)
     behind = mem.threat is not None and mem.threat[0] < t.reflex_map and abs(
         wrap_angle(mem.threat[1] - p.heading)) > math.radians(120.0)
     if r[F] < t.reflex_forward and not behind:
         return _astern(p, m, mem, t, astern)  # never ahead into what is seen
-    mem.notes.pop("astern_from", None)
     if mem.threat is not None:  # the map knows where it is, abeam too
         rel = abs(wrap_angle(mem.threat[1] - p.heading))
         # hysteresis: astern on while the obstacle is within the cone, turning on until
@@ -459,9 +467,47 @@ def emergency_reverse(p: Perception, m: Mission, mem: Memory, t: Tuning) -> Comm
     return reflexes(p, m, mem, t, cmd, yaw=False)
 
 
+def _reverse_side(p: Perception, mem: Memory) -> float:
+    """Which way S9 turns away once an astern run has swung the hull, +1 starboard:
+    away from the map's nearest obstacle as it lies then (whichever way the swing went:
+    on a hull that swings as its propeller's torque heels it, that may be towards it) —
+    near dead ahead, where its side is a matter of a cell, towards the side sonar that
+    sees clearly further; without a map, the sonar's side.  Chosen once and held for
+    the turn (noise and a corner's shifting bisector would flip it, and the hull would
+    weave in place)."""
+    side = mem.notes.get("reverse_side")
+    if side is None:
+        r = p.ranges
+        open_side = 1.0 if r[FR] > r[FL] else -1.0
+        rel = 0.0 if mem.threat is None else wrap_angle(mem.threat[1] - p.heading)
+        # the sonars overrule the map only when they disagree clearly (a corner: both
+        # side sonars near, a few metres of noise between them)
+        sonars_say = abs(r[FR] - r[FL]) > REVERSE_SIDE_MARGIN or rel == 0.0
+        side = open_side if abs(rel) < math.radians(30.0) and sonars_say else \
+            -math.copysign(1.0, rel)
+        mem.notes["reverse_side"] = side
+    return side
+
+
+def _away_heading(p: Perception, mem: Memory, side: float) -> float:
+    """The heading to turn to, ahead, away from the map's nearest obstacle: its reverse
+    bearing — while that is more than 90° off the bow, 90° the ``side`` way (the
+    shortest way, with the obstacle near dead ahead, may sweep the bow across it; 90°
+    steps, so the autopilot turns the commanded way); without a map, 45° that way."""
+    if mem.threat is None:
+        return wrap_angle(p.heading + side * math.radians(45.0))
+    away = wrap_angle(mem.threat[1] + math.pi)
+    turn = wrap_angle(away - p.heading)
+    if abs(turn) <= math.pi / 2:  # the obstacle abaft the beam: the short way is clear
+        return away
+    if turn * side < 0:
+        turn += math.copysign(2.0 * math.pi, side)
+    return wrap_angle(p.heading + math.copysign(math.pi / 2, turn))
+
+
 def _swung_astern(p: Perception, mem: Memory, t: Tuning) -> bool:
     """An astern run of S9 has turned the heading more than ``astern_swing_deg`` from
-    where it began (spent, then, for the rest of the S9 episode)."""
+    where it began (spent, then, until something close dead ahead starts a new run)."""
     if mem.notes.get("astern_swung"):
         return True
     start = mem.notes.get("astern_from")

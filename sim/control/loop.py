@@ -249,7 +249,8 @@ def simulate(scenario: Scenario,
         if names and current != names[-1]:
             # each loiter picks its side afresh; backing and reversing start afresh
             for note in ("loiter_side", "backing", "backed", "backing_spent",
-                         "reverse_astern", "astern", "astern_from", "astern_swung"):
+                         "reverse_astern", "astern", "astern_from", "astern_swung",
+                         "reverse_side"):
                 mem.notes.pop(note, None)
         cmd = behaviour(current)(perc, mission, mem, t_)
         bottom = scenario.world.seabed_depth(state.x, state.y)

@@ -79,7 +79,11 @@ class PresteroCoefficients:
     Nrd: float = -4.88
     # axial and cross-flow drag
     Xuu: float = -1.62  # kg/m
-    Yvv: float = -1.31e3  # kg/m
+    # kg/m.  Tabulated −1.31e3 in the transcriptions we have (the DSTO script keeps it,
+    # and makes Z_w|w| match); −1.31e2 is his own cross-flow integral over the hull
+    # (−½ρ c_dc ∫2R dx less the fins': −132 on his Myring profile, tests) and Z_w|w|,
+    # which an axisymmetric hull must equal (docs/simulator.md)
+    Yvv: float = -1.31e2
     Yrr: float = 6.32e-1  # kg m/rad²
     Zww: float = -1.31e2
     Zqq: float = -6.32e-1
@@ -147,7 +151,7 @@ class Remus6DofParams:
     heading_kd: float = 1.5  # rad of rudder per rad/s of yaw rate
     # m: the heading loop turns at most at max(|u|, schedule_speed) / turn_radius — at
     # the nominal 2 m/s the reduced model's R_min, the turns G's guards were made for
-    # (the hull itself turns on a 12 m circle at full rudder, so fast that the side
+    # (the hull itself turns on a 9 m circle at full rudder, so fast that the side
     # sonars lose an obstacle before S2 → S4 can be read); slower, tighter; 0: no limit
     turn_radius: float = 20.0
     depth_kp: float = 0.06  # rad of pitch per metre of depth error

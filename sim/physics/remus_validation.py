@@ -10,7 +10,12 @@
 * :func:`depth_step` and :func:`heading_step` — the autopilots' step responses
   (overshoot and rise time; the tuning criteria of docs/simulator.md);
 * :func:`kinetic_energy` and :func:`impulse` — the mechanical energy ½ νᵀ M ν and
-  Kirchhoff's impulse M ν in NED, for the ideal-fluid and coast-down checks.
+  Kirchhoff's impulse M ν in NED, for the ideal-fluid and coast-down checks;
+* :class:`MyringHull` — the hull's profile (Myring 1976, "A theoretical study of body
+  drag in subcritical axisymmetric flow", Aeronautical Quarterly 27; Prestero's
+  parameters for the REMUS) and the strip integrals Prestero derives coefficients from
+  (his §4: the volume, the added mass in sway, the cross-flow drag
+  Y_v|v| = −½ρ c_dc ∫2R(x)dx − 2·½ρ S_fin c_df): a check of the tabulated values.
 """
 
 from __future__ import annotations
@@ -32,7 +37,7 @@ from .remus6dof import (
 )
 
 __all__ = ["TurningCircle", "StepResponse", "steady_speed", "turning_circle", "planes_step",
-           "depth_step", "heading_step", "kinetic_energy", "impulse"]
+           "depth_step", "heading_step", "kinetic_energy", "impulse", "MyringHull"]
 
 Array = npt.NDArray[np.float64]
 DEPTH_HELD = K.DEPTH | K.SPEED  # the loops a turning circle keeps (speed: by rpm below)
@@ -58,6 +63,61 @@ class StepResponse:
     overshoot: float  # in the step's units (m, degrees) past the target
     rise_time: float  # s from 10 % to 90 % of the step
     settle_time: float  # s until it stays within 5 % of the step
+
+
+@dataclass(frozen=True)
+class MyringHull:
+    """The REMUS 100's hull, Myring's profile with Prestero's parameters (his Table 2.2;
+    nose and tail truncated by the offsets), the body origin at the centre of buoyancy
+    ``x_cb`` aft of the nose; the fin and cross-flow figures of his §4.5."""
+
+    a: float = 1.91e-1  # m, nose length
+    a_offset: float = 1.65e-2  # m, nose truncated by
+    b: float = 6.54e-1  # m, mid-body
+    c: float = 5.41e-1  # m, tail length
+    c_offset: float = 3.68e-2  # m, tail truncated by
+    n: float = 2.0  # the nose's exponent
+    theta: float = 4.36e-1  # rad, the tail's half-angle
+    d: float = 1.91e-1  # m, maximum diameter
+    x_cb: float = 6.11e-1  # m, the centre of buoyancy aft of the nose
+    rho: float = 1030.0
+    c_dc: float = 1.1  # cross-flow drag coefficient of a cylinder (Hoerner)
+    fin_area: float = 6.65e-3  # m², one fin's planform
+    c_df: float = 0.56  # a fin's cross-flow drag coefficient (Whicker and Fehlner)
+
+    @property
+    def length(self) -> float:
+        return self.a + self.b + self.c - self.a_offset - self.c_offset
+
+    def radius(self, xi: Array) -> Array:
+        """R at ``xi`` metres aft of the (truncated) nose."""
+        x = np.asarray(xi, dtype=np.float64) + self.a_offset  # Myring's coordinate
+        d, a, c, t = self.d, self.a, self.c, math.tan(self.theta)
+        nose = 0.5 * d * np.abs(1.0 - ((x - a) / a) ** 2) ** (1.0 / self.n)
+        s = x - a - self.b
+        tail = 0.5 * d - (1.5 * d / c ** 2 - t / c) * s ** 2 + (d / c ** 3 - t / c ** 2) * s ** 3
+        out: Array = np.where(x < a, nose, np.where(s < 0.0, 0.5 * d, tail))
+        return out
+
+    def _strips(self, n: int = 20001) -> tuple[Array, Array, Array]:
+        xi = np.linspace(0.0, self.length, n)
+        return xi, self.x_cb - xi, self.radius(xi)  # body x: forward of the CB
+
+    def displaced_mass(self) -> float:
+        """ρ ∫ π R² dx: the buoyancy's mass, and the hull's part of −Y_v̇ (strip theory)."""
+        xi, _, r = self._strips()
+        return float(self.rho * np.trapezoid(np.pi * r * r, xi))
+
+    def centroid(self) -> float:
+        """Where the displaced volume's centre lies, forward of the body origin (m)."""
+        xi, x, r = self._strips()
+        return float(np.trapezoid(np.pi * r * r * x, xi) / np.trapezoid(np.pi * r * r, xi))
+
+    def sway_crossflow_drag(self) -> float:
+        """Y_v|v| = −½ρ c_dc ∫ 2R dx − 2 · ½ρ S_fin c_df (kg/m; Prestero §4.5)."""
+        xi, _, r = self._strips()
+        hull = 0.5 * self.rho * self.c_dc * float(np.trapezoid(2.0 * r, xi))
+        return -hull - 2.0 * 0.5 * self.rho * self.fin_area * self.c_df
 
 
 def steady_speed(rpm: float, p: Remus6DofParams | None = None,

@@ -20,4 +20,4 @@ expect:
   supervised: {outcome: goal}
   unsupervised: {outcome: time, repeats: {pattern: [s12, s24, s41], at_least: 3, interleaved: [s24, s42]}}
 known_failure:
-  unsupervised: {reason: 'G alone: min clearance 3.9 m < the safety radius 10 m', outcome: time, min_clearance: 3.8}
+  unsupervised: {reason: 'G alone: min clearance 5.2 m < the safety radius 10 m', outcome: time, min_clearance: 5.1}

@@ -243,27 +243,99 @@ def test_backing_in_s0_is_bounded_because_nothing_sees_astern():
     assert again == pytest.approx(20.0 / (0.5 * p.dt), abs=3)
 
 
-def test_emergency_reverse_stops_backing_once_astern_has_swung_the_hull():
+def _reverse_perception(heading_deg: float, ahead: float, fl: float = 100.0,
+                        fr: float = 100.0):
+    from sim.control.behaviours import Perception
+
+    r = np.array([fl, ahead, fr, 100.0, 100.0])
+    return Perception(r, np.zeros(5), np.full(5, 100.0), 0.0, 0.0, 100.0,
+                      math.radians(heading_deg), 0.0, -0.4, 0.5)
+
+
+def test_emergency_reverse_backs_and_fills_once_astern_has_swung_the_hull():
     """S9 backs blind only straight back: once an astern run has turned the heading more
-    than astern_swing_deg (a hull that cannot hold its heading astern), the rest of the
-    episode turns away ahead — or stops with something close dead ahead."""
-    from sim.control.behaviours import Memory, Mission, Perception, Tuning, emergency_reverse
+    than astern_swing_deg (a hull that cannot hold its heading astern), it turns on round
+    ahead, the way the bow swung — and, with something close dead ahead, backs again (a
+    new run, its own 30°: a stopped hull is set onto the obstacle by the current)."""
+    from sim.control.behaviours import Memory, Mission, Tuning, emergency_reverse
 
     t, mission, mem = Tuning(), Mission((0.0, 0.0), (1000.0, 0.0, 100.0)), Memory()
-    rmax = np.full(5, 100.0)
-
-    def perc(heading_deg: float, ahead: float) -> Perception:
-        r = np.array([100.0, ahead, 100.0, 100.0, 100.0])
-        return Perception(r, np.zeros(5), rmax, 0.0, 0.0, 100.0, math.radians(heading_deg),
-                          0.0, -0.4, 0.5)
-
+    perc = _reverse_perception
     assert emergency_reverse(perc(90.0, 20.0), mission, mem, t).speed == t.reverse_speed
     assert emergency_reverse(perc(70.0, 20.0), mission, mem, t).speed == t.reverse_speed
     ahead = emergency_reverse(perc(55.0, 20.0), mission, mem, t)  # 35° off: spent
     assert ahead.speed == t.planning_speed
-    assert emergency_reverse(perc(90.0, 8.0), mission, mem, t).speed == 0.0  # close: stop
-    assert emergency_reverse(perc(90.0, 20.0), mission, mem, t).speed >= 0.0  # stays spent
+    assert emergency_reverse(perc(50.0, 20.0), mission, mem, t).speed == t.planning_speed
+    # close dead ahead: astern again, a fresh run from this heading
+    assert emergency_reverse(perc(50.0, 8.0), mission, mem, t).speed == t.reverse_speed
+    assert emergency_reverse(perc(30.0, 20.0), mission, mem, t).speed == t.reverse_speed
+    assert emergency_reverse(perc(15.0, 20.0), mission, mem, t).speed == t.planning_speed
     fresh = Memory()  # a heading that holds astern (the reduced model) backs on
     for _ in range(20):
         assert emergency_reverse(perc(90.0, 20.0), mission, fresh, t).speed == \
             t.reverse_speed
+
+
+def test_the_swing_of_an_astern_run_counts_across_its_reasons_to_back():
+    """An astern run that begins on the forward sonar and goes on because the map's
+    obstacle is within the reverse cone is one run: its swing counts from where it began
+    (it used to start afresh each step the forward sonar saw past 45 m, and a REMUS
+    backed 80° round along a wall into it)."""
+    from sim.control.behaviours import Memory, Mission, Tuning, emergency_reverse
+
+    t, mission = Tuning(), Mission((0.0, 0.0), (1000.0, 0.0, 100.0))
+    mem = Memory(threat=(25.0, math.radians(90.0)))
+    assert emergency_reverse(_reverse_perception(90.0, 30.0), mission, mem, t).speed < 0
+    for heading in (85.0, 80.0, 75.0, 70.0):  # the sonar clear now, the map's cone astern
+        assert emergency_reverse(_reverse_perception(heading, 100.0), mission, mem,
+                                 t).speed < 0
+    assert emergency_reverse(_reverse_perception(55.0, 100.0), mission, mem,
+                             t).speed == t.planning_speed
+
+
+@pytest.mark.parametrize(("off_bow", "fl", "fr", "side"), [
+    (-20.0, 100.0, 100.0, 1.0),  # the obstacle to port: the bow comes round to starboard
+    (20.0, 100.0, 100.0, -1.0),
+    (2.0, 25.0, 100.0, 1.0),     # near dead ahead, the port sonar near: starboard is open
+    (-2.0, 100.0, 25.0, -1.0),
+    (2.0, 29.0, 31.0, -1.0),     # a corner (both sides near): the map's side, not noise
+    (-50.0, 100.0, 25.0, 1.0),   # well off the bow: the map's side
+])
+def test_emergency_reverse_turns_away_ahead_the_side_chosen_once(off_bow, fl, fr, side):
+    """Which way S9 turns the bow once an astern run has swung the hull: away from the
+    map's obstacle as it lies then — near dead ahead from the side sonar that sees
+    clearly further — whichever way the swing went, and held for the turn (noise and a
+    corner's shifting bisector would flip it: the hull weaves in place)."""
+    from sim.control.behaviours import Memory, Mission, Tuning, emergency_reverse
+
+    t, mission = Tuning(), Mission((0.0, 0.0), (1000.0, 0.0, 100.0))
+    mem = Memory(threat=(25.0, math.radians(90.0)))
+    assert emergency_reverse(_reverse_perception(90.0, 30.0), mission, mem, t).speed < 0
+
+    def turned(heading: float, off: float, left: float, right: float) -> float:
+        mem.threat = (25.0, math.radians(heading + off))
+        cmd = emergency_reverse(_reverse_perception(heading, 30.0, left, right), mission,
+                                mem, t)
+        assert cmd.speed == t.planning_speed  # swung: ahead
+        return math.degrees(math.atan2(math.sin(cmd.heading - math.radians(heading)),
+                                       math.cos(cmd.heading - math.radians(heading))))
+
+    assert turned(55.0, off_bow, fl, fr) * side > 0  # swung 35° (to port): the side now
+    assert turned(50.0, -off_bow, fr, fl) * side > 0  # the other side next step: kept
+
+
+@pytest.mark.parametrize(("heading", "side", "expected"), [
+    (90.0, 1.0, 180.0),    # the obstacle dead ahead (90°): 90° at a time, starboard …
+    (90.0, -1.0, 0.0),     # … or port, never the autopilot's shortest way across it
+    (200.0, 1.0, 270.0),   # 70° short of the reverse bearing: straight to it
+    (280.0, -1.0, 270.0),  # 10° past it the long way: back the short way, no circles
+])
+def test_the_turn_away_ahead_goes_the_chosen_side_and_stops_at_the_reverse_bearing(
+        heading, side, expected):
+    from sim.control.behaviours import Memory, _away_heading
+
+    p = _reverse_perception(heading, 100.0)
+    mem = Memory(threat=(20.0, math.radians(90.0)))
+    got = math.degrees(_away_heading(p, mem, side)) % 360.0
+    assert math.isclose(got, expected % 360.0, abs_tol=1e-9)
+

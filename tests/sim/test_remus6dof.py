@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 from sim import _remus_kernel as K
 from sim.physics import remus6dof as R
 from sim.physics.remus_validation import (
+    MyringHull,
     depth_step,
     heading_step,
     impulse,
@@ -113,6 +114,24 @@ def test_with_the_propeller_off_damping_only_dissipates(u, v, w, p, q, r, roll, 
     assert energy[-1] < energy[0] or energy[0] < 1e-9
 
 
+def test_the_hull_profile_gives_back_the_tabulated_cross_flow_drag():
+    """Prestero's coefficients checked against his hull (Myring's profile with his
+    parameters) by the strip integrals he derives them with: the profile's length is the
+    vehicle's, its volume's buoyancy his B within 5 % and its centroid at the origin (the
+    centre of buoyancy); its sway cross-flow drag −½ρ c_dc ∫2R dx less the fins' is his
+    Z_w|w| and our Y_v|v| (−1.31e2; tabulated −1.31e3, ten times what his own integral
+    gives, and an axisymmetric hull's Y_v|v| is its Z_w|w|); the hull's strip added mass
+    is within 10 % of his Y_v̇, the rest the fins'."""
+    hull = MyringHull()
+    assert hull.length == pytest.approx(1.3327, abs=1e-4)
+    assert hull.displaced_mass() * 9.81 == pytest.approx(H.B, rel=0.05)
+    assert abs(hull.centroid()) < 0.01
+    assert hull.sway_crossflow_drag() == pytest.approx(H.Zww, rel=0.05)
+    assert H.Yvv == H.Zww
+    assert -hull.displaced_mass() == pytest.approx(H.Yvd, rel=0.10)
+    assert -hull.displaced_mass() > H.Yvd  # the fins add to it
+
+
 def test_steady_speed_follows_the_propeller_law():
     """Prestero's balance: 1500 rpm drives 1.51–1.54 m/s; above ~1 m/s the speed is
     linear in rpm (the thrust law's zero), below it the trim's drag costs speed."""
@@ -124,15 +143,19 @@ def test_steady_speed_follows_the_propeller_law():
 
 
 def test_the_turning_circle_at_full_rudder():
-    """13.6° of rudder at 1500 rpm: a 12.1 m circle (1.9 body lengths), 5 % speed lost,
-    3.4° of drift — and the same to port within half a metre."""
+    """13.6° of rudder at 1500 rpm: an 8.8 m circle (6.6 body lengths), 14 % of the speed
+    lost, 8.9° of drift — and the same to port within half a metre; half the rudder, a
+    10.5 m circle.  (Until Y_v|v| was read as −1.31e2, the sway drag ten times that
+    held the drift to 3.4° and the circle to 12.1 m.)"""
     tc = turning_circle(13.6)
-    assert tc.diameter == pytest.approx(12.1, abs=0.6)
-    assert tc.speed_loss == pytest.approx(0.053, abs=0.015)
-    assert tc.drift_deg == pytest.approx(3.4, abs=0.6)
+    assert tc.diameter == pytest.approx(8.8, abs=0.6)
+    assert tc.speed_loss == pytest.approx(0.145, abs=0.015)
+    assert tc.drift_deg == pytest.approx(8.9, abs=0.6)
     port = turning_circle(-13.6)
     assert abs(port.diameter - tc.diameter) < 0.5
-    assert turning_circle(6.8).diameter > tc.diameter + 2.0  # less rudder, wider
+    half = turning_circle(6.8)
+    assert half.diameter == pytest.approx(10.5, abs=0.6)
+    assert half.diameter > tc.diameter  # less rudder, wider
 
 
 def test_the_pitch_response_to_a_planes_step():
@@ -177,3 +200,31 @@ def test_step_keeps_the_depth_envelope_and_reads_the_current():
         drift = R.step(drift, Command(0.0, 50.0, 1.5), vp, P, 0.5, current=(0.3, 0.0, 0.0))
     assert drift.x - still.x == pytest.approx(0.3 * 20.0, rel=0.2)  # set east
     assert drift.speed == pytest.approx(still.speed, abs=0.05)  # through the water
+
+
+def test_astern_the_hull_cannot_hold_its_heading():
+    """Why S9 limits an astern run's swing (Tuning.astern_swing_deg): backing at 0.5 m/s
+    with the heading held, the REMUS swings past 30° within 20 s and spins on (its fins
+    lead, the Munk moment wins past ~2.4° of sideslip), in still water or a current,
+    whatever the rudder asks — the propeller's torque heels it and picks the way; without
+    that torque the symmetric hull backs straight."""
+    from dataclasses import replace
+
+    vp = VehicleParams()
+
+    def swing(p: R.Remus6DofParams, demand: float, current: tuple[float, float, float]
+              ) -> float:
+        s, turned = R.initial_state(0.0, 0.0, 100.0, 0.0, 2.0, p), 0.0
+        for _ in range(40):  # 20 s
+            nxt = R.step(s, Command(s.heading + demand, 100.0, -0.5), vp, p, 0.5, current)
+            turned += math.atan2(math.sin(nxt.heading - s.heading),
+                                 math.cos(nxt.heading - s.heading))
+            s = nxt
+        assert s.speed < -0.3
+        return turned
+
+    for current in ((0.0, 0.0, 0.0), (0.25, 0.0, 0.0), (0.0, -0.25, 0.0)):
+        for demand in (0.0, math.radians(30.0), math.radians(-30.0)):
+            assert swing(P, demand, current) < -math.radians(30.0)
+    untorqued = replace(P, hydro=replace(H, K_prop=0.0))
+    assert abs(swing(untorqued, 0.0, (0.0, 0.0, 0.0))) < math.radians(1.0)
