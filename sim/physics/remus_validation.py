@@ -28,6 +28,7 @@ import numpy.typing as npt
 
 from .. import _remus_kernel as K
 from .remus6dof import (
+    PRESTERO,
     Remus6DofParams,
     RemusState,
     coefficients,
@@ -80,7 +81,7 @@ class MyringHull:
     theta: float = 4.36e-1  # rad, the tail's half-angle
     d: float = 1.91e-1  # m, maximum diameter
     x_cb: float = 6.11e-1  # m, the centre of buoyancy aft of the nose
-    rho: float = 1030.0
+    rho: float = PRESTERO.rho
     c_dc: float = 1.1  # cross-flow drag coefficient of a cylinder (Hoerner)
     fin_area: float = 6.65e-3  # m², one fin's planform
     c_df: float = 0.56  # a fin's cross-flow drag coefficient (Whicker and Fehlner)
